@@ -1,0 +1,75 @@
+use super::Schedule;
+use crate::Error;
+use crate::error::{Result, non_negative, positive};
+
+/// Exponential decay: value(t) = a0 exp(-t / tau).
+///
+/// [`Exponential::between`] gives the cooling "from `start` to `end` in `steps` steps" that
+/// somoclu and Kohonen's SOM_PAK use: tau = steps / ln(start / end).
+///
+/// ```
+/// use somrl_traits::{Exponential, Schedule};
+/// let radius = Exponential::new(4.0, 100.0)?;
+/// assert_eq!(radius.value(0), 4.0);
+/// assert!((radius.value(100) - 4.0 / std::f64::consts::E).abs() < 1e-12);
+/// let cool = Exponential::between(10.0, 1.0, 50)?;
+/// assert!((cool.value(50) - 1.0).abs() < 1e-12);
+/// # Ok::<(), somrl_traits::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "ExponentialParams"))]
+pub struct Exponential {
+    initial: f64,
+    time_constant: f64,
+}
+
+impl Exponential {
+    /// a0 exp(-t / tau): `initial` (a0) finite and at least 0, `time_constant` (tau) finite and
+    /// above 0.
+    pub fn new(initial: f64, time_constant: f64) -> Result<Self> {
+        Ok(Self {
+            initial: non_negative("initial", initial)?,
+            time_constant: positive("time_constant", time_constant)?,
+        })
+    }
+
+    /// The exponential that goes from `start` at step 0 to `end` at step `steps`; needs
+    /// `start > end > 0` and `steps >= 1`.
+    pub fn between(start: f64, end: f64, steps: u64) -> Result<Self> {
+        let start = positive("start", start)?;
+        let end = positive("end", end)?;
+        if end >= start {
+            return Err(Error::InvalidParameter {
+                name: "end",
+                value: end,
+                expected: "a value below `start` (an exponential decays)",
+            });
+        }
+        if steps == 0 {
+            return Err(Error::InvalidParameter {
+                name: "steps",
+                value: 0.0,
+                expected: "at least 1 step",
+            });
+        }
+        Self::new(start, steps as f64 / (start / end).ln())
+    }
+}
+
+impl Schedule for Exponential {
+    #[inline]
+    fn value(&self, step: u64) -> f64 {
+        self.initial * (-(step as f64) / self.time_constant).exp()
+    }
+}
+
+#[cfg(feature = "serde")]
+super::validated_deserialize!(
+    Exponential,
+    ExponentialParams {
+        initial: f64,
+        time_constant: f64
+    },
+    Exponential::new
+);

@@ -1,0 +1,96 @@
+//! Schedules: a value as a function of the learning step, for learning rates, neighbourhood
+//! radii, exploration rates and temperatures.
+//!
+//! | schedule | value at step t | the papers' and anchors' uses |
+//! |---|---|---|
+//! | [`Constant`] | c | QT's fixed learning rate 0.9 |
+//! | [`LinearDecay`] | start + (end - start) min(t, T) / T | VSAM eq. 4 (alpha) and eq. 5 (N_c) |
+//! | [`InverseTime`] | a0 / (1 + t / k) | the NXT study's 1/(1+t/100); MiniSom's asymptotic decay (k = T/2) |
+//! | [`Exponential`] | a0 exp(-t / tau) | Kohonen's and somoclu's exponential cooling |
+//! | [`Scaled`] | factor x inner(t) | the NXT study's radius = 3 lr and epsilon = lr / 4 |
+//! | [`AnySchedule`] | any of the above | one serializable type, so a saved agent keeps its schedules' kinds |
+//!
+//! Every constructor checks its parameters and returns [`Error::InvalidParameter`] naming the
+//! one that is NaN, infinite, negative or zero where it must not be; a deserialized schedule
+//! goes through the same check.
+//!
+//! ```
+//! use somrl_traits::{InverseTime, Scaled, Schedule};
+//!
+//! // The NXT study: lr = 1/(1 + t/100), SOM radius = 3 lr, epsilon = lr / 4.
+//! let lr = InverseTime::new(1.0, 100.0)?;
+//! let radius = Scaled::new(lr, 3.0)?;
+//! let epsilon = Scaled::new(lr, 0.25)?;
+//! assert_eq!(lr.value(100), 0.5);
+//! assert_eq!(radius.value(100), 1.5);
+//! assert_eq!(epsilon.value(0), 0.25);
+//! # Ok::<(), somrl_traits::Error>(())
+//! ```
+//!
+//! [`Error::InvalidParameter`]: crate::Error::InvalidParameter
+
+mod any;
+mod constant;
+mod exponential;
+mod inverse_time;
+mod linear;
+mod scaled;
+
+pub use any::AnySchedule;
+pub use constant::Constant;
+pub use exponential::Exponential;
+pub use inverse_time::InverseTime;
+pub use linear::LinearDecay;
+pub use scaled::Scaled;
+
+/// A value that depends on the learning step `t = 0, 1, 2, ...`.
+///
+/// Implemented by the schedules of this module; implement it for a schedule of your own and
+/// every learner in somrl takes it.
+///
+/// ```
+/// use somrl_traits::Schedule;
+///
+/// /// Halves every 10 steps.
+/// struct Halving;
+/// impl Schedule for Halving {
+///     fn value(&self, step: u64) -> f64 { 0.5f64.powi((step / 10) as i32) }
+/// }
+/// assert_eq!(Halving.value(25), 0.25);
+/// ```
+pub trait Schedule {
+    /// The value at step `step`.
+    fn value(&self, step: u64) -> f64;
+}
+
+impl<S: Schedule + ?Sized> Schedule for &S {
+    fn value(&self, step: u64) -> f64 {
+        (**self).value(step)
+    }
+}
+
+impl<S: Schedule + ?Sized> Schedule for Box<S> {
+    fn value(&self, step: u64) -> f64 {
+        (**self).value(step)
+    }
+}
+
+/// Gives a schedule type a serde `Deserialize` that runs the checking constructor, through a
+/// plain mirror of its fields, so that a saved file cannot smuggle in a NaN rate.
+#[cfg(feature = "serde")]
+macro_rules! validated_deserialize {
+    ($ty:ident, $raw:ident { $($field:ident : $fty:ty),* $(,)? }, $ctor:path) => {
+        #[derive(serde::Deserialize)]
+        #[serde(deny_unknown_fields)]
+        pub(crate) struct $raw { $($field: $fty),* }
+
+        impl TryFrom<$raw> for $ty {
+            type Error = crate::Error;
+            fn try_from(raw: $raw) -> crate::Result<Self> {
+                $ctor($(raw.$field),*)
+            }
+        }
+    };
+}
+#[cfg(feature = "serde")]
+pub(crate) use validated_deserialize;
