@@ -1,0 +1,468 @@
+//! Kohonen's batch map, split into an accumulate step and a merge so that the data can be spread
+//! over threads (the `parallel` feature) or machines, with a result that does not depend on the
+//! split.
+//!
+//! One epoch: every sample x_i finds its winner c_i (for the Euclidean distance, through the
+//! matrix product ||x||^2 - 2 x.w + ||w||^2 of all samples and units); each unit k sums the
+//! samples it wins, S_k, and counts them, n_k (the Voronoi accumulation); then, once per epoch,
+//! every unit moves to the neighbourhood-weighted mean
+//!
+//! m_j = sum_k h_kj(t) S_k / sum_k h_kj(t) n_k
+//!
+//! (a unit whose denominator is not positive keeps its weights; the learning rate inside h
+//! cancels out, so a batch epoch depends only on the neighbourhood's shape and radius).
+//!
+//! Floating-point sums depend on the order of addition, so splitting the data differently would
+//! change the last bits of S_k. The [`BatchAccumulator`] instead sums in 128-bit fixed point on a
+//! per-dimension grid chosen from the largest magnitude in the data ([`FixedPointScale`]); integer
+//! addition is exact and associative, so any split, merged in any order, gives the same bits. The
+//! grid keeps 62 bits below the largest value of each dimension, more than an `f64` holds.
+
+use crate::error::{Error, Result};
+use crate::{Dataset, Float, Neighborhood, Som};
+
+/// Samples per block of the distance matrix product.
+const CHUNK: usize = 256;
+/// Bits kept below the largest magnitude: values are scaled to below 2^62 before truncation.
+const TOP_BIT: i32 = 62;
+/// Shift bounds, so that 2^shift stays a finite `f64`.
+const MAX_SHIFT: i32 = 1000;
+const MIN_SHIFT: i32 = -1000;
+
+/// The per-dimension fixed-point grid of a [`BatchAccumulator`].
+///
+/// Build it from all the data that will be accumulated ([`from_data`](Self::from_data)), or, when
+/// the data is spread out, from each part and [`merge`](Self::merge) the parts' scales (the merge
+/// takes the larger magnitude, so it is the same in any order); every accumulator that will be
+/// merged must use the same scale.
+///
+/// ```
+/// use som_core::{Dataset, FixedPointScale};
+/// let a = FixedPointScale::from_data(&Dataset::new(&[1.0f32, -300.0], 2)?);
+/// let b = FixedPointScale::from_data(&Dataset::new(&[5.0f32, 2.0], 2)?);
+/// let all = FixedPointScale::from_data(&Dataset::new(&[1.0f32, -300.0, 5.0, 2.0], 2)?);
+/// assert_eq!(a.merge(&b)?, all);
+/// # Ok::<(), som_core::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct FixedPointScale {
+    shifts: Vec<i32>,
+}
+
+impl FixedPointScale {
+    /// The scale for `data`.
+    pub fn from_data<T: Float>(data: &Dataset<'_, T>) -> Self {
+        let mut max_abs = vec![0.0f64; data.dim()];
+        for x in data.samples() {
+            for (m, v) in max_abs.iter_mut().zip(x) {
+                *m = m.max(v.as_f64().abs());
+            }
+        }
+        Self {
+            shifts: max_abs.iter().map(|m| shift_for(*m)).collect(),
+        }
+    }
+
+    /// The scale for data whose largest magnitude in dimension d is `max_abs[d]` (finite, >= 0).
+    pub fn from_max_abs(max_abs: &[f64]) -> Result<Self> {
+        if max_abs.is_empty() {
+            return Err(Error::ZeroDimension);
+        }
+        for (i, m) in max_abs.iter().enumerate() {
+            if !m.is_finite() || *m < 0.0 {
+                return Err(Error::NonFinite {
+                    what: "max_abs",
+                    index: i,
+                    value: *m,
+                });
+            }
+        }
+        Ok(Self {
+            shifts: max_abs.iter().map(|m| shift_for(*m)).collect(),
+        })
+    }
+
+    /// The scale that fits the data of both `self` and `other`.
+    pub fn merge(&self, other: &Self) -> Result<Self> {
+        if self.shifts.len() != other.shifts.len() {
+            return Err(Error::DimensionMismatch {
+                expected: self.shifts.len(),
+                found: other.shifts.len(),
+            });
+        }
+        Ok(Self {
+            shifts: self
+                .shifts
+                .iter()
+                .zip(&other.shifts)
+                .map(|(a, b)| *a.min(b))
+                .collect(),
+        })
+    }
+
+    /// The dimension.
+    pub fn dim(&self) -> usize {
+        self.shifts.len()
+    }
+}
+
+/// The power of two that scales magnitudes up to `m` to below 2^62.
+fn shift_for(m: f64) -> i32 {
+    if m == 0.0 {
+        return MAX_SHIFT;
+    }
+    // m < 2^e with e from the exponent bits (exact, unlike log2).
+    let biased = ((m.to_bits() >> 52) & 0x7ff) as i32;
+    let e = biased.max(1) - 1023 + 1;
+    (TOP_BIT - e).clamp(MIN_SHIFT, MAX_SHIFT)
+}
+
+/// The Voronoi sums and counts of one batch epoch, for some or all of the data.
+///
+/// ```
+/// use som_core::{BatchAccumulator, Dataset, FixedPointScale, Gaussian, Lattice, Som};
+/// use somrl_traits::Constant;
+///
+/// let flat: Vec<f64> = (0..200).map(|i| ((i * 37) % 101) as f64 / 10.0).collect();
+/// let data = Dataset::new(&flat, 2)?;
+/// let g = Gaussian::new(Constant::new(1.0)?, Constant::new(1.0)?);
+/// let mut som = Som::new(Lattice::rectangular(3, 3)?, 2, g)?;
+/// som.init_pca(&data)?;
+///
+/// // Accumulate two halves separately (on two machines, say), merge, apply once.
+/// let scale = FixedPointScale::from_data(&data);
+/// let mut a = BatchAccumulator::new(&som, scale.clone())?;
+/// let mut b = BatchAccumulator::new(&som, scale)?;
+/// let halves = data.split(2)?;
+/// a.accumulate(&som, &halves[0])?;
+/// b.accumulate(&som, &halves[1])?;
+/// a.merge(&b)?;
+/// let mut split = som.clone();
+/// split.apply_batch(&a, 0)?;
+///
+/// // The same epoch on the whole data set gives the same bits.
+/// som.batch_epoch(&data, 0)?;
+/// assert_eq!(som.weights_flat(), split.weights_flat());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct BatchAccumulator {
+    units: usize,
+    dim: usize,
+    scale: FixedPointScale,
+    multipliers: Vec<f64>,
+    sums: Vec<i128>,
+    counts: Vec<u64>,
+}
+
+impl BatchAccumulator {
+    /// An empty accumulator for `som`'s units and dimension, on `scale`'s grid.
+    pub fn new<T: Float, N>(som: &Som<T, N>, scale: FixedPointScale) -> Result<Self> {
+        if scale.dim() != som.dim() {
+            return Err(Error::DimensionMismatch {
+                expected: som.dim(),
+                found: scale.dim(),
+            });
+        }
+        let multipliers = scale.shifts.iter().map(|s| 2f64.powi(*s)).collect();
+        Ok(Self {
+            units: som.n_units(),
+            dim: som.dim(),
+            scale,
+            multipliers,
+            sums: vec![0; som.n_units() * som.dim()],
+            counts: vec![0; som.n_units()],
+        })
+    }
+
+    /// Empties the sums and counts, keeping the shape and scale.
+    pub fn clear(&mut self) {
+        self.sums.fill(0);
+        self.counts.fill(0);
+    }
+
+    /// How many samples each unit won.
+    pub fn counts(&self) -> &[u64] {
+        &self.counts
+    }
+
+    /// The number of samples accumulated.
+    pub fn n_samples(&self) -> u64 {
+        self.counts.iter().sum()
+    }
+
+    /// The sum of the samples `unit` won, S_unit (zeros for a unit that won none), or `None`
+    /// beyond the lattice.
+    pub fn unit_sum(&self, unit: usize) -> Option<Vec<f64>> {
+        (unit < self.units).then(|| {
+            let s = &self.sums[unit * self.dim..(unit + 1) * self.dim];
+            s.iter()
+                .zip(&self.multipliers)
+                .map(|(v, m)| *v as f64 / m)
+                .collect()
+        })
+    }
+
+    /// The scale.
+    pub fn scale(&self) -> &FixedPointScale {
+        &self.scale
+    }
+
+    fn check_som<T: Float, N>(&self, som: &Som<T, N>) -> Result<()> {
+        if som.n_units() != self.units {
+            return Err(Error::AccumulatorMismatch(
+                "the map has a different number of units than the accumulator",
+            ));
+        }
+        if som.dim() != self.dim {
+            return Err(Error::DimensionMismatch {
+                expected: self.dim,
+                found: som.dim(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Adds every sample of `data` to the sum and count of its winner in `som`.
+    pub fn accumulate<T: Float, N: Sync>(
+        &mut self,
+        som: &Som<T, N>,
+        data: &Dataset<'_, T>,
+    ) -> Result<()> {
+        self.check_som(som)?;
+        som.check_data(data)?;
+        let codebook = Codebook::new(som);
+        #[cfg(feature = "parallel")]
+        {
+            use rayon::prelude::*;
+            let empty = || Partial::zeros(self.units, self.dim);
+            let total = data
+                .as_flat()
+                .par_chunks(CHUNK * self.dim)
+                .try_fold(empty, |mut p, chunk| {
+                    p.add_chunk(&codebook, chunk, &self.multipliers)?;
+                    Ok::<_, Error>(p)
+                })
+                .try_reduce(empty, |mut a, b| {
+                    a.merge(&b);
+                    Ok(a)
+                })?;
+            self.add_partial(&total);
+        }
+        #[cfg(not(feature = "parallel"))]
+        {
+            let mut p = Partial::zeros(self.units, self.dim);
+            for chunk in data.as_flat().chunks(CHUNK * self.dim) {
+                p.add_chunk(&codebook, chunk, &self.multipliers)?;
+            }
+            self.add_partial(&p);
+        }
+        Ok(())
+    }
+
+    fn add_partial(&mut self, p: &Partial) {
+        for (a, b) in self.sums.iter_mut().zip(&p.sums) {
+            *a += b;
+        }
+        for (a, b) in self.counts.iter_mut().zip(&p.counts) {
+            *a += b;
+        }
+    }
+
+    /// Adds `other`'s sums and counts to these (same shape and scale).
+    pub fn merge(&mut self, other: &BatchAccumulator) -> Result<()> {
+        if self.units != other.units || self.dim != other.dim {
+            return Err(Error::AccumulatorMismatch(
+                "the accumulators are for maps of different shapes",
+            ));
+        }
+        if self.scale != other.scale {
+            return Err(Error::AccumulatorMismatch(
+                "the accumulators use different fixed-point scales: build both from one merged scale",
+            ));
+        }
+        for (a, b) in self.sums.iter_mut().zip(&other.sums) {
+            *a += b;
+        }
+        for (a, b) in self.counts.iter_mut().zip(&other.counts) {
+            *a += b;
+        }
+        Ok(())
+    }
+}
+
+/// Sums and counts of a piece of the data, before they join an accumulator.
+struct Partial {
+    sums: Vec<i128>,
+    counts: Vec<u64>,
+    winners: Vec<usize>,
+}
+
+impl Partial {
+    fn zeros(units: usize, dim: usize) -> Self {
+        Self {
+            sums: vec![0; units * dim],
+            counts: vec![0; units],
+            winners: Vec::with_capacity(CHUNK),
+        }
+    }
+
+    fn merge(&mut self, other: &Partial) {
+        for (a, b) in self.sums.iter_mut().zip(&other.sums) {
+            *a += b;
+        }
+        for (a, b) in self.counts.iter_mut().zip(&other.counts) {
+            *a += b;
+        }
+    }
+
+    fn add_chunk<T: Float, N>(
+        &mut self,
+        codebook: &Codebook<'_, T, N>,
+        chunk: &[T],
+        mult: &[f64],
+    ) -> Result<()> {
+        let dim = mult.len();
+        codebook.winners(chunk, &mut self.winners);
+        for (x, &c) in chunk.chunks_exact(dim).zip(&self.winners) {
+            let sums = &mut self.sums[c * dim..(c + 1) * dim];
+            for (k, ((s, v), m)) in sums.iter_mut().zip(x).zip(mult).enumerate() {
+                let scaled = v.as_f64() * m;
+                // 2^63: beyond it the conversion to i64 would saturate.
+                if scaled.abs() >= 9.223_372_036_854_775_808e18 {
+                    return Err(Error::OutOfScale {
+                        value: v.as_f64(),
+                        dim: k,
+                        limit: 9.223_372_036_854_775_808e18 / m,
+                    });
+                }
+                *s += scaled as i64 as i128;
+            }
+            self.counts[c] += 1;
+        }
+        Ok(())
+    }
+}
+
+/// What finding winners needs of a map: for the Euclidean distance, the codebook as a
+/// `units x dim` matrix and the squared norms of its rows, computed once per accumulation.
+struct Codebook<'a, T: Float, N> {
+    som: &'a Som<T, N>,
+    euclidean: Option<(nalgebra::DMatrix<T>, Vec<T>)>,
+}
+
+impl<'a, T: Float, N> Codebook<'a, T, N> {
+    fn new(som: &'a Som<T, N>) -> Self {
+        let (units, dim) = (som.n_units(), som.dim());
+        let euclidean = (som.distance() == crate::Distance::Euclidean).then(|| {
+            let wt = nalgebra::DMatrix::from_row_slice(units, dim, &som.weights);
+            let sq = som
+                .weights
+                .chunks_exact(dim)
+                .map(|w| w.iter().fold(T::zero(), |a, v| a + *v * *v))
+                .collect();
+            (wt, sq)
+        });
+        Self { som, euclidean }
+    }
+
+    /// The winner of each sample of `chunk` (at most CHUNK samples) into `out`; ties go to the
+    /// lower index.
+    fn winners(&self, chunk: &[T], out: &mut Vec<usize>) {
+        out.clear();
+        let dim = self.som.dim();
+        match &self.euclidean {
+            Some((wt, sq)) => {
+                let m = chunk.len() / dim;
+                let x = nalgebra::DMatrixView::from_slice(chunk, dim, m);
+                let mut g = nalgebra::DMatrix::<T>::zeros(wt.nrows(), m);
+                g.gemm(T::one(), wt, &x, T::zero());
+                for col in g.column_iter() {
+                    let mut best = 0;
+                    let mut best_d = T::of(f64::INFINITY);
+                    for (j, (gj, s)) in col.iter().zip(sq).enumerate() {
+                        // ||x||^2 is the same for every unit and left out of the comparison.
+                        let d = *s - (*gj + *gj);
+                        if d < best_d {
+                            best = j;
+                            best_d = d;
+                        }
+                    }
+                    out.push(best);
+                }
+            }
+            None => out.extend(
+                chunk
+                    .chunks_exact(dim)
+                    .map(|x| self.som.best_two_unchecked(x).0),
+            ),
+        }
+    }
+}
+
+impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
+    /// Moves every unit to the neighbourhood-weighted mean of the accumulated sums, with the
+    /// neighbourhood at step `step` (one batch epoch's update).
+    pub fn apply_batch(&mut self, acc: &BatchAccumulator, step: u64) -> Result<()> {
+        acc.check_som(self)?;
+        let (units, dim) = (self.n_units(), self.dim);
+        let hit: Vec<usize> = (0..units).filter(|k| acc.counts[*k] > 0).collect();
+        if hit.is_empty() {
+            return Ok(());
+        }
+        // S: dim x |hit|, the sums of the units that won something, in f64.
+        let mut s = nalgebra::DMatrix::<f64>::zeros(dim, hit.len());
+        for (i, &k) in hit.iter().enumerate() {
+            let src = &acc.sums[k * dim..(k + 1) * dim];
+            for (d, (v, m)) in src.iter().zip(&acc.multipliers).enumerate() {
+                s[(d, i)] = *v as f64 / m;
+            }
+        }
+        // A: |hit| x units, A[i, j] = h between winner hit[i] and unit j.
+        let kernel = self.neighborhood.kernel(step);
+        let r2 = self
+            .neighborhood
+            .support(step)
+            .map_or(f64::INFINITY, |r| r * r);
+        let mut a = nalgebra::DMatrix::<f64>::zeros(hit.len(), units);
+        let mut den = vec![0.0; units];
+        for j in 0..units {
+            for (i, &k) in hit.iter().enumerate() {
+                let d2 = self.lattice.squared_distance(k, j);
+                let h = if d2 > r2 { 0.0 } else { kernel(d2) };
+                a[(i, j)] = h;
+                den[j] += h * acc.counts[k] as f64;
+            }
+        }
+        let num = &s * &a;
+        for (j, w) in self.weights.chunks_exact_mut(dim).enumerate() {
+            if den[j] > 0.0 {
+                for (wk, n) in w.iter_mut().zip(num.column(j).iter()) {
+                    *wk = T::of(n / den[j]);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// One batch epoch over `data` at step `step`: accumulate, then [`apply_batch`](Self::apply_batch).
+    pub fn batch_epoch(&mut self, data: &Dataset<'_, T>, step: u64) -> Result<()> {
+        self.check_data(data)?;
+        let mut acc = BatchAccumulator::new(self, FixedPointScale::from_data(data))?;
+        acc.accumulate(self, data)?;
+        self.apply_batch(&acc, step)
+    }
+
+    /// Kohonen's batch map for `epochs` epochs; epoch e uses the neighbourhood at step e.
+    pub fn train_batch(&mut self, data: &Dataset<'_, T>, epochs: u64) -> Result<()> {
+        self.check_data(data)?;
+        let mut acc = BatchAccumulator::new(self, FixedPointScale::from_data(data))?;
+        for e in 0..epochs {
+            acc.clear();
+            acc.accumulate(self, data)?;
+            self.apply_batch(&acc, e)?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,168 @@
+//! The error type of this crate.
+
+/// Everything that can go wrong when building, training or querying a map.
+///
+/// Every variant says what was wrong and what was expected.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A lattice with zero rows or zero columns.
+    #[error("lattice of {rows} x {cols} units: expected at least 1 row and 1 column")]
+    EmptyLattice {
+        /// Rows asked for.
+        rows: usize,
+        /// Columns asked for.
+        cols: usize,
+    },
+    /// A lattice too large to index.
+    #[error("lattice of {rows} x {cols} units is too large: expected at most 2^32 units")]
+    LatticeTooLarge {
+        /// Rows asked for.
+        rows: usize,
+        /// Columns asked for.
+        cols: usize,
+    },
+    /// A hexagonal torus with an odd number of rows cannot close its seam.
+    #[error(
+        "a toroidal hexagonal lattice needs an even number of rows to wrap, got {rows}: \
+         use an even row count or a planar boundary"
+    )]
+    OddHexagonalTorus {
+        /// Rows asked for.
+        rows: usize,
+    },
+    /// A map or data set with vectors of dimension zero.
+    #[error("dimension 0: expected vectors of at least one component")]
+    ZeroDimension,
+    /// A data set without samples.
+    #[error("empty data: expected at least {needed} sample(s)")]
+    EmptyData {
+        /// How many samples the operation needs.
+        needed: usize,
+    },
+    /// A vector of the wrong length.
+    #[error("vector of length {found}: expected {expected} (the map's dimension)")]
+    DimensionMismatch {
+        /// The map's dimension.
+        expected: usize,
+        /// The length given.
+        found: usize,
+    },
+    /// Row `row` of a data set has a different length from the first row.
+    #[error("row {row} has length {found}: expected {expected} like the first row")]
+    RaggedRows {
+        /// The offending row.
+        row: usize,
+        /// The first row's length.
+        expected: usize,
+        /// This row's length.
+        found: usize,
+    },
+    /// A flat buffer whose length is not a multiple of the dimension.
+    #[error("flat data of length {len} is not a whole number of rows of dimension {dim}")]
+    PartialRow {
+        /// The buffer's length.
+        len: usize,
+        /// The dimension.
+        dim: usize,
+    },
+    /// A NaN or infinite value in an input vector, data set or set of weights.
+    #[error(
+        "{what} holds a non-finite value ({value}) at position {index}: expected finite numbers"
+    )]
+    NonFinite {
+        /// Which input it was: "sample", "data", "weights".
+        what: &'static str,
+        /// The flat index of the value.
+        index: usize,
+        /// The value, NaN or infinite.
+        value: f64,
+    },
+    /// A parameter out of its range.
+    #[error("invalid parameter `{name}` = {value}: expected {expected}")]
+    InvalidParameter {
+        /// The parameter's name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What it must be.
+        expected: &'static str,
+    },
+    /// Given weights whose shape does not match the lattice and dimension.
+    #[error("weights hold {found} values: expected {expected} ({units} units x dimension {dim})")]
+    WeightShape {
+        /// The number of values expected.
+        expected: usize,
+        /// The number given.
+        found: usize,
+        /// Units of the lattice.
+        units: usize,
+        /// The map's dimension.
+        dim: usize,
+    },
+    /// A unit index beyond the lattice.
+    #[error("unit {unit} is out of range: the lattice has {units} units")]
+    UnitOutOfRange {
+        /// The index given.
+        unit: usize,
+        /// Units of the lattice.
+        units: usize,
+    },
+    /// An operation needing more samples than given.
+    #[error("{operation} needs at least {needed} samples, got {found}")]
+    TooFewSamples {
+        /// What was asked.
+        operation: &'static str,
+        /// How many it needs.
+        needed: usize,
+        /// How many were given.
+        found: usize,
+    },
+    /// A batch accumulator used with a map, scale or data it was not made for.
+    #[error("batch accumulator mismatch: {0}")]
+    AccumulatorMismatch(&'static str),
+    /// A data value too large for the batch accumulator's fixed-point scale.
+    #[error(
+        "value {value} in dimension {dim} exceeds the accumulator's range {limit}: \
+         build the scale from all the data (FixedPointScale::from_data / merge)"
+    )]
+    OutOfScale {
+        /// The value.
+        value: f64,
+        /// Its dimension.
+        dim: usize,
+        /// The largest magnitude the scale accepts.
+        limit: f64,
+    },
+    /// A parameter error from a schedule.
+    #[error(transparent)]
+    Schedule(#[from] somrl_traits::Error),
+}
+
+/// `Result` with this crate's [`Error`].
+pub type Result<T> = std::result::Result<T, Error>;
+
+/// Checks that every value is finite; `what` names the input in the error.
+pub(crate) fn check_finite<T: crate::Float>(what: &'static str, values: &[T]) -> Result<()> {
+    match values.iter().position(|v| !v.is_finite_value()) {
+        None => Ok(()),
+        Some(index) => Err(Error::NonFinite {
+            what,
+            index,
+            value: values[index].as_f64(),
+        }),
+    }
+}
+
+/// Checks a parameter that must be finite and at least 0.
+pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<f64> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(Error::InvalidParameter {
+            name,
+            value,
+            expected: "a finite number >= 0",
+        })
+    }
+}

@@ -1,0 +1,28 @@
+#![doc = include_str!("../README.md")]
+#![cfg_attr(docsrs, feature(doc_cfg))]
+
+mod batch;
+mod dataset;
+mod distance;
+mod error;
+mod float;
+mod init;
+mod kernels;
+mod lattice;
+pub mod neighborhood;
+mod quality;
+mod quantizer;
+#[cfg(feature = "serde")]
+mod serde_impl;
+mod som;
+
+pub use batch::{BatchAccumulator, FixedPointScale};
+pub use dataset::Dataset;
+pub use distance::Distance;
+pub use error::{Error, Result};
+pub use float::Float;
+pub use lattice::{Boundary, Lattice, Topology};
+pub use neighborhood::{
+    AnyNeighborhood, Bubble, Cutoff, Gaussian, Linear, MexicanHat, Neighborhood, Touzet,
+};
+pub use som::Som;

@@ -1,0 +1,56 @@
+use super::{Neighborhood, gaussian};
+use somrl_traits::{AnySchedule, Schedule};
+
+/// The Mexican hat (Ricker wavelet): h = alpha(t) exp(-d^2 / (2 sigma^2)) (1 - d^2 / sigma^2).
+///
+/// Units beyond sigma get a negative h and are pushed away from the sample, as in MiniSom's
+/// `mexican_hat`. With sigma(t) = 0 only the winner moves.
+///
+/// ```
+/// use som_core::{MexicanHat, Neighborhood};
+/// use somrl_traits::Constant;
+/// let m = MexicanHat::new(Constant::new(1.0)?, Constant::new(1.0)?);
+/// let h = m.kernel(0);
+/// assert_eq!(h(0.0), 1.0);
+/// assert_eq!(h(1.0), 0.0);
+/// assert!(h(4.0) < 0.0);
+/// # Ok::<(), somrl_traits::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct MexicanHat<L = AnySchedule, S = AnySchedule> {
+    /// alpha(t).
+    pub learning_rate: L,
+    /// sigma(t), in lattice units.
+    pub sigma: S,
+}
+
+impl<L, S> MexicanHat<L, S> {
+    /// alpha(t) exp(-d^2 / (2 sigma^2)) (1 - d^2 / sigma^2).
+    pub fn new(learning_rate: L, sigma: S) -> Self {
+        Self {
+            learning_rate,
+            sigma,
+        }
+    }
+}
+
+impl<L: Schedule, S: Schedule> Neighborhood for MexicanHat<L, S> {
+    fn kernel(&self, step: u64) -> impl Fn(f64) -> f64 {
+        let alpha = self.learning_rate.value(step);
+        let sigma = self.sigma.value(step);
+        move |d2| {
+            if sigma > 0.0 {
+                alpha * gaussian(d2, sigma) * (1.0 - d2 / (sigma * sigma))
+            } else if d2 == 0.0 {
+                alpha
+            } else {
+                0.0
+            }
+        }
+    }
+
+    fn support(&self, step: u64) -> Option<f64> {
+        (self.sigma.value(step) == 0.0).then_some(0.0)
+    }
+}

@@ -1,0 +1,98 @@
+//! Neighbourhood functions h_ci(t): how much unit i moves toward a sample won by unit c at
+//! step t, as a function of their lattice distance d = ||r_c - r_i||.
+//!
+//! | type | h_ci(t) | source |
+//! |---|---|---|
+//! | [`Linear`] | alpha(t) (N_c(t) + 1 - d) / N_c(t) for d <= N_c(t), else 0 | VSAM eq. 3, with alpha and N_c from eq. 4-5 |
+//! | [`Gaussian`] | alpha(t) exp(-d^2 / (2 sigma(t)^2)) | Smith; MiniSom's convention |
+//! | [`Touzet`] | 0.9 at the winner, 0.4 at its Manhattan neighbours (d = 1), else 0 | Touzet, as the NXT study describes it |
+//! | [`Bubble`] | alpha(t) for d <= radius(t), else 0 | Kohonen |
+//! | [`MexicanHat`] | alpha(t) exp(-d^2 / (2 sigma^2)) (1 - d^2 / sigma^2) | MiniSom |
+//! | [`Cutoff`] | any of the above, 0 beyond a fixed radius | — |
+//! | [`AnyNeighborhood`] | any of the above as one (serializable) type | — |
+//!
+//! The learning rate alpha(t) is part of the neighbourhood, as in eq. 3; each neighbourhood
+//! takes its rates from [`somrl_traits::Schedule`]s.
+
+mod any;
+mod bubble;
+mod cutoff;
+mod gaussian;
+mod linear;
+mod mexican_hat;
+mod touzet;
+
+pub use any::AnyNeighborhood;
+pub use bubble::Bubble;
+pub use cutoff::Cutoff;
+pub use gaussian::Gaussian;
+pub use linear::Linear;
+pub use mexican_hat::MexicanHat;
+pub use touzet::Touzet;
+
+/// A neighbourhood function h_ci(t).
+///
+/// [`kernel`](Neighborhood::kernel) is called once per training step and returns the function
+/// of the squared lattice distance d^2 for that step, so that schedules are evaluated once and
+/// not once per unit. Implement it for a neighbourhood of your own:
+///
+/// ```
+/// use som_core::{Lattice, Neighborhood, Som};
+///
+/// /// Moves the winner half way, nothing else.
+/// struct WinnerOnly;
+/// impl Neighborhood for WinnerOnly {
+///     fn kernel(&self, _step: u64) -> impl Fn(f64) -> f64 {
+///         |d2| if d2 == 0.0 { 0.5 } else { 0.0 }
+///     }
+///     fn support(&self, _step: u64) -> Option<f64> { Some(0.0) }
+/// }
+///
+/// let mut som = Som::<f64, _>::new(Lattice::rectangular(1, 2)?, 1, WinnerOnly)?;
+/// som.set_weights(&[0.0, 10.0])?;
+/// som.step(&[4.0], 0)?;
+/// assert_eq!(som.weights_flat(), &[2.0, 10.0]);
+/// # Ok::<(), som_core::Error>(())
+/// ```
+pub trait Neighborhood {
+    /// h_ci(step) as a function of the squared lattice distance d^2 between c and i.
+    fn kernel(&self, step: u64) -> impl Fn(f64) -> f64;
+
+    /// The largest lattice distance at which h can be non-zero at `step`, or `None` if every
+    /// unit may move. Lets training skip the units beyond it.
+    fn support(&self, _step: u64) -> Option<f64> {
+        None
+    }
+
+    /// `Some((alpha, sigma))` if h is exactly alpha exp(-d^2 / (2 sigma^2)) at `step`, so that a
+    /// rectangular lattice can evaluate it as a product of per-row and per-column factors
+    /// (rows + cols exponentials instead of rows x cols), as MiniSom does.
+    fn separable_gaussian(&self, _step: u64) -> Option<(f64, f64)> {
+        None
+    }
+}
+
+impl<N: Neighborhood + ?Sized> Neighborhood for &N {
+    fn kernel(&self, step: u64) -> impl Fn(f64) -> f64 {
+        (**self).kernel(step)
+    }
+    fn support(&self, step: u64) -> Option<f64> {
+        (**self).support(step)
+    }
+    fn separable_gaussian(&self, step: u64) -> Option<(f64, f64)> {
+        (**self).separable_gaussian(step)
+    }
+}
+
+/// exp(-d^2 / (2 sigma^2)), with sigma = 0 meaning the winner only (the limit).
+#[inline]
+pub(crate) fn gaussian(d2: f64, sigma: f64) -> f64 {
+    if sigma > 0.0 {
+        let d = 2.0 * sigma * sigma;
+        (-d2 / d).exp()
+    } else if d2 == 0.0 {
+        1.0
+    } else {
+        0.0
+    }
+}

@@ -1,0 +1,105 @@
+//! What a trained map is like: errors, U-matrix, hits, the samples each unit wins.
+
+use crate::error::Result;
+use crate::{Dataset, Float, Som, kernels};
+
+impl<T: Float, N> Som<T, N> {
+    /// The mean Euclidean distance between each sample and its best-matching unit's weights.
+    pub fn quantization_error(&self, data: &Dataset<'_, T>) -> Result<f64> {
+        self.check_data(data)?;
+        let total: f64 = data
+            .samples()
+            .map(|x| {
+                let c = self.best_two_unchecked(x).0;
+                let w = &self.weights[c * self.dim..(c + 1) * self.dim];
+                kernels::squared_euclidean(x, w).as_f64().sqrt()
+            })
+            .sum();
+        Ok(total / data.n_samples() as f64)
+    }
+
+    /// The fraction of samples whose best and second-best units are not lattice neighbours
+    /// (distance 1: the 4 Manhattan neighbours of a rectangular lattice, the 6 of a hexagonal
+    /// one; MiniSom's rectangular version also accepts the diagonals). 0 on a one-unit map.
+    pub fn topographic_error(&self, data: &Dataset<'_, T>) -> Result<f64> {
+        self.check_data(data)?;
+        let bad = data
+            .samples()
+            .filter(|x| match self.best_two_unchecked(x) {
+                (b1, Some(b2)) => self.lattice.squared_distance(b1, b2) > 1.0,
+                (_, None) => false,
+            })
+            .count();
+        Ok(bad as f64 / data.n_samples() as f64)
+    }
+
+    /// How many samples each unit wins.
+    pub fn hit_counts(&self, data: &Dataset<'_, T>) -> Result<Vec<usize>> {
+        let mut hits = vec![0; self.n_units()];
+        for c in self.quantize_all(data)? {
+            hits[c] += 1;
+        }
+        Ok(hits)
+    }
+
+    /// For each unit, the indices of the samples it wins, in increasing order.
+    pub fn win_map(&self, data: &Dataset<'_, T>) -> Result<Vec<Vec<usize>>> {
+        let mut map = vec![Vec::new(); self.n_units()];
+        for (i, c) in self.quantize_all(data)?.into_iter().enumerate() {
+            map[c].push(i);
+        }
+        Ok(map)
+    }
+
+    /// The units that win at least one sample, in increasing order: the VSAM paper's "mapped"
+    /// units (70 of its map), which become the states.
+    pub fn mapped_units(&self, data: &Dataset<'_, T>) -> Result<Vec<usize>> {
+        Ok(self
+            .hit_counts(data)?
+            .into_iter()
+            .enumerate()
+            .filter_map(|(u, h)| (h > 0).then_some(u))
+            .collect())
+    }
+
+    /// The U-matrix: for each unit, the mean Euclidean distance between its weights and those of
+    /// its lattice neighbours (0 for a unit without neighbours).
+    pub fn u_matrix(&self) -> Vec<f64> {
+        (0..self.n_units())
+            .map(|u| {
+                let ns = self.lattice.neighbors(u);
+                if ns.is_empty() {
+                    return 0.0;
+                }
+                let sum: f64 = ns.iter().map(|&n| self.weight_distance(u, n)).sum();
+                sum / ns.len() as f64
+            })
+            .collect()
+    }
+
+    /// The mean Euclidean distance between the weights of neighbouring units, each pair counted
+    /// once: the VSAM paper's "average of Euclidean distances between neighborhood nodes" (1.4).
+    /// 0 on a one-unit map.
+    pub fn mean_neighbor_distance(&self) -> f64 {
+        let (mut sum, mut pairs) = (0.0, 0usize);
+        for u in 0..self.n_units() {
+            for n in self.lattice.neighbors(u) {
+                if n > u {
+                    sum += self.weight_distance(u, n);
+                    pairs += 1;
+                }
+            }
+        }
+        if pairs == 0 { 0.0 } else { sum / pairs as f64 }
+    }
+
+    fn weight_distance(&self, a: usize, b: usize) -> f64 {
+        let d = self.dim;
+        kernels::squared_euclidean(
+            &self.weights[a * d..(a + 1) * d],
+            &self.weights[b * d..(b + 1) * d],
+        )
+        .as_f64()
+        .sqrt()
+    }
+}

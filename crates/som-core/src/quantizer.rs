@@ -1,0 +1,31 @@
+//! A map as a state encoder: somrl-traits' `Quantizer` and `AdaptiveQuantizer`.
+
+use crate::{Error, Float, Neighborhood, Som};
+use somrl_traits::{AdaptiveQuantizer, Quantizer, StateId};
+
+macro_rules! quantizer_for {
+    ($x:ty, $v:ident => $slice:expr) => {
+        impl<T: Float, N> Quantizer<$x> for Som<T, N> {
+            type Error = Error;
+            fn n_states(&self) -> usize {
+                self.n_units()
+            }
+            /// The best-matching unit of `x`.
+            fn quantize(&self, $v: &$x) -> Result<StateId, Error> {
+                self.best_matching_unit($slice).map(StateId::new)
+            }
+        }
+
+        impl<T: Float, N: Neighborhood> AdaptiveQuantizer<$x> for Som<T, N> {
+            /// One online step of eq. 2 on `x` at `step`; returns the winner that was moved
+            /// toward `x`.
+            fn adapt(&mut self, $v: &$x, step: u64) -> Result<StateId, Error> {
+                self.step($slice, step).map(StateId::new)
+            }
+        }
+    };
+}
+
+quantizer_for!([T], x => x);
+quantizer_for!(Vec<T>, x => x.as_slice());
+quantizer_for!(nalgebra::DVector<T>, x => x.as_slice());
