@@ -19,12 +19,40 @@
 //! grid keeps 62 bits below the largest value of each dimension, more than an `f64` holds.
 
 use crate::error::{Error, Result};
+use crate::neighborhood::gaussian;
 use crate::{Dataset, Float, Neighborhood, Som};
+
+/// h(k, j) between two units, either from per-axis Gaussian factors or from the kernel.
+struct PairKernel<'a, K> {
+    lattice: &'a crate::Lattice,
+    separable: Option<(f64, Vec<f64>, Vec<f64>)>,
+    kernel: K,
+    r2: f64,
+}
+
+impl<K: Fn(f64) -> f64> PairKernel<'_, K> {
+    #[inline]
+    fn h(&self, k: usize, j: usize) -> f64 {
+        match &self.separable {
+            Some((alpha, rows, cols)) => {
+                let c = self.lattice.cols();
+                let (dr, dc) = ((k / c).abs_diff(j / c), (k % c).abs_diff(j % c));
+                (rows[dr] * cols[dc]) * alpha
+            }
+            None => {
+                let d2 = self.lattice.squared_distance(k, j);
+                if d2 > self.r2 { 0.0 } else { (self.kernel)(d2) }
+            }
+        }
+    }
+}
 
 /// Samples per block of the distance matrix product.
 const CHUNK: usize = 256;
 /// Bits kept below the largest magnitude: values are scaled to below 2^62 before truncation.
 const TOP_BIT: i32 = 62;
+/// 2^63: scaled values must stay below it to convert to `i64`.
+const I64_LIMIT: f64 = (1u64 << 63) as f64;
 /// Shift bounds, so that 2^shift stays a finite `f64`.
 const MAX_SHIFT: i32 = 1000;
 const MIN_SHIFT: i32 = -1000;
@@ -232,31 +260,58 @@ impl BatchAccumulator {
     ) -> Result<()> {
         self.check_som(som)?;
         som.check_data(data)?;
+        self.check_range(data)?;
         let codebook = Codebook::new(som);
+        let flat = data.as_flat();
+        // Contiguous pieces, one per thread: integer sums make the result the same for any
+        // number of pieces, and few pieces keep the merging cheap.
         #[cfg(feature = "parallel")]
-        {
-            use rayon::prelude::*;
-            let empty = || Partial::zeros(self.units, self.dim);
-            let total = data
-                .as_flat()
-                .par_chunks(CHUNK * self.dim)
-                .try_fold(empty, |mut p, chunk| {
-                    p.add_chunk(&codebook, chunk, &self.multipliers)?;
-                    Ok::<_, Error>(p)
-                })
-                .try_reduce(empty, |mut a, b| {
-                    a.merge(&b);
-                    Ok(a)
-                })?;
-            self.add_partial(&total);
-        }
+        let pieces = rayon::current_num_threads().clamp(1, data.n_samples().div_ceil(CHUNK));
         #[cfg(not(feature = "parallel"))]
-        {
+        let pieces = 1;
+        let per_piece = data.n_samples().div_ceil(pieces).div_ceil(CHUNK) * CHUNK * self.dim;
+        let run = |piece: &[T]| {
             let mut p = Partial::zeros(self.units, self.dim);
-            for chunk in data.as_flat().chunks(CHUNK * self.dim) {
-                p.add_chunk(&codebook, chunk, &self.multipliers)?;
+            for chunk in piece.chunks(CHUNK * self.dim) {
+                p.add_chunk(&codebook, chunk, &self.multipliers);
             }
-            self.add_partial(&p);
+            p
+        };
+        #[cfg(feature = "parallel")]
+        let partials: Vec<Partial> = {
+            use rayon::prelude::*;
+            flat.par_chunks(per_piece).map(run).collect()
+        };
+        #[cfg(not(feature = "parallel"))]
+        let partials: Vec<Partial> = flat.chunks(per_piece).map(run).collect();
+        for p in &partials {
+            self.add_partial(p);
+        }
+        Ok(())
+    }
+
+    /// Checks, once per call, that every value of `data` fits the fixed-point grid, so that the
+    /// conversions in the accumulation loop cannot overflow.
+    fn check_range<T: Float>(&self, data: &Dataset<'_, T>) -> Result<()> {
+        let mut max_abs = vec![0.0f64; self.dim];
+        for x in data.samples() {
+            for (m, v) in max_abs.iter_mut().zip(x) {
+                *m = m.max(v.as_f64().abs());
+            }
+        }
+        for (dim, (m, mult)) in max_abs.iter().zip(&self.multipliers).enumerate() {
+            if m * mult >= I64_LIMIT {
+                let value = data
+                    .samples()
+                    .map(|x| x[dim].as_f64())
+                    .find(|v| v.abs() == *m)
+                    .unwrap_or(*m);
+                return Err(Error::OutOfScale {
+                    value,
+                    dim,
+                    limit: I64_LIMIT / mult,
+                });
+            }
         }
         Ok(())
     }
@@ -308,40 +363,20 @@ impl Partial {
         }
     }
 
-    fn merge(&mut self, other: &Partial) {
-        for (a, b) in self.sums.iter_mut().zip(&other.sums) {
-            *a += b;
-        }
-        for (a, b) in self.counts.iter_mut().zip(&other.counts) {
-            *a += b;
-        }
-    }
-
-    fn add_chunk<T: Float, N>(
-        &mut self,
-        codebook: &Codebook<'_, T, N>,
-        chunk: &[T],
-        mult: &[f64],
-    ) -> Result<()> {
+    /// Adds one chunk of samples (already range-checked) to the sums of their winners.
+    fn add_chunk<T: Float, N>(&mut self, codebook: &Codebook<'_, T, N>, chunk: &[T], mult: &[f64]) {
         let dim = mult.len();
         codebook.winners(chunk, &mut self.winners);
         for (x, &c) in chunk.chunks_exact(dim).zip(&self.winners) {
             let sums = &mut self.sums[c * dim..(c + 1) * dim];
-            for (k, ((s, v), m)) in sums.iter_mut().zip(x).zip(mult).enumerate() {
+            for ((s, v), m) in sums.iter_mut().zip(x).zip(mult) {
                 let scaled = v.as_f64() * m;
-                // 2^63: beyond it the conversion to i64 would saturate.
-                if scaled.abs() >= 9.223_372_036_854_775_808e18 {
-                    return Err(Error::OutOfScale {
-                        value: v.as_f64(),
-                        dim: k,
-                        limit: 9.223_372_036_854_775_808e18 / m,
-                    });
-                }
-                *s += scaled as i64 as i128;
+                // SAFETY: `check_range` showed |scaled| < 2^63 for every value of the data, and
+                // the values are finite (a `Dataset` holds no NaN or infinity).
+                *s += unsafe { scaled.to_int_unchecked::<i64>() } as i128;
             }
             self.counts[c] += 1;
         }
-        Ok(())
     }
 }
 
@@ -379,17 +414,7 @@ impl<'a, T: Float, N> Codebook<'a, T, N> {
                 let mut g = nalgebra::DMatrix::<T>::zeros(wt.nrows(), m);
                 g.gemm(T::one(), wt, &x, T::zero());
                 for col in g.column_iter() {
-                    let mut best = 0;
-                    let mut best_d = T::of(f64::INFINITY);
-                    for (j, (gj, s)) in col.iter().zip(sq).enumerate() {
-                        // ||x||^2 is the same for every unit and left out of the comparison.
-                        let d = *s - (*gj + *gj);
-                        if d < best_d {
-                            best = j;
-                            best_d = d;
-                        }
-                    }
-                    out.push(best);
+                    out.push(crate::kernels::argmin_distance(col.as_slice(), sq));
                 }
             }
             None => out.extend(
@@ -420,19 +445,16 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
             }
         }
         // A: |hit| x units, A[i, j] = h between winner hit[i] and unit j.
-        let kernel = self.neighborhood.kernel(step);
-        let r2 = self
-            .neighborhood
-            .support(step)
-            .map_or(f64::INFINITY, |r| r * r);
         let mut a = nalgebra::DMatrix::<f64>::zeros(hit.len(), units);
         let mut den = vec![0.0; units];
-        for j in 0..units {
-            for (i, &k) in hit.iter().enumerate() {
-                let d2 = self.lattice.squared_distance(k, j);
-                let h = if d2 > r2 { 0.0 } else { kernel(d2) };
-                a[(i, j)] = h;
-                den[j] += h * acc.counts[k] as f64;
+        {
+            let pair = self.neighborhood_pairs(step);
+            for j in 0..units {
+                for (i, &k) in hit.iter().enumerate() {
+                    let h = pair.h(k, j);
+                    a[(i, j)] = h;
+                    den[j] += h * acc.counts[k] as f64;
+                }
             }
         }
         let num = &s * &a;
@@ -444,6 +466,36 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
             }
         }
         Ok(())
+    }
+
+    /// h between any two units at `step`, evaluated the way an online step evaluates it (the
+    /// separable product for a Gaussian on a rectangular lattice), so that both agree.
+    fn neighborhood_pairs(&self, step: u64) -> PairKernel<'_, impl Fn(f64) -> f64 + '_> {
+        let l = &self.lattice;
+        if let Some((alpha, sigma)) = self.neighborhood.separable_gaussian(step) {
+            let (mut rows, mut cols) = (vec![0.0; l.rows()], vec![0.0; l.cols()]);
+            if l.axis_squared_offsets(0, &mut rows, &mut cols) {
+                // Offsets from unit 0 to row (col) i are those between any two rows (cols) i
+                // apart, wrapped or not.
+                rows.iter_mut().for_each(|r| *r = gaussian(*r, sigma));
+                cols.iter_mut().for_each(|c| *c = gaussian(*c, sigma));
+                return PairKernel {
+                    lattice: l,
+                    separable: Some((alpha, rows, cols)),
+                    kernel: self.neighborhood.kernel(step),
+                    r2: f64::INFINITY,
+                };
+            }
+        }
+        PairKernel {
+            lattice: l,
+            separable: None,
+            kernel: self.neighborhood.kernel(step),
+            r2: self
+                .neighborhood
+                .support(step)
+                .map_or(f64::INFINITY, |r| r * r),
+        }
     }
 
     /// One batch epoch over `data` at step `step`: accumulate, then [`apply_batch`](Self::apply_batch).

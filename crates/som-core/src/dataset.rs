@@ -81,7 +81,7 @@ impl<'a, T: Float> Dataset<'a, T> {
         if values.is_empty() {
             return Err(Error::EmptyData { needed: 1 });
         }
-        if values.len() % dim != 0 {
+        if !values.len().is_multiple_of(dim) {
             return Err(Error::PartialRow {
                 len: values.len(),
                 dim,

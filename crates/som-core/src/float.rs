@@ -15,15 +15,23 @@ mod sealed {
 pub trait Float:
     RealField + Copy + Default + PartialOrd + Send + Sync + std::fmt::Debug + sealed::Sealed + 'static
 {
+    /// The square of this type's machine epsilon, as `f64`: the smallest neighbourhood weight h
+    /// for which an online step moves a unit (see [`Som::step`](crate::Som::step)).
+    const NEGLIGIBLE_H: f64;
     /// Converts from `f64` (rounding to nearest for `f32`).
     fn of(x: f64) -> Self;
     /// Converts to `f64` exactly.
     fn as_f64(self) -> f64;
     /// Whether the value is neither NaN nor infinite.
     fn is_finite_value(self) -> bool;
+    /// The slice as `f32`s if `Self` is `f32` (for the hand-vectorized kernels).
+    fn as_f32_slice(s: &[Self]) -> Option<&[f32]>;
+    /// The slice as `f64`s if `Self` is `f64`.
+    fn as_f64_slice(s: &[Self]) -> Option<&[f64]>;
 }
 
 impl Float for f32 {
+    const NEGLIGIBLE_H: f64 = (f32::EPSILON as f64) * (f32::EPSILON as f64);
     #[inline(always)]
     fn of(x: f64) -> Self {
         x as f32
@@ -36,9 +44,18 @@ impl Float for f32 {
     fn is_finite_value(self) -> bool {
         self.is_finite()
     }
+    #[inline(always)]
+    fn as_f32_slice(s: &[Self]) -> Option<&[f32]> {
+        Some(s)
+    }
+    #[inline(always)]
+    fn as_f64_slice(_: &[Self]) -> Option<&[f64]> {
+        None
+    }
 }
 
 impl Float for f64 {
+    const NEGLIGIBLE_H: f64 = f64::EPSILON * f64::EPSILON;
     #[inline(always)]
     fn of(x: f64) -> Self {
         x
@@ -50,5 +67,13 @@ impl Float for f64 {
     #[inline(always)]
     fn is_finite_value(self) -> bool {
         self.is_finite()
+    }
+    #[inline(always)]
+    fn as_f32_slice(_: &[Self]) -> Option<&[f32]> {
+        None
+    }
+    #[inline(always)]
+    fn as_f64_slice(s: &[Self]) -> Option<&[f64]> {
+        Some(s)
     }
 }

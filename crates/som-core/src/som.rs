@@ -45,11 +45,17 @@ pub struct Som<T: Float, N = AnyNeighborhood> {
 }
 
 /// Buffers reused by every online step, so that a step allocates nothing.
-#[derive(Debug, Clone, Default)]
+#[derive(Clone, Default)]
 struct Scratch {
     h: Vec<f64>,
     rows: Vec<f64>,
     cols: Vec<f64>,
+}
+
+impl std::fmt::Debug for Scratch {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Scratch")
+    }
 }
 
 impl Scratch {
