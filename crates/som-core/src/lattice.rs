@@ -70,7 +70,10 @@ impl Lattice {
         if rows.checked_mul(cols).is_none_or(|n| n > 1 << 32) {
             return Err(Error::LatticeTooLarge { rows, cols });
         }
-        if topology == Topology::Hexagonal && boundary == Boundary::Toroidal && !rows.is_multiple_of(2) {
+        if topology == Topology::Hexagonal
+            && boundary == Boundary::Toroidal
+            && !rows.is_multiple_of(2)
+        {
             return Err(Error::OddHexagonalTorus { rows });
         }
         Ok(Self {

@@ -10,7 +10,10 @@ fn batch_training_is_bit_identical_for_1_2_and_4_threads() {
         .collect();
     let data = Dataset::new(&flat, 7).unwrap();
     let train = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         pool.install(|| {
             let mut som = Som::<f32>::new(
                 Lattice::hexagonal(6, 5).unwrap(),
@@ -20,7 +23,10 @@ fn batch_training_is_bit_identical_for_1_2_and_4_threads() {
             .unwrap();
             som.init_pca(&data).unwrap();
             som.train_batch(&data, 5).unwrap();
-            som.weights_flat().iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+            som.weights_flat()
+                .iter()
+                .map(|v| v.to_bits())
+                .collect::<Vec<_>>()
         })
     };
     let one = train(1);

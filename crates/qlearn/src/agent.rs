@@ -1,0 +1,270 @@
+//! An online learner: a state encoder, a policy, an update rule, a step size and a table.
+
+use crate::error::{Error, Result, finite};
+use crate::update::check_discount;
+use crate::{QLearning, QTable, StepSize, UpdateRule};
+use rand::Rng;
+use somrl_traits::{
+    ActionId, AdaptiveQuantizer, AnySchedule, Policy, Quantizer, Schedule, StateId, Transition,
+};
+
+/// Turns an observation into a state at learning step `t`; implemented by [`Fixed`] (any
+/// [`Quantizer`]: bins, a trained SOM) and [`Adaptive`] (any [`AdaptiveQuantizer`]: an online SOM
+/// that learns while it encodes, as the NXT study's QSOM and QT controllers do).
+pub trait Encoder<X: ?Sized> {
+    /// How many states there are now (it may grow).
+    fn n_states(&self) -> usize;
+    /// The state of `x` at learning step `step`.
+    fn encode(&mut self, x: &X, step: u64) -> Result<StateId>;
+}
+
+/// A [`Quantizer`] used as it is.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Fixed<Q>(pub Q);
+
+/// An [`AdaptiveQuantizer`] that adapts to every observation it encodes.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Adaptive<Q>(pub Q);
+
+fn encoder_error<E: std::error::Error + Send + Sync + 'static>(e: E) -> Error {
+    Error::Encoder(Box::new(e))
+}
+
+impl<X: ?Sized, Q: Quantizer<X>> Encoder<X> for Fixed<Q>
+where
+    Q::Error: Send + Sync + 'static,
+{
+    fn n_states(&self) -> usize {
+        self.0.n_states()
+    }
+    #[inline]
+    fn encode(&mut self, x: &X, _step: u64) -> Result<StateId> {
+        self.0.quantize(x).map_err(encoder_error)
+    }
+}
+
+impl<X: ?Sized, Q: AdaptiveQuantizer<X>> Encoder<X> for Adaptive<Q>
+where
+    Q::Error: Send + Sync + 'static,
+{
+    fn n_states(&self) -> usize {
+        self.0.n_states()
+    }
+    #[inline]
+    fn encode(&mut self, x: &X, step: u64) -> Result<StateId> {
+        self.0.adapt(x, step).map_err(encoder_error)
+    }
+}
+
+/// An online tabular learner.
+///
+/// Each [`step`](Agent::step) follows the NXT study's loop: encode the new observation, take the
+/// reward of the last action, update Q for the last state and action, choose the next action.
+/// (For [`Sarsa`](crate::Sarsa) the next action is chosen before the update, since the update
+/// uses it.) The global step t counts steps from 0 and drives every schedule: the encoder's, the
+/// policy's, the step size's.
+///
+/// ```
+/// use qlearn::{Agent, EpsilonGreedy, Fixed, GridWorld, QLearning, QTable, StepSize, Tabular};
+/// use somrl_traits::{Constant, Environment};
+/// use rand::SeedableRng;
+///
+/// // -1 per step, so the initial Q of 0 is optimistic and drives exploration.
+/// let mut env = GridWorld::new(5, 5)?.with_goal(4, 4, 0.0)?;
+/// let mut agent = Agent::new(
+///     Fixed(Tabular::new(env.n_states())),
+///     EpsilonGreedy::new(Constant::new(0.2)?),
+///     QLearning::default(),
+///     StepSize::Global(Constant::new(0.5)?),
+///     0.9,
+///     QTable::new(env.n_states(), env.n_actions(), 0.0)?,
+/// )?;
+/// let mut rng = rand::rngs::StdRng::seed_from_u64(7);
+/// for _ in 0..200 {
+///     qlearn::run_episode(&mut env, &mut agent, 100, false, &mut rng)?;
+/// }
+/// // Greedy from the start: 8 steps to the far corner.
+/// let path = env.greedy_path(agent.table(), 100)?;
+/// assert_eq!(path.len(), 9);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct Agent<E, P, U = QLearning, S = AnySchedule> {
+    /// The state encoder.
+    pub encoder: E,
+    /// The behaviour policy.
+    pub policy: P,
+    /// The update rule.
+    pub rule: U,
+    step_size: StepSize<S>,
+    gamma: f64,
+    table: QTable,
+    visits: Vec<u64>,
+    step: u64,
+    current: Option<(StateId, ActionId)>,
+    values: Vec<f64>,
+}
+
+impl<E, P, U: UpdateRule, S: Schedule> Agent<E, P, U, S> {
+    /// An agent learning into `table` with discount `gamma` in [0, 1]. The table grows to the
+    /// encoder's number of states when that is larger.
+    pub fn new(
+        encoder: E,
+        policy: P,
+        mut rule: U,
+        step_size: StepSize<S>,
+        gamma: f64,
+        table: QTable,
+    ) -> Result<Self> {
+        check_discount(gamma)?;
+        rule.ensure_states(table.n_states());
+        let visits = if step_size.needs_counts() {
+            vec![0; table.values().len()]
+        } else {
+            Vec::new()
+        };
+        Ok(Self {
+            values: vec![0.0; table.n_actions()],
+            encoder,
+            policy,
+            rule,
+            step_size,
+            gamma,
+            table,
+            visits,
+            step: 0,
+            current: None,
+        })
+    }
+
+    /// The table learned so far.
+    pub fn table(&self) -> &QTable {
+        &self.table
+    }
+
+    /// The table, giving up the agent.
+    pub fn into_table(self) -> QTable {
+        self.table
+    }
+
+    /// The discount.
+    pub fn gamma(&self) -> f64 {
+        self.gamma
+    }
+
+    /// The step size.
+    pub fn step_size(&self) -> &StepSize<S> {
+        &self.step_size
+    }
+
+    /// Global steps taken: the t of every schedule.
+    pub fn steps(&self) -> u64 {
+        self.step
+    }
+
+    /// The visit count n(s, a), when the step size keeps them (else 0).
+    pub fn visits(&self, s: StateId, a: ActionId) -> u64 {
+        let i = s.index() * self.table.n_actions() + a.index();
+        self.visits.get(i).copied().unwrap_or(0)
+    }
+
+    fn grow(&mut self, n_states: usize) {
+        if n_states > self.table.n_states() {
+            self.table.ensure_states(n_states);
+            self.rule.ensure_states(n_states);
+            if self.step_size.needs_counts() {
+                self.visits.resize(self.table.values().len(), 0);
+            }
+        }
+    }
+}
+
+impl<E, P, U, S> Agent<E, P, U, S>
+where
+    P: Policy,
+    Error: From<P::Error>,
+    U: UpdateRule,
+    S: Schedule,
+{
+    fn encode<X: ?Sized>(&mut self, x: &X) -> Result<StateId>
+    where
+        E: Encoder<X>,
+    {
+        let s = self.encoder.encode(x, self.step)?;
+        self.grow(self.encoder.n_states().max(s.index() + 1));
+        Ok(s)
+    }
+
+    fn choose<R: Rng + ?Sized>(&mut self, s: StateId, rng: &mut R) -> Result<ActionId> {
+        self.rule
+            .action_values(&self.table, s.index(), &mut self.values);
+        Ok(self.policy.choose(&self.values, self.step, rng)?)
+    }
+
+    /// Begins an episode at observation `x`; returns the first action.
+    pub fn start<X: ?Sized, R: Rng + ?Sized>(&mut self, x: &X, rng: &mut R) -> Result<ActionId>
+    where
+        E: Encoder<X>,
+    {
+        let s = self.encode(x)?;
+        let a = self.choose(s, rng)?;
+        self.current = Some((s, a));
+        Ok(a)
+    }
+
+    /// Takes the `reward` of the last action and the observation `x` it led to, learns, and
+    /// returns the next action, or `None` when the episode is over (`terminated`: no value is
+    /// bootstrapped from `x`; `truncated`: it is, and the episode stops all the same).
+    pub fn step<X: ?Sized, R: Rng + ?Sized>(
+        &mut self,
+        reward: f64,
+        x: &X,
+        terminated: bool,
+        truncated: bool,
+        rng: &mut R,
+    ) -> Result<Option<ActionId>>
+    where
+        E: Encoder<X>,
+    {
+        let (s, a) = self.current.ok_or(Error::NotStarted)?;
+        finite("reward", reward)?;
+        let s2 = self.encode(x)?;
+        let t = Transition::new(s, a, reward, s2, terminated);
+        let alpha = if self.step_size.needs_counts() {
+            let i = s.index() * self.table.n_actions() + a.index();
+            self.visits[i] += 1;
+            self.step_size.alpha(self.step, self.visits[i])?
+        } else {
+            self.step_size.alpha(self.step, 1)?
+        };
+        let next = if terminated {
+            self.rule
+                .update(&mut self.table, &t, None, alpha, self.gamma, self.step, rng)?;
+            None
+        } else if self.rule.needs_next_action() {
+            let a2 = self.choose(s2, rng)?;
+            self.rule.update(
+                &mut self.table,
+                &t,
+                Some(a2),
+                alpha,
+                self.gamma,
+                self.step,
+                rng,
+            )?;
+            Some(a2)
+        } else {
+            self.rule
+                .update(&mut self.table, &t, None, alpha, self.gamma, self.step, rng)?;
+            Some(self.choose(s2, rng)?)
+        };
+        self.step += 1;
+        self.current = match next {
+            Some(a2) if !truncated => Some((s2, a2)),
+            _ => None,
+        };
+        Ok(if truncated { None } else { next })
+    }
+}

@@ -1,0 +1,256 @@
+use crate::QTable;
+use crate::error::{Error, Result, finite};
+use crate::table::argmax;
+use rand::Rng;
+use somrl_traits::{ActionId, Environment, StateId, Step};
+
+/// What a cell of a [`GridWorld`] is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Cell {
+    /// Free to enter.
+    Free,
+    /// Cannot be entered: a move into it leaves the agent where it was.
+    Wall,
+    /// Entering it gives this reward and ends the episode.
+    Goal(f64),
+    /// Entering it gives this reward and sends the agent back to the start (cliff walking).
+    Cliff(f64),
+}
+
+/// A grid of `width x height` cells; state `y * width + x`, (0, 0) the top-left cell.
+///
+/// Actions: 0 up, 1 right, 2 down, 3 left. A move off the grid or into a wall leaves the agent in
+/// place. Each step gives the step reward (default -1), except entering a goal (its reward; the
+/// episode ends) or a cliff (its reward; back to the start). An optional time limit truncates
+/// the episode.
+///
+/// [`GridWorld::cliff_walking`] is Sutton and Barto's Example 6.6.
+///
+/// ```
+/// use qlearn::GridWorld;
+/// use somrl_traits::{ActionId, Environment, StateId};
+/// let g = GridWorld::new(3, 3)?.with_wall(1, 1)?.with_goal(2, 2, 10.0)?;
+/// assert_eq!(g.model(StateId::new(1), ActionId::new(2))?, (StateId::new(1), -1.0, false)); // wall below
+/// assert_eq!(g.model(StateId::new(5), ActionId::new(2))?, (StateId::new(8), 10.0, true));
+/// # Ok::<(), qlearn::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct GridWorld {
+    width: usize,
+    height: usize,
+    cells: Vec<Cell>,
+    start: usize,
+    step_reward: f64,
+    time_limit: Option<u64>,
+    pos: usize,
+    t: u64,
+}
+
+impl GridWorld {
+    /// An empty grid (at least 1 x 1, at most 2^32 cells), start at (0, 0), step reward -1.
+    pub fn new(width: usize, height: usize) -> Result<Self> {
+        let n = width
+            .checked_mul(height)
+            .filter(|n| *n >= 1 && *n <= 1 << 32)
+            .ok_or(Error::InvalidParameter {
+                name: "width x height",
+                value: width as f64 * height as f64,
+                expected: "between 1 and 2^32 cells",
+            })?;
+        Ok(Self {
+            width,
+            height,
+            cells: vec![Cell::Free; n],
+            start: 0,
+            step_reward: -1.0,
+            time_limit: None,
+            pos: 0,
+            t: 0,
+        })
+    }
+
+    /// Sutton and Barto's cliff walking: 12 x 4, start bottom-left, goal bottom-right, the cells
+    /// between them a cliff (-100, back to the start); -1 per step, the step into the goal too.
+    pub fn cliff_walking() -> Self {
+        let mut g = Self::new(12, 4).expect("a 12 x 4 grid is valid");
+        g.start = 3 * 12;
+        for x in 1..11 {
+            g.cells[3 * 12 + x] = Cell::Cliff(-100.0);
+        }
+        g.cells[3 * 12 + 11] = Cell::Goal(-1.0);
+        g
+    }
+
+    fn index(&self, x: usize, y: usize) -> Result<usize> {
+        if x < self.width && y < self.height {
+            Ok(y * self.width + x)
+        } else {
+            Err(Error::StateOutOfRange {
+                state: y.saturating_mul(self.width).saturating_add(x),
+                n_states: self.cells.len(),
+            })
+        }
+    }
+
+    /// Makes (x, y) a cell of kind `cell` (finite rewards; not the start for walls, goals, cliffs).
+    pub fn with_cell(mut self, x: usize, y: usize, cell: Cell) -> Result<Self> {
+        let i = self.index(x, y)?;
+        match cell {
+            Cell::Goal(r) | Cell::Cliff(r) => {
+                finite("reward", r)?;
+            }
+            Cell::Free | Cell::Wall => {}
+        }
+        if i == self.start && cell != Cell::Free {
+            return Err(Error::InvalidParameter {
+                name: "cell",
+                value: i as f64,
+                expected: "a cell other than the start",
+            });
+        }
+        self.cells[i] = cell;
+        Ok(self)
+    }
+
+    /// A wall at (x, y).
+    pub fn with_wall(self, x: usize, y: usize) -> Result<Self> {
+        self.with_cell(x, y, Cell::Wall)
+    }
+
+    /// A goal at (x, y) with `reward`.
+    pub fn with_goal(self, x: usize, y: usize, reward: f64) -> Result<Self> {
+        self.with_cell(x, y, Cell::Goal(reward))
+    }
+
+    /// The start at (x, y), a free cell.
+    pub fn with_start(mut self, x: usize, y: usize) -> Result<Self> {
+        let i = self.index(x, y)?;
+        if self.cells[i] != Cell::Free {
+            return Err(Error::InvalidParameter {
+                name: "start",
+                value: i as f64,
+                expected: "a free cell",
+            });
+        }
+        self.start = i;
+        Ok(self)
+    }
+
+    /// The reward of an ordinary step, which must be finite.
+    pub fn with_step_reward(mut self, reward: f64) -> Result<Self> {
+        self.step_reward = finite("step_reward", reward)?;
+        Ok(self)
+    }
+
+    /// Truncates episodes after `steps` steps (at least 1).
+    pub fn with_time_limit(mut self, steps: u64) -> Result<Self> {
+        if steps == 0 {
+            return Err(Error::InvalidParameter {
+                name: "steps",
+                value: 0.0,
+                expected: "a time limit of at least 1 step",
+            });
+        }
+        self.time_limit = Some(steps);
+        Ok(self)
+    }
+
+    /// Width x height.
+    pub fn n_states(&self) -> usize {
+        self.cells.len()
+    }
+
+    /// The start state.
+    pub fn start(&self) -> StateId {
+        StateId::new(self.start)
+    }
+
+    /// The kind of cell of state `s`.
+    pub fn cell(&self, s: StateId) -> Option<Cell> {
+        self.cells.get(s.index()).copied()
+    }
+
+    /// The (x, y) of state `s`.
+    pub fn coords(&self, s: StateId) -> (usize, usize) {
+        (s.index() % self.width, s.index() / self.width)
+    }
+
+    /// The deterministic model: (next state, reward, terminated) of action `a` in state `s`.
+    pub fn model(&self, s: StateId, a: ActionId) -> Result<(StateId, f64, bool)> {
+        if s.index() >= self.cells.len() {
+            return Err(Error::StateOutOfRange {
+                state: s.index(),
+                n_states: self.cells.len(),
+            });
+        }
+        let (x, y) = self.coords(s);
+        let (nx, ny) = match a.index() {
+            0 => (x, y.wrapping_sub(1)),
+            1 => (x + 1, y),
+            2 => (x, y + 1),
+            3 => (x.wrapping_sub(1), y),
+            i => {
+                return Err(Error::ActionOutOfRange {
+                    action: i,
+                    n_actions: 4,
+                });
+            }
+        };
+        let target = if nx < self.width && ny < self.height {
+            ny * self.width + nx
+        } else {
+            s.index()
+        };
+        Ok(match self.cells[target] {
+            Cell::Wall => (s, self.step_reward, false),
+            Cell::Free => (StateId::new(target), self.step_reward, false),
+            Cell::Goal(r) => (StateId::new(target), r, true),
+            Cell::Cliff(r) => (StateId::new(self.start), r, false),
+        })
+    }
+
+    /// The states visited by the greedy policy of `q` from the start, the start included, until
+    /// a goal or `max_len` states.
+    pub fn greedy_path(&self, q: &QTable, max_len: usize) -> Result<Vec<StateId>> {
+        let mut s = self.start();
+        let mut path = vec![s];
+        while path.len() < max_len {
+            let a = ActionId::new(argmax(q.row(s)?));
+            let (next, _, done) = self.model(s, a)?;
+            path.push(next);
+            if done {
+                break;
+            }
+            s = next;
+        }
+        Ok(path)
+    }
+}
+
+impl Environment for GridWorld {
+    type Observation = StateId;
+    type Error = Error;
+
+    fn n_actions(&self) -> usize {
+        4
+    }
+
+    fn reset<R: Rng + ?Sized>(&mut self, _rng: &mut R) -> Result<StateId> {
+        self.pos = self.start;
+        self.t = 0;
+        Ok(StateId::new(self.pos))
+    }
+
+    #[inline]
+    fn step<R: Rng + ?Sized>(&mut self, a: ActionId, _rng: &mut R) -> Result<Step<StateId>> {
+        let (next, reward, terminated) = self.model(StateId::new(self.pos), a)?;
+        self.pos = next.index();
+        self.t += 1;
+        Ok(Step {
+            observation: next,
+            reward,
+            terminated,
+            truncated: !terminated && self.time_limit.is_some_and(|l| self.t >= l),
+        })
+    }
+}

@@ -1,0 +1,117 @@
+//! The error type of this crate.
+
+/// Everything that can go wrong in qlearn. Every variant says what was wrong and what was
+/// expected.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A table, policy or environment with zero actions.
+    #[error("zero actions: expected at least one action per state")]
+    NoActions,
+    /// A state index beyond the table.
+    #[error("state {state} is out of range: the table has {n_states} states")]
+    StateOutOfRange {
+        /// The index given.
+        state: usize,
+        /// States in the table.
+        n_states: usize,
+    },
+    /// An action index beyond the table.
+    #[error("action {action} is out of range: there are {n_actions} actions")]
+    ActionOutOfRange {
+        /// The index given.
+        action: usize,
+        /// Actions available.
+        n_actions: usize,
+    },
+    /// A parameter out of its range.
+    #[error("invalid parameter `{name}` = {value}: expected {expected}")]
+    InvalidParameter {
+        /// The parameter's name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What it must be.
+        expected: &'static str,
+    },
+    /// A schedule gave a value out of range at some step.
+    #[error("`{name}` at step {step} is {value}: expected {expected}")]
+    ScheduleOutOfRange {
+        /// Which schedule ("step size", "epsilon", "temperature").
+        name: &'static str,
+        /// The learning step.
+        step: u64,
+        /// The value it gave.
+        value: f64,
+        /// What it must be.
+        expected: &'static str,
+    },
+    /// A NaN or infinite reward, observation or value.
+    #[error("{what} is {value}: expected a finite number")]
+    NonFinite {
+        /// What it was: "reward", "observation", "action value".
+        what: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// Bin edges that are not finite and strictly increasing.
+    #[error("bin edges must be finite and strictly increasing: edge {index} is {value}")]
+    BadEdges {
+        /// The first offending edge.
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// An observation with the wrong number of components for a product of discretizers.
+    #[error("observation has {found} components: expected {expected}")]
+    DimensionMismatch {
+        /// Components expected.
+        expected: usize,
+        /// Components given.
+        found: usize,
+    },
+    /// Too many states to index.
+    #[error("the product of the discretizers has more than 2^32 states")]
+    TooManyStates,
+    /// A tables of a different shape where one shape is needed.
+    #[error("shape mismatch: {0}")]
+    ShapeMismatch(&'static str),
+    /// `step` was called before `start` began an episode.
+    #[error(
+        "the agent has no current state: call `start` with the first observation of an episode"
+    )]
+    NotStarted,
+    /// An error from the state encoder (a SOM, a discretizer).
+    #[error("state encoder: {0}")]
+    Encoder(Box<dyn std::error::Error + Send + Sync>),
+    /// An error from the environment.
+    #[error("environment: {0}")]
+    Environment(Box<dyn std::error::Error + Send + Sync>),
+    /// A parameter error from somrl-traits (a schedule, a policy choice).
+    #[error(transparent)]
+    Traits(#[from] somrl_traits::Error),
+}
+
+/// `Result` with this crate's [`Error`].
+pub type Result<T> = std::result::Result<T, Error>;
+
+pub(crate) fn finite(what: &'static str, value: f64) -> Result<f64> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(Error::NonFinite { what, value })
+    }
+}
+
+/// Checks a probability-like parameter in [0, 1].
+pub(crate) fn unit_interval(name: &'static str, value: f64) -> Result<f64> {
+    if (0.0..=1.0).contains(&value) {
+        Ok(value)
+    } else {
+        Err(Error::InvalidParameter {
+            name,
+            value,
+            expected: "a number in [0, 1]",
+        })
+    }
+}

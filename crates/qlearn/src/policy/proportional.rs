@@ -1,0 +1,65 @@
+use super::{check_values, probability};
+use crate::error::{Error, Result};
+use crate::table::argmax;
+use rand::{Rng, RngExt};
+use somrl_traits::{ActionId, AnySchedule, Policy, Schedule};
+
+/// The NXT study's exploration: with probability eps(t) (the study uses eps = lr / 4) a random
+/// action "with a distribution proportionate to the expected rewards", otherwise the greedy one.
+///
+/// The paper's Q-values are non-negative (rewards in [0, 1], Q starting at 0.5), where the rule is
+/// plain: P(a) = Q(a) / sum_b Q(b). For the cases it leaves open this crate chooses:
+/// negative values count as 0 (an action worth less than nothing is not favoured), and when no
+/// value is positive the random action is uniform.
+///
+/// ```
+/// use qlearn::EpsilonProportional;
+/// use somrl_traits::{Constant, Policy};
+/// // Always explore: action 1 should come up about 3 times as often as action 0.
+/// let p = EpsilonProportional::new(Constant::new(1.0)?);
+/// let mut rng = rand::rngs::StdRng::seed_from_u64(1);
+/// # use rand::SeedableRng;
+/// let ones = (0..4000).filter(|_| p.choose(&[0.25, 0.75], 0, &mut rng).unwrap().index() == 1).count();
+/// assert!((2850..3150).contains(&ones));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct EpsilonProportional<S = AnySchedule> {
+    /// eps(t), a probability.
+    pub epsilon: S,
+}
+
+impl<S> EpsilonProportional<S> {
+    /// The NXT rule with `epsilon(t)`.
+    pub fn new(epsilon: S) -> Self {
+        Self { epsilon }
+    }
+}
+
+impl<S: Schedule> Policy for EpsilonProportional<S> {
+    type Error = Error;
+
+    fn choose<R: Rng + ?Sized>(&self, values: &[f64], step: u64, rng: &mut R) -> Result<ActionId> {
+        check_values(values)?;
+        let eps = probability(&self.epsilon, step)?;
+        if !(eps > 0.0 && rng.random::<f64>() < eps) {
+            return Ok(ActionId::new(argmax(values)));
+        }
+        let total: f64 = values.iter().map(|v| v.max(0.0)).sum();
+        if total <= 0.0 {
+            return Ok(ActionId::new(rng.random_range(0..values.len())));
+        }
+        let mut u = rng.random::<f64>() * total;
+        for (a, v) in values.iter().enumerate() {
+            let w = v.max(0.0);
+            if u < w {
+                return Ok(ActionId::new(a));
+            }
+            u -= w;
+        }
+        // Rounding can leave u a hair above the last weight: the last positive action.
+        let last = values.iter().rposition(|v| *v > 0.0).unwrap_or(0);
+        Ok(ActionId::new(last))
+    }
+}

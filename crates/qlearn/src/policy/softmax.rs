@@ -1,0 +1,65 @@
+use super::check_values;
+use crate::error::{Error, Result};
+use rand::{Rng, RngExt};
+use somrl_traits::{ActionId, AnySchedule, Policy, Schedule};
+
+/// Boltzmann exploration: P(a) = exp(Q(a) / tau(t)) / sum_b exp(Q(b) / tau(t)), computed with
+/// the maximum subtracted so that large values do not overflow. tau(t) must be positive; small
+/// tau approaches greedy, large tau uniform.
+///
+/// ```
+/// use qlearn::Softmax;
+/// use somrl_traits::{Constant, Policy};
+/// let p = Softmax::new(Constant::new(1.0)?);
+/// let mut rng = rand::rngs::StdRng::seed_from_u64(2);
+/// # use rand::SeedableRng;
+/// let ones = (0..10_000).filter(|_| p.choose(&[0.0, 1.0], 0, &mut rng).unwrap().index() == 1).count();
+/// // e / (1 + e) = 0.731
+/// assert!((7000..7600).contains(&ones));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Softmax<S = AnySchedule> {
+    /// tau(t) > 0.
+    pub temperature: S,
+}
+
+impl<S> Softmax<S> {
+    /// Softmax with temperature `tau(t)`.
+    pub fn new(temperature: S) -> Self {
+        Self { temperature }
+    }
+}
+
+impl<S: Schedule> Policy for Softmax<S> {
+    type Error = Error;
+
+    fn choose<R: Rng + ?Sized>(&self, values: &[f64], step: u64, rng: &mut R) -> Result<ActionId> {
+        check_values(values)?;
+        let tau = self.temperature.value(step);
+        if !(tau > 0.0 && tau.is_finite()) {
+            return Err(Error::ScheduleOutOfRange {
+                name: "temperature",
+                step,
+                value: tau,
+                expected: "a finite temperature > 0",
+            });
+        }
+        let max = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let weight = |v: f64| ((v - max) / tau).exp();
+        let total: f64 = values.iter().map(|v| weight(*v)).sum();
+        let mut u = rng.random::<f64>() * total;
+        for (a, v) in values.iter().enumerate() {
+            let w = weight(*v);
+            if u < w {
+                return Ok(ActionId::new(a));
+            }
+            u -= w;
+        }
+        // The maximum has weight 1 > 0, so rounding is the only way here: the last action
+        // with a non-zero weight.
+        let last = values.iter().rposition(|v| weight(*v) > 0.0).unwrap_or(0);
+        Ok(ActionId::new(last))
+    }
+}

@@ -1,0 +1,95 @@
+//! The step size alpha of an update: from a schedule of the global step, or from visit counts.
+
+use crate::error::{Error, Result};
+use somrl_traits::{AnySchedule, Schedule};
+
+/// Where the step size alpha of each update comes from.
+///
+/// - [`StepSize::Global`]: alpha = schedule(t) at global learning step t. The NXT study's
+///   1/(1 + t/100) is `StepSize::Global(InverseTime::new(1.0, 100.0)?.into())`; QT's fixed 0.9 a
+///   [`Constant`](somrl_traits::Constant).
+/// - [`StepSize::VisitCount`]: alpha = 1 / n(s, a)^w after the n-th update of (s, a), with w in
+///   (0, 1]; w = 1 is the sample average, w in (0.5, 1] satisfies the Robbins-Monro conditions.
+///
+/// Every alpha must lie in (0, 1]; a schedule that leaves that range at some step gives
+/// [`Error::ScheduleOutOfRange`] at that step.
+///
+/// ```
+/// use qlearn::StepSize;
+/// use somrl_traits::InverseTime;
+/// let nxt: StepSize = StepSize::Global(InverseTime::new(1.0, 100.0)?.into());
+/// assert_eq!(nxt.alpha(100, 1)?, 0.5);
+/// let avg: StepSize = StepSize::visit_count(1.0)?;
+/// assert_eq!(avg.alpha(0, 4)?, 0.25);
+/// assert!(StepSize::<InverseTime>::visit_count(0.0).is_err());
+/// # Ok::<(), qlearn::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum StepSize<S = AnySchedule> {
+    /// alpha = schedule(t).
+    Global(S),
+    /// alpha = 1 / n(s, a)^exponent.
+    VisitCount {
+        /// w, in (0, 1].
+        exponent: f64,
+    },
+}
+
+impl<S> StepSize<S> {
+    /// alpha = 1 / n(s, a)^exponent, with `exponent` in (0, 1].
+    pub fn visit_count(exponent: f64) -> Result<Self> {
+        if exponent > 0.0 && exponent <= 1.0 {
+            Ok(Self::VisitCount { exponent })
+        } else {
+            Err(Error::InvalidParameter {
+                name: "exponent",
+                value: exponent,
+                expected: "a number in (0, 1]",
+            })
+        }
+    }
+
+    /// Whether visit counts must be kept.
+    pub fn needs_counts(&self) -> bool {
+        matches!(self, Self::VisitCount { .. })
+    }
+}
+
+impl<S: Schedule> StepSize<S> {
+    /// alpha at global step `step` for the `visits`-th update of a pair (visits >= 1).
+    #[inline]
+    pub fn alpha(&self, step: u64, visits: u64) -> Result<f64> {
+        let a = match self {
+            Self::Global(s) => s.value(step),
+            Self::VisitCount { exponent } => {
+                let n = visits.max(1) as f64;
+                if *exponent == 1.0 {
+                    1.0 / n
+                } else {
+                    n.powf(-exponent)
+                }
+            }
+        };
+        if a > 0.0 && a <= 1.0 {
+            Ok(a)
+        } else {
+            Err(Error::ScheduleOutOfRange {
+                name: "step size",
+                step,
+                value: a,
+                expected: "a step size in (0, 1]",
+            })
+        }
+    }
+}
+
+impl<S> From<S> for StepSize<S>
+where
+    S: Schedule,
+{
+    fn from(s: S) -> Self {
+        Self::Global(s)
+    }
+}

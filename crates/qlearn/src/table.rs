@@ -1,0 +1,247 @@
+//! The Q-table: Q(s, a) for every state and action, dense, optionally growing.
+
+use crate::error::{Error, Result, finite};
+use somrl_traits::{ActionId, ActionValues, StateId};
+
+/// Q(s, a) for `n_states x n_actions` pairs, stored state by state.
+///
+/// Every entry starts at the table's initial value: 0.5 in the NXT study; a value above every
+/// return gives optimistic initialization. States can be added while learning
+/// ([`add_state`](QTable::add_state), [`ensure_states`](QTable::ensure_states)), for a state space
+/// discovered on the way as in Ko et al.
+///
+/// ```
+/// use qlearn::QTable;
+/// use somrl_traits::{ActionId, ActionValues, StateId};
+///
+/// let mut q = QTable::new(36, 3, 0.5)?; // the NXT study's table
+/// q.set(StateId::new(4), ActionId::new(2), 0.9)?;
+/// assert_eq!(q.greedy(&StateId::new(4))?, ActionId::new(2));
+/// assert_eq!(q.greedy(&StateId::new(5))?, ActionId::new(0)); // all 0.5: the lowest index
+/// let s = q.add_state();
+/// assert_eq!((s.index(), q.n_states()), (36, 37));
+/// assert!(q.get(StateId::new(99), ActionId::new(0)).is_err());
+/// # Ok::<(), qlearn::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "QTableParams"))]
+pub struct QTable {
+    n_actions: usize,
+    initial: f64,
+    values: Vec<f64>,
+}
+
+impl QTable {
+    /// A table of `n_states` states (0 for a table that grows) and `n_actions` actions (at
+    /// least 1), every entry `initial` (finite).
+    pub fn new(n_states: usize, n_actions: usize, initial: f64) -> Result<Self> {
+        if n_actions == 0 {
+            return Err(Error::NoActions);
+        }
+        let initial = finite("initial value", initial)?;
+        let len = n_states
+            .checked_mul(n_actions)
+            .ok_or(Error::TooManyStates)?;
+        Ok(Self {
+            n_actions,
+            initial,
+            values: vec![initial; len],
+        })
+    }
+
+    /// A table with the given values (state by state; finite; a whole number of rows).
+    pub fn from_values(n_actions: usize, initial: f64, values: Vec<f64>) -> Result<Self> {
+        let mut t = Self::new(0, n_actions, initial)?;
+        if !values.len().is_multiple_of(n_actions) {
+            return Err(Error::ShapeMismatch(
+                "the number of values is not a multiple of the number of actions",
+            ));
+        }
+        for v in &values {
+            finite("Q-value", *v)?;
+        }
+        t.values = values;
+        Ok(t)
+    }
+
+    /// The number of states.
+    #[inline]
+    pub fn n_states(&self) -> usize {
+        self.values.len() / self.n_actions
+    }
+
+    /// The number of actions.
+    #[inline]
+    pub fn n_actions(&self) -> usize {
+        self.n_actions
+    }
+
+    /// The value new entries start with.
+    pub fn initial(&self) -> f64 {
+        self.initial
+    }
+
+    /// Every value, state by state.
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+
+    /// Appends a state whose entries are the initial value, and returns it.
+    pub fn add_state(&mut self) -> StateId {
+        let s = self.n_states();
+        self.values
+            .extend(std::iter::repeat_n(self.initial, self.n_actions));
+        StateId::new(s)
+    }
+
+    /// Grows the table to at least `n_states` states (new entries at the initial value).
+    pub fn ensure_states(&mut self, n_states: usize) {
+        if n_states > self.n_states() {
+            self.values.resize(n_states * self.n_actions, self.initial);
+        }
+    }
+
+    #[inline]
+    pub(crate) fn check_state(&self, s: StateId) -> Result<()> {
+        if s.index() < self.n_states() {
+            Ok(())
+        } else {
+            Err(Error::StateOutOfRange {
+                state: s.index(),
+                n_states: self.n_states(),
+            })
+        }
+    }
+
+    #[inline]
+    pub(crate) fn check_action(&self, a: ActionId) -> Result<()> {
+        if a.index() < self.n_actions {
+            Ok(())
+        } else {
+            Err(Error::ActionOutOfRange {
+                action: a.index(),
+                n_actions: self.n_actions,
+            })
+        }
+    }
+
+    /// Q(s, a).
+    #[inline]
+    pub fn get(&self, s: StateId, a: ActionId) -> Result<f64> {
+        self.check_state(s)?;
+        self.check_action(a)?;
+        Ok(self.values[s.index() * self.n_actions + a.index()])
+    }
+
+    /// Sets Q(s, a) to a finite `value`.
+    pub fn set(&mut self, s: StateId, a: ActionId, value: f64) -> Result<()> {
+        self.check_state(s)?;
+        self.check_action(a)?;
+        self.values[s.index() * self.n_actions + a.index()] = finite("Q-value", value)?;
+        Ok(())
+    }
+
+    /// The values of every action in state `s`.
+    #[inline]
+    pub fn row(&self, s: StateId) -> Result<&[f64]> {
+        self.check_state(s)?;
+        let n = self.n_actions;
+        Ok(&self.values[s.index() * n..(s.index() + 1) * n])
+    }
+
+    /// The values of `s`, for the update rules (checked by the caller).
+    #[inline]
+    pub(crate) fn row_unchecked(&self, s: usize) -> &[f64] {
+        &self.values[s * self.n_actions..(s + 1) * self.n_actions]
+    }
+
+    #[inline]
+    pub(crate) fn entry_mut(&mut self, s: usize, a: usize) -> &mut f64 {
+        &mut self.values[s * self.n_actions + a]
+    }
+
+    /// max_a Q(s, a).
+    pub fn max_value(&self, s: StateId) -> Result<f64> {
+        Ok(max_of(self.row(s)?))
+    }
+
+    /// The greedy action of every state (ties: the lowest index).
+    pub fn greedy_policy(&self) -> Vec<ActionId> {
+        (0..self.n_states())
+            .map(|s| ActionId::new(argmax(self.row_unchecked(s))))
+            .collect()
+    }
+
+    /// The largest |Q(s, a) - other(s, a)| over all entries (same shapes), for convergence checks.
+    pub fn max_abs_diff(&self, other: &QTable) -> Result<f64> {
+        if self.n_actions != other.n_actions || self.values.len() != other.values.len() {
+            return Err(Error::ShapeMismatch("the tables have different shapes"));
+        }
+        Ok(self
+            .values
+            .iter()
+            .zip(&other.values)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max))
+    }
+}
+
+/// The largest value (the values of a table are finite).
+#[inline]
+pub(crate) fn max_of(row: &[f64]) -> f64 {
+    row.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// The index of the largest value; ties go to the lowest index.
+#[inline]
+pub(crate) fn argmax(row: &[f64]) -> usize {
+    let mut best = 0;
+    for (i, v) in row.iter().enumerate().skip(1) {
+        if *v > row[best] {
+            best = i;
+        }
+    }
+    best
+}
+
+impl ActionValues for QTable {
+    type Error = Error;
+
+    fn n_actions(&self) -> usize {
+        self.n_actions
+    }
+
+    fn value(&self, state: &StateId, action: ActionId) -> Result<f64> {
+        self.get(*state, action)
+    }
+
+    fn values_into(&self, state: &StateId, out: &mut [f64]) -> Result<()> {
+        let row = self.row(*state)?;
+        let n = row.len().min(out.len());
+        out[..n].copy_from_slice(&row[..n]);
+        Ok(())
+    }
+
+    /// The action of highest value (ties: the lowest index).
+    fn greedy(&self, state: &StateId) -> Result<ActionId> {
+        Ok(ActionId::new(argmax(self.row(*state)?)))
+    }
+}
+
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct QTableParams {
+    n_actions: usize,
+    initial: f64,
+    values: Vec<f64>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<QTableParams> for QTable {
+    type Error = Error;
+    fn try_from(p: QTableParams) -> Result<Self> {
+        QTable::from_values(p.n_actions, p.initial, p.values)
+    }
+}

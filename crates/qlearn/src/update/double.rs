@@ -1,0 +1,84 @@
+use super::{UpdateRule, check};
+use crate::QTable;
+use crate::error::{Error, Result};
+use crate::table::argmax;
+use rand::{Rng, RngExt};
+use somrl_traits::{ActionId, Transition};
+
+/// Double Q-learning (van Hasselt, 2010): two tables A (the agent's table) and B (held here).
+/// Each update flips a fair coin from the rng: heads updates A toward
+/// r + gamma B(s', argmax_b A(s', b)), tails updates B toward r + gamma A(s', argmax_b B(s', b));
+/// the agent acts on A + B. Decoupling the choice of the maximizing action from its evaluation
+/// removes Q-learning's maximization bias.
+///
+/// ```
+/// use qlearn::{DoubleQLearning, QTable};
+/// let q = QTable::new(10, 4, 0.0)?;
+/// let rule = DoubleQLearning::for_table(&q);
+/// assert_eq!(rule.second().n_states(), 10);
+/// # Ok::<(), qlearn::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct DoubleQLearning {
+    b: QTable,
+}
+
+impl DoubleQLearning {
+    /// A second table shaped and initialized like `a`.
+    pub fn for_table(a: &QTable) -> Self {
+        Self { b: a.clone() }
+    }
+
+    /// Table B.
+    pub fn second(&self) -> &QTable {
+        &self.b
+    }
+}
+
+impl UpdateRule for DoubleQLearning {
+    fn action_values(&self, q: &QTable, s: usize, out: &mut [f64]) {
+        for ((o, a), b) in out
+            .iter_mut()
+            .zip(q.row_unchecked(s))
+            .zip(self.b.row_unchecked(s))
+        {
+            *o = a + b;
+        }
+    }
+
+    fn ensure_states(&mut self, n_states: usize) {
+        self.b.ensure_states(n_states);
+    }
+
+    fn update<R: Rng + ?Sized>(
+        &mut self,
+        q: &mut QTable,
+        t: &Transition,
+        _next_action: Option<ActionId>,
+        alpha: f64,
+        gamma: f64,
+        _step: u64,
+        rng: &mut R,
+    ) -> Result<f64> {
+        check(q, t, alpha, gamma)?;
+        if self.b.n_states() != q.n_states() || self.b.n_actions() != q.n_actions() {
+            return Err(Error::ShapeMismatch(
+                "double Q-learning's second table has a different shape from the agent's",
+            ));
+        }
+        let (update, evaluate) = if rng.random::<bool>() {
+            (q, &self.b)
+        } else {
+            (&mut self.b, &*q)
+        };
+        let target = if t.terminated {
+            t.reward
+        } else {
+            let s2 = t.next_state.index();
+            let a_star = argmax(update.row_unchecked(s2));
+            t.reward + gamma * evaluate.row_unchecked(s2)[a_star]
+        };
+        Ok(super::move_toward(update, t, target, alpha))
+    }
+}

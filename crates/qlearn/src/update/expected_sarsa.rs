@@ -1,0 +1,66 @@
+use super::{UpdateRule, check, move_toward};
+use crate::QTable;
+use crate::error::{Error, Result};
+use crate::table::argmax;
+use rand::Rng;
+use somrl_traits::{ActionId, AnySchedule, Schedule, Transition};
+
+/// Expected SARSA under an epsilon-greedy policy: the target is
+/// r + gamma [(1 - eps) Q(s', a*) + eps mean_b Q(s', b)], with a* the greedy action (lowest
+/// index on ties) and eps = epsilon(t), or r after a terminal step.
+///
+/// Give it the same epsilon schedule as the behaviour policy to learn that policy's values
+/// (on-policy); eps = 0 makes it Q-learning.
+///
+/// ```
+/// use qlearn::ExpectedSarsa;
+/// use somrl_traits::Constant;
+/// let rule = ExpectedSarsa::new(Constant::new(0.1)?);
+/// # Ok::<(), somrl_traits::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct ExpectedSarsa<S = AnySchedule> {
+    /// epsilon(t) of the policy whose expectation is taken; values must lie in [0, 1].
+    pub epsilon: S,
+}
+
+impl<S> ExpectedSarsa<S> {
+    /// Expected SARSA for an epsilon-greedy policy with `epsilon(t)`.
+    pub fn new(epsilon: S) -> Self {
+        Self { epsilon }
+    }
+}
+
+impl<S: Schedule> UpdateRule for ExpectedSarsa<S> {
+    #[inline]
+    fn update<R: Rng + ?Sized>(
+        &mut self,
+        q: &mut QTable,
+        t: &Transition,
+        _next_action: Option<ActionId>,
+        alpha: f64,
+        gamma: f64,
+        step: u64,
+        _rng: &mut R,
+    ) -> Result<f64> {
+        check(q, t, alpha, gamma)?;
+        let eps = self.epsilon.value(step);
+        if !(0.0..=1.0).contains(&eps) {
+            return Err(Error::ScheduleOutOfRange {
+                name: "epsilon",
+                step,
+                value: eps,
+                expected: "a probability in [0, 1]",
+            });
+        }
+        let target = if t.terminated {
+            t.reward
+        } else {
+            let row = q.row_unchecked(t.next_state.index());
+            let mean = row.iter().sum::<f64>() / row.len() as f64;
+            t.reward + gamma * ((1.0 - eps) * row[argmax(row)] + eps * mean)
+        };
+        Ok(move_toward(q, t, target, alpha))
+    }
+}

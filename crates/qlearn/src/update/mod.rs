@@ -1,0 +1,112 @@
+//! Update rules: how one transition changes Q.
+//!
+//! | rule | target y for Q(s, a), after a non-terminal step | |
+//! |---|---|---|
+//! | [`QLearning`] | r + gamma max_b Q(s', b) | VSAM eq. 6; the NXT study's form |
+//! | [`Sarsa`] | r + gamma Q(s', a') with a' the action taken next | on-policy |
+//! | [`ExpectedSarsa`] | r + gamma [(1 - eps) max_b Q(s', b) + eps mean_b Q(s', b)] | expectation under epsilon-greedy |
+//! | [`DoubleQLearning`] | r + gamma Q_B(s', argmax_b Q_A(s', b)) (or A and B swapped) | van Hasselt 2010 |
+//!
+//! After a step that `terminated` the target is r alone: a terminal state has no future. After a
+//! step that was only `truncated` (a time limit) the rules bootstrap as usual, since the state
+//! still has a future; treating truncation as termination biases Q downward. Every rule then
+//! moves Q(s, a) toward y with step size alpha.
+
+mod double;
+mod expected_sarsa;
+mod q_learning;
+mod sarsa;
+
+pub use double::DoubleQLearning;
+pub use expected_sarsa::ExpectedSarsa;
+pub use q_learning::{QLearning, QLearningForm};
+pub use sarsa::Sarsa;
+
+use crate::QTable;
+use crate::error::{Error, Result, finite};
+use rand::Rng;
+use somrl_traits::{ActionId, Transition};
+
+/// A tabular update rule.
+///
+/// ```
+/// use qlearn::{QLearning, QTable, UpdateRule};
+/// use somrl_traits::{ActionId, StateId, Transition};
+/// let mut q = QTable::new(2, 2, 0.0)?;
+/// let mut rule = QLearning::default();
+/// let t = Transition::new(StateId::new(0), ActionId::new(1), 1.0, StateId::new(1), false);
+/// let mut rng = rand::rngs::StdRng::seed_from_u64(0);
+/// # use rand::SeedableRng;
+/// let td = rule.update(&mut q, &t, None, 0.5, 0.9, 0, &mut rng)?;
+/// assert_eq!(td, 1.0);
+/// assert_eq!(q.get(StateId::new(0), ActionId::new(1))?, 0.5);
+/// # Ok::<(), qlearn::Error>(())
+/// ```
+pub trait UpdateRule {
+    /// Whether the target uses the next action actually taken (SARSA): the agent then chooses
+    /// a' before it updates.
+    fn needs_next_action(&self) -> bool {
+        false
+    }
+
+    /// The action values the agent acts on in state `s` (`out` holds one per action): the
+    /// table's row, or for double Q-learning the sum of both tables.
+    fn action_values(&self, q: &QTable, s: usize, out: &mut [f64]) {
+        out.copy_from_slice(q.row_unchecked(s));
+    }
+
+    /// Grows any table of the rule's own to `n_states` states (double Q-learning's second one).
+    fn ensure_states(&mut self, _n_states: usize) {}
+
+    /// Applies transition `t` with step size `alpha` and discount `gamma` at global step
+    /// `step`, and returns the TD error y - Q(s, a). `next_action` is a' for rules that need it.
+    #[allow(clippy::too_many_arguments)]
+    fn update<R: Rng + ?Sized>(
+        &mut self,
+        q: &mut QTable,
+        t: &Transition,
+        next_action: Option<ActionId>,
+        alpha: f64,
+        gamma: f64,
+        step: u64,
+        rng: &mut R,
+    ) -> Result<f64>;
+}
+
+/// Checks a transition against a table and the step size and discount; every rule's first step.
+pub(crate) fn check(q: &QTable, t: &Transition, alpha: f64, gamma: f64) -> Result<()> {
+    q.check_state(t.state)?;
+    q.check_action(t.action)?;
+    q.check_state(t.next_state)?;
+    finite("reward", t.reward)?;
+    if !(alpha > 0.0 && alpha <= 1.0) {
+        return Err(Error::InvalidParameter {
+            name: "alpha",
+            value: alpha,
+            expected: "a step size in (0, 1]",
+        });
+    }
+    check_discount(gamma)
+}
+
+/// gamma must lie in [0, 1].
+pub(crate) fn check_discount(gamma: f64) -> Result<()> {
+    if (0.0..=1.0).contains(&gamma) {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter {
+            name: "gamma",
+            value: gamma,
+            expected: "a discount in [0, 1]",
+        })
+    }
+}
+
+/// Q(s, a) += alpha (y - Q(s, a)); returns y - Q(s, a).
+#[inline]
+pub(crate) fn move_toward(q: &mut QTable, t: &Transition, target: f64, alpha: f64) -> f64 {
+    let e = q.entry_mut(t.state.index(), t.action.index());
+    let td = target - *e;
+    *e += alpha * td;
+    td
+}
