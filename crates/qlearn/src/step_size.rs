@@ -21,7 +21,7 @@ use somrl_traits::{AnySchedule, Schedule};
 /// assert_eq!(nxt.alpha(100, 1)?, 0.5);
 /// let avg: StepSize = StepSize::visit_count(1.0)?;
 /// assert_eq!(avg.alpha(0, 4)?, 0.25);
-/// assert!(StepSize::<InverseTime>::visit_count(0.0).is_err());
+/// assert!(StepSize::visit_count(0.0).is_err());
 /// # Ok::<(), qlearn::Error>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
@@ -37,7 +37,7 @@ pub enum StepSize<S = AnySchedule> {
     },
 }
 
-impl<S> StepSize<S> {
+impl StepSize {
     /// alpha = 1 / n(s, a)^exponent, with `exponent` in (0, 1].
     pub fn visit_count(exponent: f64) -> Result<Self> {
         if exponent > 0.0 && exponent <= 1.0 {
@@ -50,7 +50,9 @@ impl<S> StepSize<S> {
             })
         }
     }
+}
 
+impl<S> StepSize<S> {
     /// Whether visit counts must be kept.
     pub fn needs_counts(&self) -> bool {
         matches!(self, Self::VisitCount { .. })
