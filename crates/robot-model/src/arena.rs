@@ -1,0 +1,123 @@
+//! Arenas: a rectangle of walls with obstacles inside.
+
+use crate::error::{Error, Result, positive};
+use crate::geometry::{Point, Polygon, Segment, Vector};
+
+/// A rectangular arena `width x height` cm with its corner at the origin, walls around it, and
+/// polygonal obstacles inside.
+///
+/// ```
+/// use robot_model::{Arena, Point, Polygon, direction};
+/// let arena = Arena::new(90.0, 180.0)?.with_obstacle(Polygon::rectangle(40.0, 80.0, 50.0, 100.0)?)?;
+/// // From (45, 10) looking up (+y) the obstacle is 70 cm away.
+/// assert_eq!(arena.ray_cast(&Point::new(45.0, 10.0), &direction(std::f64::consts::FRAC_PI_2), 500.0), Some(70.0));
+/// assert!(arena.circle_fits(&Point::new(20.0, 20.0), 10.0));
+/// assert!(!arena.circle_fits(&Point::new(45.0, 75.0), 10.0));
+/// # Ok::<(), robot_model::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Arena {
+    width: f64,
+    height: f64,
+    obstacles: Vec<Polygon>,
+    segments: Vec<Segment>,
+}
+
+impl Arena {
+    /// An empty arena of `width x height` cm (both finite and > 0).
+    pub fn new(width: f64, height: f64) -> Result<Self> {
+        let (w, h) = (positive("width", width)?, positive("height", height)?);
+        let c = [
+            Point::new(0.0, 0.0),
+            Point::new(w, 0.0),
+            Point::new(w, h),
+            Point::new(0.0, h),
+        ];
+        let segments = (0..4)
+            .map(|i| Segment {
+                a: c[i],
+                b: c[(i + 1) % 4],
+            })
+            .collect();
+        Ok(Self {
+            width: w,
+            height: h,
+            obstacles: Vec::new(),
+            segments,
+        })
+    }
+
+    /// Adds an obstacle, which must lie within the walls.
+    pub fn with_obstacle(mut self, obstacle: Polygon) -> Result<Self> {
+        let (x0, y0, x1, y1) = obstacle.bounds();
+        if x0 < 0.0 || y0 < 0.0 || x1 > self.width || y1 > self.height {
+            return Err(Error::OutsideArena("the obstacle"));
+        }
+        self.segments.extend(obstacle.edges());
+        self.obstacles.push(obstacle);
+        Ok(self)
+    }
+
+    /// Width, cm.
+    pub fn width(&self) -> f64 {
+        self.width
+    }
+
+    /// Height, cm.
+    pub fn height(&self) -> f64 {
+        self.height
+    }
+
+    /// The obstacles.
+    pub fn obstacles(&self) -> &[Polygon] {
+        &self.obstacles
+    }
+
+    /// Every wall piece: the four walls, then the obstacles' edges.
+    pub fn segments(&self) -> &[Segment] {
+        &self.segments
+    }
+
+    /// The distance (cm) from `origin` along unit direction `dir` to the nearest wall or
+    /// obstacle, if one is within `max_range`.
+    #[inline]
+    pub fn ray_cast(&self, origin: &Point, dir: &Vector, max_range: f64) -> Option<f64> {
+        let mut best = max_range;
+        let mut hit = false;
+        for s in &self.segments {
+            if let Some(t) = s.ray_hit(origin, dir)
+                && t <= best
+            {
+                best = t;
+                hit = true;
+            }
+        }
+        hit.then_some(best)
+    }
+
+    /// The distance (cm) from `p` to the nearest wall piece.
+    #[inline]
+    pub fn clearance(&self, p: &Point) -> f64 {
+        self.segments
+            .iter()
+            .map(|s| s.distance_to(p))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Whether `p` lies inside the walls and outside every obstacle.
+    pub fn is_free(&self, p: &Point) -> bool {
+        p.x > 0.0
+            && p.y > 0.0
+            && p.x < self.width
+            && p.y < self.height
+            && !self.obstacles.iter().any(|o| o.contains(p))
+    }
+
+    /// Whether a disc of `radius` cm centred at `c` fits: its centre is free and it touches no
+    /// wall piece.
+    #[inline]
+    pub fn circle_fits(&self, c: &Point, radius: f64) -> bool {
+        self.is_free(c) && self.clearance(c) >= radius
+    }
+}

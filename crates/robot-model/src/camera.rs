@@ -1,0 +1,244 @@
+//! A forward-looking pinhole camera that sees the floor, the black band at the base of the wall,
+//! and the wall.
+
+use crate::arena::Arena;
+use crate::error::{Error, Result, finite, non_negative, positive};
+use crate::geometry::direction;
+use crate::image::GrayImage;
+use crate::pose::Pose;
+
+/// What the camera sees, and in which gray levels.
+///
+/// Defaults ([`Scene::vsam`], the VSAM arena): the wall is 40 cm high and the boundary line at its
+/// base, 5 cm high, is black (0); the floor is light (230), the wall gray (180), what is above the
+/// wall darker gray (120).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Scene {
+    /// Height of the black band at the base of the wall, cm.
+    pub band_height: f64,
+    /// Height of the wall, cm.
+    pub wall_height: f64,
+    /// Gray level of the floor.
+    pub floor: u8,
+    /// Gray level of the band.
+    pub band: u8,
+    /// Gray level of the wall.
+    pub wall: u8,
+    /// Gray level above the wall.
+    pub above: u8,
+}
+
+impl Scene {
+    /// The VSAM paper's arena: a 40 cm wall with a 5 cm black line at its base.
+    pub fn vsam() -> Self {
+        Self {
+            band_height: 5.0,
+            wall_height: 40.0,
+            floor: 230,
+            band: 0,
+            wall: 180,
+            above: 120,
+        }
+    }
+}
+
+/// A pinhole camera mounted on the robot at `height` cm, `forward` cm ahead of the body's
+/// centre, looking along the heading, pitched down by `tilt` rad, with a horizontal field of view
+/// `hfov` rad and square pixels.
+///
+/// Rendering casts one ray per column in the floor plane, at the column's azimuth, and classifies
+/// each pixel of the column by where its ray meets the floor or the wall along that azimuth:
+/// floor, band (wall height below `band_height`), wall, or above the wall. With no tilt this is
+/// the exact pinhole image of a scene of vertical walls; with a tilt it is exact on the centre
+/// column and on every row's horizon, and off-centre columns take the azimuth of their centre row
+/// (an error below 1 degree for the default camera).
+///
+/// The default ([`Camera::vsam`]): 160 x 120 pixels, 60 degrees horizontal field of view, 20 cm
+/// high, 10 degrees down, 5 cm ahead of the centre. (The paper gives only the image size.)
+///
+/// ```
+/// use robot_model::{Arena, Camera, Pose, Scene};
+/// let arena = Arena::new(90.0, 180.0)?;
+/// let cam = Camera::vsam()?;
+/// let img = cam.render(&arena, &Pose::new(45.0, 90.0, 0.0)?, &Scene::vsam());
+/// assert_eq!((img.width(), img.height()), (160, 120));
+/// // The bottom row sees the floor, the top row the wall.
+/// assert_eq!(img.get(80, 119), Some(230));
+/// assert_eq!(img.get(80, 0), Some(180));
+/// # Ok::<(), robot_model::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct Camera {
+    width: usize,
+    height: usize,
+    cam_height: f64,
+    forward: f64,
+    tilt: f64,
+    hfov: f64,
+    /// Per column: azimuth relative to the heading, rad.
+    azimuth: Vec<f64>,
+    /// Per column, then per row: rise per cm of horizontal travel of the pixel's ray.
+    slope: Vec<f64>,
+}
+
+impl Camera {
+    /// A camera of `width x height` pixels (>= 1), `hfov` rad (in (0, pi)), `height` cm (> 0),
+    /// `forward` cm (>= 0), `tilt` rad down (finite). Error if a row of pixels looks backward or
+    /// no pixel sees the floor.
+    pub fn new(
+        width: usize,
+        height: usize,
+        hfov: f64,
+        cam_height: f64,
+        forward: f64,
+        tilt: f64,
+    ) -> Result<Self> {
+        if width == 0 || height == 0 {
+            return Err(Error::InvalidParameter {
+                name: "width x height",
+                value: (width * height) as f64,
+                expected: "at least 1 x 1 pixels",
+            });
+        }
+        let hfov = positive("hfov", hfov)?;
+        if hfov >= std::f64::consts::PI {
+            return Err(Error::InvalidParameter {
+                name: "hfov",
+                value: hfov,
+                expected: "a field of view below pi rad",
+            });
+        }
+        let cam_height = positive("height", cam_height)?;
+        let forward = non_negative("forward", forward)?;
+        let tilt = finite("tilt", tilt)?;
+        let f = (width as f64 / 2.0) / (hfov / 2.0).tan();
+        let (st, ct) = tilt.sin_cos();
+        let mut slope = Vec::with_capacity(width * height);
+        let mut azimuth = Vec::with_capacity(width);
+        for u in 0..width {
+            let xc = (u as f64 + 0.5 - width as f64 / 2.0) / f;
+            if ct <= 0.0 {
+                return Err(Error::CameraCannotSeeFloor(
+                    "the tilt points the camera backward",
+                ));
+            }
+            azimuth.push((-xc).atan2(ct));
+            for v in 0..height {
+                let yc = (v as f64 + 0.5 - height as f64 / 2.0) / f;
+                let fwd = ct - yc * st;
+                if fwd <= 0.0 {
+                    return Err(Error::CameraCannotSeeFloor(
+                        "some rows of pixels look backward (tilt plus half the vertical field of view reaches pi/2)",
+                    ));
+                }
+                let up = -st - yc * ct;
+                slope.push(up / (fwd * fwd + xc * xc).sqrt());
+            }
+        }
+        // The bottom row of the centre column looks down the most.
+        if slope[(width / 2) * height + height - 1] >= 0.0 {
+            return Err(Error::CameraCannotSeeFloor(
+                "every pixel looks at or above the horizon",
+            ));
+        }
+        Ok(Self {
+            width,
+            height,
+            cam_height,
+            forward,
+            tilt,
+            hfov,
+            azimuth,
+            slope,
+        })
+    }
+
+    /// The default camera (see the type's docs).
+    pub fn vsam() -> Result<Self> {
+        Self::new(160, 120, 60f64.to_radians(), 20.0, 5.0, 10f64.to_radians())
+    }
+
+    /// Width, pixels.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// Height, pixels.
+    pub fn height(&self) -> usize {
+        self.height
+    }
+
+    /// Mounting height, cm.
+    pub fn mounting_height(&self) -> f64 {
+        self.cam_height
+    }
+
+    /// Pitch down, rad.
+    pub fn tilt(&self) -> f64 {
+        self.tilt
+    }
+
+    /// Horizontal field of view, rad.
+    pub fn hfov(&self) -> f64 {
+        self.hfov
+    }
+
+    /// The focal length, pixels.
+    pub fn focal_length(&self) -> f64 {
+        (self.width as f64 / 2.0) / (self.hfov / 2.0).tan()
+    }
+
+    /// Renders the view from a robot at `pose`.
+    pub fn render(&self, arena: &Arena, pose: &Pose, scene: &Scene) -> GrayImage {
+        let mut img = GrayImage::new(self.width, self.height, scene.floor)
+            .expect("a camera has at least one pixel");
+        self.render_into(arena, pose, scene, &mut img)
+            .expect("the image was made to the camera's size");
+        img
+    }
+
+    /// Renders into `img`, which must be the camera's size (no allocation).
+    pub fn render_into(
+        &self,
+        arena: &Arena,
+        pose: &Pose,
+        scene: &Scene,
+        img: &mut GrayImage,
+    ) -> Result<()> {
+        if img.width() != self.width || img.height() != self.height {
+            return Err(Error::ImageSize {
+                width: self.width,
+                height: self.height,
+                found_width: img.width(),
+                found_height: img.height(),
+            });
+        }
+        let origin = pose.position() + pose.heading() * self.forward;
+        let range = 2.0 * (arena.width() + arena.height());
+        let (w, h) = (self.width, self.height);
+        let pixels = img.pixels_mut();
+        for u in 0..w {
+            let wall = arena
+                .ray_cast(&origin, &direction(pose.theta + self.azimuth[u]), range)
+                .unwrap_or(range);
+            let slopes = &self.slope[u * h..(u + 1) * h];
+            for (v, s) in slopes.iter().enumerate() {
+                let value = if *s < 0.0 && self.cam_height <= -s * wall {
+                    scene.floor
+                } else {
+                    let z = self.cam_height + wall * s;
+                    if z < scene.band_height {
+                        scene.band
+                    } else if z < scene.wall_height {
+                        scene.wall
+                    } else {
+                        scene.above
+                    }
+                };
+                pixels[v * w + u] = value;
+            }
+        }
+        Ok(())
+    }
+}

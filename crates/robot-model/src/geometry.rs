@@ -1,0 +1,187 @@
+//! Points, segments and polygons in the plane (cm).
+
+use crate::error::{Error, Result, finite};
+
+/// A point in the arena, cm.
+pub type Point = nalgebra::Point2<f64>;
+/// A displacement, cm.
+pub type Vector = nalgebra::Vector2<f64>;
+
+/// The unit vector at angle `theta` (rad, counter-clockwise from +x).
+#[inline]
+pub fn direction(theta: f64) -> Vector {
+    let (s, c) = theta.sin_cos();
+    Vector::new(c, s)
+}
+
+/// A straight wall piece from `a` to `b`.
+///
+/// ```
+/// use robot_model::{Point, Segment, direction};
+/// let wall = Segment::new(Point::new(10.0, -5.0), Point::new(10.0, 5.0))?;
+/// assert_eq!(wall.ray_hit(&Point::origin(), &direction(0.0)), Some(10.0));
+/// assert_eq!(wall.distance_to(&Point::new(13.0, 0.0)), 3.0);
+/// assert!(Segment::new(Point::new(1.0, 1.0), Point::new(1.0, 1.0)).is_err());
+/// # Ok::<(), robot_model::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Segment {
+    /// One end.
+    pub a: Point,
+    /// The other end.
+    pub b: Point,
+}
+
+impl Segment {
+    /// A segment between two distinct finite points.
+    pub fn new(a: Point, b: Point) -> Result<Self> {
+        for v in [a.x, a.y, b.x, b.y] {
+            finite("segment end", v)?;
+        }
+        if a == b {
+            return Err(Error::DegenerateSegment { x: a.x, y: a.y });
+        }
+        Ok(Self { a, b })
+    }
+
+    /// The length, cm.
+    pub fn length(&self) -> f64 {
+        (self.b - self.a).norm()
+    }
+
+    /// The distance along the ray from `origin` in unit direction `dir` at which it meets this
+    /// segment, if it does (a ray starting on the segment meets it at 0; a ray parallel to it
+    /// never does).
+    #[inline]
+    pub fn ray_hit(&self, origin: &Point, dir: &Vector) -> Option<f64> {
+        let e = self.b - self.a;
+        let denom = dir.x * e.y - dir.y * e.x;
+        if denom == 0.0 {
+            return None;
+        }
+        let w = self.a - origin;
+        let t = (w.x * e.y - w.y * e.x) / denom;
+        let u = (w.x * dir.y - w.y * dir.x) / denom;
+        (t >= 0.0 && (0.0..=1.0).contains(&u)).then_some(t)
+    }
+
+    /// The shortest distance from `p` to this segment, cm.
+    #[inline]
+    pub fn distance_to(&self, p: &Point) -> f64 {
+        let e = self.b - self.a;
+        let t = ((p - self.a).dot(&e) / e.norm_squared()).clamp(0.0, 1.0);
+        (p - (self.a + e * t)).norm()
+    }
+}
+
+/// A simple polygon (an obstacle), vertices in order.
+///
+/// ```
+/// use robot_model::{Point, Polygon};
+/// let box_ = Polygon::rectangle(0.0, 0.0, 20.0, 10.0)?;
+/// assert!(box_.contains(&Point::new(5.0, 5.0)));
+/// assert!(!box_.contains(&Point::new(25.0, 5.0)));
+/// assert_eq!(box_.area(), 200.0);
+/// assert!(Polygon::new(vec![Point::new(0.0, 0.0), Point::new(1.0, 1.0), Point::new(2.0, 2.0)]).is_err());
+/// # Ok::<(), robot_model::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Polygon {
+    vertices: Vec<Point>,
+}
+
+impl Polygon {
+    /// A polygon with at least 3 finite vertices, no two consecutive ones equal, and an area.
+    pub fn new(vertices: Vec<Point>) -> Result<Self> {
+        if vertices.len() < 3 {
+            return Err(Error::DegeneratePolygon("fewer than 3 vertices"));
+        }
+        for v in &vertices {
+            finite("vertex x", v.x)?;
+            finite("vertex y", v.y)?;
+        }
+        for i in 0..vertices.len() {
+            if vertices[i] == vertices[(i + 1) % vertices.len()] {
+                return Err(Error::DegeneratePolygon(
+                    "two consecutive vertices coincide",
+                ));
+            }
+        }
+        let p = Self { vertices };
+        if p.area() <= 1e-12 {
+            return Err(Error::DegeneratePolygon("the vertices enclose no area"));
+        }
+        Ok(p)
+    }
+
+    /// The axis-aligned rectangle with corners (x0, y0) and (x1, y1), x0 < x1, y0 < y1.
+    pub fn rectangle(x0: f64, y0: f64, x1: f64, y1: f64) -> Result<Self> {
+        if !(x0 < x1 && y0 < y1) {
+            return Err(Error::DegeneratePolygon(
+                "a rectangle needs x0 < x1 and y0 < y1",
+            ));
+        }
+        Self::new(vec![
+            Point::new(x0, y0),
+            Point::new(x1, y0),
+            Point::new(x1, y1),
+            Point::new(x0, y1),
+        ])
+    }
+
+    /// The vertices.
+    pub fn vertices(&self) -> &[Point] {
+        &self.vertices
+    }
+
+    /// The edges, each from a vertex to the next.
+    pub fn edges(&self) -> impl Iterator<Item = Segment> + '_ {
+        let n = self.vertices.len();
+        (0..n).map(move |i| Segment {
+            a: self.vertices[i],
+            b: self.vertices[(i + 1) % n],
+        })
+    }
+
+    /// The enclosed area, cm^2 (shoelace formula).
+    pub fn area(&self) -> f64 {
+        let n = self.vertices.len();
+        let twice: f64 = (0..n)
+            .map(|i| {
+                let (p, q) = (self.vertices[i], self.vertices[(i + 1) % n]);
+                p.x * q.y - q.x * p.y
+            })
+            .sum();
+        twice.abs() / 2.0
+    }
+
+    /// Whether `p` lies inside (even-odd rule; points on an edge may go either way).
+    pub fn contains(&self, p: &Point) -> bool {
+        let mut inside = false;
+        let n = self.vertices.len();
+        let mut j = n - 1;
+        for i in 0..n {
+            let (a, b) = (self.vertices[i], self.vertices[j]);
+            if (a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x {
+                inside = !inside;
+            }
+            j = i;
+        }
+        inside
+    }
+
+    /// The bounding box (min x, min y, max x, max y).
+    pub fn bounds(&self) -> (f64, f64, f64, f64) {
+        self.vertices.iter().fold(
+            (
+                f64::INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::NEG_INFINITY,
+            ),
+            |(a, b, c, d), v| (a.min(v.x), b.min(v.y), c.max(v.x), d.max(v.y)),
+        )
+    }
+}

@@ -1,0 +1,33 @@
+#![doc = include_str!("../README.md")]
+#![cfg_attr(docsrs, feature(doc_cfg))]
+
+mod actions;
+mod arena;
+mod body;
+mod camera;
+mod drive;
+mod error;
+mod geometry;
+mod image;
+mod pose;
+mod preprocess;
+mod render;
+pub mod sensors;
+pub mod worlds;
+
+pub use actions::ActionSet;
+pub use arena::Arena;
+pub use body::Body;
+pub use camera::{Camera, Scene};
+pub use drive::{DiffDrive, MotorCommand};
+pub use error::{Error, Result};
+pub use geometry::{Point, Polygon, Segment, Vector, direction};
+pub use image::GrayImage;
+pub use pose::{Pose, wrap_angle};
+pub use preprocess::{BlurCombine, CellDistance, Preprocessor};
+pub use render::{RgbImage, TopDown};
+pub use sensors::{Infrared, ScalarField, Tactile, Ultrasonic};
+pub use worlds::{
+    KoConfig, KoObservation, KoWorld, NxtConfig, NxtObservation, NxtWorld, VsamConfig,
+    VsamObservation, VsamWorld,
+};

@@ -1,0 +1,232 @@
+//! The VSAM paper's image preprocessing: downsampling to binary cells, then the blur C(d).
+
+use crate::error::{Error, Result};
+use crate::image::GrayImage;
+
+/// How the distance d between two cells is measured for the blur.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum CellDistance {
+    /// max(|dx|, |dy|): square rings (the default).
+    #[default]
+    Chebyshev,
+    /// |dx| + |dy|: diamonds.
+    Manhattan,
+}
+
+/// How overlapping blur contributions combine in a cell.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum BlurCombine {
+    /// The largest contribution (the default): values stay in [0, 1], and a cell that is 1
+    /// stays 1.
+    #[default]
+    Max,
+    /// The sum of the contributions, capped at 1.
+    SumCapped,
+}
+
+/// The preprocessing of the VSAM paper (section 3.2 and 5.2): the image is cut into
+/// `cols x rows` cells (12 x 9 of a 160 x 120 image), a cell is 1 when at least `threshold`
+/// (20%) of its pixels are black (gray level at most `black_level`), else 0; then every 1-cell
+/// spreads C(d) to the cells at distance d: C(0) = 1, C(1) = 0.66, C(2) = 0.33, 0 beyond.
+///
+/// The paper leaves open the distance and how overlapping contributions combine; the defaults are
+/// the Chebyshev distance and the maximum (see [`CellDistance`], [`BlurCombine`]). Cells split
+/// the image as evenly as integers allow: cell i spans columns i*W/cols to (i+1)*W/cols.
+///
+/// ```
+/// use robot_model::{GrayImage, Preprocessor};
+/// let pre = Preprocessor::vsam();
+/// let mut img = GrayImage::new(160, 120, 255)?;
+/// // Blacken the top-left cell (13 x 13 pixels).
+/// for y in 0..13 { for x in 0..13 { img.set(x, y, 0); } }
+/// let cells = pre.cells(&img)?;
+/// assert_eq!((cells[0], cells[1]), (1, 0));
+/// let v = pre.features(&img)?;
+/// assert_eq!(v.len(), 108);
+/// assert_eq!((v[0], v[1], v[2], v[3]), (1.0, 0.66, 0.33, 0.0));
+/// # Ok::<(), robot_model::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Preprocessor {
+    width: usize,
+    height: usize,
+    cols: usize,
+    rows: usize,
+    threshold: f64,
+    black_level: u8,
+    blur: Vec<f32>,
+    distance: CellDistance,
+    combine: BlurCombine,
+}
+
+impl Preprocessor {
+    /// The paper's preprocessing of a 160 x 120 image: 12 x 9 cells, 20%, blur 1, 0.66, 0.33;
+    /// black means a gray level of at most 64.
+    pub fn vsam() -> Self {
+        Self {
+            width: 160,
+            height: 120,
+            cols: 12,
+            rows: 9,
+            threshold: 0.2,
+            black_level: 64,
+            blur: vec![1.0, 0.66, 0.33],
+            distance: CellDistance::Chebyshev,
+            combine: BlurCombine::Max,
+        }
+    }
+
+    /// A preprocessing of `width x height` images into `cols x rows` cells (at least one pixel
+    /// per cell), black at gray level <= `black_level`, a cell set at `threshold` in (0, 1], blur
+    /// weights C(0), C(1), ... (each in [0, 1]; empty: no blur).
+    pub fn new(
+        width: usize,
+        height: usize,
+        cols: usize,
+        rows: usize,
+        threshold: f64,
+        black_level: u8,
+        blur: Vec<f32>,
+    ) -> Result<Self> {
+        if cols == 0 || rows == 0 || cols > width || rows > height {
+            return Err(Error::InvalidParameter {
+                name: "cols x rows",
+                value: (cols * rows) as f64,
+                expected: "between 1 cell and one cell per pixel",
+            });
+        }
+        if !(threshold > 0.0 && threshold <= 1.0) {
+            return Err(Error::InvalidParameter {
+                name: "threshold",
+                value: threshold,
+                expected: "a fraction of black pixels in (0, 1]",
+            });
+        }
+        if let Some(w) = blur.iter().find(|w| !(0.0..=1.0).contains(*w)) {
+            return Err(Error::InvalidParameter {
+                name: "blur",
+                value: f64::from(*w),
+                expected: "blur weights in [0, 1]",
+            });
+        }
+        Ok(Self {
+            width,
+            height,
+            cols,
+            rows,
+            threshold,
+            black_level,
+            blur,
+            distance: CellDistance::Chebyshev,
+            combine: BlurCombine::Max,
+        })
+    }
+
+    /// The same preprocessing with another cell distance and combination rule.
+    pub fn with_blur_rule(mut self, distance: CellDistance, combine: BlurCombine) -> Self {
+        self.distance = distance;
+        self.combine = combine;
+        self
+    }
+
+    /// Cells across.
+    pub fn cols(&self) -> usize {
+        self.cols
+    }
+
+    /// Cells down.
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// The length of a feature vector: cols x rows.
+    pub fn len(&self) -> usize {
+        self.cols * self.rows
+    }
+
+    /// Always false: a preprocessing has at least one cell.
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// The binary cells of `img`, row by row (1: at least `threshold` of the pixels black).
+    pub fn cells(&self, img: &GrayImage) -> Result<Vec<u8>> {
+        if img.width() != self.width || img.height() != self.height {
+            return Err(Error::ImageSize {
+                width: self.width,
+                height: self.height,
+                found_width: img.width(),
+                found_height: img.height(),
+            });
+        }
+        let (w, h, c, r) = (self.width, self.height, self.cols, self.rows);
+        let mut black = vec![0u32; c * r];
+        let col_cell: Vec<usize> = (0..w).map(|x| x * c / w).collect();
+        for (y, row) in img.pixels().chunks_exact(w).enumerate() {
+            let cy = y * r / h;
+            let counts = &mut black[cy * c..(cy + 1) * c];
+            for (x, p) in row.iter().enumerate() {
+                counts[col_cell[x]] += u32::from(*p <= self.black_level);
+            }
+        }
+        let span = |i: usize, n: usize, cells: usize| (i + 1) * n / cells - i * n / cells;
+        Ok(black
+            .iter()
+            .enumerate()
+            .map(|(i, b)| {
+                let total = span(i % c, w, c) * span(i / c, h, r);
+                u8::from(f64::from(*b) >= self.threshold * total as f64)
+            })
+            .collect())
+    }
+
+    /// The blur of binary `cells` (row by row, `cols x rows`).
+    pub fn blur(&self, cells: &[u8]) -> Result<Vec<f32>> {
+        if cells.len() != self.len() {
+            return Err(Error::ImageSize {
+                width: self.cols,
+                height: self.rows,
+                found_width: cells.len(),
+                found_height: 1,
+            });
+        }
+        let (c, r) = (self.cols as i64, self.rows as i64);
+        let reach = self.blur.len() as i64 - 1;
+        let mut out = vec![0.0f32; cells.len()];
+        for (i, v) in cells.iter().enumerate() {
+            if *v == 0 {
+                continue;
+            }
+            let (x0, y0) = (i as i64 % c, i as i64 / c);
+            for dy in -reach..=reach {
+                for dx in -reach..=reach {
+                    let (x, y) = (x0 + dx, y0 + dy);
+                    if x < 0 || y < 0 || x >= c || y >= r {
+                        continue;
+                    }
+                    let d = match self.distance {
+                        CellDistance::Chebyshev => dx.abs().max(dy.abs()),
+                        CellDistance::Manhattan => dx.abs() + dy.abs(),
+                    };
+                    let Some(w) = self.blur.get(d as usize) else {
+                        continue;
+                    };
+                    let o = &mut out[(y * c + x) as usize];
+                    *o = match self.combine {
+                        BlurCombine::Max => o.max(*w),
+                        BlurCombine::SumCapped => (*o + w).min(1.0),
+                    };
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// The feature vector of `img`: its cells, blurred.
+    pub fn features(&self, img: &GrayImage) -> Result<Vec<f32>> {
+        self.blur(&self.cells(img)?)
+    }
+}

@@ -1,0 +1,159 @@
+//! Top-down pictures of an arena with a trajectory, for figures.
+
+use crate::arena::Arena;
+use crate::error::{Result, positive};
+use crate::geometry::{Point, Polygon};
+use crate::pose::Pose;
+
+/// An RGB image, row by row from the top, three bytes per pixel.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RgbImage {
+    width: usize,
+    height: usize,
+    pixels: Vec<u8>,
+}
+
+impl RgbImage {
+    /// Width, pixels.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// Height, pixels.
+    pub fn height(&self) -> usize {
+        self.height
+    }
+
+    /// The pixels, row by row, R, G, B.
+    pub fn pixels(&self) -> &[u8] {
+        &self.pixels
+    }
+
+    /// The colour at column `x`, row `y`.
+    pub fn get(&self, x: usize, y: usize) -> Option<[u8; 3]> {
+        (x < self.width && y < self.height).then(|| {
+            let i = 3 * (y * self.width + x);
+            [self.pixels[i], self.pixels[i + 1], self.pixels[i + 2]]
+        })
+    }
+
+    fn put(&mut self, x: i64, y: i64, c: [u8; 3]) {
+        if x >= 0 && y >= 0 && (x as usize) < self.width && (y as usize) < self.height {
+            let i = 3 * (y as usize * self.width + x as usize);
+            self.pixels[i..i + 3].copy_from_slice(&c);
+        }
+    }
+}
+
+/// Draws an arena seen from above at `scale` pixels per cm (> 0), with y up.
+///
+/// ```
+/// use robot_model::{Arena, Pose, TopDown};
+/// let arena = Arena::new(90.0, 180.0)?;
+/// let path = [Pose::new(20.0, 20.0, 0.0)?, Pose::new(60.0, 150.0, 0.0)?];
+/// let img = TopDown::new(&arena, 2.0)?.trajectory(&path, [200, 0, 0]).robot(&path[1], 10.0, [0, 0, 200]).finish();
+/// assert_eq!((img.width(), img.height()), (180 + 1, 360 + 1));
+/// # Ok::<(), robot_model::Error>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct TopDown {
+    img: RgbImage,
+    scale: f64,
+    height_cm: f64,
+}
+
+impl TopDown {
+    /// The floor (white), walls and obstacles (dark gray).
+    pub fn new(arena: &Arena, scale: f64) -> Result<Self> {
+        let scale = positive("scale", scale)?;
+        let (w, h) = (
+            (arena.width() * scale).ceil() as usize + 1,
+            (arena.height() * scale).ceil() as usize + 1,
+        );
+        let mut t = Self {
+            img: RgbImage {
+                width: w,
+                height: h,
+                pixels: vec![255; 3 * w * h],
+            },
+            scale,
+            height_cm: arena.height(),
+        };
+        for o in arena.obstacles() {
+            t = t.region(o, [90, 90, 90]);
+        }
+        for s in arena.segments() {
+            t.line(s.a, s.b, [40, 40, 40]);
+        }
+        Ok(t)
+    }
+
+    fn to_px(&self, p: Point) -> (f64, f64) {
+        (p.x * self.scale, (self.height_cm - p.y) * self.scale)
+    }
+
+    fn line(&mut self, a: Point, b: Point, c: [u8; 3]) {
+        let (a, b) = (self.to_px(a), self.to_px(b));
+        let n = ((b.0 - a.0).abs().max((b.1 - a.1).abs()).ceil() as usize).max(1);
+        for i in 0..=n {
+            let t = i as f64 / n as f64;
+            self.img.put(
+                (a.0 + (b.0 - a.0) * t).round() as i64,
+                (a.1 + (b.1 - a.1) * t).round() as i64,
+                c,
+            );
+        }
+    }
+
+    /// Fills `region` (a light, a goal) with colour `c`.
+    pub fn region(mut self, region: &Polygon, c: [u8; 3]) -> Self {
+        let (x0, y0, x1, y1) = region.bounds();
+        let (px0, py1) = self.to_px(Point::new(x0, y0));
+        let (px1, py0) = self.to_px(Point::new(x1, y1));
+        for py in py0.floor() as i64..=py1.ceil() as i64 {
+            for px in px0.floor() as i64..=px1.ceil() as i64 {
+                let p = Point::new(
+                    px as f64 / self.scale,
+                    self.height_cm - py as f64 / self.scale,
+                );
+                if region.contains(&p) {
+                    self.img.put(px, py, c);
+                }
+            }
+        }
+        self
+    }
+
+    /// Draws the path through `poses` in colour `c`.
+    pub fn trajectory(mut self, poses: &[Pose], c: [u8; 3]) -> Self {
+        for w in poses.windows(2) {
+            self.line(w[0].position(), w[1].position(), c);
+        }
+        self
+    }
+
+    /// Draws a robot of `radius` cm at `pose`: its outline and a heading tick.
+    pub fn robot(mut self, pose: &Pose, radius: f64, c: [u8; 3]) -> Self {
+        let n = 64;
+        for i in 0..n {
+            let (a0, a1) = (
+                i as f64 / n as f64 * std::f64::consts::TAU,
+                (i + 1) as f64 / n as f64 * std::f64::consts::TAU,
+            );
+            let p0 = pose.position() + crate::geometry::direction(a0) * radius;
+            let p1 = pose.position() + crate::geometry::direction(a1) * radius;
+            self.line(p0, p1, c);
+        }
+        self.line(
+            pose.position(),
+            pose.position() + pose.heading() * radius,
+            c,
+        );
+        self
+    }
+
+    /// The picture.
+    pub fn finish(self) -> RgbImage {
+        self.img
+    }
+}

@@ -1,0 +1,129 @@
+use crate::arena::Arena;
+use crate::error::{Error, Result, finite, non_negative};
+use crate::geometry::direction;
+use crate::pose::Pose;
+use rand::{Rng, RngExt};
+
+/// An infrared range sensor as Webots models one: a single ray, its distance turned into a
+/// reading by a response curve (a lookup table, linearly interpolated; beyond the last distance,
+/// the last reading), plus uniform noise in reading units.
+///
+/// The default curve ([`Infrared::sharp`]) is shaped like a Sharp GP2D12 on a 10-bit ADC:
+/// 0 cm -> 1000, 5 -> 800, 10 -> 500, 20 -> 250, 30 -> 120, 40 -> 0; noise +-10. Ko et al.'s
+/// robot has three, here at -45, 0 and +45 degrees ([`Infrared::ko_triplet`]).
+///
+/// ```
+/// use robot_model::{Arena, Infrared, Pose};
+/// let arena = Arena::new(100.0, 100.0)?;
+/// let ir = Infrared::sharp(0.0).with_noise(0.0)?;
+/// let mut rng = rand::rngs::StdRng::seed_from_u64(0);
+/// # use rand::SeedableRng;
+/// // Body radius 5 at x = 80: the wall is 15 cm from the sensor; halfway between 500 and 250.
+/// assert_eq!(ir.read(&arena, &Pose::new(80.0, 50.0, 0.0)?, 5.0, &mut rng), 375.0);
+/// assert_eq!(ir.read(&arena, &Pose::new(20.0, 50.0, 0.0)?, 5.0, &mut rng), 0.0);
+/// # Ok::<(), robot_model::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Infrared {
+    angle: f64,
+    curve: Vec<(f64, f64)>,
+    noise: f64,
+}
+
+impl Infrared {
+    /// A Sharp-like sensor facing `angle` rad from the heading.
+    pub fn sharp(angle: f64) -> Self {
+        Self {
+            angle,
+            curve: vec![
+                (0.0, 1000.0),
+                (5.0, 800.0),
+                (10.0, 500.0),
+                (20.0, 250.0),
+                (30.0, 120.0),
+                (40.0, 0.0),
+            ],
+            noise: 10.0,
+        }
+    }
+
+    /// Ko et al.'s three IR sensors: right (-45 degrees), front, left (+45 degrees).
+    pub fn ko_triplet() -> [Self; 3] {
+        [-45f64, 0.0, 45.0].map(|a| Self::sharp(a.to_radians()))
+    }
+
+    /// A sensor with a curve of (distance cm, reading) pairs: at least two, distances finite,
+    /// starting at 0 and strictly increasing, readings finite.
+    pub fn with_curve(angle: f64, curve: Vec<(f64, f64)>) -> Result<Self> {
+        finite("angle", angle)?;
+        if curve.len() < 2 || curve[0].0 != 0.0 {
+            return Err(Error::InvalidParameter {
+                name: "curve",
+                value: curve.len() as f64,
+                expected: "at least two points, the first at distance 0",
+            });
+        }
+        for (i, (d, v)) in curve.iter().enumerate() {
+            finite("curve distance", *d)?;
+            finite("curve reading", *v)?;
+            if i > 0 && *d <= curve[i - 1].0 {
+                return Err(Error::InvalidParameter {
+                    name: "curve",
+                    value: *d,
+                    expected: "strictly increasing distances",
+                });
+            }
+        }
+        Ok(Self {
+            angle,
+            curve,
+            noise: 0.0,
+        })
+    }
+
+    /// The same sensor with uniform noise of +-`noise` reading units.
+    pub fn with_noise(mut self, noise: f64) -> Result<Self> {
+        self.noise = non_negative("noise", noise)?;
+        Ok(self)
+    }
+
+    /// The response curve's reading at distance `d` cm.
+    pub fn response(&self, d: f64) -> f64 {
+        let last = self.curve[self.curve.len() - 1];
+        if d >= last.0 {
+            return last.1;
+        }
+        let i = self.curve.partition_point(|(x, _)| *x <= d).max(1);
+        let ((d0, v0), (d1, v1)) = (self.curve[i - 1], self.curve[i]);
+        v0 + (v1 - v0) * (d - d0) / (d1 - d0)
+    }
+
+    /// The reading without noise for a body of `radius` cm at `pose` (sensor on the rim).
+    pub fn value(&self, arena: &Arena, pose: &Pose, radius: f64) -> f64 {
+        let facing = pose.theta + self.angle;
+        let origin = pose.position() + direction(facing) * radius;
+        let max = self.curve[self.curve.len() - 1].0;
+        let d = arena
+            .ray_cast(&origin, &direction(facing), max)
+            .unwrap_or(max);
+        self.response(d)
+    }
+
+    /// A reading: [`value`](Self::value) plus noise. Draws one number from `rng` when the
+    /// sensor has noise.
+    pub fn read<R: Rng + ?Sized>(
+        &self,
+        arena: &Arena,
+        pose: &Pose,
+        radius: f64,
+        rng: &mut R,
+    ) -> f64 {
+        let v = self.value(arena, pose, radius);
+        if self.noise > 0.0 {
+            v + self.noise * (2.0 * rng.random::<f64>() - 1.0)
+        } else {
+            v
+        }
+    }
+}

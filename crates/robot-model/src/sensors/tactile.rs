@@ -1,0 +1,89 @@
+use crate::arena::Arena;
+use crate::error::{Result, finite, positive};
+use crate::geometry::direction;
+use crate::pose::Pose;
+
+/// A touch or bump switch on the rim of a circular body at `angle` rad from the heading: pressed
+/// when a wall or obstacle lies within `reach` cm of the rim anywhere over the switch's coverage
+/// (+-`half_width` around `angle`). A body whose move was cut at a wall ([`Body::move_by`]) ends
+/// within a hair of it, so the switch on that side reads pressed.
+///
+/// [`Body::move_by`]: crate::Body::move_by
+///
+/// [`Tactile::front_left`] and [`Tactile::front_right`] are the NXT bumpers (+-30 degrees, 1 cm
+/// reach, +-45 degrees of coverage); [`Tactile::vsam_pair`] the VSAM robot's two front tactile
+/// sensors (+-20 degrees, 1 cm, +-30 degrees).
+///
+/// ```
+/// use robot_model::{Arena, Pose, Tactile};
+/// let arena = Arena::new(100.0, 100.0)?;
+/// let near_wall = Pose::new(94.5, 50.0, 0.0)?; // radius 5: the rim is 0.5 cm from x = 100
+/// assert!(Tactile::front_left().pressed(&arena, &near_wall, 5.0));
+/// assert!(!Tactile::front_left().pressed(&arena, &Pose::new(50.0, 50.0, 0.0)?, 5.0));
+/// # Ok::<(), robot_model::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Tactile {
+    angle: f64,
+    reach: f64,
+    half_width: f64,
+}
+
+impl Tactile {
+    /// A switch at `angle` rad (finite) reaching `reach` cm (> 0) and covering
+    /// +-`half_width` rad (> 0) of the rim.
+    pub fn new(angle: f64, reach: f64, half_width: f64) -> Result<Self> {
+        Ok(Self {
+            angle: finite("angle", angle)?,
+            reach: positive("reach", reach)?,
+            half_width: positive("half_width", half_width)?,
+        })
+    }
+
+    /// The NXT's front-left bumper.
+    pub fn front_left() -> Self {
+        Self {
+            angle: 30f64.to_radians(),
+            reach: 1.0,
+            half_width: 45f64.to_radians(),
+        }
+    }
+
+    /// The NXT's front-right bumper.
+    pub fn front_right() -> Self {
+        Self {
+            angle: -(30f64.to_radians()),
+            ..Self::front_left()
+        }
+    }
+
+    /// The VSAM robot's two tactile sensors in front of the hand (left, right).
+    pub fn vsam_pair() -> [Self; 2] {
+        let s = Self {
+            angle: 20f64.to_radians(),
+            reach: 1.0,
+            half_width: 30f64.to_radians(),
+        };
+        [
+            s,
+            Self {
+                angle: -s.angle,
+                ..s
+            },
+        ]
+    }
+
+    /// Whether the switch touches something, for a body of `radius` cm at `pose`: three rays
+    /// over its coverage (centre and both edges), each `radius + reach` long from the centre.
+    #[inline]
+    pub fn pressed(&self, arena: &Arena, pose: &Pose, radius: f64) -> bool {
+        let c = pose.position();
+        let range = radius + self.reach;
+        [0.0, -self.half_width, self.half_width].iter().any(|off| {
+            arena
+                .ray_cast(&c, &direction(pose.theta + self.angle + off), range)
+                .is_some()
+        })
+    }
+}

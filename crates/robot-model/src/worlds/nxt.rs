@@ -1,0 +1,253 @@
+use super::placement::random_pose;
+use crate::actions::ActionSet;
+use crate::arena::Arena;
+use crate::body::Body;
+use crate::drive::DiffDrive;
+use crate::error::{Error, Result, positive};
+use crate::geometry::Polygon;
+use crate::pose::Pose;
+use crate::sensors::{Tactile, Ultrasonic};
+use rand::Rng;
+use somrl_traits::{ActionId, Environment, Step};
+
+/// The NXT study's course and robot, with every choice the paper leaves open written down.
+///
+/// From the paper: one forward ultrasonic sensor (0-255 cm), bump sensors front-left and
+/// front-right, three actions (both motors forward; left backward, right stopped; right
+/// backward, left stopped), motor speeds in -900..900 deg/s, 0.3 s per iteration (240 s for 800
+/// iterations), and the reward function ([`NxtWorld::reward`]).
+///
+/// Chosen here (the paper shows no course): a 240 x 180 cm arena with two box obstacles,
+/// 40 x 40 cm centred at (80, 120) and 30 x 50 cm centred at (170, 60) (see [`NxtConfig::course`]);
+/// the robot of the author's textbook approximated as a disc of radius 8 cm with wheels 11.5 cm
+/// apart and 2.8 cm in radius; command 1 turns a motor at 540 deg/s (26.4 cm/s); the NXT sonar of
+/// [`Ultrasonic::nxt`] and bumpers of [`Tactile::front_left`] / [`Tactile::front_right`]; wheel
+/// noise 5% (Enki's uniform factor); random start poses; episodes truncated at 800 iterations.
+#[derive(Debug, Clone)]
+pub struct NxtConfig {
+    /// The course.
+    pub arena: Arena,
+    /// Body radius, cm.
+    pub radius: f64,
+    /// Wheel radius, cm (to turn motor speeds into wheel speeds).
+    pub wheel_radius: f64,
+    /// Motor speed at command 1, deg/s (at most 900).
+    pub motor_speed: f64,
+    /// The drive (its maximum speed is the wheel speed at command 1).
+    pub drive: DiffDrive,
+    /// Seconds per iteration.
+    pub dt: f64,
+    /// The ultrasonic sensor.
+    pub sonar: Ultrasonic,
+    /// The bumpers (left, right).
+    pub bumpers: [Tactile; 2],
+    /// The actions.
+    pub actions: ActionSet,
+    /// Iterations per episode.
+    pub iterations: u64,
+}
+
+impl NxtConfig {
+    /// The course described on the type: 240 x 180 cm with two boxes.
+    pub fn course() -> Result<Arena> {
+        Arena::new(240.0, 180.0)?
+            .with_obstacle(Polygon::rectangle(60.0, 100.0, 100.0, 140.0)?)?
+            .with_obstacle(Polygon::rectangle(155.0, 35.0, 185.0, 85.0)?)
+    }
+
+    /// The defaults described on the type.
+    pub fn paper() -> Result<Self> {
+        let wheel_radius = 2.8;
+        let motor_speed: f64 = 540.0;
+        let wheel_speed = motor_speed.to_radians() * wheel_radius;
+        Ok(Self {
+            arena: Self::course()?,
+            radius: 8.0,
+            wheel_radius,
+            motor_speed,
+            drive: DiffDrive::new(11.5, wheel_speed)?.with_noise(0.05)?,
+            dt: 0.3,
+            sonar: Ultrasonic::nxt(),
+            bumpers: [Tactile::front_left(), Tactile::front_right()],
+            actions: ActionSet::three(),
+            iterations: 800,
+        })
+    }
+}
+
+/// What the NXT robot senses after each iteration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NxtObservation {
+    /// The ultrasonic reading, cm (255: no echo).
+    pub sonar: u8,
+    /// The bumpers (left, right).
+    pub bumpers: [bool; 2],
+    /// The motors' commanded speeds (left, right), deg/s, in -900..900.
+    pub motor_speeds: [f64; 2],
+}
+
+impl NxtObservation {
+    /// The SOM input of the study: each reading times 100 / (max - min) of its range (sonar
+    /// 0..255, bumpers 0..1, motor speeds -900..900). `with_motors` gives the (a) variants'
+    /// length-5 vector [sonar, left bumper, right bumper, left motor, right motor], otherwise the
+    /// (b) variants' length-3 vector.
+    pub fn scaled(&self, with_motors: bool) -> Vec<f64> {
+        let mut v = vec![
+            f64::from(self.sonar) * 100.0 / 255.0,
+            f64::from(u8::from(self.bumpers[0])) * 100.0,
+            f64::from(u8::from(self.bumpers[1])) * 100.0,
+        ];
+        if with_motors {
+            v.push(self.motor_speeds[0] * 100.0 / 1800.0);
+            v.push(self.motor_speeds[1] * 100.0 / 1800.0);
+        }
+        v
+    }
+}
+
+/// The NXT study's world as an [`Environment`].
+///
+/// ```
+/// use robot_model::{NxtConfig, NxtWorld};
+/// use somrl_traits::{ActionId, Environment};
+/// let mut world = NxtWorld::new(NxtConfig::paper()?)?;
+/// let mut rng = rand::rngs::StdRng::seed_from_u64(3);
+/// # use rand::SeedableRng;
+/// world.reset(&mut rng)?;
+/// let mut total = 0.0;
+/// for _ in 0..800 {
+///     total += world.step(ActionId::new(1), &mut rng)?.reward; // keep turning
+/// }
+/// assert!((0.0..=400.0).contains(&total)); // 0.5 at most per turning iteration
+/// # Ok::<(), robot_model::Error>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct NxtWorld {
+    config: NxtConfig,
+    body: Option<Body>,
+    last: Option<NxtObservation>,
+    steps: u64,
+}
+
+impl NxtWorld {
+    /// A world of `config`.
+    pub fn new(config: NxtConfig) -> Result<Self> {
+        positive("dt", config.dt)?;
+        positive("radius", config.radius)?;
+        let speed = positive("motor_speed", config.motor_speed)?;
+        if speed > 900.0 {
+            return Err(Error::InvalidParameter {
+                name: "motor_speed",
+                value: speed,
+                expected: "a motor speed of at most 900 deg/s",
+            });
+        }
+        if config.iterations == 0 {
+            return Err(Error::InvalidParameter {
+                name: "iterations",
+                value: 0.0,
+                expected: "at least one iteration",
+            });
+        }
+        Ok(Self {
+            config,
+            body: None,
+            last: None,
+            steps: 0,
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &NxtConfig {
+        &self.config
+    }
+
+    /// The robot's pose, once reset.
+    pub fn pose(&self) -> Option<Pose> {
+        self.body.map(|b| *b.pose())
+    }
+
+    /// The study's reward for an observation: 0 when a bumper is pressed; otherwise 1.0 when both
+    /// motors go forward and 0.5 otherwise, times sonar / 20 when the sonar reads 20 cm or less
+    /// (the paper's "scaled down depending on how close the sonar value is to zero cm", read as
+    /// linear).
+    pub fn reward(obs: &NxtObservation) -> f64 {
+        if obs.bumpers[0] || obs.bumpers[1] {
+            return 0.0;
+        }
+        let base = if obs.motor_speeds[0] > 0.0 && obs.motor_speeds[1] > 0.0 {
+            1.0
+        } else {
+            0.5
+        };
+        if obs.sonar <= 20 {
+            base * f64::from(obs.sonar) / 20.0
+        } else {
+            base
+        }
+    }
+
+    /// Starts at a given pose (error if the body does not fit there).
+    pub fn reset_at<R: Rng + ?Sized>(&mut self, pose: Pose, rng: &mut R) -> Result<NxtObservation> {
+        self.body = Some(Body::place(&self.config.arena, pose, self.config.radius)?);
+        self.steps = 0;
+        let obs = self.sense([0.0, 0.0], rng)?;
+        self.last = Some(obs);
+        Ok(obs)
+    }
+
+    fn sense<R: Rng + ?Sized>(
+        &self,
+        motor_speeds: [f64; 2],
+        rng: &mut R,
+    ) -> Result<NxtObservation> {
+        let body = self.body.ok_or(Error::NotReset)?;
+        let c = &self.config;
+        Ok(NxtObservation {
+            sonar: c.sonar.read(&c.arena, body.pose(), body.radius(), rng),
+            bumpers: c
+                .bumpers
+                .map(|b| b.pressed(&c.arena, body.pose(), body.radius())),
+            motor_speeds,
+        })
+    }
+}
+
+impl Environment for NxtWorld {
+    type Observation = NxtObservation;
+    type Error = Error;
+
+    fn n_actions(&self) -> usize {
+        self.config.actions.len()
+    }
+
+    fn reset<R: Rng + ?Sized>(&mut self, rng: &mut R) -> Result<NxtObservation> {
+        let pose = random_pose(&self.config.arena, self.config.radius, rng)?;
+        self.reset_at(pose, rng)
+    }
+
+    fn step<R: Rng + ?Sized>(
+        &mut self,
+        action: ActionId,
+        rng: &mut R,
+    ) -> Result<Step<NxtObservation>> {
+        let cmd = self.config.actions.command(action)?;
+        let mut body = self.body.ok_or(Error::NotReset)?;
+        let (l, r) = self.config.drive.wheel_speeds(cmd, rng);
+        body.move_by(&self.config.arena, &self.config.drive, l, r, self.config.dt);
+        self.body = Some(body);
+        self.steps += 1;
+        let speeds = [
+            cmd.left * self.config.motor_speed,
+            cmd.right * self.config.motor_speed,
+        ];
+        let obs = self.sense(speeds, rng)?;
+        self.last = Some(obs);
+        Ok(Step {
+            observation: obs,
+            reward: Self::reward(&obs),
+            terminated: false,
+            truncated: self.steps >= self.config.iterations,
+        })
+    }
+}
