@@ -8,9 +8,10 @@ use crate::pose::Pose;
 /// A circular body of `radius` cm at a pose in an arena.
 ///
 /// [`move_by`](Body::move_by) follows Stage's convention with a refinement: a move that would
-/// overlap a wall is cut at the point of contact (found by bisection on the fraction of the time
-/// step, to 1/1024 of it) and the body is reported as stalled; the body is never left inside a
-/// wall.
+/// overlap a wall is cut at the point of contact and the body is reported as stalled. The arc is
+/// checked in pieces of at most half the radius (so thin walls are not jumped over), and the
+/// contact is found by bisection within the first blocked piece, to 1/1024 of it; the body is
+/// never left inside a wall.
 ///
 /// ```
 /// use robot_model::{Arena, Body, DiffDrive, Pose};
@@ -64,17 +65,24 @@ impl Body {
         right: f64,
         dt: f64,
     ) -> bool {
-        let target = drive.advance(&self.pose, left, right, dt);
-        if arena.circle_fits(&target.position(), self.radius) {
-            self.pose = target;
+        let fits = |f: f64| {
+            let p = drive.advance(&self.pose, left, right, dt * f);
+            arena.circle_fits(&p.position(), self.radius)
+        };
+        // Sweep the arc in pieces no longer than half the radius, so that no wall thinner than
+        // the body is jumped over; find the first piece that ends in contact.
+        let length = 0.5 * (left + right).abs() * dt;
+        let pieces = (length / (0.5 * self.radius)).ceil().max(1.0) as usize;
+        let blocked = (1..=pieces).find(|k| !fits(*k as f64 / pieces as f64));
+        let Some(k) = blocked else {
+            self.pose = drive.advance(&self.pose, left, right, dt);
             return false;
-        }
-        // The largest fraction of dt that fits, by bisection; 0 always fits.
-        let (mut lo, mut hi) = (0.0f64, 1.0f64);
+        };
+        // The largest fraction that fits, by bisection within that piece.
+        let (mut lo, mut hi) = ((k - 1) as f64 / pieces as f64, k as f64 / pieces as f64);
         for _ in 0..10 {
             let mid = 0.5 * (lo + hi);
-            let p = drive.advance(&self.pose, left, right, dt * mid);
-            if arena.circle_fits(&p.position(), self.radius) {
+            if fits(mid) {
                 lo = mid;
             } else {
                 hi = mid;

@@ -223,20 +223,27 @@ impl Camera {
                 .ray_cast(&origin, &direction(pose.theta + self.azimuth[u]), range)
                 .unwrap_or(range);
             let slopes = &self.slope[u * h..(u + 1) * h];
-            for (v, s) in slopes.iter().enumerate() {
-                let value = if *s < 0.0 && self.cam_height <= -s * wall {
-                    scene.floor
-                } else {
-                    let z = self.cam_height + wall * s;
-                    if z < scene.band_height {
-                        scene.band
-                    } else if z < scene.wall_height {
-                        scene.wall
-                    } else {
-                        scene.above
-                    }
-                };
-                pixels[v * w + u] = value;
+            // The slopes fall monotonically down the column, and so does the height z = H + wall
+            // s at which each ray meets the wall: the column is above / wall / band / floor from
+            // top to bottom, with boundaries found by binary search.
+            let h0 = self.cam_height;
+            let above = slopes.partition_point(|s| h0 + wall * s >= scene.wall_height);
+            let wall_end = slopes.partition_point(|s| h0 + wall * s >= scene.band_height);
+            let band_end = slopes.partition_point(|s| !(*s < 0.0 && h0 <= -s * wall));
+            let runs = [
+                (0, above, scene.above),
+                (above, wall_end.max(above), scene.wall),
+                (
+                    wall_end.max(above),
+                    band_end.max(wall_end).max(above),
+                    scene.band,
+                ),
+                (band_end.max(wall_end).max(above), h, scene.floor),
+            ];
+            for (start, end, value) in runs {
+                for v in start..end {
+                    pixels[v * w + u] = value;
+                }
             }
         }
         Ok(())

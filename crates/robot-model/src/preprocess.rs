@@ -164,12 +164,15 @@ impl Preprocessor {
         }
         let (w, h, c, r) = (self.width, self.height, self.cols, self.rows);
         let mut black = vec![0u32; c * r];
-        let col_cell: Vec<usize> = (0..w).map(|x| x * c / w).collect();
+        let bounds: Vec<(usize, usize)> = (0..c).map(|i| (i * w / c, (i + 1) * w / c)).collect();
         for (y, row) in img.pixels().chunks_exact(w).enumerate() {
             let cy = y * r / h;
             let counts = &mut black[cy * c..(cy + 1) * c];
-            for (x, p) in row.iter().enumerate() {
-                counts[col_cell[x]] += u32::from(*p <= self.black_level);
+            for (count, (x0, x1)) in counts.iter_mut().zip(&bounds) {
+                *count += row[*x0..*x1]
+                    .iter()
+                    .map(|p| u32::from(*p <= self.black_level))
+                    .sum::<u32>();
             }
         }
         let span = |i: usize, n: usize, cells: usize| (i + 1) * n / cells - i * n / cells;

@@ -80,6 +80,10 @@ impl Tactile {
     pub fn pressed(&self, arena: &Arena, pose: &Pose, radius: f64) -> bool {
         let c = pose.position();
         let range = radius + self.reach;
+        // Nothing within reach of the body at all: no ray can hit (the common case, and cheap).
+        if arena.clearance(&c) > range {
+            return false;
+        }
         [0.0, -self.half_width, self.half_width].iter().any(|off| {
             arena
                 .ray_cast(&c, &direction(pose.theta + self.angle + off), range)

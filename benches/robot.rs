@@ -1,0 +1,49 @@
+//! robot-model: camera render plus VSAM preprocessing (frames per second, one core) and the NXT
+//! world's step (steps per second).
+//!
+//! `cargo bench -p somrl-benches --bench robot`
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use rand::SeedableRng;
+use robot_model::{Arena, Camera, GrayImage, NxtConfig, NxtWorld, Pose, Preprocessor, Scene};
+use somrl_traits::{ActionId, Environment};
+use std::hint::black_box;
+
+fn benches(c: &mut Criterion) {
+    let mut g = c.benchmark_group("robot");
+    g.throughput(Throughput::Elements(1));
+    let arena = Arena::new(90.0, 180.0).unwrap();
+    let cam = Camera::vsam().unwrap();
+    let scene = Scene::vsam();
+    let pre = Preprocessor::vsam();
+    let mut img = GrayImage::new(160, 120, 0).unwrap();
+    g.bench_function("camera_render_and_preprocess", |b| {
+        let mut i = 0u32;
+        b.iter(|| {
+            i = i.wrapping_add(1);
+            let theta = (i % 628) as f64 / 100.0;
+            let pose = Pose::new(45.0, 30.0 + (i % 120) as f64, theta).unwrap();
+            cam.render_into(&arena, &pose, &scene, &mut img).unwrap();
+            black_box(pre.features(&img).unwrap())
+        })
+    });
+    g.bench_function("nxt_world_step", |b| {
+        let mut world = NxtWorld::new(NxtConfig::paper().unwrap()).unwrap();
+        let mut rng = rand::rngs::StdRng::seed_from_u64(1);
+        world.reset(&mut rng).unwrap();
+        let mut i = 0usize;
+        b.iter(|| {
+            i += 1;
+            let a = if i % 9 < 6 { 0 } else { 1 + i % 2 };
+            let s = world.step(ActionId::new(a), &mut rng).unwrap();
+            if s.truncated {
+                world.reset(&mut rng).unwrap();
+            }
+            black_box(s.reward)
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(robot_benches, benches);
+criterion_main!(robot_benches);

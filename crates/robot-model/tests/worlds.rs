@@ -1,0 +1,223 @@
+//! The three worlds: rewards, sensors, reproducibility.
+
+use rand::SeedableRng;
+use rand::rngs::StdRng;
+use robot_model::{
+    Arena, Infrared, KoConfig, KoWorld, NxtConfig, NxtObservation, NxtWorld, Point, Polygon, Pose,
+    ScalarField, Tactile, Ultrasonic, VsamConfig, VsamWorld,
+};
+use somrl_traits::{ActionId, Environment, StateId};
+
+#[test]
+fn the_nxt_reward_function() {
+    let obs = |sonar, bump, l: f64, r: f64| NxtObservation {
+        sonar,
+        bumpers: [bump, false],
+        motor_speeds: [l, r],
+    };
+    assert_eq!(NxtWorld::reward(&obs(100, true, 540.0, 540.0)), 0.0);
+    assert_eq!(NxtWorld::reward(&obs(100, false, 540.0, 540.0)), 1.0);
+    assert_eq!(NxtWorld::reward(&obs(100, false, -540.0, 0.0)), 0.5);
+    assert_eq!(NxtWorld::reward(&obs(21, false, 540.0, 540.0)), 1.0);
+    assert_eq!(NxtWorld::reward(&obs(20, false, 540.0, 540.0)), 1.0);
+    assert_eq!(NxtWorld::reward(&obs(10, false, 540.0, 540.0)), 0.5);
+    assert_eq!(NxtWorld::reward(&obs(10, false, 0.0, -540.0)), 0.25);
+    assert_eq!(NxtWorld::reward(&obs(0, false, 540.0, 540.0)), 0.0);
+    // Scaling of the SOM input: 100 / (max - min).
+    let o = obs(255, true, 900.0, -900.0);
+    assert_eq!(o.scaled(true), vec![100.0, 100.0, 0.0, 50.0, -50.0]);
+    assert_eq!(o.scaled(false).len(), 3);
+}
+
+fn nxt_run(seed: u64) -> (Vec<(u64, u64)>, f64) {
+    let mut world = NxtWorld::new(NxtConfig::paper().unwrap()).unwrap();
+    let mut rng = StdRng::seed_from_u64(seed);
+    world.reset(&mut rng).unwrap();
+    let mut total = 0.0;
+    let mut poses = Vec::new();
+    for i in 0..800u64 {
+        let a = if i % 7 < 5 { 0 } else { 1 + (i % 2) as usize };
+        let s = world.step(ActionId::new(a), &mut rng).unwrap();
+        total += s.reward;
+        let p = world.pose().unwrap();
+        poses.push((p.x.to_bits(), p.y.to_bits()));
+        assert_eq!(s.truncated, i == 799);
+    }
+    (poses, total)
+}
+
+#[test]
+fn seeded_nxt_runs_are_bit_identical() {
+    let (a, ta) = nxt_run(12);
+    let (b, tb) = nxt_run(12);
+    assert_eq!(a, b);
+    assert_eq!(ta.to_bits(), tb.to_bits());
+    let (c, _) = nxt_run(13);
+    assert_ne!(a, c);
+    assert!((0.0..=800.0).contains(&ta));
+}
+
+#[test]
+fn driving_into_a_wall_presses_the_bumpers_and_zeroes_the_reward() {
+    let mut world = NxtWorld::new(NxtConfig::paper().unwrap()).unwrap();
+    let mut rng = StdRng::seed_from_u64(0);
+    // Facing the east wall (x = 240) from x = 200.
+    world
+        .reset_at(Pose::new(200.0, 160.0, 0.0).unwrap(), &mut rng)
+        .unwrap();
+    let mut last = None;
+    for _ in 0..20 {
+        last = Some(world.step(ActionId::new(0), &mut rng).unwrap());
+    }
+    let last = last.unwrap();
+    assert!(last.observation.bumpers[0] && last.observation.bumpers[1]);
+    assert_eq!(last.reward, 0.0);
+    assert!(
+        last.observation.sonar <= 5,
+        "sonar {}",
+        last.observation.sonar
+    );
+    assert_eq!(last.observation.motor_speeds, [540.0, 540.0]);
+}
+
+#[test]
+fn the_sonar_reads_255_without_echo_and_respects_noise_and_minimum() {
+    let arena = Arena::new(1000.0, 1000.0).unwrap();
+    let mut rng = StdRng::seed_from_u64(1);
+    let sonar = Ultrasonic::nxt();
+    assert_eq!(
+        sonar.read(
+            &arena,
+            &Pose::new(500.0, 500.0, 0.0).unwrap(),
+            8.0,
+            &mut rng
+        ),
+        255
+    );
+    let small = Arena::new(100.0, 100.0).unwrap();
+    let pose = Pose::new(40.0, 50.0, 0.0).unwrap(); // sensor at 48: 52 cm to the wall
+    for _ in 0..200 {
+        let r = sonar.read(&small, &pose, 8.0, &mut rng);
+        assert!((49..=55).contains(&r), "{r}");
+    }
+    let near = Pose::new(90.0, 50.0, 0.0).unwrap(); // sensor at 98: 2 cm, below the minimum
+    assert_eq!(
+        sonar
+            .with_noise(0.0)
+            .unwrap()
+            .read(&small, &near, 8.0, &mut rng),
+        3
+    );
+    // The cone sees a wall the centre ray misses: looking along a wall 10 cm to the side.
+    let cone = Ultrasonic::nxt().with_noise(0.0).unwrap();
+    let narrow = Ultrasonic::nxt()
+        .with_noise(0.0)
+        .unwrap()
+        .with_cone(0.0, 1)
+        .unwrap();
+    let corridor = Arena::new(1000.0, 20.0).unwrap();
+    let p = Pose::new(100.0, 10.0, 0.0).unwrap();
+    assert!(cone.range(&corridor, &p, 5.0).unwrap() < 50.0);
+    assert_eq!(narrow.range(&corridor, &p, 5.0), None);
+    assert!(Ultrasonic::nxt().with_cone(2.0, 3).is_err());
+    assert!(Ultrasonic::nxt().with_noise(-1.0).is_err());
+}
+
+#[test]
+fn tactile_ir_and_fields() {
+    let arena = Arena::new(100.0, 100.0).unwrap();
+    let touching = Pose::new(50.0, 94.5, std::f64::consts::FRAC_PI_2).unwrap();
+    for t in Tactile::vsam_pair() {
+        assert!(t.pressed(&arena, &touching, 5.0));
+    }
+    // A wall at the back does not press a front switch.
+    let back = Pose::new(50.0, 94.5, -std::f64::consts::FRAC_PI_2).unwrap();
+    assert!(!Tactile::front_left().pressed(&arena, &back, 5.0));
+    let ir = Infrared::sharp(0.0);
+    assert_eq!(ir.response(0.0), 1000.0);
+    assert_eq!(ir.response(2.5), 900.0);
+    assert_eq!(ir.response(100.0), 0.0);
+    assert!(Infrared::with_curve(0.0, vec![(1.0, 5.0), (2.0, 1.0)]).is_err());
+    assert!(Infrared::with_curve(0.0, vec![(0.0, 5.0), (0.0, 1.0)]).is_err());
+    let f = ScalarField::new(0.0)
+        .unwrap()
+        .with_region(Polygon::rectangle(0.0, 0.0, 10.0, 10.0).unwrap(), 1.0, 0.0)
+        .unwrap();
+    assert_eq!(f.value(&Point::new(5.0, 5.0)), 1.0);
+    assert_eq!(f.value(&Point::new(15.0, 5.0)), 0.0);
+    assert!(f.inside_region(&Point::new(1.0, 1.0)));
+}
+
+#[test]
+fn the_vsam_world_punishes_touching_the_wall() {
+    let mut world = VsamWorld::new(VsamConfig::paper().unwrap()).unwrap();
+    let mut rng = StdRng::seed_from_u64(2);
+    // 20 cm from the far wall, facing it: a1 twice reaches it.
+    world
+        .reset_at(Pose::new(45.0, 150.0, std::f64::consts::FRAC_PI_2).unwrap())
+        .unwrap();
+    let mut rewards = Vec::new();
+    for _ in 0..4 {
+        rewards.push(world.step(ActionId::new(0), &mut rng).unwrap().reward);
+    }
+    assert_eq!(rewards[0], 0.0);
+    assert_eq!(*rewards.last().unwrap(), -1.0);
+    // Backing off (a4) ends the contact.
+    let s = world.step(ActionId::new(3), &mut rng).unwrap();
+    assert_eq!(s.reward, 0.0);
+    assert!(world.step(ActionId::new(6), &mut rng).is_err());
+    let mut fresh = VsamWorld::new(VsamConfig::paper().unwrap()).unwrap();
+    assert!(matches!(
+        fresh.step(ActionId::new(0), &mut rng),
+        Err(robot_model::Error::NotReset)
+    ));
+    assert!(fresh.reset_at(Pose::new(2.0, 2.0, 0.0).unwrap()).is_err());
+}
+
+#[test]
+fn the_ko_world_has_a_way_to_the_goal_around_the_walls() {
+    let mut world = KoWorld::new(KoConfig::paper().unwrap()).unwrap();
+    let mut rng = StdRng::seed_from_u64(0);
+    world.reset(&mut rng).unwrap();
+    // East is blocked by the first wall at x = 60 after two cells.
+    let (n, e, s, _w) = (0, 1, 2, 3);
+    let plan = [
+        n, n, n, n, n, n, n, e, e, e, e, e, s, s, s, s, s, e, e, e, e, n, n, n, n, n, n, n,
+    ];
+    let mut total = 0.0;
+    let mut last = None;
+    for a in plan {
+        let step = world.step(ActionId::new(a), &mut rng).unwrap();
+        total += step.reward;
+        last = Some(step);
+    }
+    let last = last.unwrap();
+    assert!(last.terminated, "ended at {:?}", last.observation.pose);
+    assert_eq!(last.observation.cell, StateId::new(99));
+    assert!(total > 0.0, "{total}");
+    // Walking into the wall: blocked, touch, bump reward.
+    world.reset(&mut rng).unwrap();
+    world.step(ActionId::new(e), &mut rng).unwrap();
+    world.step(ActionId::new(e), &mut rng).unwrap();
+    let bump = world.step(ActionId::new(e), &mut rng).unwrap();
+    assert!(bump.observation.touch);
+    assert_eq!(bump.reward, -5.0);
+    assert_eq!(
+        world.cell_of(&world.pose().unwrap().position()),
+        StateId::new(2)
+    );
+}
+
+#[test]
+fn the_ko_light_costs_and_warms() {
+    let mut world = KoWorld::new(KoConfig::paper().unwrap()).unwrap();
+    let mut rng = StdRng::seed_from_u64(0);
+    // From (150, 90) one step north enters the light (y 100-160).
+    world
+        .reset_at(Pose::new(150.0, 90.0, 0.0).unwrap())
+        .unwrap();
+    let s = world.step(ActionId::new(0), &mut rng).unwrap();
+    assert_eq!(s.reward, -10.0);
+    assert!(s.observation.temperature > 35.0);
+    assert!(world.step(ActionId::new(4), &mut rng).is_err());
+}
