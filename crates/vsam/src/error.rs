@@ -1,0 +1,103 @@
+//! The error type of this crate.
+
+/// Everything that can go wrong in vsam. Every variant says what was wrong and what was expected.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A state index beyond the model.
+    #[error("state {state} is out of range: the model has {n_states} states")]
+    StateOutOfRange {
+        /// The index given.
+        state: usize,
+        /// States in the model.
+        n_states: usize,
+    },
+    /// An action index beyond the model.
+    #[error("action {action} is out of range: the model has {n_actions} actions")]
+    ActionOutOfRange {
+        /// The index given.
+        action: usize,
+        /// Actions in the model.
+        n_actions: usize,
+    },
+    /// A parameter out of its range.
+    #[error("invalid parameter `{name}` = {value}: expected {expected}")]
+    InvalidParameter {
+        /// The parameter's name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What it must be.
+        expected: &'static str,
+    },
+    /// A NaN or infinite reward or probability.
+    #[error("{what} is {value}: expected a finite number")]
+    NonFinite {
+        /// What it was.
+        what: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// Outcome probabilities of a pair that do not sum to one.
+    #[error(
+        "the probabilities of state {state}, action {action} sum to {sum}: expected 1 (within 1e-9)"
+    )]
+    ProbabilitiesDoNotSumToOne {
+        /// The state.
+        state: usize,
+        /// The action.
+        action: usize,
+        /// Their sum.
+        sum: f64,
+    },
+    /// A model with zero states or actions.
+    #[error("a model needs at least one state and one action, got {n_states} x {n_actions}")]
+    EmptyModel {
+        /// States asked for.
+        n_states: usize,
+        /// Actions asked for.
+        n_actions: usize,
+    },
+    /// Nothing recorded or known to learn from.
+    #[error("no transitions to learn from: {0}")]
+    NothingToLearn(&'static str),
+    /// An error from the state encoder.
+    #[error("state encoder: {0}")]
+    Encoder(Box<dyn std::error::Error + Send + Sync>),
+    /// An error from the policy.
+    #[error("policy: {0}")]
+    Policy(Box<dyn std::error::Error + Send + Sync>),
+    /// An error from the environment.
+    #[error("environment: {0}")]
+    Environment(Box<dyn std::error::Error + Send + Sync>),
+    /// An error from qlearn (a table, a policy).
+    #[error(transparent)]
+    Qlearn(#[from] qlearn::Error),
+    /// A schedule error.
+    #[error(transparent)]
+    Traits(#[from] somrl_traits::Error),
+}
+
+/// `Result` with this crate's [`Error`].
+pub type Result<T> = std::result::Result<T, Error>;
+
+pub(crate) fn finite(what: &'static str, value: f64) -> Result<f64> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(Error::NonFinite { what, value })
+    }
+}
+
+/// The discount of an offline method: in [0, 1) so that values are bounded.
+pub(crate) fn discount(gamma: f64) -> Result<f64> {
+    if (0.0..1.0).contains(&gamma) {
+        Ok(gamma)
+    } else {
+        Err(Error::InvalidParameter {
+            name: "gamma",
+            value: gamma,
+            expected: "a discount in [0, 1)",
+        })
+    }
+}

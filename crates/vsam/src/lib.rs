@@ -1,0 +1,27 @@
+#![doc = include_str!("../README.md")]
+#![cfg_attr(docsrs, feature(doc_cfg))]
+
+mod compiled;
+mod dyna;
+mod error;
+mod map;
+mod model;
+mod prioritized;
+mod record;
+mod replay;
+mod report;
+mod table1;
+mod unvisited;
+mod value_iteration;
+
+pub use dyna::{DynaOutcome, dyna_q};
+pub use error::{Error, Result};
+pub use map::{StateActionMap, Successor};
+pub use model::{ExplicitModel, Outcome, TransitionModel};
+pub use prioritized::prioritized_sweeping;
+pub use record::record_random;
+pub use replay::replay_q_learning;
+pub use report::Report;
+pub use table1::Table1;
+pub use unvisited::Unvisited;
+pub use value_iteration::value_iteration;

@@ -1,0 +1,201 @@
+//! Transition models: what happens after an action, as probabilities.
+
+use crate::error::{Error, Result, finite};
+use rand::{Rng, RngExt};
+use somrl_traits::{ActionId, StateId};
+
+/// One outcome of an action: the next state, its probability, the mean reward of reaching it,
+/// and whether it ends the episode.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Outcome {
+    /// The next state.
+    pub next: StateId,
+    /// Its probability.
+    pub probability: f64,
+    /// The mean reward of this outcome.
+    pub reward: f64,
+    /// Whether the next state is terminal.
+    pub terminal: bool,
+}
+
+/// A model of an environment's dynamics over discrete states and actions: for each known
+/// (state, action), the distribution of outcomes.
+///
+/// Implemented by [`StateActionMap`](crate::StateActionMap) (the maximum-likelihood model of what
+/// was recorded: p_ij(a) = n(i, a, j) / n(i, a)) and [`ExplicitModel`] (given probabilities).
+pub trait TransitionModel {
+    /// The number of states.
+    fn n_states(&self) -> usize;
+    /// The number of actions.
+    fn n_actions(&self) -> usize;
+    /// The outcomes of `action` in `state`; empty for a pair the model knows nothing of.
+    /// Indices must be in range (callers check).
+    fn outcomes(&self, state: StateId, action: ActionId) -> &[Outcome];
+
+    /// Whether the model knows anything of (state, action).
+    fn is_known(&self, state: StateId, action: ActionId) -> bool {
+        !self.outcomes(state, action).is_empty()
+    }
+
+    /// Draws an outcome of `action` in `state` from `rng`, or `None` for an unknown pair.
+    fn sample<R: Rng + ?Sized>(
+        &self,
+        state: StateId,
+        action: ActionId,
+        rng: &mut R,
+    ) -> Option<Outcome> {
+        let outs = self.outcomes(state, action);
+        if outs.is_empty() {
+            return None;
+        }
+        let mut u = rng.random::<f64>();
+        for o in outs {
+            if u < o.probability {
+                return Some(*o);
+            }
+            u -= o.probability;
+        }
+        outs.last().copied()
+    }
+}
+
+/// Checks that a pair is within a model.
+pub(crate) fn check_pair<M: TransitionModel + ?Sized>(
+    m: &M,
+    s: StateId,
+    a: ActionId,
+) -> Result<()> {
+    if s.index() >= m.n_states() {
+        return Err(Error::StateOutOfRange {
+            state: s.index(),
+            n_states: m.n_states(),
+        });
+    }
+    if a.index() >= m.n_actions() {
+        return Err(Error::ActionOutOfRange {
+            action: a.index(),
+            n_actions: m.n_actions(),
+        });
+    }
+    Ok(())
+}
+
+/// A model given by its probabilities and rewards, to solve a known MDP exactly.
+///
+/// ```
+/// use vsam::{ExplicitModel, Outcome, TransitionModel};
+/// use somrl_traits::{ActionId, StateId};
+/// let mut m = ExplicitModel::new(2, 1)?;
+/// let (s0, s1, a) = (StateId::new(0), StateId::new(1), ActionId::new(0));
+/// m.set(s0, a, vec![
+///     Outcome { next: s1, probability: 0.25, reward: 1.0, terminal: true },
+///     Outcome { next: s0, probability: 0.75, reward: 0.0, terminal: false },
+/// ])?;
+/// assert_eq!(m.outcomes(s0, a).len(), 2);
+/// let bad = vec![Outcome { next: s1, probability: 0.5, reward: 0.0, terminal: false }];
+/// assert!(m.set(s1, a, bad).is_err()); // sums to 0.5
+/// # Ok::<(), vsam::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "ExplicitModelParams"))]
+pub struct ExplicitModel {
+    n_states: usize,
+    n_actions: usize,
+    outcomes: Vec<Vec<Outcome>>,
+}
+
+impl ExplicitModel {
+    /// A model of `n_states x n_actions` (both >= 1) that knows no pair yet.
+    pub fn new(n_states: usize, n_actions: usize) -> Result<Self> {
+        let n = n_states
+            .checked_mul(n_actions)
+            .filter(|n| *n > 0)
+            .ok_or(Error::EmptyModel {
+                n_states,
+                n_actions,
+            })?;
+        Ok(Self {
+            n_states,
+            n_actions,
+            outcomes: vec![Vec::new(); n],
+        })
+    }
+
+    /// Sets the outcomes of (state, action): next states in range, probabilities in [0, 1]
+    /// summing to 1 (within 1e-9), finite rewards.
+    pub fn set(&mut self, state: StateId, action: ActionId, outcomes: Vec<Outcome>) -> Result<()> {
+        check_pair(self, state, action)?;
+        let mut sum = 0.0;
+        for o in &outcomes {
+            if o.next.index() >= self.n_states {
+                return Err(Error::StateOutOfRange {
+                    state: o.next.index(),
+                    n_states: self.n_states,
+                });
+            }
+            finite("reward", o.reward)?;
+            if !(0.0..=1.0).contains(&o.probability) {
+                return Err(Error::InvalidParameter {
+                    name: "probability",
+                    value: o.probability,
+                    expected: "a probability in [0, 1]",
+                });
+            }
+            sum += o.probability;
+        }
+        if (sum - 1.0).abs() > 1e-9 {
+            return Err(Error::ProbabilitiesDoNotSumToOne {
+                state: state.index(),
+                action: action.index(),
+                sum,
+            });
+        }
+        self.outcomes[state.index() * self.n_actions + action.index()] = outcomes;
+        Ok(())
+    }
+}
+
+impl TransitionModel for ExplicitModel {
+    fn n_states(&self) -> usize {
+        self.n_states
+    }
+    fn n_actions(&self) -> usize {
+        self.n_actions
+    }
+    fn outcomes(&self, state: StateId, action: ActionId) -> &[Outcome] {
+        &self.outcomes[state.index() * self.n_actions + action.index()]
+    }
+}
+
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ExplicitModelParams {
+    n_states: usize,
+    n_actions: usize,
+    outcomes: Vec<Vec<Outcome>>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<ExplicitModelParams> for ExplicitModel {
+    type Error = Error;
+    fn try_from(p: ExplicitModelParams) -> Result<Self> {
+        let mut m = ExplicitModel::new(p.n_states, p.n_actions)?;
+        if p.outcomes.len() != p.n_states * p.n_actions {
+            return Err(Error::InvalidParameter {
+                name: "outcomes",
+                value: p.outcomes.len() as f64,
+                expected: "one list of outcomes per (state, action)",
+            });
+        }
+        for (i, outs) in p.outcomes.into_iter().enumerate() {
+            if !outs.is_empty() {
+                let (s, a) = (i / p.n_actions, i % p.n_actions);
+                m.set(StateId::new(s), ActionId::new(a), outs)?;
+            }
+        }
+        Ok(m)
+    }
+}

@@ -1,0 +1,111 @@
+//! Offline Q-learning by replaying a model, as the VSAM paper learns on its map.
+
+use crate::error::{Error, Result, discount};
+use crate::model::TransitionModel;
+use crate::{Report, Unvisited};
+use qlearn::{QTable, StepSize};
+use rand::{Rng, RngExt};
+use somrl_traits::{ActionId, Schedule, StateId};
+
+/// Offline Q-learning per the VSAM paper's eq. 6 and its algorithm: repeatedly take a state, select
+/// an action at random (among the actions recorded from it), draw the next state and reward from
+/// the model, and renew Q(s, a) <- Q(s, a) + alpha (r + gamma max_b Q(s', b) - Q(s, a)).
+///
+/// The state of each update is drawn uniformly from the states with a recorded action (the
+/// recorded transitions, replayed in random order; the paper does not say more). Unvisited pairs
+/// are valued as `unvisited` says. Stops after `max_updates` updates, or once the largest change
+/// over a window of 10 x (known pairs) updates is below `tolerance`.
+///
+/// ```
+/// use vsam::{ExplicitModel, Outcome, Unvisited, replay_q_learning};
+/// use qlearn::StepSize;
+/// use somrl_traits::{ActionId, Constant, StateId};
+/// let mut m = ExplicitModel::new(2, 1)?;
+/// let o = |n, r, t| vec![Outcome { next: StateId::new(n), probability: 1.0, reward: r, terminal: t }];
+/// m.set(StateId::new(0), ActionId::new(0), o(1, 0.0, false))?;
+/// m.set(StateId::new(1), ActionId::new(0), o(1, -1.0, true))?;
+/// let mut rng = rand::rngs::StdRng::seed_from_u64(0);
+/// # use rand::SeedableRng;
+/// let (q, _) = replay_q_learning(&m, 0.5, &StepSize::Global(Constant::new(1.0)?), 10_000, 1e-12, Unvisited::Ignore, &mut rng)?;
+/// assert_eq!(q.values(), &[-0.5, -1.0]);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn replay_q_learning<M, S, R>(
+    model: &M,
+    gamma: f64,
+    step_size: &StepSize<S>,
+    max_updates: u64,
+    tolerance: f64,
+    unvisited: Unvisited,
+    rng: &mut R,
+) -> Result<(QTable, Report)>
+where
+    M: TransitionModel + ?Sized,
+    S: Schedule,
+    R: Rng + ?Sized,
+{
+    let gamma = discount(gamma)?;
+    if !(tolerance >= 0.0 && tolerance.is_finite()) {
+        return Err(Error::InvalidParameter {
+            name: "tolerance",
+            value: tolerance,
+            expected: "a finite tolerance >= 0",
+        });
+    }
+    let unvisited = unvisited.check()?;
+    let (ns, na) = (model.n_states(), model.n_actions());
+    let known: Vec<bool> = (0..ns * na)
+        .map(|p| model.is_known(StateId::new(p / na), ActionId::new(p % na)))
+        .collect();
+    let states: Vec<usize> = (0..ns)
+        .filter(|s| known[s * na..(s + 1) * na].contains(&true))
+        .collect();
+    if states.is_empty() {
+        return Err(Error::NothingToLearn(
+            "the model knows no (state, action) pair",
+        ));
+    }
+    let n_known = known.iter().filter(|k| **k).count() as u64;
+    let window = 10 * n_known;
+    let mut q: Vec<f64> = known.iter().map(|k| unvisited.initial(*k)).collect();
+    let mut visits = vec![0u64; ns * na];
+    let mut report = Report {
+        sweeps: 0,
+        updates: 0,
+        last_max_change: f64::INFINITY,
+        converged: false,
+    };
+    let mut window_max: f64 = 0.0;
+    let mut acts = Vec::with_capacity(na);
+    while report.updates < max_updates {
+        let s = states[rng.random_range(0..states.len())];
+        acts.clear();
+        acts.extend((0..na).filter(|a| known[s * na + a]));
+        let a = acts[rng.random_range(0..acts.len())];
+        let Some(o) = model.sample(StateId::new(s), ActionId::new(a), rng) else {
+            continue;
+        };
+        let p = s * na + a;
+        visits[p] += 1;
+        let alpha = step_size.alpha(report.updates, visits[p])?;
+        let n = o.next.index();
+        let future = if o.terminal {
+            0.0
+        } else {
+            unvisited.state_value(&q[n * na..(n + 1) * na], &known[n * na..(n + 1) * na])
+        };
+        let change = alpha * (o.reward + gamma * future - q[p]);
+        q[p] += change;
+        window_max = window_max.max(change.abs());
+        report.updates += 1;
+        if report.updates % window == 0 {
+            report.last_max_change = window_max;
+            if window_max < tolerance {
+                report.converged = true;
+                break;
+            }
+            window_max = 0.0;
+        }
+    }
+    Ok((QTable::from_values(na, 0.0, q)?, report))
+}
