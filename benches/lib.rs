@@ -60,3 +60,38 @@ pub mod grid {
         total
     }
 }
+
+/// A random model of the VSAM experiment's size: `n_states` states, `n_actions` actions, each
+/// pair with `successors` outcomes (random next states, random probabilities and rewards), from a
+/// fixed seed.
+pub fn random_model(
+    n_states: usize,
+    n_actions: usize,
+    successors: usize,
+    seed: u64,
+) -> vsam::ExplicitModel {
+    use somrl_traits::{ActionId, StateId};
+    let mut rng = StdRng::seed_from_u64(seed);
+    let mut m = vsam::ExplicitModel::new(n_states, n_actions).expect("valid size");
+    for s in 0..n_states {
+        for a in 0..n_actions {
+            let w: Vec<f64> = (0..successors).map(|_| rng.random::<f64>() + 0.1).collect();
+            let total: f64 = w.iter().sum();
+            let mut outs: Vec<vsam::Outcome> = w
+                .iter()
+                .map(|p| vsam::Outcome {
+                    next: StateId::new(rng.random_range(0..n_states)),
+                    probability: p / total,
+                    reward: if rng.random::<f64>() < 0.1 { -1.0 } else { 0.0 },
+                    terminal: false,
+                })
+                .collect();
+            // Make the probabilities sum to exactly 1 despite rounding.
+            let rest: f64 = outs[1..].iter().map(|o| o.probability).sum();
+            outs[0].probability = 1.0 - rest;
+            m.set(StateId::new(s), ActionId::new(a), outs)
+                .expect("a valid distribution");
+        }
+    }
+    m
+}

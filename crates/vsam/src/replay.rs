@@ -98,7 +98,7 @@ where
         q[p] += change;
         window_max = window_max.max(change.abs());
         report.updates += 1;
-        if report.updates % window == 0 {
+        if report.updates.is_multiple_of(window) {
             report.last_max_change = window_max;
             if window_max < tolerance {
                 report.converged = true;

@@ -62,11 +62,16 @@ impl Table1 {
     /// As a Markdown table.
     pub fn to_markdown(&self) -> String {
         let line = |cells: &[String]| {
-            let cells: Vec<&str> = cells
-                .iter()
-                .map(|c| if c.is_empty() { " " } else { c.as_str() })
-                .collect();
-            format!("| {} |\n", cells.join(" | ")).replace("|   |", "| |")
+            let mut l = String::from("|");
+            for c in cells {
+                if c.is_empty() {
+                    l.push_str(" |");
+                } else {
+                    l.push_str(&format!(" {c} |"));
+                }
+            }
+            l.push('\n');
+            l
         };
         let mut out = line(&self.header);
         out.push_str(&format!("|{}\n", "---|".repeat(self.header.len())));
