@@ -1,0 +1,115 @@
+//! The error type of this crate.
+
+/// Everything that can go wrong in qlearn-svm. Every variant says what was wrong and what was
+/// expected.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// No training samples.
+    #[error("empty training set: expected at least {needed} samples")]
+    EmptyTrainingSet {
+        /// How many the operation needs.
+        needed: usize,
+    },
+    /// Every label of a binary problem the same.
+    #[error("all {n} training labels are {label}: an SVM needs samples of both classes")]
+    SingleClass {
+        /// The samples.
+        n: usize,
+        /// Their one label.
+        label: bool,
+    },
+    /// Feature vectors of different lengths.
+    #[error("feature vector {index} has length {found}: expected {expected}")]
+    FeatureLength {
+        /// The offending vector.
+        index: usize,
+        /// The expected length.
+        expected: usize,
+        /// Its length.
+        found: usize,
+    },
+    /// A NaN or infinite feature, value or reward.
+    #[error("{what} {index} holds a non-finite value ({value}): expected finite numbers")]
+    NonFinite {
+        /// What it was: "feature vector", "reward", "Q-value".
+        what: &'static str,
+        /// Its index.
+        index: usize,
+        /// The value.
+        value: f64,
+    },
+    /// A parameter out of its range.
+    #[error("invalid parameter `{name}` = {value}: expected {expected}")]
+    InvalidParameter {
+        /// The parameter's name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What it must be.
+        expected: &'static str,
+    },
+    /// Labels or features that do not match in number.
+    #[error("{what}: {found} given for {expected} samples")]
+    CountMismatch {
+        /// What does not match.
+        what: &'static str,
+        /// How many there should be.
+        expected: usize,
+        /// How many there are.
+        found: usize,
+    },
+    /// An action index beyond the generalizer.
+    #[error("action {action} is out of range: there are {n_actions} actions")]
+    ActionOutOfRange {
+        /// The index given.
+        action: usize,
+        /// Actions.
+        n_actions: usize,
+    },
+    /// A state the encoder has never seen.
+    #[error("cell {cell} was never visited: it has no state yet")]
+    UnknownState {
+        /// The cell.
+        cell: usize,
+    },
+    /// The SVM solver failed.
+    #[error("SVM solver: {0}")]
+    Solver(String),
+    /// An error from qlearn.
+    #[error(transparent)]
+    Qlearn(#[from] qlearn::Error),
+    /// An error from robot-model.
+    #[error(transparent)]
+    Robot(#[from] robot_model::Error),
+}
+
+/// `Result` with this crate's [`Error`].
+pub type Result<T> = std::result::Result<T, Error>;
+
+/// Checks a set of feature vectors: at least `needed`, equal lengths (at least 1), finite.
+pub(crate) fn check_features(features: &[Vec<f64>], needed: usize) -> Result<usize> {
+    if features.len() < needed.max(1) {
+        return Err(Error::EmptyTrainingSet {
+            needed: needed.max(1),
+        });
+    }
+    let dim = features[0].len();
+    for (i, f) in features.iter().enumerate() {
+        if f.len() != dim || dim == 0 {
+            return Err(Error::FeatureLength {
+                index: i,
+                expected: dim.max(1),
+                found: f.len(),
+            });
+        }
+        if let Some(v) = f.iter().find(|v| !v.is_finite()) {
+            return Err(Error::NonFinite {
+                what: "feature vector",
+                index: i,
+                value: *v,
+            });
+        }
+    }
+    Ok(dim)
+}

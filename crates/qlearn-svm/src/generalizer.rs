@@ -1,0 +1,199 @@
+//! One SVM per action: a tabular policy made continuous.
+
+use crate::error::{Error, Result, check_features};
+use crate::{BinarySvm, LabelRule, SvmParams};
+use qlearn::QTable;
+use somrl_traits::{ActionId, ActionValues, StateId};
+
+/// What decides an action's preference: an SVM, or, when every training state gave the action
+/// the same label, that label everywhere (an SVM needs both classes).
+#[derive(Debug, Clone)]
+enum ActionModel {
+    Svm(Box<BinarySvm>),
+    Constant(bool),
+}
+
+/// Ko et al.'s generalization: from a Q-table and a feature vector per state (a cell centre, a
+/// pose, sensor readings), one soft-margin kernel SVM per action, trained to tell the states
+/// where the action is good (+1 by a [`LabelRule`]) from the rest. Its decision values are action
+/// preferences at any point of the continuous feature space; the best action is the one of
+/// highest decision value (ties: the lowest index).
+///
+/// An action labelled the same in every training state gets a constant preference (+1 or -1)
+/// instead of an SVM; [`constant_actions`](Generalizer::constant_actions) lists them.
+///
+/// Implements [`ActionValues`] over `[f64]` feature vectors, so policies and evaluations work on it
+/// as on a table.
+///
+/// ```
+/// use qlearn::QTable;
+/// use qlearn_svm::{Generalizer, LabelRule, SvmParams};
+/// use somrl_traits::{ActionId, ActionValues, StateId};
+/// // A line of 6 states: action 1 (right) is best left of the middle, action 0 right of it.
+/// let mut q = QTable::new(6, 2, 0.0)?;
+/// for s in 0..6 {
+///     q.set(StateId::new(s), ActionId::new(if s < 3 { 1 } else { 0 }), 1.0)?;
+/// }
+/// let features: Vec<Vec<f64>> = (0..6).map(|s| vec![s as f64]).collect();
+/// let states: Vec<StateId> = (0..6).map(StateId::new).collect();
+/// let g = Generalizer::fit(&q, &states, &features, LabelRule::Greedy, SvmParams::default())?;
+/// assert_eq!(g.greedy(&[0.7][..])?, ActionId::new(1)); // between states 0 and 1
+/// assert_eq!(g.greedy(&[4.4][..])?, ActionId::new(0));
+/// # Ok::<(), qlearn_svm::Error>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct Generalizer {
+    dim: usize,
+    params: SvmParams,
+    rule: LabelRule,
+    models: Vec<ActionModel>,
+    training: (Vec<Vec<f64>>, Vec<Vec<bool>>),
+}
+
+impl Generalizer {
+    /// Trains on the `states` of `q` (each with its feature vector in `features`).
+    pub fn fit(
+        q: &QTable,
+        states: &[StateId],
+        features: &[Vec<f64>],
+        rule: LabelRule,
+        params: SvmParams,
+    ) -> Result<Self> {
+        if states.len() != features.len() {
+            return Err(Error::CountMismatch {
+                what: "feature vectors",
+                expected: states.len(),
+                found: features.len(),
+            });
+        }
+        check_features(features, 1)?;
+        let labels: Vec<Vec<bool>> = states
+            .iter()
+            .map(|s| rule.labels(q.row(*s)?))
+            .collect::<Result<_>>()?;
+        Self::fit_labels(features.to_vec(), labels, rule, params)
+    }
+
+    /// Trains on features with per-state, per-action labels (as [`LabelRule::labels`] gives).
+    fn fit_labels(
+        features: Vec<Vec<f64>>,
+        labels: Vec<Vec<bool>>,
+        rule: LabelRule,
+        params: SvmParams,
+    ) -> Result<Self> {
+        let dim = check_features(&features, 1)?;
+        let n_actions = labels.first().map_or(0, Vec::len);
+        if n_actions == 0 || labels.iter().any(|l| l.len() != n_actions) {
+            return Err(Error::CountMismatch {
+                what: "labels per state",
+                expected: n_actions.max(1),
+                found: labels
+                    .iter()
+                    .map(Vec::len)
+                    .find(|l| *l != n_actions)
+                    .unwrap_or(0),
+            });
+        }
+        let models = (0..n_actions)
+            .map(|a| {
+                let y: Vec<bool> = labels.iter().map(|l| l[a]).collect();
+                if y.iter().all(|v| *v == y[0]) {
+                    Ok(ActionModel::Constant(y[0]))
+                } else {
+                    BinarySvm::fit(&features, &y, params).map(|m| ActionModel::Svm(Box::new(m)))
+                }
+            })
+            .collect::<Result<_>>()?;
+        Ok(Self {
+            dim,
+            params,
+            rule,
+            models,
+            training: (features, labels),
+        })
+    }
+
+    /// The feature dimension.
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// The label rule it was trained with.
+    pub fn rule(&self) -> LabelRule {
+        self.rule
+    }
+
+    /// The SVM parameters.
+    pub fn params(&self) -> SvmParams {
+        self.params
+    }
+
+    /// The actions with a constant preference (labelled the same everywhere).
+    pub fn constant_actions(&self) -> Vec<ActionId> {
+        self.models
+            .iter()
+            .enumerate()
+            .filter(|(_, m)| matches!(m, ActionModel::Constant(_)))
+            .map(|(a, _)| ActionId::new(a))
+            .collect()
+    }
+
+    /// The decision value of every action at `x` into `out` (one per action).
+    pub fn decisions(&self, x: &[f64]) -> Result<Vec<f64>> {
+        (0..self.models.len())
+            .map(|a| self.value(x, ActionId::new(a)))
+            .collect()
+    }
+
+    /// The fraction of the training states whose best action by the SVMs has the +1 label.
+    pub fn training_agreement(&self) -> Result<f64> {
+        let (features, labels) = &self.training;
+        let mut good = 0;
+        for (f, l) in features.iter().zip(labels) {
+            if l[self.greedy(f.as_slice())?.index()] {
+                good += 1;
+            }
+        }
+        Ok(good as f64 / features.len() as f64)
+    }
+
+    pub(crate) fn training(&self) -> &(Vec<Vec<f64>>, Vec<Vec<bool>>) {
+        &self.training
+    }
+
+    pub(crate) fn from_training(
+        features: Vec<Vec<f64>>,
+        labels: Vec<Vec<bool>>,
+        rule: LabelRule,
+        params: SvmParams,
+    ) -> Result<Self> {
+        Self::fit_labels(features, labels, rule, params)
+    }
+}
+
+impl ActionValues<[f64]> for Generalizer {
+    type Error = Error;
+
+    fn n_actions(&self) -> usize {
+        self.models.len()
+    }
+
+    /// The decision value of `action` at `state` (constant actions: +1 or -1).
+    fn value(&self, state: &[f64], action: ActionId) -> Result<f64> {
+        if state.len() != self.dim {
+            return Err(Error::FeatureLength {
+                index: 0,
+                expected: self.dim,
+                found: state.len(),
+            });
+        }
+        match self.models.get(action.index()) {
+            Some(ActionModel::Svm(m)) => m.decision(state),
+            Some(ActionModel::Constant(l)) => Ok(if *l { 1.0 } else { -1.0 }),
+            None => Err(Error::ActionOutOfRange {
+                action: action.index(),
+                n_actions: self.models.len(),
+            }),
+        }
+    }
+}

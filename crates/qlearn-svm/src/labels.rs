@@ -1,0 +1,66 @@
+//! Labels from a Q-table: which actions are good in which state.
+
+use crate::error::{Error, Result};
+
+/// How a state's Q-values become +1 / -1 labels per action (the paper does not say).
+///
+/// - [`LabelRule::Greedy`]: +1 for the action(s) of highest value, -1 elsewhere.
+/// - [`LabelRule::Margin`]: +1 for every action within `margin` (>= 0) of the best.
+/// - [`LabelRule::RelativeMargin`]: +1 for every action within `fraction` (in [0, 1]) of the
+///   state's range of values below the best.
+///
+/// ```
+/// use qlearn_svm::LabelRule;
+/// let q = [1.0, 0.95, 0.2];
+/// assert_eq!(LabelRule::Greedy.labels(&q)?, vec![true, false, false]);
+/// assert_eq!(LabelRule::Margin(0.1).labels(&q)?, vec![true, true, false]);
+/// assert_eq!(LabelRule::RelativeMargin(0.1).labels(&q)?, vec![true, true, false]);
+/// assert!(LabelRule::Margin(-1.0).labels(&q).is_err());
+/// # Ok::<(), qlearn_svm::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum LabelRule {
+    /// The greedy action(s) only (the default).
+    #[default]
+    Greedy,
+    /// Within an absolute margin of the best.
+    Margin(f64),
+    /// Within a fraction of the state's value range of the best.
+    RelativeMargin(f64),
+}
+
+impl LabelRule {
+    /// The labels of one state's action values (finite).
+    pub fn labels(&self, q: &[f64]) -> Result<Vec<bool>> {
+        if let Some((i, v)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(Error::NonFinite {
+                what: "Q-value",
+                index: i,
+                value: *v,
+            });
+        }
+        let best = q.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let worst = q.iter().copied().fold(f64::INFINITY, f64::min);
+        let margin = match *self {
+            LabelRule::Greedy => 0.0,
+            LabelRule::Margin(m) if m.is_finite() && m >= 0.0 => m,
+            LabelRule::RelativeMargin(f) if (0.0..=1.0).contains(&f) => f * (best - worst),
+            LabelRule::Margin(m) => {
+                return Err(Error::InvalidParameter {
+                    name: "margin",
+                    value: m,
+                    expected: "a finite margin >= 0",
+                });
+            }
+            LabelRule::RelativeMargin(f) => {
+                return Err(Error::InvalidParameter {
+                    name: "fraction",
+                    value: f,
+                    expected: "a fraction in [0, 1]",
+                });
+            }
+        };
+        Ok(q.iter().map(|v| *v >= best - margin).collect())
+    }
+}

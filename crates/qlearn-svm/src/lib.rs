@@ -1,0 +1,23 @@
+#![doc = include_str!("../README.md")]
+#![cfg_attr(docsrs, feature(doc_cfg))]
+
+mod classifier;
+mod cv;
+mod error;
+mod generalizer;
+pub mod ko;
+mod labels;
+mod params;
+mod scaling;
+#[cfg(feature = "serde")]
+mod serde_impl;
+mod svm;
+
+pub use classifier::SensorClassifier;
+pub use cv::{CvChoice, choose_params, cross_validate};
+pub use error::{Error, Result};
+pub use generalizer::Generalizer;
+pub use ko::{KoExperiment, KoResult, run_ko};
+pub use labels::LabelRule;
+pub use params::{Kernel, SvmParams};
+pub use svm::BinarySvm;

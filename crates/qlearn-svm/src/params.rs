@@ -1,0 +1,94 @@
+//! The SVM's parameters: the soft-margin constant C and the kernel.
+
+use crate::error::{Error, Result};
+
+/// The kernel k(x, x') of the dual problem (Ko et al.'s eq. 7).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Kernel {
+    /// k(x, x') = exp(-gamma ||x - x'||^2), gamma > 0 (the width: sigma = 1 / sqrt(2 gamma)).
+    Rbf {
+        /// The inverse width.
+        gamma: f64,
+    },
+    /// k(x, x') = x . x'.
+    Linear,
+}
+
+/// Soft-margin SVM parameters: C > 0 trades the margin against violations (eq. 6), and the
+/// kernel. Features are standardized (zero mean, unit variance per component, from the training
+/// set) before the kernel sees them, so one gamma suits features of any scale.
+///
+/// ```
+/// use qlearn_svm::{Kernel, SvmParams};
+/// let p = SvmParams::new(10.0, Kernel::Rbf { gamma: 0.5 })?;
+/// assert!(SvmParams::new(0.0, Kernel::Linear).is_err());
+/// assert!(SvmParams::new(1.0, Kernel::Rbf { gamma: f64::NAN }).is_err());
+/// # Ok::<(), qlearn_svm::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "SvmParamsRaw"))]
+pub struct SvmParams {
+    c: f64,
+    kernel: Kernel,
+}
+
+impl SvmParams {
+    /// C (finite, > 0) and a kernel (RBF gamma finite, > 0).
+    pub fn new(c: f64, kernel: Kernel) -> Result<Self> {
+        if !(c.is_finite() && c > 0.0) {
+            return Err(Error::InvalidParameter {
+                name: "c",
+                value: c,
+                expected: "a finite soft-margin constant > 0",
+            });
+        }
+        if let Kernel::Rbf { gamma } = kernel
+            && !(gamma.is_finite() && gamma > 0.0)
+        {
+            return Err(Error::InvalidParameter {
+                name: "gamma",
+                value: gamma,
+                expected: "a finite RBF gamma > 0",
+            });
+        }
+        Ok(Self { c, kernel })
+    }
+
+    /// C.
+    pub fn c(&self) -> f64 {
+        self.c
+    }
+
+    /// The kernel.
+    pub fn kernel(&self) -> Kernel {
+        self.kernel
+    }
+}
+
+impl Default for SvmParams {
+    /// C = 10, RBF with gamma = 1 (on standardized features).
+    fn default() -> Self {
+        Self {
+            c: 10.0,
+            kernel: Kernel::Rbf { gamma: 1.0 },
+        }
+    }
+}
+
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SvmParamsRaw {
+    c: f64,
+    kernel: Kernel,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<SvmParamsRaw> for SvmParams {
+    type Error = Error;
+    fn try_from(r: SvmParamsRaw) -> Result<Self> {
+        SvmParams::new(r.c, r.kernel)
+    }
+}

@@ -1,0 +1,115 @@
+//! One binary soft-margin SVM, over linfa-svm.
+
+use crate::error::{Error, Result, check_features};
+use crate::params::{Kernel, SvmParams};
+use crate::scaling::Standardizer;
+use linfa::prelude::*;
+
+/// A trained binary classifier: the soft-margin kernel SVM of Ko et al.'s eq. 6-7, solved by
+/// linfa-svm's SMO, on standardized features.
+///
+/// The decision value f(x) = sum_i alpha_i d_i k(x_i, x) - rho is positive on the +1 side.
+///
+/// ```
+/// use qlearn_svm::{BinarySvm, Kernel, SvmParams};
+/// let x = vec![vec![0.0, 0.0], vec![0.0, 1.0], vec![3.0, 3.0], vec![3.0, 4.0]];
+/// let y = vec![false, false, true, true];
+/// let svm = BinarySvm::fit(&x, &y, SvmParams::new(10.0, Kernel::Linear)?)?;
+/// assert!(svm.predict(&[3.5, 3.5])?);
+/// assert!(!svm.predict(&[-1.0, 0.0])?);
+/// assert!(svm.decision(&[10.0, 10.0])? > 0.0);
+/// assert!(svm.predict(&[1.0]).is_err()); // wrong length
+/// # Ok::<(), qlearn_svm::Error>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct BinarySvm {
+    dim: usize,
+    params: SvmParams,
+    scaler: Standardizer,
+    model: linfa_svm::Svm<f64, bool>,
+}
+
+impl BinarySvm {
+    /// Trains on `features` (equal lengths, finite) with `labels` (both classes present).
+    pub fn fit(features: &[Vec<f64>], labels: &[bool], params: SvmParams) -> Result<Self> {
+        let dim = check_features(features, 2)?;
+        if labels.len() != features.len() {
+            return Err(Error::CountMismatch {
+                what: "labels",
+                expected: features.len(),
+                found: labels.len(),
+            });
+        }
+        if labels.iter().all(|l| *l == labels[0]) {
+            return Err(Error::SingleClass {
+                n: labels.len(),
+                label: labels[0],
+            });
+        }
+        let scaler = Standardizer::fit(features);
+        let flat: Vec<f64> = features.iter().flat_map(|f| scaler.apply(f)).collect();
+        let records = ndarray::Array2::from_shape_vec((features.len(), dim), flat)
+            .map_err(|e| Error::Solver(e.to_string()))?;
+        let targets = ndarray::Array1::from_vec(labels.to_vec());
+        let data = linfa::Dataset::new(records, targets);
+        let base = linfa_svm::Svm::<f64, bool>::params().pos_neg_weights(params.c(), params.c());
+        let configured = match params.kernel() {
+            Kernel::Rbf { gamma } => base.gaussian_kernel(1.0 / gamma),
+            Kernel::Linear => base.linear_kernel(),
+        };
+        let model = configured
+            .fit(&data)
+            .map_err(|e| Error::Solver(e.to_string()))?;
+        Ok(Self {
+            dim,
+            params,
+            scaler,
+            model,
+        })
+    }
+
+    /// The feature dimension.
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// The parameters it was trained with.
+    pub fn params(&self) -> SvmParams {
+        self.params
+    }
+
+    /// The number of support vectors.
+    pub fn n_support(&self) -> usize {
+        self.model.nsupport()
+    }
+
+    fn check(&self, x: &[f64]) -> Result<()> {
+        if x.len() != self.dim {
+            return Err(Error::FeatureLength {
+                index: 0,
+                expected: self.dim,
+                found: x.len(),
+            });
+        }
+        if let Some(v) = x.iter().find(|v| !v.is_finite()) {
+            return Err(Error::NonFinite {
+                what: "feature vector",
+                index: 0,
+                value: *v,
+            });
+        }
+        Ok(())
+    }
+
+    /// The decision value f(x): positive for the +1 class, its size the confidence.
+    pub fn decision(&self, x: &[f64]) -> Result<f64> {
+        self.check(x)?;
+        let z = ndarray::Array1::from_vec(self.scaler.apply(x));
+        Ok(self.model.weighted_sum(&z) - self.model.rho)
+    }
+
+    /// Whether x falls on the +1 side (f(x) >= 0).
+    pub fn predict(&self, x: &[f64]) -> Result<bool> {
+        Ok(self.decision(x)? >= 0.0)
+    }
+}
