@@ -157,6 +157,7 @@ impl Generalizer {
         Ok(good as f64 / features.len() as f64)
     }
 
+    #[cfg(feature = "serde")]
     pub(crate) fn training(&self) -> &(Vec<Vec<f64>>, Vec<Vec<bool>>) {
         &self.training
     }

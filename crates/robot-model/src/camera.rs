@@ -52,10 +52,11 @@ impl Scene {
 /// floor, band (wall height below `band_height`), wall, or above the wall. With no tilt this is
 /// the exact pinhole image of a scene of vertical walls; with a tilt it is exact on the centre
 /// column and on every row's horizon, and off-centre columns take the azimuth of their centre row
-/// (an error below 1 degree for the default camera).
+/// (an error of about 2 degrees at the corners of the default camera's image).
 ///
 /// The default ([`Camera::vsam`]): 160 x 120 pixels, 60 degrees horizontal field of view, 20 cm
-/// high, 10 degrees down, 5 cm ahead of the centre. (The paper gives only the image size.)
+/// high, 20 degrees down, 5 cm ahead of the centre, so that the bottom row sees the floor 21 cm
+/// ahead of the camera. (The paper gives only the image size.)
 ///
 /// ```
 /// use robot_model::{Arena, Camera, Pose, Scene};
@@ -156,7 +157,7 @@ impl Camera {
 
     /// The default camera (see the type's docs).
     pub fn vsam() -> Result<Self> {
-        Self::new(160, 120, 60f64.to_radians(), 20.0, 5.0, 10f64.to_radians())
+        Self::new(160, 120, 60f64.to_radians(), 20.0, 5.0, 20f64.to_radians())
     }
 
     /// Width, pixels.

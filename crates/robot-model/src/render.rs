@@ -14,6 +14,26 @@ pub struct RgbImage {
 }
 
 impl RgbImage {
+    /// An image from its pixels: row by row, R, G, B, exactly `3 x width x height` bytes.
+    pub fn from_pixels(width: usize, height: usize, pixels: Vec<u8>) -> crate::Result<Self> {
+        if width == 0
+            || height == 0
+            || Some(pixels.len()) != width.checked_mul(height).and_then(|n| n.checked_mul(3))
+        {
+            return Err(crate::Error::ImageSize {
+                width,
+                height,
+                found_width: pixels.len(),
+                found_height: 3,
+            });
+        }
+        Ok(Self {
+            width,
+            height,
+            pixels,
+        })
+    }
+
     /// Width, pixels.
     pub fn width(&self) -> usize {
         self.width

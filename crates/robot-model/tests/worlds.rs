@@ -152,17 +152,18 @@ fn tactile_ir_and_fields() {
 fn the_vsam_world_punishes_touching_the_wall() {
     let mut world = VsamWorld::new(VsamConfig::paper().unwrap()).unwrap();
     let mut rng = StdRng::seed_from_u64(2);
-    // 20 cm from the far wall, facing it: a1 twice reaches it.
+    // The body's rim 40 cm from the far wall, facing it; the hand's sensors reach 15 cm further:
+    // a1 (10 cm a step) touches on the third step.
     world
-        .reset_at(Pose::new(45.0, 150.0, std::f64::consts::FRAC_PI_2).unwrap())
+        .reset_at(Pose::new(45.0, 130.0, std::f64::consts::FRAC_PI_2).unwrap())
         .unwrap();
     let mut rewards = Vec::new();
     for _ in 0..4 {
         rewards.push(world.step(ActionId::new(0), &mut rng).unwrap().reward);
     }
-    assert_eq!(rewards[0], 0.0);
-    assert_eq!(*rewards.last().unwrap(), -1.0);
-    // Backing off (a4) ends the contact.
+    assert_eq!(rewards, vec![0.0, 0.0, -1.0, -1.0]);
+    // Backing off (a4) twice ends the contact.
+    world.step(ActionId::new(3), &mut rng).unwrap();
     let s = world.step(ActionId::new(3), &mut rng).unwrap();
     assert_eq!(s.reward, 0.0);
     assert!(world.step(ActionId::new(6), &mut rng).is_err());

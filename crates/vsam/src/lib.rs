@@ -19,7 +19,7 @@ pub use error::{Error, Result};
 pub use map::{StateActionMap, Successor};
 pub use model::{ExplicitModel, Outcome, TransitionModel};
 pub use prioritized::prioritized_sweeping;
-pub use record::record_random;
+pub use record::{record_random, record_random_observed};
 pub use replay::replay_q_learning;
 pub use report::Report;
 pub use table1::Table1;

@@ -41,6 +41,30 @@ where
     Q::Error: Send + Sync + 'static,
     R: Rng + ?Sized,
 {
+    let mut curve: Vec<usize> = Vec::with_capacity(steps as usize);
+    record_random_observed(env, quantizer, map, steps, rng, |m: &StateActionMap| {
+        curve.push(m.pairs_seen())
+    })?;
+    Ok(curve)
+}
+
+/// [`record_random`], calling `after_step` with the map after each step instead of returning
+/// a curve (to measure coverage your own way, say over a chosen set of states).
+pub fn record_random_observed<E, Q, R>(
+    env: &mut E,
+    quantizer: &Q,
+    map: &mut StateActionMap,
+    steps: u64,
+    rng: &mut R,
+    mut after_step: impl FnMut(&StateActionMap),
+) -> Result<()>
+where
+    E: Environment,
+    E::Error: Send + Sync + 'static,
+    Q: Quantizer<E::Observation> + ?Sized,
+    Q::Error: Send + Sync + 'static,
+    R: Rng + ?Sized,
+{
     use crate::TransitionModel;
     if env.n_actions() != map.n_actions() {
         return Err(Error::InvalidParameter {
@@ -54,7 +78,6 @@ where
     let mut state = quantizer
         .quantize(&env.reset(rng).map_err(env_err)?)
         .map_err(enc_err)?;
-    let mut curve = Vec::with_capacity(steps as usize);
     for _ in 0..steps {
         let action = ActionId::new(rng.random_range(0..map.n_actions()));
         let step = env.step(action, rng).map_err(env_err)?;
@@ -66,7 +89,7 @@ where
             next,
             step.terminated,
         ))?;
-        curve.push(map.pairs_seen());
+        after_step(map);
         state = if step.done() {
             quantizer
                 .quantize(&env.reset(rng).map_err(env_err)?)
@@ -75,5 +98,5 @@ where
             next
         };
     }
-    Ok(curve)
+    Ok(())
 }

@@ -11,8 +11,10 @@ use crate::pose::Pose;
 /// [`Body::move_by`]: crate::Body::move_by
 ///
 /// [`Tactile::front_left`] and [`Tactile::front_right`] are the NXT bumpers (+-30 degrees, 1 cm
-/// reach, +-45 degrees of coverage); [`Tactile::vsam_pair`] the VSAM robot's two front tactile
-/// sensors (+-20 degrees, 1 cm, +-30 degrees).
+/// reach, +-45 degrees of coverage); [`Tactile::vsam_pair`] the VSAM robot's two tactile
+/// sensors "in front of the hand": the R3's gripper reaches ahead of the body, so the pair sits
+/// 15 cm beyond the rim (+-10 degrees, 15 cm reach, +-10 degrees of coverage), and the robot
+/// touches the wall while its camera still sees the black line.
 ///
 /// ```
 /// use robot_model::{Arena, Pose, Tactile};
@@ -61,9 +63,9 @@ impl Tactile {
     /// The VSAM robot's two tactile sensors in front of the hand (left, right).
     pub fn vsam_pair() -> [Self; 2] {
         let s = Self {
-            angle: 20f64.to_radians(),
-            reach: 1.0,
-            half_width: 30f64.to_radians(),
+            angle: 10f64.to_radians(),
+            reach: 15.0,
+            half_width: 10f64.to_radians(),
         };
         [
             s,

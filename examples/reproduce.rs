@@ -1,0 +1,112 @@
+//! All three papers at their default settings, one side-by-side summary: the README's main job.
+//!
+//! `cargo run --release --example reproduce -- --json r.json`
+
+use clap::Parser;
+use somrl_examples::nxt_exp::{self, Controller, NxtRow};
+use somrl_examples::{cli, figures, ko_exp, vsam_exp};
+use std::process::ExitCode;
+
+/// Reproduces the VSAM paper, the NXT study and Ko et al. in simulation.
+#[derive(Debug, Parser)]
+#[command(version, about)]
+struct Args {
+    #[command(flatten)]
+    common: cli::Common,
+}
+
+fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
+    let c = &args.common;
+    let start = std::time::Instant::now();
+    let runs = if c.quick { 5 } else { 30 };
+    let bar = c.progress((5 + runs * 6 + 1) as u64, "reproducing");
+    let settings = if c.quick {
+        vsam_exp::VsamSettings::quick()
+    } else {
+        vsam_exp::VsamSettings::paper()
+    };
+    let vsam = vsam_exp::run_vsam(&settings, c.seed, |stage| {
+        bar.set_message(format!("VSAM: {stage}"));
+        bar.inc(1);
+    })?;
+    bar.set_message("NXT controllers");
+    let nxt = nxt_exp::run_all(runs, 800, c.seed, || bar.inc(1))?;
+    bar.set_message("Ko et al.");
+    let ko = ko_exp::run(&ko_exp::settings(c.quick)?, c.seed)?;
+    bar.inc(1);
+    bar.finish_and_clear();
+    let root = c.out_dir("reproduce")?;
+    let mut files = figures::vsam(&vsam, &root.join("vsam").tap_create()?)?;
+    files.extend(figures::nxt(&nxt, &root.join("nxt").tap_create()?)?);
+    files.extend(figures::ko(&ko, &root.join("ko").tap_create()?)?);
+    let rows: Vec<(Controller, NxtRow)> = nxt
+        .iter()
+        .map(|(k, rs)| (*k, NxtRow::of(rs, 800)))
+        .collect();
+    println!(
+        "somrl: the three papers in simulation (seed {}, {:.1} s)\n",
+        c.seed,
+        start.elapsed().as_secs_f64()
+    );
+    println!("VSAM paper\n\n{}", vsam_exp::table(&vsam.numbers));
+    println!(
+        "NXT study ({runs} runs per controller, 800 iterations)\n\n{}",
+        nxt_exp::table(&rows)
+    );
+    println!("Ko et al.\n\n{}", ko_exp::table(&ko.numbers()));
+    println!("figures under {}", root.display());
+    if let Some(path) = &c.json {
+        let nxt_json: serde_json::Map<String, serde_json::Value> = rows
+            .iter()
+            .map(|(k, r)| {
+                (
+                    k.name().to_string(),
+                    serde_json::json!({
+                        "n": r.n, "mean": r.mean, "sd": r.sd, "median": r.median,
+                        "min": r.min, "max": r.max, "mean_per_iter": r.mean_per_iter,
+                    }),
+                )
+            })
+            .collect();
+        let k = ko.numbers();
+        cli::write_json(
+            path,
+            &serde_json::json!({
+                "vsam": vsam.numbers,
+                "nxt": nxt_json,
+                "ko": {
+                    "visited_agreement": k.visited_agreement,
+                    "heldout_agreement": k.heldout_agreement,
+                    "svm_success_rate": k.svm_success_rate,
+                    "tabular_success_rate": k.tabular_success_rate,
+                    "svm_mean_path": k.svm_mean_path,
+                    "shortest_mean_path": k.shortest_mean_path,
+                },
+                "figures": files,
+            }),
+        )?;
+    }
+    Ok(())
+}
+
+/// Creates a directory and hands it back.
+trait TapCreate: Sized {
+    fn tap_create(self) -> std::io::Result<Self>;
+}
+
+impl TapCreate for std::path::PathBuf {
+    fn tap_create(self) -> std::io::Result<Self> {
+        std::fs::create_dir_all(&self)?;
+        Ok(self)
+    }
+}
+
+fn main() -> ExitCode {
+    match run(&Args::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("reproduce: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

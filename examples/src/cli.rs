@@ -1,0 +1,69 @@
+//! The options every example binary takes, and progress bars.
+
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::PathBuf;
+
+/// `--seed`, `--out`, `--quick`, `--json`.
+#[derive(Debug, Clone, Args)]
+pub struct Common {
+    /// Seed of every random draw: the same seed gives the same numbers and figures.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Directory for the figures and data (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// A smaller run that finishes in seconds, for CI and a first look.
+    #[arg(long)]
+    pub quick: bool,
+    /// Also write the numbers as JSON to this file.
+    #[arg(long, value_name = "PATH")]
+    pub json: Option<PathBuf>,
+    /// No progress bars (they also hide themselves when the output is not a terminal).
+    #[arg(long)]
+    pub no_progress: bool,
+}
+
+impl Common {
+    /// The output directory: `--out`, else `target/somrl-out/<name>`; created.
+    pub fn out_dir(&self, name: &str) -> std::io::Result<PathBuf> {
+        let dir = self
+            .out
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("target").join("somrl-out").join(name));
+        std::fs::create_dir_all(&dir)?;
+        Ok(dir)
+    }
+
+    /// A progress bar of `len` steps with a message, hidden with `--no-progress`.
+    pub fn progress(&self, len: u64, message: &str) -> ProgressBar {
+        if self.no_progress {
+            return ProgressBar::hidden();
+        }
+        let bar = ProgressBar::new(len);
+        bar.set_style(
+            ProgressStyle::with_template("{msg:>24} [{bar:40}] {pos}/{len} {elapsed}")
+                .expect("a valid template")
+                .progress_chars("=> "),
+        );
+        bar.set_message(message.to_string());
+        bar
+    }
+}
+
+/// Writes `value` as pretty JSON to `path`, through a temporary file and a rename, so that a
+/// reader never sees half a file.
+pub fn write_json<T: serde::Serialize>(path: &std::path::Path, value: &T) -> std::io::Result<()> {
+    let text = serde_json::to_string_pretty(value).map_err(std::io::Error::other)?;
+    write_atomic(path, text.as_bytes())
+}
+
+/// Writes `bytes` to `path` through a temporary file beside it and a rename.
+pub fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)?;
+    }
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, bytes)?;
+    std::fs::rename(&tmp, path)
+}

@@ -1,0 +1,285 @@
+//! The papers' figures, drawn from the experiments' outcomes.
+
+use crate::ko_exp::KoOutcome;
+use crate::nxt_exp::{Controller, ControllerRuns};
+use crate::plot::{self, Series};
+use crate::vsam_exp::VsamOutcome;
+use robot_model::{KoConfig, TopDown, VsamConfig};
+use somrl_traits::{ActionId, ActionValues, StateId};
+use std::path::{Path, PathBuf};
+use vsam::TransitionModel;
+
+/// Directions (radians, counter-clockwise from "ahead" drawn up) in which each of VSAM's six
+/// actions moves the robot's centre: a1 ahead, a2 ahead-right, a3 back-right, a4 back, a5
+/// back-left, a6 ahead-left.
+const VSAM_DIRECTIONS: [f64; 6] = [90.0, 60.0, -60.0, -90.0, -120.0, 120.0];
+
+/// Writes the VSAM figures into `dir`: the codebook (Fig. 5), the Q-values (Fig. 6), the greedy
+/// path (Fig. 8), the coverage curve, and Table 1 (Markdown and CSV). Returns the PNG paths.
+pub fn vsam(out: &VsamOutcome, dir: &Path) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
+    let (rows, cols) = (out.som.lattice().rows(), out.som.lattice().cols());
+    let mut files = Vec::new();
+    let codebook: Vec<Vec<f32>> = (0..out.som.n_units())
+        .map(|u| out.som.unit_weights(u).map(<[f32]>::to_vec))
+        .collect::<Result<_, _>>()?;
+    let p = dir.join("vsam_codebook.png");
+    plot::image_grid(
+        &p,
+        "SOM codebook: each unit's 12 x 9 weights (Fig. 5)",
+        &codebook,
+        (rows, cols),
+        (12, 9),
+    )?;
+    files.push(p);
+    let arrows: Vec<Vec<(f64, f64)>> = (0..out.som.n_units())
+        .map(|u| {
+            let s = StateId::new(u);
+            (0..6)
+                .filter(|a| out.map.is_known(s, ActionId::new(*a)))
+                .map(|a| {
+                    (
+                        VSAM_DIRECTIONS[a].to_radians(),
+                        out.table.get(s, ActionId::new(a)).unwrap_or(0.0),
+                    )
+                })
+                .collect()
+        })
+        .collect();
+    let p = dir.join("vsam_q_values.png");
+    plot::arrow_grid(
+        &p,
+        "Learned Q-values per unit (black high, white low; Fig. 6)",
+        rows,
+        cols,
+        &arrows,
+        |u| format!("{},{}", u / cols, u % cols),
+    )?;
+    files.push(p);
+    let arena = VsamConfig::paper()?.arena;
+    let img = TopDown::new(&arena, 3.0)?
+        .trajectory(&out.random_path, [200, 120, 120])
+        .trajectory(&out.greedy_path, [0, 90, 200])
+        .robot(
+            out.greedy_path
+                .first()
+                .unwrap_or(&robot_model::Pose::new(45.0, 90.0, 0.0)?),
+            10.0,
+            [0, 90, 200],
+        )
+        .finish();
+    let p = dir.join("vsam_path.png");
+    plot::save_rgb(&img, &p)?;
+    files.push(p);
+    let possible = out.numbers.pairs_possible.max(1) as f64;
+    let p = dir.join("vsam_coverage.png");
+    plot::line_chart(
+        &p,
+        "Pairs seen of possible during the random exploration",
+        "exploration step",
+        "pairs seen / pairs possible",
+        &[Series {
+            name: "coverage",
+            points: out
+                .coverage
+                .iter()
+                .enumerate()
+                .map(|(i, c)| ((i + 1) as f64, *c as f64 / possible))
+                .collect(),
+            band: None,
+        }],
+    )?;
+    files.push(p);
+    crate::cli::write_atomic(
+        &dir.join("vsam_table1.md"),
+        out.table1.to_markdown().as_bytes(),
+    )?;
+    crate::cli::write_atomic(&dir.join("vsam_table1.csv"), out.table1.to_csv().as_bytes())?;
+    Ok(files)
+}
+
+/// Writes the NXT figures: learning curves (mean and a band of one standard deviation over the
+/// runs, in a moving window of 25 iterations) and the codebooks of a QSOMa and a QSOMb run.
+pub fn nxt(
+    runs: &[ControllerRuns],
+    dir: &Path,
+) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
+    let mut files = Vec::new();
+    let window = 25usize;
+    let series: Vec<Series<'_>> = runs
+        .iter()
+        .map(|(c, rs)| {
+            let iters = rs[0].rewards.len();
+            let mut points = Vec::new();
+            let mut band = Vec::new();
+            for t in (window..=iters).step_by(5) {
+                let per_run: Vec<f64> = rs
+                    .iter()
+                    .map(|r| r.rewards[t - window..t].iter().sum::<f64>() / window as f64)
+                    .collect();
+                let s = crate::stats::Summary::of(&per_run);
+                points.push((t as f64, s.mean));
+                band.push((t as f64, s.mean - s.sd, s.mean + s.sd));
+            }
+            Series {
+                name: c.name(),
+                points,
+                band: Some(band),
+            }
+        })
+        .collect();
+    for (pair, name) in [
+        ([0usize, 1], "nxt_curves_q.png"),
+        ([2, 3], "nxt_curves_qsom.png"),
+        ([4, 5], "nxt_curves_qt.png"),
+    ] {
+        let chosen: Vec<Series<'_>> = pair
+            .iter()
+            .filter_map(|i| series.get(*i))
+            .map(|s| Series {
+                name: s.name,
+                points: s.points.clone(),
+                band: s.band.clone(),
+            })
+            .collect();
+        let p = dir.join(name);
+        plot::line_chart(
+            &p,
+            "Reward per iteration (mean and one s.d. over runs, 25-iteration window)",
+            "iteration",
+            "reward per iteration",
+            &chosen,
+        )?;
+        files.push(p);
+    }
+    for (c, name, labels) in [
+        (
+            Controller::QSomA,
+            "nxt_codebook_qsoma.png",
+            vec!["sonar", "bump L", "bump R", "motor L", "motor R"],
+        ),
+        (
+            Controller::QSomB,
+            "nxt_codebook_qsomb.png",
+            vec!["sonar", "bump L", "bump R"],
+        ),
+    ] {
+        if let Some((_, rs)) = runs.iter().find(|(k, _)| *k == c)
+            && let Some(cb) = &rs[0].codebook
+        {
+            let p = dir.join(name);
+            plot::heatmap(
+                &p,
+                &format!("{} codebook after 800 iterations (scaled inputs)", c.name()),
+                cb,
+                "unit",
+                &labels,
+            )?;
+            files.push(p);
+        }
+    }
+    Ok(files)
+}
+
+/// Writes the Ko figures: the Q map (Fig. 4), the greedy paths (Fig. 5), the SVM's action
+/// preference over the whole arena (Fig. 6), the good/bad sensor classification (Fig. 7).
+pub fn ko(out: &KoOutcome, dir: &Path) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
+    let cfg = KoConfig::paper()?;
+    let r = &out.result;
+    let mut files = Vec::new();
+    let (cols, rows) = (10usize, 10usize);
+    // Rows drawn from the top: grid row 9 (north) first.
+    let mut arrows = vec![Vec::new(); rows * cols];
+    for (s, cell) in r.cells.iter().enumerate() {
+        let (c, gr) = (cell.index() % cols, cell.index() / cols);
+        let drawn = (rows - 1 - gr) * cols + c;
+        let row = r.table.row(StateId::new(s))?;
+        arrows[drawn] = [90.0f64, 0.0, -90.0, 180.0]
+            .iter()
+            .zip(row)
+            .map(|(d, q)| (d.to_radians(), *q))
+            .collect();
+    }
+    let p = dir.join("ko_q_map.png");
+    plot::arrow_grid(
+        &p,
+        "Learned Q-values per cell (black high; Fig. 4)",
+        rows,
+        cols,
+        &arrows,
+        |i| {
+            let (rr, c) = (rows - 1 - i / cols, i % cols);
+            format!("{c},{rr}")
+        },
+    )?;
+    files.push(p);
+    let base = |scale: f64| -> Result<TopDown, Box<dyn std::error::Error>> {
+        Ok(TopDown::new(&cfg.arena, scale)?
+            .region(&cfg.light, [255, 230, 120])
+            .region(&cfg.goal, [150, 220, 150]))
+    };
+    let img = base(3.0)?
+        .trajectory(&out.tabular_path, [200, 120, 120])
+        .trajectory(&out.svm_path, [0, 90, 200])
+        .robot(&cfg.start, cfg.radius, [0, 0, 0])
+        .finish();
+    let p = dir.join("ko_paths.png");
+    plot::save_rgb(&img, &p)?;
+    files.push(p);
+    // The preference map: each point coloured by the SVMs' best action.
+    let colours = [
+        [0u8, 114, 178],
+        [213, 94, 0],
+        [0, 158, 115],
+        [204, 121, 167],
+    ];
+    let scale = 2.0;
+    let mut pic = base(scale)?.finish();
+    let (w, h) = (pic.width(), pic.height());
+    let mut pixels = pic.pixels().to_vec();
+    for y in 0..h {
+        for x in 0..w {
+            let (px, py) = (x as f64 / scale, cfg.arena.height() - y as f64 / scale);
+            let p = robot_model::Point::new(px, py);
+            if !cfg.arena.is_free(&p) {
+                continue;
+            }
+            let f = qlearn_svm::ko::features(&cfg, px, py);
+            let a = r.generalizer.greedy(f.as_slice())?.index();
+            let i = 3 * (y * w + x);
+            let light = cfg.light.contains(&p) || cfg.goal.contains(&p);
+            for k in 0..3 {
+                let c = colours[a][k] as f64;
+                pixels[i + k] = if light {
+                    (0.6 * c + 0.4 * pixels[i + k] as f64) as u8
+                } else {
+                    c as u8
+                };
+            }
+        }
+    }
+    pic = robot_model::RgbImage::from_pixels(w, h, pixels)?;
+    let p = dir.join("ko_preference.png");
+    plot::save_rgb(&pic, &p)?;
+    files.push(p);
+    let good: Vec<(f64, f64)> = out
+        .readings
+        .iter()
+        .filter(|(_, g)| *g)
+        .map(|(r, _)| (r[1], r[3]))
+        .collect();
+    let bad: Vec<(f64, f64)> = out
+        .readings
+        .iter()
+        .filter(|(_, g)| !*g)
+        .map(|(r, _)| (r[1], r[3]))
+        .collect();
+    let p = dir.join("ko_sensors.png");
+    plot::scatter2(
+        &p,
+        "Sensor readings classified good / bad (Fig. 7)",
+        ("front IR reading", "temperature"),
+        [("good", &good), ("bad", &bad)],
+    )?;
+    files.push(p);
+    Ok(files)
+}

@@ -1,0 +1,11 @@
+//! The experiment library of the somrl example binaries: the three papers' experiments as
+//! functions (shared by the binaries and the tests), their figures, statistics, and the
+//! options every binary takes.
+
+pub mod cli;
+pub mod figures;
+pub mod ko_exp;
+pub mod nxt_exp;
+pub mod plot;
+pub mod stats;
+pub mod vsam_exp;
