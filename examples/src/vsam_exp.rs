@@ -92,6 +92,11 @@ pub struct VsamNumbers {
     pub greedy_touches_per_1000: f64,
     /// Wall touches per 1,000 steps of the random policy, same starts and steps.
     pub random_touches_per_1000: f64,
+    /// Distance the greedy robot's centre travels per 1,000 steps, cm (a policy that avoids the
+    /// wall by standing still scores low here).
+    pub greedy_distance_per_1000: f64,
+    /// The same for the random robot, cm.
+    pub random_distance_per_1000: f64,
 }
 
 /// Everything the experiment produced.
@@ -202,6 +207,7 @@ pub fn run_vsam(
     // 5. The greedy policy against a random one, from the same starts.
     tick("evaluation");
     let (mut greedy_touches, mut random_touches) = (0u64, 0u64);
+    let (mut greedy_distance, mut random_distance) = (0.0f64, 0.0f64);
     let (mut greedy_path, mut random_path) = (Vec::new(), Vec::new());
     let mut eval_rng = rand::rngs::StdRng::seed_from_u64(seed.wrapping_add(1));
     for start in 0..settings.eval_starts {
@@ -221,7 +227,14 @@ pub fn run_vsam(
                 } else {
                     ActionId::new(eval_rng.random_range(0..6))
                 };
+                let before = world.pose().expect("reset").position();
                 let step = world.step(a, &mut eval_rng)?;
+                let moved = (world.pose().expect("reset").position() - before).norm();
+                if greedy {
+                    greedy_distance += moved;
+                } else {
+                    random_distance += moved;
+                }
                 if step.reward < 0.0 {
                     if greedy {
                         greedy_touches += 1;
@@ -244,6 +257,8 @@ pub fn run_vsam(
         mean_neighbor_distance: som.mean_neighbor_distance(),
         greedy_touches_per_1000: 1000.0 * greedy_touches as f64 / total,
         random_touches_per_1000: 1000.0 * random_touches as f64 / total,
+        greedy_distance_per_1000: 1000.0 * greedy_distance / total,
+        random_distance_per_1000: 1000.0 * random_distance / total,
     };
     let table1 = Table1::from_map(&map, &mapped_ids, unit_label(cols));
     Ok(VsamOutcome {
@@ -267,12 +282,15 @@ pub fn table(n: &VsamNumbers) -> String {
          | (state, action) pairs seen of possible after the exploration | 317 of 420 | {} of {} |\n\
          | mean distance between neighbouring units | 1.4 | {:.2} |\n\
          | wall touches per 1,000 steps, greedy policy | (avoids the wall) | {:.1} |\n\
-         | wall touches per 1,000 steps, random policy | | {:.1} |\n",
+         | wall touches per 1,000 steps, random policy | | {:.1} |\n\
+         | distance travelled per 1,000 steps, greedy / random (cm) | | {:.0} / {:.0} |\n",
         n.units_mapped,
         n.pairs_seen,
         n.pairs_possible,
         n.mean_neighbor_distance,
         n.greedy_touches_per_1000,
-        n.random_touches_per_1000
+        n.random_touches_per_1000,
+        n.greedy_distance_per_1000,
+        n.random_distance_per_1000
     )
 }

@@ -58,10 +58,11 @@ impl AdaptiveQuantizer<KoObservation> for CellDiscovery {
     }
 }
 
-/// The experiment's settings. Defaults: Q-learning with alpha 0.5, gamma 0.95, epsilon-greedy 0.1,
+/// The experiment's settings. Defaults: Q-learning with alpha 0.2, gamma 0.95, epsilon-greedy 0.1,
 /// Q starting at 0; episodes start at random free poses (exploring starts, so that the discovered
-/// states cover the arena; the paper does not say where its episodes start) until one reaches the
-/// goal, then 300 more; labels by [`LabelRule::Greedy`]; an RBF SVM with C = 100, gamma = 20 on the
+/// states cover the arena and the table sees the cells from everywhere in them; the paper does
+/// not say where its episodes start) until one reaches the
+/// goal, then 1,000 more; labels by [`LabelRule::Greedy`]; an RBF SVM with C = 100, gamma = 20 on the
 /// standardized (x, y) of the cell centres; 5-fold cross-validation; 100 random start poses for
 /// the policy measures, each allowed 200 steps.
 #[derive(Debug, Clone)]
@@ -74,8 +75,10 @@ pub struct KoExperiment {
     pub gamma: f64,
     /// Exploration.
     pub epsilon: f64,
-    /// Start each learning episode at a random free pose (else at the world's start).
+    /// Start each learning episode at a random place (else at the world's start).
     pub random_starts: bool,
+    /// With `random_starts`: at the centre of a random free cell (else anywhere free).
+    pub grid_starts: bool,
     /// Episodes after the first that reaches the goal.
     pub episodes_after_goal: u64,
     /// Give up if no episode reached the goal after this many.
@@ -97,11 +100,12 @@ impl KoExperiment {
     pub fn paper() -> Result<Self> {
         Ok(Self {
             world: KoConfig::paper()?,
-            alpha: 0.5,
+            alpha: 0.2,
             gamma: 0.95,
             epsilon: 0.1,
             random_starts: true,
-            episodes_after_goal: 300,
+            grid_starts: false,
+            episodes_after_goal: 1_000,
             max_episodes: 5_000,
             rule: LabelRule::Greedy,
             params: SvmParams::new(100.0, crate::Kernel::Rbf { gamma: 20.0 })?,
@@ -169,6 +173,25 @@ fn random_start<R: Rng + ?Sized>(config: &KoConfig, rng: &mut R) -> Result<Pose>
         name: "world",
         value: 0.0,
         expected: "an arena with free room for the robot",
+    })
+}
+
+/// The centre of a random cell where the body fits (outside the goal): the learning episodes'
+/// exploring starts, on the grid the robot moves on, so that each cell's moves are the same
+/// every time it is visited.
+fn random_cell_centre<R: Rng + ?Sized>(world: &KoWorld, rng: &mut R) -> Result<Pose> {
+    let cfg = world.config();
+    for _ in 0..10_000 {
+        let cell = StateId::new(rng.random_range(0..world.n_cells()));
+        let c = world.cell_centre(cell);
+        if cfg.arena.circle_fits(&c, cfg.radius) && !cfg.goal.contains(&c) {
+            return Ok(Pose::new(c.x, c.y, 0.0)?);
+        }
+    }
+    Err(Error::InvalidParameter {
+        name: "world",
+        value: 0.0,
+        expected: "an arena with a free cell for the robot",
     })
 }
 
@@ -245,7 +268,11 @@ pub fn run_ko<R: Rng + ?Sized>(exp: &KoExperiment, rng: &mut R) -> Result<KoResu
             });
         }
         if exp.random_starts {
-            let start = random_start(&exp.world, rng)?;
+            let start = if exp.grid_starts {
+                random_cell_centre(&world, rng)?
+            } else {
+                random_start(&exp.world, rng)?
+            };
             world.reset_at(start)?;
             let mut env = Restarting {
                 world: &mut world,

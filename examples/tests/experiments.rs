@@ -1,0 +1,58 @@
+//! The experiment library in its quick form: the invariants every run must keep.
+
+use somrl_examples::nxt_exp::{self, Controller};
+use somrl_examples::{ko_exp, vsam_exp};
+
+#[test]
+fn vsam_quick_run_keeps_its_invariants_and_the_greedy_policy_avoids_the_wall() {
+    let out = vsam_exp::run_vsam(&vsam_exp::VsamSettings::quick(), 1, |_| {}).unwrap();
+    let n = out.numbers;
+    assert_eq!(n.pairs_possible, 6 * n.units_mapped);
+    assert!(n.pairs_seen <= n.pairs_possible);
+    assert!(n.units_mapped > 0 && n.units_mapped <= 100);
+    assert!(
+        n.greedy_touches_per_1000 < n.random_touches_per_1000,
+        "{n:?}"
+    );
+    // The coverage curve never decreases and ends at the pairs seen.
+    assert!(out.coverage.windows(2).all(|w| w[1] >= w[0]));
+    assert_eq!(*out.coverage.last().unwrap(), n.pairs_seen);
+    assert_eq!(out.table1.rows().len(), n.units_mapped);
+}
+
+#[test]
+fn every_nxt_controller_earns_between_0_and_800() {
+    let all = nxt_exp::run_all(2, 800, 3, || {}).unwrap();
+    assert_eq!(all.len(), 6);
+    for (c, runs) in &all {
+        for r in runs {
+            assert!((0.0..=800.0).contains(&r.total), "{} {}", c.name(), r.total);
+            assert_eq!(r.rewards.len(), 800);
+            assert!(r.rewards.iter().all(|x| (0.0..=1.0).contains(x)));
+            assert_eq!(
+                r.codebook.is_some(),
+                !matches!(c, Controller::Qa | Controller::Qb)
+            );
+        }
+    }
+    // Same seed, same totals.
+    let again = nxt_exp::run_controller(Controller::QSomB, 800, 3).unwrap();
+    assert_eq!(again.total.to_bits(), all[3].1[0].total.to_bits());
+}
+
+#[test]
+fn ko_quick_run_measures_are_fractions_and_paths() {
+    let out = ko_exp::run(&ko_exp::settings(true).unwrap(), 1).unwrap();
+    let n = out.numbers();
+    for f in [
+        n.visited_agreement,
+        n.heldout_agreement,
+        n.svm_success_rate,
+        n.tabular_success_rate,
+    ] {
+        assert!((0.0..=1.0).contains(&f));
+    }
+    assert!(n.shortest_mean_path >= 1.0 && n.svm_mean_path >= 1.0);
+    assert!(n.visited_agreement >= 0.9);
+    assert!(!out.svm_path.is_empty() && !out.readings.is_empty());
+}
