@@ -42,6 +42,23 @@ pub mod grid {
         .expect("valid agent")
     }
 
+    /// The agent type of the comparison's workload: uniformly random exploration, as rurel's
+    /// `RandomExploration`.
+    pub type RandomAgent = Agent<Fixed<Tabular>, EpsilonGreedy<Constant>, QLearning, Constant>;
+
+    /// A fresh agent exploring uniformly at random (epsilon 1), for the comparison with rurel.
+    pub fn random_agent() -> RandomAgent {
+        Agent::new(
+            Fixed(Tabular::new(100)),
+            EpsilonGreedy::new(Constant::new(1.0).expect("valid")),
+            QLearning::default(),
+            StepSize::Global(Constant::new(0.1).expect("valid")),
+            0.99,
+            QTable::new(100, 4, 0.0).expect("valid"),
+        )
+        .expect("valid agent")
+    }
+
     /// Runs episodes until `updates` updates are done; returns the total reward.
     pub fn learn<R: rand::Rng + ?Sized>(
         env: &mut GridWorld,

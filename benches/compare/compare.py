@@ -1,0 +1,147 @@
+#!/usr/bin/env python3
+"""Runs every workload for somrl and for each anchor in the same run, alternating, several times,
+and writes target/compare/results.json and a table of medians and ratios (benches/compare/run
+sets up what it needs and calls this).
+
+    python compare.py REPS
+"""
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+OUT = os.path.join(ROOT, "target", "compare")
+DATA = os.path.join(OUT, "data")
+SOMRL = os.path.join(ROOT, "target", "release", "compare_somrl")
+RUREL = os.path.join(ROOT, "benches", "compare", "rurel-bench", "target", "release", "rurel-bench")
+PY = sys.executable
+ANCHORS = os.path.join(ROOT, "benches", "compare", "anchors.py")
+# Older OpenBLAS builds need these on some CPUs; they slow a current NumPy, so the anchors run
+# without them (and only the anchors: nothing else here uses OpenBLAS).
+PY_ENV = {k: v for k, v in os.environ.items() if k not in ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE")}
+
+ONLINE_STEPS = 2000
+EPOCHS = 10
+UPDATES = 2_000_000
+GYM_UPDATES = 200_000
+FRAMES = 20_000
+
+
+def run(cmd, env=None):
+    res = subprocess.run(cmd, capture_output=True, text=True, env=env)
+    if res.returncode != 0:
+        raise SystemExit(f"{' '.join(cmd)} failed:\n{res.stderr}")
+    return json.loads(res.stdout.strip().splitlines()[-1])
+
+
+# workload -> implementation -> command (one repetition), value key
+WORKLOADS = {
+    "som_online": {
+        "somrl": ([SOMRL, "som-online", DATA, str(ONLINE_STEPS), "1"], "median_s", None),
+        "minisom": ([PY, ANCHORS, "minisom-online", DATA, str(ONLINE_STEPS), "1"], "median_s", PY_ENV),
+    },
+    "som_batch": {
+        "somrl": ([SOMRL, "som-batch", DATA, str(EPOCHS), "1", "2"], "median_s", None),
+        "somoclu": ([PY, ANCHORS, "somoclu-batch", DATA, str(EPOCHS), "1"], "median_s", PY_ENV),
+        "numpy_voronoi": ([PY, ANCHORS, "numpy-batch", DATA, str(EPOCHS), "1"], "median_s", PY_ENV),
+        "blas_floor": ([PY, ANCHORS, "blas-floor", DATA, str(EPOCHS), "1"], "median_s", PY_ENV),
+    },
+    "qlearn_grid": {
+        "somrl": ([SOMRL, "qlearn", str(UPDATES), "1"], "per_s", None),
+        "rurel": ([RUREL, str(UPDATES), "1"], "per_s", None),
+        "gymnasium_numpy": ([PY, ANCHORS, "gym-qlearn", DATA, str(GYM_UPDATES), "1"], "per_s", PY_ENV),
+    },
+    "camera": {
+        "somrl": ([SOMRL, "camera", str(FRAMES), "1"], "per_s", None),
+    },
+}
+
+
+def main():
+    reps = int(sys.argv[1]) if len(sys.argv) > 1 else 5
+    os.makedirs(OUT, exist_ok=True)
+    run([SOMRL, "write-data", DATA])
+    results = {}
+    for name, impls in WORKLOADS.items():
+        runs = {k: [] for k in impls}
+        for r in range(reps):
+            # Alternate: every implementation once per round, so drifts of a shared machine
+            # affect all of them alike.
+            for impl, (cmd, key, env) in impls.items():
+                value = run(cmd, env)
+                runs[impl].append(value[key] if key == "per_s" else value["runs"][0])
+                print(f"  {name:<12} round {r + 1}/{reps} {impl:<16} {runs[impl][-1]:.6g}", flush=True)
+        entry = {}
+        key_of = {impl: spec[1] for impl, spec in impls.items()}
+        for impl, vals in runs.items():
+            entry[impl] = {key_of[impl]: statistics.median(vals), "runs": vals}
+        ratios = {}
+        s = entry["somrl"]
+        for impl in impls:
+            if impl == "somrl":
+                continue
+            a = entry[impl]
+            if "median_s" in s:
+                ratios[impl] = a["median_s"] / s["median_s"]  # anchor time / somrl time
+            else:
+                ratios[impl] = s["per_s"] / a["per_s"]  # somrl throughput / anchor throughput
+        entry["ratios"] = ratios
+        results[name] = entry
+    sweep = subprocess.run([SOMRL, "sweep", DATA], capture_output=True, text=True, check=True).stdout
+    machine = f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores, {platform.platform()}"
+    try:
+        with open("/proc/cpuinfo") as f:
+            model = next(l.split(":", 1)[1].strip() for l in f if l.startswith("model name"))
+        machine = f"{model}, {os.cpu_count()} cores, {platform.platform()}"
+    except (OSError, StopIteration):
+        pass
+    doc = {"machine": machine, "reps": reps, "workloads": results, "sweep": json.loads(sweep)}
+    with open(os.path.join(OUT, "results.json"), "w") as f:
+        json.dump(doc, f, indent=2)
+    print(f"\nmachine: {machine}; {reps} alternating rounds; medians\n")
+    print("| workload | implementation | median | speed-up of somrl |")
+    print("|---|---|---|---|")
+    for name, entry in results.items():
+        for impl, v in entry.items():
+            if impl == "ratios":
+                continue
+            val = f"{v['median_s'] * 1e3:.3f} ms" if "median_s" in v else f"{v['per_s']:,.0f} /s"
+            ratio = "" if impl == "somrl" else f"{entry['ratios'][impl]:.1f}x"
+            print(f"| {name} | {impl} | {val} | {ratio} |")
+    plot(doc)
+
+
+def plot(doc):
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("matplotlib missing: no plot")
+        return
+    sweep = doc["sweep"]
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for threads, style in [(1, "o-"), (2, "s-")]:
+        by_n = [r for r in sweep if r["threads"] == threads and r["units"] == 400]
+        axes[0].plot([r["samples"] for r in by_n], [r["epoch_s"] * 1e3 for r in by_n], style, label=f"somrl, {threads} thread(s)")
+        by_u = [r for r in sweep if r["threads"] == threads and r["samples"] == 10000]
+        axes[1].plot([r["units"] for r in by_u], [r["epoch_s"] * 1e3 for r in by_u], style, label=f"somrl, {threads} thread(s)")
+    floor = doc["workloads"]["som_batch"]["blas_floor"]["median_s"] / EPOCHS * 1e3
+    axes[0].plot([10000], [floor], "k*", markersize=12, label="BLAS floor (10,000 x 400)")
+    axes[1].plot([400], [floor], "k*", markersize=12, label="BLAS floor (10,000 x 400)")
+    axes[0].set(xlabel="samples (20 x 20 map, 100 dims)", ylabel="batch epoch (ms)", title="Batch epoch against samples")
+    axes[1].set(xlabel="units (10,000 samples, 100 dims)", ylabel="batch epoch (ms)", title="Batch epoch against units")
+    for a in axes:
+        a.grid(alpha=0.3)
+        a.legend()
+    fig.tight_layout()
+    path = os.path.join(OUT, "batch_scaling.png")
+    fig.savefig(path, dpi=110)
+    print(f"plot: {path}")
+
+
+if __name__ == "__main__":
+    main()

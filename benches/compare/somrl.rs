@@ -1,0 +1,217 @@
+//! The somrl side of the side-by-side comparison (benches/compare/run): each workload timed on
+//! its own, printed as JSON. The data and the initial weights are written to files so that the
+//! other libraries train on exactly the same.
+//!
+//! `cargo run --release -p somrl-benches --bin compare_somrl -- WORKLOAD ARGS...`
+
+use rand::SeedableRng;
+use som_core::{Dataset, Gaussian, Lattice, Som};
+use std::io::Write;
+use std::time::Instant;
+
+const DIM: usize = 100;
+
+fn usage() -> ! {
+    eprintln!(
+        "usage: compare_somrl write-data DIR | som-online DIR STEPS REPS | som-batch DIR EPOCHS REPS THREADS \
+         | qlearn UPDATES REPS | camera FRAMES REPS | sweep DIR"
+    );
+    std::process::exit(2)
+}
+
+fn read_f32(path: &std::path::Path) -> Vec<f32> {
+    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("reading {}: {e}", path.display()));
+    bytes
+        .chunks_exact(4)
+        .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+        .collect()
+}
+
+fn write_f32(path: &std::path::Path, values: &[f32]) {
+    let mut f =
+        std::fs::File::create(path).unwrap_or_else(|e| panic!("writing {}: {e}", path.display()));
+    for v in values {
+        f.write_all(&v.to_le_bytes()).expect("write");
+    }
+}
+
+/// A 20 x 20 map with the given weights and MiniSom's default Gaussian over `steps` steps.
+fn map(weights: &[f32], steps: u64) -> Som<f32> {
+    Som::<f32>::with_weights(
+        Lattice::rectangular(20, 20).expect("valid"),
+        DIM,
+        Gaussian::minisom(0.5, 3.0, steps).expect("valid").into(),
+        weights,
+    )
+    .expect("400 x 100 weights")
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+fn print(key: &str, runs: &mut [f64]) {
+    let m = median(runs);
+    println!("{{\"{key}\": {m}, \"runs\": {runs:?}}}");
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let num = |i: usize| -> u64 {
+        args.get(i)
+            .and_then(|a| a.parse().ok())
+            .unwrap_or_else(|| usage())
+    };
+    let dir = |i: usize| std::path::PathBuf::from(args.get(i).unwrap_or_else(|| usage()));
+    match args.first().map(String::as_str) {
+        Some("write-data") => {
+            let d = dir(1);
+            std::fs::create_dir_all(&d).expect("create the data directory");
+            let flat = somrl_benches::som_data(10_000, DIM, 42);
+            let data = Dataset::new(&flat, DIM).expect("valid data");
+            let mut som = map(&vec![0.0; 400 * DIM], 1);
+            som.init_pca(&data).expect("PCA");
+            write_f32(&d.join("data.f32"), &flat);
+            write_f32(&d.join("weights.f32"), som.weights_flat());
+            println!("{{\"samples\": 10000, \"dim\": {DIM}, \"units\": 400}}");
+        }
+        Some("som-online") => {
+            let (d, steps, reps) = (dir(1), num(2), num(3));
+            let (flat, w) = (
+                read_f32(&d.join("data.f32")),
+                read_f32(&d.join("weights.f32")),
+            );
+            let data = Dataset::new(&flat, DIM).expect("valid data");
+            let mut runs: Vec<f64> = (0..reps)
+                .map(|_| {
+                    let mut som = map(&w, steps);
+                    let t = Instant::now();
+                    som.train_ordered(&data, steps).expect("training");
+                    t.elapsed().as_secs_f64() / steps as f64
+                })
+                .collect();
+            print("median_s", &mut runs);
+        }
+        Some("som-batch") => {
+            let (d, epochs, reps, threads) = (dir(1), num(2), num(3), num(4) as usize);
+            let (flat, w) = (
+                read_f32(&d.join("data.f32")),
+                read_f32(&d.join("weights.f32")),
+            );
+            let data = Dataset::new(&flat, DIM).expect("valid data");
+            let pool = rayon_pool(threads);
+            let mut runs: Vec<f64> = (0..reps)
+                .map(|_| {
+                    let mut som = map(&w, epochs);
+                    let t = Instant::now();
+                    pool.install(|| som.train_batch(&data, epochs))
+                        .expect("training");
+                    t.elapsed().as_secs_f64()
+                })
+                .collect();
+            print("median_s", &mut runs);
+        }
+        Some("qlearn") => {
+            let (updates, reps) = (num(1), num(2));
+            let mut runs: Vec<f64> = (0..reps)
+                .map(|_| {
+                    let mut env = somrl_benches::grid::world();
+                    let mut agent = somrl_benches::grid::random_agent();
+                    let mut rng = rand::rngs::StdRng::seed_from_u64(1);
+                    let t = Instant::now();
+                    std::hint::black_box(somrl_benches::grid::learn(
+                        &mut env, &mut agent, updates, &mut rng,
+                    ));
+                    updates as f64 / t.elapsed().as_secs_f64()
+                })
+                .collect();
+            print("per_s", &mut runs);
+        }
+        Some("camera") => {
+            let (frames, reps) = (num(1), num(2));
+            let arena = robot_model::Arena::new(90.0, 180.0).expect("valid");
+            let cam = robot_model::Camera::vsam().expect("valid");
+            let scene = robot_model::Scene::vsam();
+            let pre = robot_model::Preprocessor::vsam();
+            let mut img = robot_model::GrayImage::new(160, 120, 0).expect("valid");
+            let mut runs: Vec<f64> = (0..reps)
+                .map(|_| {
+                    let t = Instant::now();
+                    for i in 0..frames {
+                        let pose = robot_model::Pose::new(
+                            45.0,
+                            30.0 + (i % 120) as f64,
+                            (i % 628) as f64 / 100.0,
+                        )
+                        .expect("valid");
+                        cam.render_into(&arena, &pose, &scene, &mut img)
+                            .expect("render");
+                        std::hint::black_box(pre.features(&img).expect("preprocess"));
+                    }
+                    frames as f64 / t.elapsed().as_secs_f64()
+                })
+                .collect();
+            print("per_s", &mut runs);
+        }
+        Some("sweep") => {
+            // Batch epoch time against samples (20 x 20 map) and against units (10,000 samples),
+            // with 1 and 2 threads, and the BLAS-style floor is measured on the Python side.
+            let d = dir(1);
+            let flat = read_f32(&d.join("data.f32"));
+            let mut out = Vec::new();
+            for threads in [1usize, 2] {
+                let pool = rayon_pool(threads);
+                for n in [1_000usize, 2_500, 5_000, 10_000] {
+                    let data = Dataset::new(&flat[..n * DIM], DIM).expect("valid");
+                    out.push((threads, n, 400, epoch_time(&pool, &data, 20)));
+                }
+                for side in [5usize, 10, 15, 20, 30] {
+                    let data = Dataset::new(&flat, DIM).expect("valid");
+                    out.push((threads, 10_000, side * side, epoch_time(&pool, &data, side)));
+                }
+            }
+            let rows: Vec<String> = out
+                .iter()
+                .map(|(t, n, u, s)| {
+                    format!(
+                        "{{\"threads\": {t}, \"samples\": {n}, \"units\": {u}, \"epoch_s\": {s}}}"
+                    )
+                })
+                .collect();
+            println!("[{}]", rows.join(", "));
+        }
+        _ => usage(),
+    }
+}
+
+fn rayon_pool(threads: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .build()
+        .expect("a thread pool")
+}
+
+/// The median over 5 epochs of one batch epoch on a `side x side` map initialized by PCA.
+fn epoch_time(pool: &rayon::ThreadPool, data: &Dataset<'_, f32>, side: usize) -> f64 {
+    let mut som = Som::<f32>::new(
+        Lattice::rectangular(side, side).expect("valid"),
+        DIM,
+        Gaussian::minisom(0.5, 3.0, 10).expect("valid").into(),
+    )
+    .expect("valid");
+    som.init_pca(data).expect("PCA");
+    let mut runs: Vec<f64> = (0..5)
+        .map(|e| {
+            let t = Instant::now();
+            pool.install(|| som.batch_epoch(data, e)).expect("epoch");
+            t.elapsed().as_secs_f64()
+        })
+        .collect();
+    median(&mut runs)
+}
