@@ -125,9 +125,9 @@ def plot(doc):
     sweep = doc["sweep"]
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
     for threads, style in [(1, "o-"), (2, "s-")]:
-        by_n = [r for r in sweep if r["threads"] == threads and r["units"] == 400]
+        by_n = [r for r in sweep if r["threads"] == threads and r["leg"] == "samples"]
         axes[0].plot([r["samples"] for r in by_n], [r["epoch_s"] * 1e3 for r in by_n], style, label=f"somrl, {threads} thread(s)")
-        by_u = [r for r in sweep if r["threads"] == threads and r["samples"] == 10000]
+        by_u = [r for r in sweep if r["threads"] == threads and r["leg"] == "units"]
         axes[1].plot([r["units"] for r in by_u], [r["epoch_s"] * 1e3 for r in by_u], style, label=f"somrl, {threads} thread(s)")
     floor = doc["workloads"]["som_batch"]["blas_floor"]["median_s"] / EPOCHS * 1e3
     axes[0].plot([10000], [floor], "k*", markersize=12, label="BLAS floor (10,000 x 400)")

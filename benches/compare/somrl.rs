@@ -169,18 +169,24 @@ fn main() {
                 let pool = rayon_pool(threads);
                 for n in [1_000usize, 2_500, 5_000, 10_000] {
                     let data = Dataset::new(&flat[..n * DIM], DIM).expect("valid");
-                    out.push((threads, n, 400, epoch_time(&pool, &data, 20)));
+                    out.push(("samples", threads, n, 400, epoch_time(&pool, &data, 20)));
                 }
                 for side in [5usize, 10, 15, 20, 30] {
                     let data = Dataset::new(&flat, DIM).expect("valid");
-                    out.push((threads, 10_000, side * side, epoch_time(&pool, &data, side)));
+                    out.push((
+                        "units",
+                        threads,
+                        10_000,
+                        side * side,
+                        epoch_time(&pool, &data, side),
+                    ));
                 }
             }
             let rows: Vec<String> = out
                 .iter()
-                .map(|(t, n, u, s)| {
+                .map(|(leg, t, n, u, s)| {
                     format!(
-                        "{{\"threads\": {t}, \"samples\": {n}, \"units\": {u}, \"epoch_s\": {s}}}"
+                        "{{\"leg\": \"{leg}\", \"threads\": {t}, \"samples\": {n}, \"units\": {u}, \"epoch_s\": {s}}}"
                     )
                 })
                 .collect();

@@ -82,5 +82,8 @@ fn main() {
         per_s.push(updates as f64 / start.elapsed().as_secs_f64());
         assert!(trainer.expected_value(&Cell { x: 0, y: 0 }, &Move { dx: 1, dy: 0 }).is_some());
     }
-    println!("{{\"per_s\": {per_s:?}}}");
+    let mut sorted = per_s.clone();
+    sorted.sort_by(f64::total_cmp);
+    let median = sorted[sorted.len() / 2];
+    println!("{{\"per_s\": {median}, \"runs\": {per_s:?}}}");
 }
