@@ -70,8 +70,8 @@ pub enum Error {
         /// Components given.
         found: usize,
     },
-    /// Too many states to index.
-    #[error("the product of the discretizers has more than 2^32 states")]
+    /// Too many states to index or to hold in memory.
+    #[error("too many states: more than 2^32, or a table larger than the memory available")]
     TooManyStates,
     /// A tables of a different shape where one shape is needed.
     #[error("shape mismatch: {0}")]

@@ -46,7 +46,7 @@ impl QTable {
         Ok(Self {
             n_actions,
             initial,
-            values: vec![initial; len],
+            values: somrl_traits::memory::try_filled(len, initial).ok_or(Error::TooManyStates)?,
         })
     }
 

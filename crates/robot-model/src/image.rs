@@ -31,10 +31,17 @@ impl GrayImage {
                 expected: "an image of at least 1 x 1 pixels",
             });
         }
+        let pixels = somrl_traits::memory::try_filled(width * height, value).ok_or(
+            Error::InvalidParameter {
+                name: "width x height",
+                value: width as f64 * height as f64,
+                expected: "an image that fits in memory",
+            },
+        )?;
         Ok(Self {
             width,
             height,
-            pixels: vec![value; width * height],
+            pixels,
         })
     }
 

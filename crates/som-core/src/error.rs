@@ -15,7 +15,9 @@ pub enum Error {
         cols: usize,
     },
     /// A lattice too large to index.
-    #[error("lattice of {rows} x {cols} units is too large: expected at most 2^32 units")]
+    #[error(
+        "lattice of {rows} x {cols} units is too large: expected at most 2^32 units whose weights fit in memory"
+    )]
     LatticeTooLarge {
         /// Rows asked for.
         rows: usize,

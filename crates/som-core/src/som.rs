@@ -59,12 +59,13 @@ impl std::fmt::Debug for Scratch {
 }
 
 impl Scratch {
-    fn for_lattice(l: &Lattice) -> Self {
-        Self {
-            h: vec![0.0; l.n_units()],
-            rows: vec![0.0; l.rows()],
-            cols: vec![0.0; l.cols()],
-        }
+    fn for_lattice(l: &Lattice) -> Option<Self> {
+        use somrl_traits::memory::try_filled;
+        Some(Self {
+            h: try_filled(l.n_units(), 0.0)?,
+            rows: try_filled(l.rows(), 0.0)?,
+            cols: try_filled(l.cols(), 0.0)?,
+        })
     }
 }
 
@@ -98,13 +99,18 @@ impl<T: Float, N> Som<T, N> {
                 rows: lattice.rows(),
                 cols: lattice.cols(),
             })?;
+        let too_large = Error::LatticeTooLarge {
+            rows: lattice.rows(),
+            cols: lattice.cols(),
+        };
+        let weights = somrl_traits::memory::try_filled(n, T::zero()).ok_or(too_large.clone())?;
         Ok(Self {
             lattice,
             dim,
-            weights: vec![T::zero(); n],
+            weights,
             neighborhood,
             distance: Distance::Euclidean,
-            scratch: Scratch::for_lattice(&lattice),
+            scratch: Scratch::for_lattice(&lattice).ok_or(too_large)?,
         })
     }
 

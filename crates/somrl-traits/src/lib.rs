@@ -5,6 +5,7 @@ mod action_values;
 mod environment;
 mod error;
 mod ids;
+pub mod memory;
 mod policy;
 mod quantizer;
 pub mod schedule;

@@ -51,7 +51,9 @@ pub enum Error {
         sum: f64,
     },
     /// A model with zero states or actions.
-    #[error("a model needs at least one state and one action, got {n_states} x {n_actions}")]
+    #[error(
+        "a model needs at least one state and one action, and to fit in memory: got {n_states} x {n_actions}"
+    )]
     EmptyModel {
         /// States asked for.
         n_states: usize,

@@ -70,14 +70,19 @@ impl StateActionMap {
                 n_states,
                 n_actions,
             })?;
+        let empty = || Error::EmptyModel {
+            n_states,
+            n_actions,
+        };
+        use somrl_traits::memory::try_filled;
         Ok(Self {
             n_states,
             n_actions,
-            successors: vec![Vec::new(); n],
-            outcomes: vec![Vec::new(); n],
-            visited: vec![false; n_states],
-            declared: vec![false; n_states],
-            arrivals: vec![(0, 0.0); n_states],
+            successors: try_filled(n, Vec::new()).ok_or_else(empty)?,
+            outcomes: try_filled(n, Vec::new()).ok_or_else(empty)?,
+            visited: try_filled(n_states, false).ok_or_else(empty)?,
+            declared: try_filled(n_states, false).ok_or_else(empty)?,
+            arrivals: try_filled(n_states, (0, 0.0)).ok_or_else(empty)?,
             records: 0,
         })
     }

@@ -119,7 +119,10 @@ impl ExplicitModel {
         Ok(Self {
             n_states,
             n_actions,
-            outcomes: vec![Vec::new(); n],
+            outcomes: somrl_traits::memory::try_filled(n, Vec::new()).ok_or(Error::EmptyModel {
+                n_states,
+                n_actions,
+            })?,
         })
     }
 

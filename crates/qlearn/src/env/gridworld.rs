@@ -60,7 +60,7 @@ impl GridWorld {
         Ok(Self {
             width,
             height,
-            cells: vec![Cell::Free; n],
+            cells: somrl_traits::memory::try_filled(n, Cell::Free).ok_or(Error::TooManyStates)?,
             start: 0,
             step_reward: -1.0,
             time_limit: None,
