@@ -15,6 +15,10 @@ use std::process::ExitCode;
 struct Args {
     #[command(flatten)]
     common: cli::Common,
+    /// Also save the trained SOM, the state-action map and the Q-table as JSON in the output
+    /// directory (written atomically), and check that they load back.
+    #[arg(long)]
+    save_models: bool,
 }
 
 fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
@@ -47,6 +51,26 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     println!("\nfigures:");
     for f in &files {
         println!("  {}", f.display());
+    }
+    if args.save_models {
+        let (som, map, table) = (
+            dir.join("som.json"),
+            dir.join("map.json"),
+            dir.join("q_table.json"),
+        );
+        cli::save_model(&som, &out.som)?;
+        cli::save_model(&map, &out.map)?;
+        cli::save_model(&table, &out.table)?;
+        let back: som_core::Som<f32> = cli::load_model(&som)?;
+        let _: vsam::StateActionMap = cli::load_model(&map)?;
+        let _: qlearn::QTable = cli::load_model(&table)?;
+        assert_eq!(back.weights_flat(), out.som.weights_flat());
+        println!(
+            "models saved: {}, {}, {}",
+            som.display(),
+            map.display(),
+            table.display()
+        );
     }
     if let Some(path) = &c.json {
         let json = serde_json::json!({

@@ -67,3 +67,17 @@ pub fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()>
     std::fs::write(&tmp, bytes)?;
     std::fs::rename(&tmp, path)
 }
+
+/// Saves a model as JSON at `path`, atomically (a temporary file, then a rename).
+pub fn save_model<T: serde::Serialize>(path: &std::path::Path, model: &T) -> std::io::Result<()> {
+    let text = serde_json::to_string(model).map_err(std::io::Error::other)?;
+    write_atomic(path, text.as_bytes())
+}
+
+/// Loads a model saved by [`save_model`]; the error names the file and what is wrong with it
+/// (unreadable, truncated, not JSON, or a model that fails its checks).
+pub fn load_model<T: serde::de::DeserializeOwned>(path: &std::path::Path) -> Result<T, String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+    serde_json::from_slice(&bytes)
+        .map_err(|e| format!("{}: not a valid model: {e}", path.display()))
+}

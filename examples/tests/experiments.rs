@@ -56,3 +56,49 @@ fn ko_quick_run_measures_are_fractions_and_paths() {
     assert!(n.visited_agreement >= 0.9);
     assert!(!out.svm_path.is_empty() && !out.readings.is_empty());
 }
+
+#[test]
+fn models_save_atomically_load_and_save_byte_identically_and_corruption_names_the_file() {
+    use somrl_examples::cli::{load_model, save_model};
+    let dir = std::env::temp_dir().join(format!("somrl-models-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut q = qlearn::QTable::new(5, 3, 0.5).unwrap();
+    q.set(
+        somrl_traits::StateId::new(2),
+        somrl_traits::ActionId::new(1),
+        -1.0 / 3.0,
+    )
+    .unwrap();
+    let path = dir.join("q.json");
+    save_model(&path, &q).unwrap();
+    assert!(
+        !dir.join("q.tmp").exists(),
+        "the temporary file was renamed"
+    );
+    let first = std::fs::read(&path).unwrap();
+    let back: qlearn::QTable = load_model(&path).unwrap();
+    assert_eq!(back, q);
+    save_model(&path, &back).unwrap();
+    assert_eq!(
+        std::fs::read(&path).unwrap(),
+        first,
+        "save / load / save is byte-identical"
+    );
+    // Truncated, and corrupted (a value that fails the checks).
+    std::fs::write(&path, &first[..first.len() / 2]).unwrap();
+    let e = load_model::<qlearn::QTable>(&path).unwrap_err();
+    assert!(e.contains("q.json") && e.contains("EOF"), "{e}");
+    let text =
+        String::from_utf8(first.clone())
+            .unwrap()
+            .replacen("\"n_actions\":3", "\"n_actions\":0", 1);
+    std::fs::write(&path, text).unwrap();
+    let e = load_model::<qlearn::QTable>(&path).unwrap_err();
+    assert!(e.contains("q.json") && e.contains("zero actions"), "{e}");
+    let e = load_model::<qlearn::QTable>(&dir.join("missing.json")).unwrap_err();
+    assert!(
+        e.contains("missing.json") && e.contains("cannot read"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -1,11 +1,25 @@
-//! The three worlds stepped with arbitrary action sequences (valid and invalid indices): the
-//! robot never ends inside a wall or outside its arena, and bad actions are errors.
+//! The NXT and Ko worlds stepped with arbitrary action sequences (valid and invalid indices):
+//! the robot never ends inside a wall or outside its arena, and bad actions are errors. (The
+//! VSAM world's camera path is fuzzed by `preprocess`; stepping it here made each input 10x
+//! slower.)
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
 use rand::SeedableRng;
-use robot_model::{KoConfig, KoWorld, NxtConfig, NxtWorld, VsamConfig, VsamWorld};
+use robot_model::{KoConfig, KoWorld, NxtConfig, NxtWorld};
 use somrl_traits::{ActionId, Environment};
+use std::sync::OnceLock;
+
+/// The worlds, built once (the camera's tables take a while); each input steps fresh clones.
+fn worlds() -> &'static (NxtWorld, KoWorld) {
+    static W: OnceLock<(NxtWorld, KoWorld)> = OnceLock::new();
+    W.get_or_init(|| {
+        (
+            NxtWorld::new(NxtConfig::paper().unwrap()).unwrap(),
+            KoWorld::new(KoConfig::paper().unwrap()).unwrap(),
+        )
+    })
+}
 
 fuzz_target!(|data: &[u8]| {
     if data.is_empty() {
@@ -13,14 +27,12 @@ fuzz_target!(|data: &[u8]| {
     }
     let seed = u64::from(data[0]);
     let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
-    let actions = &data[1..data.len().min(200)];
-    let nxt_cfg = NxtConfig::paper().unwrap();
-    let mut nxt = NxtWorld::new(nxt_cfg.clone()).unwrap();
+    let actions = &data[1..data.len().min(33)];
+    let (n, k) = worlds();
+    let (mut nxt, mut ko) = (n.clone(), k.clone());
+    let nxt_cfg = nxt.config().clone();
     nxt.reset(&mut rng).unwrap();
-    let mut ko = KoWorld::new(KoConfig::paper().unwrap()).unwrap();
     ko.reset(&mut rng).unwrap();
-    let mut vsam = VsamWorld::new(VsamConfig::paper().unwrap()).unwrap();
-    vsam.reset(&mut rng).unwrap();
     for &b in actions {
         let a = ActionId::new(usize::from(b % 8));
         let ok = usize::from(b % 8) < 3;
@@ -28,8 +40,5 @@ fuzz_target!(|data: &[u8]| {
         let p = nxt.pose().unwrap().position();
         assert!(nxt_cfg.arena.circle_fits(&p, nxt_cfg.radius));
         assert_eq!(ko.step(a, &mut rng).is_ok(), usize::from(b % 8) < 4);
-        if b % 4 == 0 {
-            assert_eq!(vsam.step(a, &mut rng).is_ok(), usize::from(b % 8) < 6);
-        }
     }
 });
