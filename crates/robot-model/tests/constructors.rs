@@ -40,6 +40,19 @@ proptest! {
         check(Ultrasonic::nxt().with_cone(a, 3).and_then(|u| u.with_noise(b)).and_then(|u| u.with_min_range(c)).map(|_| ()))?;
         check(Infrared::sharp(0.0).with_noise(a).map(|_| ()))?;
         check(ScalarField::new(a).map(|_| ()))?;
+        check(Infrared::with_curve(a, vec![(0.0, b), (c.abs(), d)]).map(|_| ()))?;
+        check(robot_model::ActionSet::custom(vec![]).map(|_| ()))?;
+        if let Ok(cmd) = MotorCommand::new(a.clamp(-1.0, 1.0), 0.0) {
+            check(robot_model::ActionSet::custom(vec![(cmd, "x".into())]).map(|_| ()))?;
+        }
+        if let (Ok(arena), Ok(pose)) = (Arena::new(100.0, 100.0), Pose::new(a, b, 0.0)) {
+            check(robot_model::Body::place(&arena, pose, c).map(|_| ()))?;
+            if let Ok(field) = ScalarField::new(1.0)
+                && let Ok(region) = Polygon::rectangle(0.0, 0.0, 10.0, 10.0)
+            {
+                check(field.with_region(region, a, b).map(|_| ()))?;
+            }
+        }
         if let Err(e) = DiffDrive::new(a, 10.0) {
             prop_assert!(e.to_string().contains("`wheel_base`"));
         }

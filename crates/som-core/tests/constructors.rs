@@ -92,6 +92,19 @@ proptest! {
                     || m.contains("non-finite"), "{}", m);
             }
         }
+        if dim > 0 && dim < 40 {
+            let rows: Vec<Vec<f64>> = values.chunks(dim).map(<[f64]>::to_vec).collect();
+            if let Err(e) = Dataset::from_rows(&rows) {
+                let m = e.to_string();
+                prop_assert!(m.contains("row") || m.contains("empty") || m.contains("non-finite"), "{}", m);
+            }
+            if let Ok(l) = Lattice::hexagonal(2, 2) {
+                if let Err(e) = Som::<f64>::with_weights(l, dim, Touzet::default().into(), &values) {
+                    let m = e.to_string();
+                    prop_assert!(m.contains("weights"), "{}", m);
+                }
+            }
+        }
         if let Err(e) = FixedPointScale::from_max_abs(&values) {
             let m = e.to_string();
             prop_assert!(m.contains("max_abs") || m.contains("dimension"), "{}", m);
