@@ -98,11 +98,11 @@ proptest! {
                 let m = e.to_string();
                 prop_assert!(m.contains("row") || m.contains("empty") || m.contains("non-finite"), "{}", m);
             }
-            if let Ok(l) = Lattice::hexagonal(2, 2) {
-                if let Err(e) = Som::<f64>::with_weights(l, dim, Touzet::default().into(), &values) {
-                    let m = e.to_string();
-                    prop_assert!(m.contains("weights"), "{}", m);
-                }
+            if let Ok(l) = Lattice::hexagonal(2, 2)
+                && let Err(e) = Som::<f64>::with_weights(l, dim, Touzet::default().into(), &values)
+            {
+                let m = e.to_string();
+                prop_assert!(m.contains("weights"), "{}", m);
             }
         }
         if let Err(e) = FixedPointScale::from_max_abs(&values) {
