@@ -197,6 +197,7 @@ where
         Ok(s)
     }
 
+    #[inline]
     fn choose<R: Rng + ?Sized>(&mut self, s: StateId, rng: &mut R) -> Result<ActionId> {
         self.rule
             .action_values(&self.table, s.index(), &mut self.values);

@@ -5,7 +5,8 @@ use rand::{Rng, RngExt};
 use somrl_traits::{ActionId, AnySchedule, Policy, Schedule};
 
 /// With probability eps(t) a uniformly random action, otherwise the greedy one (ties to the
-/// lowest index). One uniform draw decides; a second picks the random action.
+/// lowest index). One uniform draw decides (none when eps is 0 or 1); a second picks the random
+/// action.
 ///
 /// ```
 /// use qlearn::EpsilonGreedy;
@@ -38,7 +39,8 @@ impl<S: Schedule> Policy for EpsilonGreedy<S> {
     fn choose<R: Rng + ?Sized>(&self, values: &[f64], step: u64, rng: &mut R) -> Result<ActionId> {
         check_values(values)?;
         let eps = probability(&self.epsilon, step)?;
-        if eps > 0.0 && rng.random::<f64>() < eps {
+        // eps = 1 always explores: no need to draw the coin.
+        if eps >= 1.0 || (eps > 0.0 && rng.random::<f64>() < eps) {
             Ok(ActionId::new(rng.random_range(0..values.len())))
         } else {
             Ok(ActionId::new(argmax(values)))

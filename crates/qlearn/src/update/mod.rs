@@ -74,6 +74,7 @@ pub trait UpdateRule {
 }
 
 /// Checks a transition against a table and the step size and discount; every rule's first step.
+#[inline]
 pub(crate) fn check(q: &QTable, t: &Transition, alpha: f64, gamma: f64) -> Result<()> {
     q.check_state(t.state)?;
     q.check_action(t.action)?;
@@ -90,6 +91,7 @@ pub(crate) fn check(q: &QTable, t: &Transition, alpha: f64, gamma: f64) -> Resul
 }
 
 /// gamma must lie in [0, 1].
+#[inline]
 pub(crate) fn check_discount(gamma: f64) -> Result<()> {
     if (0.0..=1.0).contains(&gamma) {
         Ok(())
