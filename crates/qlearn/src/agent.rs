@@ -201,7 +201,10 @@ where
     fn choose<R: Rng + ?Sized>(&mut self, s: StateId, rng: &mut R) -> Result<ActionId> {
         self.rule
             .action_values(&self.table, s.index(), &mut self.values);
-        Ok(self.policy.choose(&self.values, self.step, rng)?)
+        let a = self.policy.choose(&self.values, self.step, rng)?;
+        // A policy of the user's own could answer out of range: the update relies on it not.
+        self.table.check_action(a)?;
+        Ok(a)
     }
 
     /// Begins an episode at observation `x`; returns the first action.
@@ -240,13 +243,23 @@ where
         } else {
             self.step_size.alpha(self.step, 1)?
         };
+        // The states come from the encoder (the table has grown to them), the actions from
+        // `choose` (checked there), the reward was checked above, alpha by the step size and
+        // gamma at construction: the rule need not check them again.
         let next = if terminated {
-            self.rule
-                .update(&mut self.table, &t, None, alpha, self.gamma, self.step, rng)?;
+            self.rule.update_checked(
+                &mut self.table,
+                &t,
+                None,
+                alpha,
+                self.gamma,
+                self.step,
+                rng,
+            )?;
             None
         } else if self.rule.needs_next_action() {
             let a2 = self.choose(s2, rng)?;
-            self.rule.update(
+            self.rule.update_checked(
                 &mut self.table,
                 &t,
                 Some(a2),
@@ -257,8 +270,15 @@ where
             )?;
             Some(a2)
         } else {
-            self.rule
-                .update(&mut self.table, &t, None, alpha, self.gamma, self.step, rng)?;
+            self.rule.update_checked(
+                &mut self.table,
+                &t,
+                None,
+                alpha,
+                self.gamma,
+                self.step,
+                rng,
+            )?;
             Some(self.choose(s2, rng)?)
         };
         self.step += 1;

@@ -71,6 +71,26 @@ pub trait UpdateRule {
         step: u64,
         rng: &mut R,
     ) -> Result<f64>;
+
+    /// [`update`](UpdateRule::update) for a caller that has already checked everything
+    /// `update` checks (states and action within the table, a finite reward, alpha in (0, 1],
+    /// gamma in [0, 1]), as [`Agent`](crate::Agent) has, so that its inner loop does not check
+    /// twice. Rules may skip their checks here; the default calls `update`. Calling it with
+    /// unchecked input may panic on an index out of range.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn update_checked<R: Rng + ?Sized>(
+        &mut self,
+        q: &mut QTable,
+        t: &Transition,
+        next_action: Option<ActionId>,
+        alpha: f64,
+        gamma: f64,
+        step: u64,
+        rng: &mut R,
+    ) -> Result<f64> {
+        self.update(q, t, next_action, alpha, gamma, step, rng)
+    }
 }
 
 /// Checks a transition against a table and the step size and discount; every rule's first step.

@@ -46,13 +46,27 @@ impl UpdateRule for QLearning {
         &mut self,
         q: &mut QTable,
         t: &Transition,
+        next_action: Option<ActionId>,
+        alpha: f64,
+        gamma: f64,
+        step: u64,
+        rng: &mut R,
+    ) -> Result<f64> {
+        check(q, t, alpha, gamma)?;
+        self.update_checked(q, t, next_action, alpha, gamma, step, rng)
+    }
+
+    #[inline]
+    fn update_checked<R: Rng + ?Sized>(
+        &mut self,
+        q: &mut QTable,
+        t: &Transition,
         _next_action: Option<ActionId>,
         alpha: f64,
         gamma: f64,
         _step: u64,
         _rng: &mut R,
     ) -> Result<f64> {
-        check(q, t, alpha, gamma)?;
         let target = if t.terminated {
             t.reward
         } else {
