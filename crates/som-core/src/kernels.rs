@@ -94,15 +94,32 @@ fn squared_euclidean_block<T: Float>(w: &[T], x: &[T]) -> [T; BLOCK] {
     ]
 }
 
+/// The distances from a sample to `BLOCK` consecutive units: the inner kernel of [`scan`], one
+/// portable and one written with AVX2 intrinsics. A trait (not a closure) so that the kernel is
+/// inlined into the caller and compiled with the caller's target features.
+trait BlockKernel<T: Float> {
+    fn block(w: &[T], x: &[T]) -> [T; BLOCK];
+}
+
+/// The portable kernel.
+struct Portable;
+
+impl<T: Float> BlockKernel<T> for Portable {
+    #[inline(always)]
+    fn block(w: &[T], x: &[T]) -> [T; BLOCK] {
+        squared_euclidean_block(w, x)
+    }
+}
+
 /// The nearest and second-nearest rows of `weights` (rows of length `x.len()`) to `x` by
-/// squared Euclidean distance; ties go to the lower index.
+/// squared Euclidean distance, `BLOCK` units at a time through `K`; ties go to the lower index.
 #[inline(always)]
-fn best_two_body<T: Float>(weights: &[T], x: &[T]) -> (usize, T, usize, T) {
+fn scan<T: Float, K: BlockKernel<T>>(weights: &[T], x: &[T]) -> (usize, T, usize, T) {
     let mut best = BestTwo::new();
     let dim = x.len();
     let blocks = weights.len() / (BLOCK * dim);
     for b in 0..blocks {
-        let ds = squared_euclidean_block(&weights[b * BLOCK * dim..(b + 1) * BLOCK * dim], x);
+        let ds = K::block(&weights[b * BLOCK * dim..(b + 1) * BLOCK * dim], x);
         for (u, d) in ds.into_iter().enumerate() {
             best.consider(b * BLOCK + u, d);
         }
@@ -114,6 +131,12 @@ fn best_two_body<T: Float>(weights: &[T], x: &[T]) -> (usize, T, usize, T) {
         best.consider(blocks * BLOCK + j, squared_euclidean_body(w, x));
     }
     best.into_tuple()
+}
+
+/// The portable best-two scan.
+#[inline(always)]
+fn best_two_body<T: Float>(weights: &[T], x: &[T]) -> (usize, T, usize, T) {
+    scan::<T, Portable>(weights, x)
 }
 
 /// The running best and second-best (index, distance); ties keep the lower index.
@@ -166,7 +189,7 @@ fn move_toward_body<T: Float>(w: &mut [T], x: &[T], h: T) {
 /// (Left to itself, the compiler vectorizes the four-unit block across units, with shuffles.)
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{BLOCK, LANES, move_toward_all_body, reduce, squared_euclidean_body};
+    use super::{BLOCK, LANES, move_toward_all_body, reduce};
     use crate::Float;
     use core::arch::x86_64::*;
 
@@ -266,34 +289,24 @@ mod avx2 {
         out
     }
 
-    #[inline(always)]
-    fn scan<T: Lanes>(weights: &[T], x: &[T]) -> (usize, T, usize, T) {
-        let mut best = super::BestTwo::new();
-        let dim = x.len();
-        let blocks = weights.len() / (BLOCK * dim);
-        for b in 0..blocks {
-            let ds = block(&weights[b * BLOCK * dim..(b + 1) * BLOCK * dim], x);
-            for (u, d) in ds.into_iter().enumerate() {
-                best.consider(b * BLOCK + u, d);
-            }
+    /// The AVX2 kernel.
+    struct Avx2;
+
+    impl<T: Lanes> super::BlockKernel<T> for Avx2 {
+        #[inline(always)]
+        fn block(w: &[T], x: &[T]) -> [T; BLOCK] {
+            block(w, x)
         }
-        for (j, w) in weights[blocks * BLOCK * dim..]
-            .chunks_exact(dim)
-            .enumerate()
-        {
-            best.consider(blocks * BLOCK + j, squared_euclidean_body(w, x));
-        }
-        best.into_tuple()
     }
 
     #[target_feature(enable = "avx2")]
     pub(super) fn best_two_f32(weights: &[f32], x: &[f32]) -> (usize, f32, usize, f32) {
-        scan(weights, x)
+        super::scan::<f32, Avx2>(weights, x)
     }
 
     #[target_feature(enable = "avx2")]
     pub(super) fn best_two_f64(weights: &[f64], x: &[f64]) -> (usize, f64, usize, f64) {
-        scan(weights, x)
+        super::scan::<f64, Avx2>(weights, x)
     }
 
     #[target_feature(enable = "avx2")]
