@@ -281,3 +281,40 @@ fn f32_and_f64_maps_agree_closely() {
         assert!((x - *y as f64).abs() < 1e-3);
     }
 }
+
+#[test]
+fn value_stability_of_a_high_dimensional_f32_run() {
+    // Distances of 100-dimensional f32 rows go through every lane of the vector kernels and
+    // their fixed reduction order; fails when a change alters them (or which unit wins).
+    let dim = 100;
+    let flat: Vec<f32> = (0..300 * dim)
+        .map(|i| ((i as f32 * 0.618).sin() * 3.0).fract())
+        .collect();
+    let data = Dataset::new(&flat, dim).unwrap();
+    let mut rng = StdRng::seed_from_u64(7);
+    let mut som = Som::<f32>::new(
+        Lattice::hexagonal(5, 4).unwrap(),
+        dim,
+        Gaussian::minisom(0.5, 1.5, 600).unwrap().into(),
+    )
+    .unwrap();
+    som.init_random_samples(&data, &mut rng).unwrap();
+    som.train_shuffled(&data, 600, &mut rng).unwrap();
+    let checksum: u64 = som
+        .weights_flat()
+        .iter()
+        .enumerate()
+        .map(|(i, v)| (i as u64 + 1).wrapping_mul(u64::from(v.to_bits())))
+        .fold(0, u64::wrapping_add);
+    let winners: Vec<usize> = som.quantize_all(&data).unwrap();
+    let winner_sum: usize = winners.iter().enumerate().map(|(i, w)| i * w).sum();
+    let qe = som.quantization_error(&data).unwrap().to_bits();
+    eprintln!("checksum {checksum} winners {winner_sum} qe {qe:#x}");
+    assert_eq!(
+        (checksum, winner_sum, qe),
+        (F32_CHECKSUM, F32_WINNER_SUM, F32_QE_BITS)
+    );
+}
+const F32_CHECKSUM: u64 = 4233874444502656;
+const F32_WINNER_SUM: usize = 444609;
+const F32_QE_BITS: u64 = 0x4004981ef62b058e;

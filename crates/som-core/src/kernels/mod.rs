@@ -1,0 +1,492 @@
+//! The inner loops: squared distances, best-matching-unit scans and the update of eq. 2.
+//!
+//! A distance keeps sixteen independent accumulators (lanes) and combines them in a fixed order,
+//! so that it vectorizes and its rounding does not depend on the vector width: lane k takes a
+//! row's elements k, k + 16, k + 32, ... in order (the last, partial chunk padded with zeros,
+//! which add exactly nothing). On x86-64 a copy written for AVX-512 or AVX2 is chosen at run
+//! time when the CPU has it (no `target-cpu=native` needed); fused multiply-add is deliberately
+//! not used, so every copy rounds identically and a seeded run gives the same bits on every CPU.
+
+use crate::Float;
+
+/// Lanes of a distance: one AVX-512 register of `f32`s, one 64-byte cache line.
+const LANES: usize = 16;
+
+/// Units compared with a sample at once: four independent accumulator chains hide the latency
+/// of the additions, each chunk of the sample is loaded once for four units, and the four
+/// units' horizontal adds share shuffles.
+const BLOCK: usize = 4;
+
+/// Combines the sixteen lanes of a distance in a fixed order, by halving: lanes k and k + 8,
+/// then k and k + 4, then neighbours. The order is the one vector code gets cheaply (two
+/// half-register additions, then horizontal adds across four units), so all paths agree.
+#[inline(always)]
+fn reduce<T: Float>(acc: &[T; LANES]) -> T {
+    let mut h8 = [T::zero(); 8];
+    for k in 0..8 {
+        h8[k] = acc[k] + acc[k + 8];
+    }
+    let mut h4 = [T::zero(); 4];
+    for k in 0..4 {
+        h4[k] = h8[k] + h8[k + 4];
+    }
+    (h4[0] + h4[1]) + (h4[2] + h4[3])
+}
+
+/// A chunk of exactly `LANES` values as an array, so that the compiler sees whole vectors.
+#[inline(always)]
+fn lanes<T: Float>(chunk: &[T]) -> &[T; LANES] {
+    chunk.try_into().expect("chunks are LANES long")
+}
+
+/// Sixteen lanes of squared differences in the registers of one instruction set, and the update
+/// of eq. 2. Every implementation computes the same values in the same order (see the module
+/// documentation), so that all paths agree bit for bit. A trait (not closures) so that each
+/// kernel is inlined into its caller and compiled with the caller's target features.
+trait Vector<T: Float> {
+    /// The registers that hold sixteen lanes.
+    type V: Copy;
+    fn zero() -> Self::V;
+    /// acc += (w - x)^2 lane by lane, for the 16 values at `w` and `x`.
+    fn step(acc: Self::V, w: &[T; LANES], x: &[T; LANES]) -> Self::V;
+    fn to_array(v: Self::V) -> [T; LANES];
+
+    /// [`Vector::step`] on the first `w.len() < LANES` lanes, the rest padded with zeros.
+    #[inline(always)]
+    fn step_partial(acc: Self::V, w: &[T], x: &[T]) -> Self::V {
+        let (mut wp, mut xp) = ([T::zero(); LANES], [T::zero(); LANES]);
+        wp[..w.len()].copy_from_slice(w);
+        xp[..x.len()].copy_from_slice(x);
+        Self::step(acc, &wp, &xp)
+    }
+
+    /// [`reduce`] of four units' accumulators.
+    #[inline(always)]
+    fn reduce4(acc: [Self::V; BLOCK]) -> [T; BLOCK] {
+        let mut out = [T::zero(); BLOCK];
+        for (o, a) in out.iter_mut().zip(acc) {
+            *o = reduce(&Self::to_array(a));
+        }
+        out
+    }
+}
+
+/// Plain Rust, for every target: the compiler vectorizes it as it can.
+struct Portable;
+
+impl<T: Float> Vector<T> for Portable {
+    type V = [T; LANES];
+    #[inline(always)]
+    fn zero() -> Self::V {
+        [T::zero(); LANES]
+    }
+    #[inline(always)]
+    fn step(acc: Self::V, w: &[T; LANES], x: &[T; LANES]) -> Self::V {
+        let mut d = [T::zero(); LANES];
+        for k in 0..LANES {
+            d[k] = w[k] - x[k];
+        }
+        let mut out = acc;
+        for k in 0..LANES {
+            out[k] += d[k] * d[k];
+        }
+        out
+    }
+    #[inline(always)]
+    fn to_array(v: Self::V) -> [T; LANES] {
+        v
+    }
+}
+
+/// sum_k (a_k - b_k)^2 in the lanes of `S`.
+#[inline(always)]
+fn squared_euclidean_in<T: Float, S: Vector<T>>(a: &[T], b: &[T]) -> T {
+    let mut acc = S::zero();
+    let (ca, cb) = (a.chunks_exact(LANES), b.chunks_exact(LANES));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        acc = S::step(acc, lanes(x), lanes(y));
+    }
+    if !ra.is_empty() {
+        acc = S::step_partial(acc, ra, rb);
+    }
+    reduce(&S::to_array(acc))
+}
+
+/// The squared distances from `x` to the `BLOCK` consecutive rows of `w`, each computed exactly
+/// as [`squared_euclidean_in`] does (same lanes, same order), so the two agree bit for bit.
+#[inline(always)]
+fn squared_euclidean_block<T: Float, S: Vector<T>>(w: &[T], x: &[T]) -> [T; BLOCK] {
+    let dim = x.len();
+    let (w0, rest) = w.split_at(dim);
+    let (w1, rest) = rest.split_at(dim);
+    let (w2, w3) = rest.split_at(dim);
+    let mut acc = [S::zero(); BLOCK];
+    let chunks = w0
+        .chunks_exact(LANES)
+        .zip(w1.chunks_exact(LANES))
+        .zip(w2.chunks_exact(LANES))
+        .zip(w3.chunks_exact(LANES))
+        .zip(x.chunks_exact(LANES));
+    for ((((c0, c1), c2), c3), xc) in chunks {
+        let xc = lanes(xc);
+        acc[0] = S::step(acc[0], lanes(c0), xc);
+        acc[1] = S::step(acc[1], lanes(c1), xc);
+        acc[2] = S::step(acc[2], lanes(c2), xc);
+        acc[3] = S::step(acc[3], lanes(c3), xc);
+    }
+    let full = dim - dim % LANES;
+    if full < dim {
+        let xt = &x[full..];
+        acc[0] = S::step_partial(acc[0], &w0[full..], xt);
+        acc[1] = S::step_partial(acc[1], &w1[full..], xt);
+        acc[2] = S::step_partial(acc[2], &w2[full..], xt);
+        acc[3] = S::step_partial(acc[3], &w3[full..], xt);
+    }
+    S::reduce4(acc)
+}
+
+/// The nearest and second-nearest rows of `weights` (rows of length `x.len()`) to `x` by
+/// squared Euclidean distance, `BLOCK` units at a time in the lanes of `S`; ties go to the
+/// lower index.
+#[inline(always)]
+fn scan<T: Float, S: Vector<T>>(weights: &[T], x: &[T]) -> (usize, T, usize, T) {
+    let mut best = BestTwo::new();
+    let dim = x.len();
+    let blocks = weights.chunks_exact(BLOCK * dim);
+    let rest = blocks.remainder();
+    let mut j = 0;
+    for block in blocks {
+        for d in squared_euclidean_block::<T, S>(block, x) {
+            best.consider(j, d);
+            j += 1;
+        }
+    }
+    for w in rest.chunks_exact(dim) {
+        best.consider(j, squared_euclidean_in::<T, S>(w, x));
+        j += 1;
+    }
+    best.into_tuple()
+}
+
+/// w_j += h_j (x - w_j) for every unit whose |h_j| is at least `T::NEGLIGIBLE_H`
+/// (epsilon^2: 1.4e-14 for `f32`, 4.9e-32 for `f64`).
+///
+/// A smaller h changes a weight by less than epsilon^2 |x - w|, which rounds away unless the
+/// sample is more than 1/epsilon times farther from the weight than the weight is from zero; but
+/// its products are often subnormal, and each subnormal multiplication costs about a hundred
+/// cycles on x86. Late in training, with a small radius, most units of a Gaussian neighbourhood
+/// have such an h, and skipping them makes a step several times faster.
+///
+/// The units go last to first: a winner search has just read the codebook first to last, so the
+/// last units are still in the L1 cache, and the next search finds the first ones there.
+#[inline(always)]
+fn move_toward_all_body<T: Float>(weights: &mut [T], x: &[T], h: &[f64]) {
+    for (w, hj) in weights.chunks_exact_mut(x.len()).zip(h).rev() {
+        if hj.abs() >= T::NEGLIGIBLE_H {
+            let hj = T::of(*hj);
+            for (wk, xk) in w.iter_mut().zip(x) {
+                *wk += hj * (*xk - *wk);
+            }
+        }
+    }
+}
+
+/// The portable best-two scan.
+#[inline(always)]
+fn best_two_body<T: Float>(weights: &[T], x: &[T]) -> (usize, T, usize, T) {
+    scan::<T, Portable>(weights, x)
+}
+
+/// The running best and second-best (index, distance); ties keep the lower index.
+struct BestTwo<T> {
+    b1: usize,
+    d1: T,
+    b2: usize,
+    d2: T,
+}
+
+impl<T: Float> BestTwo<T> {
+    #[inline(always)]
+    fn new() -> Self {
+        let inf = T::of(f64::INFINITY);
+        Self {
+            b1: usize::MAX,
+            d1: inf,
+            b2: usize::MAX,
+            d2: inf,
+        }
+    }
+
+    #[inline(always)]
+    fn consider(&mut self, j: usize, d: T) {
+        // The index checks keep the scan total when distances overflow to infinity.
+        if d < self.d1 || self.b1 == usize::MAX {
+            (self.b2, self.d2) = (self.b1, self.d1);
+            (self.b1, self.d1) = (j, d);
+        } else if d < self.d2 || self.b2 == usize::MAX {
+            (self.b2, self.d2) = (j, d);
+        }
+    }
+
+    #[inline(always)]
+    fn into_tuple(self) -> (usize, T, usize, T) {
+        (self.b1, self.d1, self.b2, self.d2)
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod x86;
+
+/// The unit j minimising ||w_j||^2 - 2 x.w_j (the squared distance less ||x||^2, which is the
+/// same for every unit), given the products g_j = x.w_j; ties go to the lower index.
+///
+/// Eight lanes keep their own running minimum (strict <, so each keeps its first minimum), then
+/// the lanes are combined taking the smallest value and, among equal values, the smallest index:
+/// the same unit a sequential scan finds, in a form the compiler vectorizes.
+#[inline(always)]
+fn argmin_distance_body<T: Float>(g: &[T], sq: &[T]) -> usize {
+    const L: usize = 8;
+    let inf = T::of(f64::INFINITY);
+    let mut best = [inf; L];
+    let mut idx = [0u32; L];
+    let full = g.len() - g.len() % L;
+    for base in (0..full).step_by(L) {
+        for k in 0..L {
+            let j = base + k;
+            let d = sq[j] - (g[j] + g[j]);
+            let lt = d < best[k];
+            best[k] = if lt { d } else { best[k] };
+            idx[k] = if lt { j as u32 } else { idx[k] };
+        }
+    }
+    finish_argmin(&best, &idx, g, sq, full)
+}
+
+/// Combines per-lane minima (smallest value, then smallest index) and scans the tail from
+/// `full` on.
+#[inline(always)]
+fn finish_argmin<T: Float>(best: &[T; 8], idx: &[u32; 8], g: &[T], sq: &[T], full: usize) -> usize {
+    let (mut b, mut bd) = (usize::MAX, T::of(f64::INFINITY));
+    for k in 0..8.min(full) {
+        let (j, d) = (idx[k] as usize, best[k]);
+        if d < bd || (d == bd && j < b) || b == usize::MAX {
+            (b, bd) = (j, d);
+        }
+    }
+    for j in full..g.len() {
+        let d = sq[j] - (g[j] + g[j]);
+        if d < bd || b == usize::MAX {
+            (b, bd) = (j, d);
+        }
+    }
+    b
+}
+
+/// See [`argmin_distance_body`].
+pub(crate) fn argmin_distance<T: Float>(g: &[T], sq: &[T]) -> usize {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2() {
+        if let (Some(g), Some(sq)) = (T::as_f32_slice(g), T::as_f32_slice(sq)) {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            return unsafe { x86::argmin_distance_f32(g, sq) };
+        }
+        // SAFETY: the CPU supports AVX2, checked just above.
+        return unsafe { x86::argmin_distance(g, sq) };
+    }
+    argmin_distance_body(g, sq)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[inline]
+fn has_avx2() -> bool {
+    std::arch::is_x86_feature_detected!("avx2")
+}
+
+#[cfg(target_arch = "x86_64")]
+#[inline]
+fn has_avx512() -> bool {
+    std::arch::is_x86_feature_detected!("avx512f")
+}
+
+/// Squared Euclidean distance between two equally long slices.
+#[inline]
+pub(crate) fn squared_euclidean<T: Float>(a: &[T], b: &[T]) -> T {
+    squared_euclidean_in::<T, Portable>(a, b)
+}
+
+/// The best and second-best units for `x`; the second is `usize::MAX` on a one-unit map.
+pub(crate) fn best_two<T: Float>(weights: &[T], x: &[T]) -> (usize, T, usize, T) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        let wide = has_avx512();
+        if wide || has_avx2() {
+            if let (Some(w), Some(x)) = (T::as_f32_slice(weights), T::as_f32_slice(x)) {
+                // SAFETY: the CPU supports the instruction set chosen, checked just above.
+                let (b1, d1, b2, d2) = unsafe {
+                    if wide {
+                        x86::best_two_f32_avx512(w, x)
+                    } else {
+                        x86::best_two_f32_avx2(w, x)
+                    }
+                };
+                return (b1, T::of(f64::from(d1)), b2, T::of(f64::from(d2)));
+            }
+            if let (Some(w), Some(x)) = (T::as_f64_slice(weights), T::as_f64_slice(x)) {
+                // SAFETY: the CPU supports the instruction set chosen, checked just above.
+                let (b1, d1, b2, d2) = unsafe {
+                    if wide {
+                        x86::best_two_f64_avx512(w, x)
+                    } else {
+                        x86::best_two_f64_avx2(w, x)
+                    }
+                };
+                return (b1, T::of(d1), b2, T::of(d2));
+            }
+        }
+    }
+    best_two_body(weights, x)
+}
+
+/// w_j += h_j (x - w_j) for every unit j with |h_j| >= `T::NEGLIGIBLE_H`.
+pub(crate) fn move_toward_all<T: Float>(weights: &mut [T], x: &[T], h: &[f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2() {
+        // SAFETY: the CPU supports AVX2, checked just above.
+        unsafe { x86::move_toward_all(weights, x, h) };
+        return;
+    }
+    move_toward_all_body(weights, x, h)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_instruction_set_gives_the_portable_bits() {
+        for dim in [1usize, 7, 8, 9, 15, 16, 17, 37, 100] {
+            let x: Vec<f32> = (0..dim).map(|i| (i as f32 * 0.37).sin()).collect();
+            let w: Vec<f32> = (0..dim * 9).map(|i| (i as f32 * 0.11).cos()).collect();
+            let (x64, w64): (Vec<f64>, Vec<f64>) = (
+                x.iter().map(|v| f64::from(*v) * 1.1).collect(),
+                w.iter().map(|v| f64::from(*v) * 0.9).collect(),
+            );
+            let bits32 = |r: (usize, f32, usize, f32)| (r.0, r.1.to_bits(), r.2, r.3.to_bits());
+            let bits64 = |r: (usize, f64, usize, f64)| (r.0, r.1.to_bits(), r.2, r.3.to_bits());
+            let (p32, p64) = (
+                bits32(best_two_body(&w, &x)),
+                bits64(best_two_body(&w64, &x64)),
+            );
+            assert_eq!(bits32(best_two(&w, &x)), p32, "dispatched f32, dim {dim}");
+            assert_eq!(
+                bits64(best_two(&w64, &x64)),
+                p64,
+                "dispatched f64, dim {dim}"
+            );
+            let h: Vec<f64> = (0..9).map(|j| 0.1 * j as f64).collect();
+            let mut portable = w.clone();
+            move_toward_all_body(&mut portable, &x, &h);
+            let mut portable64 = w64.clone();
+            move_toward_all_body(&mut portable64, &x64, &h);
+            #[cfg(target_arch = "x86_64")]
+            {
+                if has_avx2() {
+                    // SAFETY: the CPU supports AVX2, checked just above.
+                    unsafe {
+                        assert_eq!(bits32(x86::best_two_f32_avx2(&w, &x)), p32, "avx2 {dim}");
+                        assert_eq!(bits64(x86::best_two_f64_avx2(&w64, &x64)), p64);
+                        let (mut a, mut b) = (w.clone(), w64.clone());
+                        x86::move_toward_all(&mut a, &x, &h);
+                        x86::move_toward_all(&mut b, &x64, &h);
+                        assert_eq!((a, b), (portable.clone(), portable64.clone()), "{dim}");
+                    }
+                }
+                if has_avx512() {
+                    // SAFETY: the CPU supports AVX-512F, checked just above.
+                    unsafe {
+                        assert_eq!(
+                            bits32(x86::best_two_f32_avx512(&w, &x)),
+                            p32,
+                            "avx512 {dim}"
+                        );
+                        assert_eq!(bits64(x86::best_two_f64_avx512(&w64, &x64)), p64);
+                    }
+                }
+            }
+            let (mut d32, mut d64) = (w.clone(), w64.clone());
+            move_toward_all(&mut d32, &x, &h);
+            move_toward_all(&mut d64, &x64, &h);
+            assert_eq!((d32, d64), (portable, portable64));
+        }
+    }
+
+    /// The definition, written as plainly as possible: element e goes to lane e mod 16, each
+    /// lane in order.
+    fn reference_distance(w: &[f32], x: &[f32]) -> f32 {
+        let mut acc = [0f32; LANES];
+        for (e, (we, xe)) in w.iter().zip(x).enumerate() {
+            let d = we - xe;
+            acc[e % LANES] += d * d;
+        }
+        reduce(&acc)
+    }
+
+    #[test]
+    fn every_path_follows_the_lane_definition() {
+        for dim in [1usize, 3, 8, 13, 16, 17, 31, 100] {
+            let units = 9;
+            let x: Vec<f32> = (0..dim).map(|i| (i as f32 * 0.91).sin() * 7.0).collect();
+            let w: Vec<f32> = (0..dim * units)
+                .map(|i| (i as f32 * 0.13).cos() * 5.0)
+                .collect();
+            let reference: Vec<u32> = w
+                .chunks_exact(dim)
+                .map(|row| reference_distance(row, &x).to_bits())
+                .collect();
+            let single: Vec<u32> = w
+                .chunks_exact(dim)
+                .map(|row| squared_euclidean(row, &x).to_bits())
+                .collect();
+            assert_eq!(single, reference, "dim {dim}");
+            let block = squared_euclidean_block::<f32, Portable>(&w[..BLOCK * dim], &x);
+            assert_eq!(block.map(f32::to_bits), reference[..BLOCK], "dim {dim}");
+            let (b1, d1, b2, d2) = best_two(&w, &x);
+            assert_eq!((d1.to_bits(), d2.to_bits()), (reference[b1], reference[b2]));
+            let mut by_distance: Vec<usize> = (0..units).collect();
+            by_distance.sort_by(|a, b| {
+                f32::from_bits(reference[*a]).total_cmp(&f32::from_bits(reference[*b]))
+            });
+            assert_eq!((b1, b2), (by_distance[0], by_distance[1]), "dim {dim}");
+        }
+    }
+
+    #[test]
+    fn lane_argmin_matches_a_sequential_scan() {
+        for n in [1usize, 5, 8, 9, 23, 400] {
+            for seed in 0..20u32 {
+                // Few distinct values, so that ties across lanes happen.
+                let g: Vec<f64> = (0..n).map(|j| ((j as u32 * 7 + seed) % 5) as f64).collect();
+                let sq: Vec<f64> = (0..n).map(|j| ((j as u32 * 3 + seed) % 4) as f64).collect();
+                let mut best = 0;
+                for j in 0..n {
+                    if sq[j] - 2.0 * g[j] < sq[best] - 2.0 * g[best] {
+                        best = j;
+                    }
+                }
+                assert_eq!(argmin_distance(&g, &sq), best, "n {n} seed {seed}");
+                assert_eq!(argmin_distance_body(&g, &sq), best);
+                let g32: Vec<f32> = g.iter().map(|v| *v as f32).collect();
+                let sq32: Vec<f32> = sq.iter().map(|v| *v as f32).collect();
+                assert_eq!(argmin_distance(&g32, &sq32), best, "f32 n {n} seed {seed}");
+            }
+        }
+    }
+
+    #[test]
+    fn best_two_breaks_ties_low() {
+        let w = [1.0f64, 1.0, 0.0, 1.0];
+        assert_eq!(best_two(&w, &[1.0]), (0, 0.0, 1, 0.0));
+        assert_eq!(best_two(&[3.0f64], &[1.0]).2, usize::MAX);
+    }
+}

@@ -1,0 +1,297 @@
+//! The x86-64 kernels: [`Vector`] in AVX2 and AVX-512 registers, and the scans and updates
+//! compiled for each (chosen at run time by the caller).
+//!
+//! Each unit's sixteen lanes live in registers (two for AVX2 `f32`, one for AVX-512 `f32`, and
+//! twice that for `f64`), the last partial chunk is read through masked loads, and the lanes
+//! are reduced exactly as the portable code does, so every path returns the same bits. Left to itself, the compiler vectorizes the four-unit block across
+//! units, with shuffles. Only subtractions, multiplications and additions are used (no fused
+//! multiply-add, even where AVX-512 has it), for the same reason.
+
+use super::{BLOCK, LANES, Vector, move_toward_all_body, scan};
+use crate::Float;
+use core::arch::x86_64::*;
+
+/// AVX2: 256-bit registers.
+struct Avx2;
+
+/// AVX-512F: 512-bit registers.
+struct Avx512;
+
+// SAFETY (every `unsafe` block in the impls and helpers below): the intrinsics only touch the
+// arrays and slices they are given (partial chunks through masked loads and stores, which do
+// not access masked-off lanes), and these functions are only inlined into functions compiled
+// with the instruction set they use (`Avx2` into `avx2`, `Avx512` into `avx512f`).
+
+/// The last step of [`super::reduce`] for four units at once, from each unit's four partial
+/// sums h4: two rounds of horizontal adds give (h4[0] + h4[1]) + (h4[2] + h4[3]) per unit.
+#[inline(always)]
+fn sum_quarters(q: [__m128; BLOCK]) -> [f32; BLOCK] {
+    let mut out = [0.0; BLOCK];
+    unsafe {
+        let r = _mm_hadd_ps(_mm_hadd_ps(q[0], q[1]), _mm_hadd_ps(q[2], q[3]));
+        _mm_storeu_ps(out.as_mut_ptr(), r);
+    }
+    out
+}
+
+/// h4[k] = h8[k] + h8[k + 4].
+#[inline(always)]
+fn quarter(h8: __m256) -> __m128 {
+    unsafe { _mm_add_ps(_mm256_castps256_ps128(h8), _mm256_extractf128_ps::<1>(h8)) }
+}
+
+/// AVX2 masks selecting lanes `from..to` (of 16) in two 8-lane halves.
+#[inline(always)]
+fn avx2_masks(from: usize, to: usize) -> (__m256i, __m256i) {
+    unsafe {
+        let (above, below) = (
+            _mm256_set1_epi32(from as i32 - 1),
+            _mm256_set1_epi32(to as i32),
+        );
+        let lo = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+        let hi = _mm256_add_epi32(lo, _mm256_set1_epi32(8));
+        (
+            _mm256_and_si256(_mm256_cmpgt_epi32(lo, above), _mm256_cmpgt_epi32(below, lo)),
+            _mm256_and_si256(_mm256_cmpgt_epi32(hi, above), _mm256_cmpgt_epi32(below, hi)),
+        )
+    }
+}
+
+/// An AVX-512 mask selecting lanes `from..to` (of 16).
+#[inline(always)]
+fn avx512_mask(from: usize, to: usize) -> __mmask16 {
+    (((1u32 << to) - 1) & !((1u32 << from) - 1)) as __mmask16
+}
+
+impl Vector<f32> for Avx2 {
+    type V = (__m256, __m256);
+    #[inline(always)]
+    fn zero() -> Self::V {
+        unsafe { (_mm256_setzero_ps(), _mm256_setzero_ps()) }
+    }
+    #[inline(always)]
+    fn step(acc: Self::V, w: &[f32; LANES], x: &[f32; LANES]) -> Self::V {
+        unsafe {
+            let (w, x) = (w.as_ptr(), x.as_ptr());
+            let lo = _mm256_sub_ps(_mm256_loadu_ps(w), _mm256_loadu_ps(x));
+            let hi = _mm256_sub_ps(_mm256_loadu_ps(w.add(8)), _mm256_loadu_ps(x.add(8)));
+            (
+                _mm256_add_ps(acc.0, _mm256_mul_ps(lo, lo)),
+                _mm256_add_ps(acc.1, _mm256_mul_ps(hi, hi)),
+            )
+        }
+    }
+    #[inline(always)]
+    fn to_array(v: Self::V) -> [f32; LANES] {
+        let mut out = [0.0; LANES];
+        unsafe {
+            _mm256_storeu_ps(out.as_mut_ptr(), v.0);
+            _mm256_storeu_ps(out.as_mut_ptr().add(8), v.1);
+        }
+        out
+    }
+    #[inline(always)]
+    fn step_partial(acc: Self::V, w: &[f32], x: &[f32]) -> Self::V {
+        let (ml, mh) = avx2_masks(0, w.len().min(x.len()));
+        unsafe {
+            let (w, x) = (w.as_ptr(), x.as_ptr());
+            // The upper half may start past the end; an all-zero mask reads nothing there.
+            let (w8, x8) = (w.wrapping_add(8), x.wrapping_add(8));
+            let lo = _mm256_sub_ps(_mm256_maskload_ps(w, ml), _mm256_maskload_ps(x, ml));
+            let hi = _mm256_sub_ps(_mm256_maskload_ps(w8, mh), _mm256_maskload_ps(x8, mh));
+            (
+                _mm256_add_ps(acc.0, _mm256_mul_ps(lo, lo)),
+                _mm256_add_ps(acc.1, _mm256_mul_ps(hi, hi)),
+            )
+        }
+    }
+    #[inline(always)]
+    fn reduce4(acc: [Self::V; BLOCK]) -> [f32; BLOCK] {
+        let mut q = [unsafe { _mm_setzero_ps() }; BLOCK];
+        for (qu, (lo, hi)) in q.iter_mut().zip(acc) {
+            *qu = quarter(unsafe { _mm256_add_ps(lo, hi) });
+        }
+        sum_quarters(q)
+    }
+}
+
+impl Vector<f64> for Avx2 {
+    type V = [__m256d; 4];
+    #[inline(always)]
+    fn zero() -> Self::V {
+        unsafe { [_mm256_setzero_pd(); 4] }
+    }
+    #[inline(always)]
+    fn step(acc: Self::V, w: &[f64; LANES], x: &[f64; LANES]) -> Self::V {
+        let mut out = acc;
+        for (q, o) in out.iter_mut().enumerate() {
+            unsafe {
+                let d = _mm256_sub_pd(
+                    _mm256_loadu_pd(w.as_ptr().add(4 * q)),
+                    _mm256_loadu_pd(x.as_ptr().add(4 * q)),
+                );
+                *o = _mm256_add_pd(*o, _mm256_mul_pd(d, d));
+            }
+        }
+        out
+    }
+    #[inline(always)]
+    fn to_array(v: Self::V) -> [f64; LANES] {
+        let mut out = [0.0; LANES];
+        for (q, r) in v.iter().enumerate() {
+            unsafe { _mm256_storeu_pd(out.as_mut_ptr().add(4 * q), *r) };
+        }
+        out
+    }
+}
+
+impl Vector<f32> for Avx512 {
+    type V = __m512;
+    #[inline(always)]
+    fn zero() -> Self::V {
+        unsafe { _mm512_setzero_ps() }
+    }
+    #[inline(always)]
+    fn step(acc: Self::V, w: &[f32; LANES], x: &[f32; LANES]) -> Self::V {
+        unsafe {
+            let d = _mm512_sub_ps(_mm512_loadu_ps(w.as_ptr()), _mm512_loadu_ps(x.as_ptr()));
+            _mm512_add_ps(acc, _mm512_mul_ps(d, d))
+        }
+    }
+    #[inline(always)]
+    fn to_array(v: Self::V) -> [f32; LANES] {
+        let mut out = [0.0; LANES];
+        unsafe { _mm512_storeu_ps(out.as_mut_ptr(), v) };
+        out
+    }
+    #[inline(always)]
+    fn step_partial(acc: Self::V, w: &[f32], x: &[f32]) -> Self::V {
+        let m = avx512_mask(0, w.len().min(x.len()));
+        unsafe {
+            let d = _mm512_sub_ps(
+                _mm512_maskz_loadu_ps(m, w.as_ptr()),
+                _mm512_maskz_loadu_ps(m, x.as_ptr()),
+            );
+            _mm512_add_ps(acc, _mm512_mul_ps(d, d))
+        }
+    }
+    #[inline(always)]
+    fn reduce4(acc: [Self::V; BLOCK]) -> [f32; BLOCK] {
+        let mut q = [unsafe { _mm_setzero_ps() }; BLOCK];
+        for (qu, v) in q.iter_mut().zip(acc) {
+            unsafe {
+                let hi = _mm256_castpd_ps(_mm512_extractf64x4_pd::<1>(_mm512_castps_pd(v)));
+                *qu = quarter(_mm256_add_ps(_mm512_castps512_ps256(v), hi));
+            }
+        }
+        sum_quarters(q)
+    }
+}
+
+impl Vector<f64> for Avx512 {
+    type V = (__m512d, __m512d);
+    #[inline(always)]
+    fn zero() -> Self::V {
+        unsafe { (_mm512_setzero_pd(), _mm512_setzero_pd()) }
+    }
+    #[inline(always)]
+    fn step(acc: Self::V, w: &[f64; LANES], x: &[f64; LANES]) -> Self::V {
+        unsafe {
+            let (w, x) = (w.as_ptr(), x.as_ptr());
+            let lo = _mm512_sub_pd(_mm512_loadu_pd(w), _mm512_loadu_pd(x));
+            let hi = _mm512_sub_pd(_mm512_loadu_pd(w.add(8)), _mm512_loadu_pd(x.add(8)));
+            (
+                _mm512_add_pd(acc.0, _mm512_mul_pd(lo, lo)),
+                _mm512_add_pd(acc.1, _mm512_mul_pd(hi, hi)),
+            )
+        }
+    }
+    #[inline(always)]
+    fn to_array(v: Self::V) -> [f64; LANES] {
+        let mut out = [0.0; LANES];
+        unsafe {
+            _mm512_storeu_pd(out.as_mut_ptr(), v.0);
+            _mm512_storeu_pd(out.as_mut_ptr().add(8), v.1);
+        }
+        out
+    }
+}
+
+#[target_feature(enable = "avx2")]
+pub(super) fn best_two_f32_avx2(weights: &[f32], x: &[f32]) -> (usize, f32, usize, f32) {
+    scan::<f32, Avx2>(weights, x)
+}
+
+#[target_feature(enable = "avx2")]
+pub(super) fn best_two_f64_avx2(weights: &[f64], x: &[f64]) -> (usize, f64, usize, f64) {
+    scan::<f64, Avx2>(weights, x)
+}
+
+#[target_feature(enable = "avx512f")]
+pub(super) fn best_two_f32_avx512(weights: &[f32], x: &[f32]) -> (usize, f32, usize, f32) {
+    scan::<f32, Avx512>(weights, x)
+}
+
+#[target_feature(enable = "avx512f")]
+pub(super) fn best_two_f64_avx512(weights: &[f64], x: &[f64]) -> (usize, f64, usize, f64) {
+    scan::<f64, Avx512>(weights, x)
+}
+
+#[target_feature(enable = "avx2")]
+pub(super) fn argmin_distance<T: Float>(g: &[T], sq: &[T]) -> usize {
+    super::argmin_distance_body(g, sq)
+}
+
+/// [`super::argmin_distance_body`] for `f32` with explicit compares and blends (the compiler
+/// leaves the generic one scalar): the same per-lane minima, so the same unit.
+#[target_feature(enable = "avx2")]
+pub(super) fn argmin_distance_f32(g: &[f32], sq: &[f32]) -> usize {
+    const L: usize = 8;
+    let n = g.len().min(sq.len());
+    let full = n - n % L;
+    if full == 0 {
+        return super::argmin_distance_body(g, sq);
+    }
+    let mut best = _mm256_set1_ps(f32::INFINITY);
+    let mut idx = _mm256_setzero_si256();
+    let mut lane_idx = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    let step = _mm256_set1_epi32(L as i32);
+    let mut base = 0;
+    while base < full {
+        // SAFETY: base + 8 <= full <= n, within both slices.
+        let (gv, sv) = unsafe {
+            (
+                _mm256_loadu_ps(g.as_ptr().add(base)),
+                _mm256_loadu_ps(sq.as_ptr().add(base)),
+            )
+        };
+        let d = _mm256_sub_ps(sv, _mm256_add_ps(gv, gv));
+        let lt = _mm256_cmp_ps::<_CMP_LT_OQ>(d, best);
+        best = _mm256_blendv_ps(best, d, lt);
+        idx = _mm256_castps_si256(_mm256_blendv_ps(
+            _mm256_castsi256_ps(idx),
+            _mm256_castsi256_ps(lane_idx),
+            lt,
+        ));
+        lane_idx = _mm256_add_epi32(lane_idx, step);
+        base += L;
+    }
+    let mut bv = [0f32; L];
+    let mut iv = [0i32; L];
+    // SAFETY: both arrays hold 8 lanes.
+    unsafe {
+        _mm256_storeu_ps(bv.as_mut_ptr(), best);
+        _mm256_storeu_si256(iv.as_mut_ptr().cast(), idx);
+    }
+    super::finish_argmin(&bv, &iv.map(|i| i as u32), g, sq, full)
+}
+
+// The update is elementwise: the compiler's own vectorization of the portable loop gives the
+// same bits at any width. Measured on the reference machine (20 x 20 units, dimension 100, f32),
+// an online step took 6.6 us with this loop in AVX2 registers, 6.6 us with hand-written AVX2,
+// and 7.1 us with hand-written AVX-512 (each 64-byte store of a row that is not 64-byte aligned
+// splits across two cache lines), so AVX2 is used for the update even where AVX-512 exists.
+#[target_feature(enable = "avx2")]
+pub(super) fn move_toward_all<T: Float>(weights: &mut [T], x: &[T], h: &[f64]) {
+    move_toward_all_body(weights, x, h)
+}
