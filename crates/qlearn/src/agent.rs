@@ -199,9 +199,10 @@ where
 
     #[inline]
     fn choose<R: Rng + ?Sized>(&mut self, s: StateId, rng: &mut R) -> Result<ActionId> {
-        self.rule
+        let values = self
+            .rule
             .action_values(&self.table, s.index(), &mut self.values);
-        let a = self.policy.choose(&self.values, self.step, rng)?;
+        let a = self.policy.choose(values, self.step, rng)?;
         // A policy of the user's own could answer out of range: the update relies on it not.
         self.table.check_action(a)?;
         Ok(a)

@@ -187,10 +187,17 @@ impl QTable {
     }
 }
 
-/// The largest value (the values of a table are finite).
+/// The largest value. The values of a table are finite, so a plain comparison does, without the
+/// NaN handling of `f64::max` (branchy code on every element).
 #[inline]
 pub(crate) fn max_of(row: &[f64]) -> f64 {
-    row.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+    let mut m = f64::NEG_INFINITY;
+    for v in row {
+        if *v > m {
+            m = *v;
+        }
+    }
+    m
 }
 
 /// The index of the largest value; ties go to the lowest index.

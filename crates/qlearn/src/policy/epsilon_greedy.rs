@@ -41,7 +41,7 @@ impl<S: Schedule> Policy for EpsilonGreedy<S> {
         let eps = probability(&self.epsilon, step)?;
         // eps = 1 always explores: no need to draw the coin.
         if eps >= 1.0 || (eps > 0.0 && rng.random::<f64>() < eps) {
-            Ok(ActionId::new(rng.random_range(0..values.len())))
+            Ok(ActionId::new(super::uniform_index(rng, values.len())))
         } else {
             Ok(ActionId::new(argmax(values)))
         }

@@ -56,3 +56,44 @@ pub(crate) fn probability<S: Schedule>(s: &S, step: u64) -> Result<f64> {
         })
     }
 }
+
+/// A uniform index in `0..n` (n >= 1), drawing exactly what `rng.random_range(0..n)` draws and
+/// returning the same index: rand's single-sample method for ranges within `u32` (one 32-bit
+/// draw, multiplied by n; a second draw only in the 1 in 2^32-ish case that the low half
+/// falls in the biased zone). Written out so that it inlines into the policies' hot path,
+/// which rand's generic sampler does not; the test below holds it to rand's results.
+#[inline(always)]
+pub(crate) fn uniform_index<R: rand::Rng + ?Sized>(rng: &mut R, n: usize) -> usize {
+    use rand::RngExt;
+    let Ok(range) = u32::try_from(n) else {
+        return rng.random_range(0..n);
+    };
+    let wide = u64::from(rng.next_u32()) * u64::from(range);
+    let (mut hi, lo) = ((wide >> 32) as u32, wide as u32);
+    if lo > range.wrapping_neg() {
+        let next_hi = ((u64::from(rng.next_u32()) * u64::from(range)) >> 32) as u32;
+        hi += u32::from(lo.checked_add(next_hi).is_none());
+    }
+    hi as usize
+}
+
+#[cfg(test)]
+mod tests {
+    use super::uniform_index;
+    use rand::{RngExt, SeedableRng, rngs::StdRng};
+
+    #[test]
+    fn uniform_index_draws_what_rand_draws() {
+        for n in [1usize, 2, 3, 4, 6, 7, 100, 1 << 20, u32::MAX as usize] {
+            let (mut a, mut b) = (
+                StdRng::seed_from_u64(n as u64),
+                StdRng::seed_from_u64(n as u64),
+            );
+            for _ in 0..10_000 {
+                assert_eq!(uniform_index(&mut a, n), b.random_range(0..n), "n {n}");
+            }
+            // The streams stay in step: both drew the same number of words.
+            assert_eq!(a.random::<u64>(), b.random::<u64>());
+        }
+    }
+}

@@ -48,7 +48,7 @@ impl<S: Schedule> Policy for EpsilonProportional<S> {
         }
         let total: f64 = values.iter().map(|v| v.max(0.0)).sum();
         if total <= 0.0 {
-            return Ok(ActionId::new(rng.random_range(0..values.len())));
+            return Ok(ActionId::new(super::uniform_index(rng, values.len())));
         }
         let mut u = rng.random::<f64>() * total;
         for (a, v) in values.iter().enumerate() {

@@ -37,14 +37,15 @@ impl DoubleQLearning {
 }
 
 impl UpdateRule for DoubleQLearning {
-    fn action_values(&self, q: &QTable, s: usize, out: &mut [f64]) {
-        for ((o, a), b) in out
+    fn action_values<'a>(&'a self, q: &'a QTable, s: usize, scratch: &'a mut [f64]) -> &'a [f64] {
+        for ((o, a), b) in scratch
             .iter_mut()
             .zip(q.row_unchecked(s))
             .zip(self.b.row_unchecked(s))
         {
             *o = a + b;
         }
+        scratch
     }
 
     fn ensure_states(&mut self, n_states: usize) {

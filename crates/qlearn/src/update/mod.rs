@@ -49,10 +49,11 @@ pub trait UpdateRule {
         false
     }
 
-    /// The action values the agent acts on in state `s` (`out` holds one per action): the
-    /// table's row, or for double Q-learning the sum of both tables.
-    fn action_values(&self, q: &QTable, s: usize, out: &mut [f64]) {
-        out.copy_from_slice(q.row_unchecked(s));
+    /// The action values the agent acts on in state `s`: the table's row itself, or for double
+    /// Q-learning the sum of both tables, written into `scratch` (one value per action).
+    fn action_values<'a>(&'a self, q: &'a QTable, s: usize, scratch: &'a mut [f64]) -> &'a [f64] {
+        let _ = scratch;
+        q.row_unchecked(s)
     }
 
     /// Grows any table of the rule's own to `n_states` states (double Q-learning's second one).
