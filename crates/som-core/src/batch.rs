@@ -285,7 +285,7 @@ impl BatchAccumulator {
         #[cfg(not(feature = "parallel"))]
         let partials: Vec<Partial> = flat.chunks(per_piece).map(run).collect();
         for p in &partials {
-            self.add_partial(p);
+            add_exactly(&mut self.sums, &mut self.counts, &p.sums, &p.counts)?;
         }
         Ok(())
     }
@@ -316,15 +316,6 @@ impl BatchAccumulator {
         Ok(())
     }
 
-    fn add_partial(&mut self, p: &Partial) {
-        for (a, b) in self.sums.iter_mut().zip(&p.sums) {
-            *a += b;
-        }
-        for (a, b) in self.counts.iter_mut().zip(&p.counts) {
-            *a += b;
-        }
-    }
-
     /// Adds `other`'s sums and counts to these (same shape and scale).
     pub fn merge(&mut self, other: &BatchAccumulator) -> Result<()> {
         if self.units != other.units || self.dim != other.dim {
@@ -337,14 +328,84 @@ impl BatchAccumulator {
                 "the accumulators use different fixed-point scales: build both from one merged scale",
             ));
         }
-        for (a, b) in self.sums.iter_mut().zip(&other.sums) {
-            *a += b;
-        }
-        for (a, b) in self.counts.iter_mut().zip(&other.counts) {
-            *a += b;
-        }
-        Ok(())
+        add_exactly(&mut self.sums, &mut self.counts, &other.sums, &other.counts)
     }
+
+    /// The fixed-point sums themselves, unit after unit (units x dim values): dimension d of
+    /// unit j's sum times 2^shift_d, exactly, as integers. With [`counts`](Self::counts) they
+    /// are the whole state to ship to another process; element-wise integer sums of them over
+    /// any number of processes, in any order, are the sums of the whole data set, and
+    /// [`from_raw_parts`](Self::from_raw_parts) takes them back. docs/scaling.md and
+    /// `examples/mpi_batch` do so with MPI's allreduce.
+    pub fn raw_sums(&self) -> &[i128] {
+        &self.sums
+    }
+
+    /// An accumulator for `som`'s shape on `scale`'s grid holding the given raw sums (units x
+    /// dim values, as [`raw_sums`](Self::raw_sums) gives them) and counts (one per unit).
+    ///
+    /// ```
+    /// use som_core::{BatchAccumulator, Dataset, FixedPointScale, Gaussian, Lattice, Som};
+    /// use somrl_traits::Constant;
+    ///
+    /// let flat = [0.0f64, 0.5, 1.0, 0.25];
+    /// let data = Dataset::new(&flat, 2)?;
+    /// let g = Gaussian::new(Constant::new(1.0)?, Constant::new(1.0)?);
+    /// let som = Som::new(Lattice::rectangular(1, 2)?, 2, g)?;
+    /// let scale = FixedPointScale::from_data(&data);
+    /// let mut acc = BatchAccumulator::new(&som, scale.clone())?;
+    /// acc.accumulate(&som, &data)?;
+    /// let copy = BatchAccumulator::from_raw_parts(
+    ///     &som, scale, acc.raw_sums().to_vec(), acc.counts().to_vec())?;
+    /// assert_eq!(copy, acc);
+    /// # Ok::<(), som_core::Error>(())
+    /// ```
+    pub fn from_raw_parts<T: Float, N>(
+        som: &Som<T, N>,
+        scale: FixedPointScale,
+        sums: Vec<i128>,
+        counts: Vec<u64>,
+    ) -> Result<Self> {
+        let mut acc = Self::new(som, scale)?;
+        if sums.len() != acc.sums.len() || counts.len() != acc.counts.len() {
+            return Err(Error::AccumulatorMismatch(
+                "raw parts must hold units x dim sums and one count per unit of the map",
+            ));
+        }
+        acc.sums = sums;
+        acc.counts = counts;
+        Ok(acc)
+    }
+}
+
+/// sums += more_sums and counts += more_counts, element by element, or an error (and no change)
+/// if a sum or count would overflow.
+fn add_exactly(
+    sums: &mut [i128],
+    counts: &mut [u64],
+    more_sums: &[i128],
+    more_counts: &[u64],
+) -> Result<()> {
+    let overflow = sums
+        .iter()
+        .zip(more_sums)
+        .any(|(a, b)| a.checked_add(*b).is_none())
+        || counts
+            .iter()
+            .zip(more_counts)
+            .any(|(a, b)| a.checked_add(*b).is_none());
+    if overflow {
+        return Err(Error::AccumulatorMismatch(
+            "the merged sums or counts would overflow their 128-bit or 64-bit integers",
+        ));
+    }
+    for (a, b) in sums.iter_mut().zip(more_sums) {
+        *a += b;
+    }
+    for (a, b) in counts.iter_mut().zip(more_counts) {
+        *a += b;
+    }
+    Ok(())
 }
 
 /// Sums and counts of a piece of the data, before they join an accumulator.

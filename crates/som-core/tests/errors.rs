@@ -191,3 +191,23 @@ fn huge_finite_values_do_not_panic() {
     m.init_uniform(&data, &mut rng).unwrap();
     assert!(m.train_batch(&data, 2).is_ok());
 }
+
+#[test]
+fn raw_accumulator_parts_of_the_wrong_shape_or_overflowing_sums() {
+    let map = som(2);
+    let scale = FixedPointScale::from_max_abs(&[1.0, 1.0]).unwrap();
+    let short = BatchAccumulator::from_raw_parts(&map, scale.clone(), vec![0; 11], vec![0; 6]);
+    assert!(matches!(short, Err(Error::AccumulatorMismatch(m)) if m.contains("units x dim")));
+    let counts = BatchAccumulator::from_raw_parts(&map, scale.clone(), vec![0; 12], vec![0; 5]);
+    assert!(counts.is_err());
+    let mut near = vec![0i128; 12];
+    near[3] = i128::MAX - 1;
+    let mut a = BatchAccumulator::from_raw_parts(&map, scale.clone(), near, vec![1; 6]).unwrap();
+    let mut two = vec![0i128; 12];
+    two[3] = 2;
+    let b = BatchAccumulator::from_raw_parts(&map, scale, two, vec![1; 6]).unwrap();
+    let before = a.clone();
+    let e = a.merge(&b).unwrap_err();
+    assert!(matches!(e, Error::AccumulatorMismatch(m) if m.contains("overflow")));
+    assert_eq!(a, before, "a failed merge changes nothing");
+}
