@@ -42,7 +42,8 @@ pub struct GridWorld {
     start: usize,
     step_reward: f64,
     time_limit: Option<u64>,
-    pos: usize,
+    /// The agent's cell, as (x, y): a step then needs no division to find its neighbours.
+    at: (usize, usize),
     t: u64,
 }
 
@@ -64,7 +65,7 @@ impl GridWorld {
             start: 0,
             step_reward: -1.0,
             time_limit: None,
-            pos: 0,
+            at: (0, 0),
             t: 0,
         })
     }
@@ -183,7 +184,17 @@ impl GridWorld {
                 n_states: self.cells.len(),
             });
         }
-        let (x, y) = self.coords(s);
+        Ok(self.model_at(self.coords(s), a)?.0)
+    }
+
+    /// [`GridWorld::model`] from the cell at `(x, y)` (inside the grid), with the coordinates of
+    /// the cell it leads to.
+    #[inline]
+    fn model_at(
+        &self,
+        (x, y): (usize, usize),
+        a: ActionId,
+    ) -> Result<((StateId, f64, bool), (usize, usize))> {
         let (nx, ny) = match a.index() {
             0 => (x, y.wrapping_sub(1)),
             1 => (x + 1, y),
@@ -196,16 +207,21 @@ impl GridWorld {
                 });
             }
         };
-        let target = if nx < self.width && ny < self.height {
-            ny * self.width + nx
+        let here = (x, y);
+        let to = if nx < self.width && ny < self.height {
+            (nx, ny)
         } else {
-            s.index()
+            here
         };
-        Ok(match self.cells[target] {
-            Cell::Wall => (s, self.step_reward, false),
-            Cell::Free => (StateId::new(target), self.step_reward, false),
-            Cell::Goal(r) => (StateId::new(target), r, true),
-            Cell::Cliff(r) => (StateId::new(self.start), r, false),
+        let state = |(x, y): (usize, usize)| StateId::new(y * self.width + x);
+        Ok(match self.cells[to.1 * self.width + to.0] {
+            Cell::Wall => ((state(here), self.step_reward, false), here),
+            Cell::Free => ((state(to), self.step_reward, false), to),
+            Cell::Goal(r) => ((state(to), r, true), to),
+            Cell::Cliff(r) => {
+                let start = StateId::new(self.start);
+                ((start, r, false), self.coords(start))
+            }
         })
     }
 
@@ -236,15 +252,15 @@ impl Environment for GridWorld {
     }
 
     fn reset<R: Rng + ?Sized>(&mut self, _rng: &mut R) -> Result<StateId> {
-        self.pos = self.start;
+        self.at = self.coords(StateId::new(self.start));
         self.t = 0;
-        Ok(StateId::new(self.pos))
+        Ok(StateId::new(self.start))
     }
 
     #[inline]
     fn step<R: Rng + ?Sized>(&mut self, a: ActionId, _rng: &mut R) -> Result<Step<StateId>> {
-        let (next, reward, terminated) = self.model(StateId::new(self.pos), a)?;
-        self.pos = next.index();
+        let ((next, reward, terminated), at) = self.model_at(self.at, a)?;
+        self.at = at;
         self.t += 1;
         Ok(Step {
             observation: next,
