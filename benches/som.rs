@@ -1,6 +1,6 @@
 //! som-core on the reference workload: a 20 x 20 map, 100-dimensional f32 data, 10,000 samples.
 //!
-//! `cargo bench -p somrl-benches --bench som`
+//! `cargo bench -p somrl-benches --bench som` (the `floor_160kb` group: the memory floors of a step)
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
 use som_core::{Dataset, Gaussian, Lattice, Som};
@@ -56,5 +56,88 @@ fn benches(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(som_benches, benches);
+/// The machine's floors for one online step's memory traffic, on a buffer the size of the
+/// codebook (400 x 100 f32, 160 KB): one read pass (the winner search reads every weight once)
+/// and one read-modify-write pass (the update), with the same instruction set the kernels use.
+/// Bare loops with no distances, so a step cannot be faster than the two together.
+fn floors(c: &mut Criterion) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if !std::arch::is_x86_feature_detected!("avx512f") {
+            return;
+        }
+        let mut g = c.benchmark_group("floor_160kb");
+        // 64-byte aligned storage, 16 spare floats so that a 16-byte offset stays in bounds.
+        let mut buf = vec![floor::Line([0.5; 16]); 40_000 / 16 + 1];
+        let x = [0.25f32; 112];
+        for offset in [0usize, 4] {
+            let name = if offset == 0 {
+                "aligned"
+            } else {
+                "offset_16_bytes"
+            };
+            g.bench_function(format!("read_pass_{name}"), |b| {
+                // SAFETY: AVX-512F was detected above.
+                b.iter(|| unsafe { floor::read_pass(black_box(&buf), offset) })
+            });
+            let mut h = 1e-3f32;
+            g.bench_function(format!("read_modify_write_pass_{name}"), |b| {
+                b.iter(|| {
+                    // Alternate the sign so the weights oscillate instead of converging.
+                    h = -h;
+                    // SAFETY: AVX-512F was detected above.
+                    unsafe { floor::rmw_pass(black_box(&mut buf), offset, &x, h) }
+                })
+            });
+        }
+        g.finish();
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod floor {
+    use std::arch::x86_64::*;
+
+    #[derive(Clone, Copy)]
+    #[repr(C, align(64))]
+    pub struct Line(pub [f32; 16]);
+
+    /// The sum of 40,000 floats from `offset` floats into `buf`, eight accumulators.
+    #[target_feature(enable = "avx512f")]
+    pub fn read_pass(buf: &[Line], offset: usize) -> f32 {
+        let p = buf.as_ptr().cast::<f32>();
+        let mut acc = [_mm512_setzero_ps(); 8];
+        let mut i = 0;
+        while i + 128 <= 40_000 {
+            for (k, a) in acc.iter_mut().enumerate() {
+                // SAFETY: offset + i + 16 k + 16 <= 4 + 40,000 floats, within buf.
+                *a = _mm512_add_ps(*a, unsafe { _mm512_loadu_ps(p.add(offset + i + 16 * k)) });
+            }
+            i += 128;
+        }
+        let s = acc
+            .iter()
+            .fold(_mm512_setzero_ps(), |s, a| _mm512_add_ps(s, *a));
+        _mm512_reduce_add_ps(s)
+    }
+
+    /// w += h (x - w) over 40,000 floats from `offset` floats into `buf`.
+    #[target_feature(enable = "avx512f")]
+    pub fn rmw_pass(buf: &mut [Line], offset: usize, x: &[f32; 112], h: f32) {
+        let p = buf.as_mut_ptr().cast::<f32>();
+        let hv = _mm512_set1_ps(h);
+        let mut i = 0;
+        while i + 16 <= 40_000 {
+            // SAFETY: as in read_pass; x holds 112 floats and i % 96 + 16 <= 112.
+            unsafe {
+                let w = _mm512_loadu_ps(p.add(offset + i));
+                let d = _mm512_sub_ps(_mm512_loadu_ps(x.as_ptr().add(i % 96)), w);
+                _mm512_storeu_ps(p.add(offset + i), _mm512_add_ps(w, _mm512_mul_ps(hv, d)));
+            }
+            i += 16;
+        }
+    }
+}
+
+criterion_group!(som_benches, benches, floors);
 criterion_main!(som_benches);

@@ -25,9 +25,13 @@ PY_ENV = {k: v for k, v in os.environ.items() if k not in ("OPENBLAS_CORETYPE", 
 
 ONLINE_STEPS = 2000
 EPOCHS = 10
-UPDATES = 2_000_000
+UPDATES = 10_000_000
 GYM_UPDATES = 200_000
 FRAMES = 20_000
+# Each command runs its workload twice in one process and only the second run counts: the first
+# warms caches, branch predictors and the core's clock alike for every implementation (on this
+# shared VM a cold first run of a 50 ms workload measured up to a third slower).
+REPS = "2"
 
 
 def run(cmd, env=None):
@@ -40,22 +44,22 @@ def run(cmd, env=None):
 # workload -> implementation -> command (one repetition), value key
 WORKLOADS = {
     "som_online": {
-        "somrl": ([SOMRL, "som-online", DATA, str(ONLINE_STEPS), "1"], "median_s", None),
-        "minisom": ([PY, ANCHORS, "minisom-online", DATA, str(ONLINE_STEPS), "1"], "median_s", PY_ENV),
+        "somrl": ([SOMRL, "som-online", DATA, str(ONLINE_STEPS), REPS], "median_s", None),
+        "minisom": ([PY, ANCHORS, "minisom-online", DATA, str(ONLINE_STEPS), REPS], "median_s", PY_ENV),
     },
     "som_batch": {
-        "somrl": ([SOMRL, "som-batch", DATA, str(EPOCHS), "1", "2"], "median_s", None),
-        "somoclu": ([PY, ANCHORS, "somoclu-batch", DATA, str(EPOCHS), "1"], "median_s", PY_ENV),
-        "numpy_voronoi": ([PY, ANCHORS, "numpy-batch", DATA, str(EPOCHS), "1"], "median_s", PY_ENV),
-        "blas_floor": ([PY, ANCHORS, "blas-floor", DATA, str(EPOCHS), "1"], "median_s", PY_ENV),
+        "somrl": ([SOMRL, "som-batch", DATA, str(EPOCHS), REPS, "2"], "median_s", None),
+        "somoclu": ([PY, ANCHORS, "somoclu-batch", DATA, str(EPOCHS), REPS], "median_s", PY_ENV),
+        "numpy_voronoi": ([PY, ANCHORS, "numpy-batch", DATA, str(EPOCHS), REPS], "median_s", PY_ENV),
+        "blas_floor": ([PY, ANCHORS, "blas-floor", DATA, str(EPOCHS), REPS], "median_s", PY_ENV),
     },
     "qlearn_grid": {
-        "somrl": ([SOMRL, "qlearn", str(UPDATES), "1"], "per_s", None),
-        "rurel": ([RUREL, str(UPDATES), "1"], "per_s", None),
-        "gymnasium_numpy": ([PY, ANCHORS, "gym-qlearn", DATA, str(GYM_UPDATES), "1"], "per_s", PY_ENV),
+        "somrl": ([SOMRL, "qlearn", str(UPDATES), REPS], "per_s", None),
+        "rurel": ([RUREL, str(UPDATES), REPS], "per_s", None),
+        "gymnasium_numpy": ([PY, ANCHORS, "gym-qlearn", DATA, str(GYM_UPDATES), REPS], "per_s", PY_ENV),
     },
     "camera": {
-        "somrl": ([SOMRL, "camera", str(FRAMES), "1"], "per_s", None),
+        "somrl": ([SOMRL, "camera", str(FRAMES), REPS], "per_s", None),
     },
 }
 
@@ -72,7 +76,7 @@ def main():
             # affect all of them alike.
             for impl, (cmd, key, env) in impls.items():
                 value = run(cmd, env)
-                runs[impl].append(value[key] if key == "per_s" else value["runs"][0])
+                runs[impl].append(value["runs"][-1])
                 print(f"  {name:<12} round {r + 1}/{reps} {impl:<16} {runs[impl][-1]:.6g}", flush=True)
         entry = {}
         key_of = {impl: spec[1] for impl, spec in impls.items()}

@@ -46,7 +46,8 @@ fn map(weights: &[f32], steps: u64) -> Som<f32> {
     .expect("400 x 100 weights")
 }
 
-fn median(v: &mut [f64]) -> f64 {
+fn median(runs: &[f64]) -> f64 {
+    let mut v = runs.to_vec();
     v.sort_by(f64::total_cmp);
     let n = v.len();
     if n % 2 == 1 {
@@ -56,7 +57,8 @@ fn median(v: &mut [f64]) -> f64 {
     }
 }
 
-fn print(key: &str, runs: &mut [f64]) {
+/// The median and the runs in the order they ran (compare.py takes the last, warm one).
+fn print(key: &str, runs: &[f64]) {
     let m = median(runs);
     println!("{{\"{key}\": {m}, \"runs\": {runs:?}}}");
 }
@@ -88,7 +90,7 @@ fn main() {
                 read_f32(&d.join("weights.f32")),
             );
             let data = Dataset::new(&flat, DIM).expect("valid data");
-            let mut runs: Vec<f64> = (0..reps)
+            let runs: Vec<f64> = (0..reps)
                 .map(|_| {
                     let mut som = map(&w, steps);
                     let t = Instant::now();
@@ -96,7 +98,7 @@ fn main() {
                     t.elapsed().as_secs_f64() / steps as f64
                 })
                 .collect();
-            print("median_s", &mut runs);
+            print("median_s", &runs);
         }
         Some("som-batch") => {
             let (d, epochs, reps, threads) = (dir(1), num(2), num(3), num(4) as usize);
@@ -106,7 +108,7 @@ fn main() {
             );
             let data = Dataset::new(&flat, DIM).expect("valid data");
             let pool = rayon_pool(threads);
-            let mut runs: Vec<f64> = (0..reps)
+            let runs: Vec<f64> = (0..reps)
                 .map(|_| {
                     let mut som = map(&w, epochs);
                     let t = Instant::now();
@@ -115,11 +117,11 @@ fn main() {
                     t.elapsed().as_secs_f64()
                 })
                 .collect();
-            print("median_s", &mut runs);
+            print("median_s", &runs);
         }
         Some("qlearn") => {
             let (updates, reps) = (num(1), num(2));
-            let mut runs: Vec<f64> = (0..reps)
+            let runs: Vec<f64> = (0..reps)
                 .map(|_| {
                     let mut env = somrl_benches::grid::world();
                     let mut agent = somrl_benches::grid::random_agent();
@@ -131,7 +133,7 @@ fn main() {
                     updates as f64 / t.elapsed().as_secs_f64()
                 })
                 .collect();
-            print("per_s", &mut runs);
+            print("per_s", &runs);
         }
         Some("camera") => {
             let (frames, reps) = (num(1), num(2));
@@ -140,7 +142,7 @@ fn main() {
             let scene = robot_model::Scene::vsam();
             let pre = robot_model::Preprocessor::vsam();
             let mut img = robot_model::GrayImage::new(160, 120, 0).expect("valid");
-            let mut runs: Vec<f64> = (0..reps)
+            let runs: Vec<f64> = (0..reps)
                 .map(|_| {
                     let t = Instant::now();
                     for i in 0..frames {
@@ -157,7 +159,7 @@ fn main() {
                     frames as f64 / t.elapsed().as_secs_f64()
                 })
                 .collect();
-            print("per_s", &mut runs);
+            print("per_s", &runs);
         }
         Some("sweep") => {
             // Batch epoch time against samples (20 x 20 map) and against units (10,000 samples),
@@ -212,12 +214,12 @@ fn epoch_time(pool: &rayon::ThreadPool, data: &Dataset<'_, f32>, side: usize) ->
     )
     .expect("valid");
     som.init_pca(data).expect("PCA");
-    let mut runs: Vec<f64> = (0..5)
+    let runs: Vec<f64> = (0..5)
         .map(|e| {
             let t = Instant::now();
             pool.install(|| som.batch_epoch(data, e)).expect("epoch");
             t.elapsed().as_secs_f64()
         })
         .collect();
-    median(&mut runs)
+    median(&runs)
 }

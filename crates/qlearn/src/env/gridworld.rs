@@ -4,6 +4,9 @@ use crate::table::argmax;
 use rand::Rng;
 use somrl_traits::{ActionId, Environment, StateId, Step};
 
+/// (next state, reward, terminated), as [`GridWorld::model`] gives it.
+type Outcome = (StateId, f64, bool);
+
 /// What a cell of a [`GridWorld`] is.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Cell {
@@ -190,11 +193,7 @@ impl GridWorld {
     /// [`GridWorld::model`] from the cell at `(x, y)` (inside the grid), with the coordinates of
     /// the cell it leads to.
     #[inline]
-    fn model_at(
-        &self,
-        (x, y): (usize, usize),
-        a: ActionId,
-    ) -> Result<((StateId, f64, bool), (usize, usize))> {
+    fn model_at(&self, (x, y): (usize, usize), a: ActionId) -> Result<(Outcome, (usize, usize))> {
         let (nx, ny) = match a.index() {
             0 => (x, y.wrapping_sub(1)),
             1 => (x + 1, y),
