@@ -44,6 +44,16 @@ fn benches(c: &mut Criterion) {
             black_box(s.step(data.sample(t as usize % N), t % 10_000).unwrap())
         })
     });
+    // Online training, where each update is fused with the next sample's winner search: the
+    // time of 1,000 ordered steps from the PCA-initialized map (divide by 1,000 for a step).
+    g.throughput(Throughput::Elements(1000));
+    g.bench_function("online_train_ordered_1000_steps", |b| {
+        b.iter_batched_ref(
+            || som.clone(),
+            |s| s.train_ordered(&data, 1000).unwrap(),
+            BatchSize::LargeInput,
+        )
+    });
     g.throughput(Throughput::Elements(N as u64));
     g.sample_size(20);
     g.bench_function("batch_epoch_10000", |b| {

@@ -28,6 +28,8 @@ pub trait Float:
     fn as_f32_slice(s: &[Self]) -> Option<&[f32]>;
     /// The slice as `f64`s if `Self` is `f64`.
     fn as_f64_slice(s: &[Self]) -> Option<&[f64]>;
+    /// The slice as mutable `f32`s if `Self` is `f32`.
+    fn as_f32_slice_mut(s: &mut [Self]) -> Option<&mut [f32]>;
 }
 
 impl Float for f32 {
@@ -52,6 +54,10 @@ impl Float for f32 {
     fn as_f64_slice(_: &[Self]) -> Option<&[f64]> {
         None
     }
+    #[inline(always)]
+    fn as_f32_slice_mut(s: &mut [Self]) -> Option<&mut [f32]> {
+        Some(s)
+    }
 }
 
 impl Float for f64 {
@@ -75,5 +81,9 @@ impl Float for f64 {
     #[inline(always)]
     fn as_f64_slice(s: &[Self]) -> Option<&[f64]> {
         Some(s)
+    }
+    #[inline(always)]
+    fn as_f32_slice_mut(_: &mut [Self]) -> Option<&mut [f32]> {
+        None
     }
 }

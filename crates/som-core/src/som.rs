@@ -333,16 +333,13 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
     pub fn train_ordered(&mut self, data: &Dataset<'_, T>, steps: u64) -> Result<()> {
         self.check_data(data)?;
         let n = data.n_samples() as u64;
-        for t in 0..steps {
-            let x = data.sample((t % n) as usize);
-            let c = self.best_two_unchecked(x).0;
-            self.update_unchecked(x, c, t);
-        }
+        self.train_sequence(data, (0..steps).map(|t| (t % n) as usize));
         Ok(())
     }
 
     /// Online training for `steps` steps in shuffled order: each pass over the data visits
-    /// every sample once, in a fresh random order drawn from `rng` (Fisher-Yates).
+    /// every sample once, in a fresh random order drawn from `rng` (Fisher-Yates) when the pass
+    /// begins.
     pub fn train_shuffled<R: rand::Rng + ?Sized>(
         &mut self,
         data: &Dataset<'_, T>,
@@ -352,19 +349,44 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
         use rand::seq::SliceRandom;
         self.check_data(data)?;
         let mut order: Vec<usize> = (0..data.n_samples()).collect();
-        let mut t = 0;
-        while t < steps {
-            order.shuffle(rng);
-            for &i in &order {
-                if t == steps {
-                    break;
-                }
-                let x = data.sample(i);
-                let c = self.best_two_unchecked(x).0;
-                self.update_unchecked(x, c, t);
-                t += 1;
+        let mut next = order.len();
+        let sequence = (0..steps).map(|_| {
+            if next == order.len() {
+                order.shuffle(rng);
+                next = 0;
             }
-        }
+            next += 1;
+            order[next - 1]
+        });
+        self.train_sequence(data, sequence);
         Ok(())
+    }
+
+    /// Online steps t = 0, 1, ... on the samples whose indices `indices` gives (the data
+    /// checked, the indices in range): exactly [`Som::step`] on each in turn. With the
+    /// Euclidean distance each update is handed the next sample, so that on AVX-512 it is fused
+    /// with that sample's winner search (one pass over the codebook instead of two, the same
+    /// weights and winners).
+    fn train_sequence(&mut self, data: &Dataset<'_, T>, mut indices: impl Iterator<Item = usize>) {
+        let Some(first) = indices.next() else {
+            return;
+        };
+        let mut x = data.sample(first);
+        let mut c = self.best_two_unchecked(x).0;
+        for t in 0.. {
+            let Some(next) = indices.next() else {
+                self.update_unchecked(x, c, t);
+                return;
+            };
+            let y = data.sample(next);
+            if self.distance == Distance::Euclidean {
+                self.neighborhood_row(c, t);
+                c = kernels::update_then_best_two(&mut self.weights, x, &self.scratch.h, y).0;
+            } else {
+                self.update_unchecked(x, c, t);
+                c = self.best_two_unchecked(y).0;
+            }
+            x = y;
+        }
     }
 }

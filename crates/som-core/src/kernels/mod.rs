@@ -183,12 +183,23 @@ fn scan<T: Float, S: Vector<T>>(weights: &[T], x: &[T]) -> (usize, T, usize, T) 
 #[inline(always)]
 fn move_toward_all_body<T: Float>(weights: &mut [T], x: &[T], h: &[f64]) {
     for (w, hj) in weights.chunks_exact_mut(x.len()).zip(h).rev() {
-        if hj.abs() >= T::NEGLIGIBLE_H {
-            let hj = T::of(*hj);
-            for (wk, xk) in w.iter_mut().zip(x) {
-                *wk += hj * (*xk - *wk);
-            }
+        if moves::<T>(*hj) {
+            move_toward(w, x, T::of(*hj));
         }
+    }
+}
+
+/// Whether a unit with neighbourhood weight `h` moves (see [`move_toward_all_body`]).
+#[inline(always)]
+fn moves<T: Float>(h: f64) -> bool {
+    h.abs() >= T::NEGLIGIBLE_H
+}
+
+/// w += h (x - w), element by element: eq. 2 for one unit.
+#[inline(always)]
+fn move_toward<T: Float>(w: &mut [T], x: &[T], h: T) {
+    for (wk, xk) in w.iter_mut().zip(x) {
+        *wk += h * (*xk - *wk);
     }
 }
 
@@ -348,6 +359,31 @@ pub(crate) fn best_two<T: Float>(weights: &[T], x: &[T]) -> (usize, T, usize, T)
     best_two_body(weights, x)
 }
 
+/// The update of eq. 2 toward `x` with weights `h` ([`move_toward_all`]), then the best two
+/// units for the next sample `y` ([`best_two`]): on AVX-512 one fused pass over an `f32`
+/// codebook, elsewhere the two in turn; the same weights and answer either way.
+pub(crate) fn update_then_best_two<T: Float>(
+    weights: &mut [T],
+    x: &[T],
+    h: &[f64],
+    y: &[T],
+) -> (usize, T, usize, T) {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx512()
+        && let (Some(w), Some(xs), Some(ys)) = (
+            T::as_f32_slice_mut(weights),
+            T::as_f32_slice(x),
+            T::as_f32_slice(y),
+        )
+    {
+        // SAFETY: the CPU supports AVX-512F, checked just above.
+        let (b1, d1, b2, d2) = unsafe { x86::update_scan_f32_avx512(w, xs, h, ys) };
+        return (b1, T::of(f64::from(d1)), b2, T::of(f64::from(d2)));
+    }
+    move_toward_all(weights, x, h);
+    best_two(weights, y)
+}
+
 /// w_j += h_j (x - w_j) for every unit j with |h_j| >= `T::NEGLIGIBLE_H`.
 pub(crate) fn move_toward_all<T: Float>(weights: &mut [T], x: &[T], h: &[f64]) {
     #[cfg(target_arch = "x86_64")]
@@ -418,6 +454,50 @@ mod tests {
             move_toward_all(&mut d32, &x, &h);
             move_toward_all(&mut d64, &x64, &h);
             assert_eq!((d32, d64), (portable, portable64));
+        }
+    }
+
+    #[test]
+    fn the_fused_update_and_search_equal_the_two_in_turn() {
+        for dim in [1usize, 3, 12, 16, 17, 31, 100] {
+            for units in [1usize, 4, 5, 9, 12] {
+                let x: Vec<f32> = (0..dim).map(|i| (i as f32 * 0.37).sin()).collect();
+                let y: Vec<f32> = (0..dim).map(|i| (i as f32 * 0.71).cos()).collect();
+                let w: Vec<f32> = (0..dim * units).map(|i| (i as f32 * 0.11).cos()).collect();
+                // Some units move, some have a negligible h (not written), one has h = 0.
+                let h: Vec<f64> = (0..units)
+                    .map(|j| match j % 3 {
+                        0 => 0.1 * (j + 1) as f64,
+                        1 => 1e-20,
+                        _ => 0.0,
+                    })
+                    .collect();
+                let mut apart = w.clone();
+                move_toward_all_body(&mut apart, &x, &h);
+                let want = best_two_body(&apart, &y);
+                let mut fused = w.clone();
+                let got = update_then_best_two(&mut fused, &x, &h, &y);
+                assert_eq!(fused, apart, "weights, dim {dim} units {units}");
+                assert_eq!(
+                    (got.0, got.1.to_bits(), got.2, got.3.to_bits()),
+                    (want.0, want.1.to_bits(), want.2, want.3.to_bits()),
+                    "winners, dim {dim} units {units}"
+                );
+                // Values just past the codebook are never written (the last row's tail goes
+                // through masks; the other rows' tails are written whole, their spill-over
+                // unchanged).
+                let mut padded = w.clone();
+                padded.extend_from_slice(&[7.0; 16]);
+                let n = w.len();
+                let got = update_then_best_two(&mut padded[..n], &x, &h, &y);
+                assert_eq!(&padded[..n], &apart[..], "padded, dim {dim} units {units}");
+                assert_eq!(
+                    &padded[n..],
+                    &[7.0; 16],
+                    "nothing past the codebook is changed"
+                );
+                assert_eq!((got.0, got.2), (want.0, want.2));
+            }
         }
     }
 

@@ -295,3 +295,120 @@ pub(super) fn argmin_distance_f32(g: &[f32], sq: &[f32]) -> usize {
 pub(super) fn move_toward_all<T: Float>(weights: &mut [T], x: &[T], h: &[f64]) {
     move_toward_all_body(weights, x, h)
 }
+
+/// The update of eq. 2 toward `x` with weights `h` fused with the search for the best two
+/// units for the next sample `y`, in AVX-512 registers: each 16-value chunk of four units is
+/// loaded once, moved (unless its unit's h is negligible), written back and measured against
+/// `y` while still in a register. The same weights and distances, bit for bit, as the update
+/// followed by the scan: the same operations on the same values, lane by lane.
+#[target_feature(enable = "avx512f")]
+pub(super) fn update_scan_f32_avx512(
+    weights: &mut [f32],
+    x: &[f32],
+    h: &[f64],
+    y: &[f32],
+) -> (usize, f32, usize, f32) {
+    let dim = x.len();
+    let units = weights.len() / dim;
+    assert!(
+        y.len() == dim && h.len() >= units,
+        "rows, samples and weights agree"
+    );
+    let full = dim / LANES;
+    let rest = dim % LANES;
+    let tail = ((1u32 << rest) - 1) as __mmask16;
+    let mut best = super::BestTwo::new();
+    let blocks = units / BLOCK;
+    let (wp, xp, yp) = (weights.as_mut_ptr(), x.as_ptr(), y.as_ptr());
+    let weights_len = weights.len();
+    for b in 0..blocks {
+        let j = b * BLOCK;
+        let mut acc = [_mm512_setzero_ps(); BLOCK];
+        let mut hv = [_mm512_setzero_ps(); BLOCK];
+        let mut keep = [0 as __mmask16; BLOCK];
+        for u in 0..BLOCK {
+            hv[u] = _mm512_set1_ps(h[j + u] as f32);
+            // A unit whose h is negligible is not written (see `move_toward_all_body`).
+            keep[u] = if super::moves::<f32>(h[j + u]) {
+                0xffff
+            } else {
+                0
+            };
+        }
+        // SAFETY: rows j..j + 4 hold 4 dim values inside `weights`; chunk c < full of a row and
+        // of x and y is inside them; a row's tail chunk is read and written whole only when it
+        // ends inside `weights`, else through masks that touch only the row's last `rest`
+        // values, as for x and y.
+        unsafe {
+            let rows = [
+                wp.add(j * dim),
+                wp.add((j + 1) * dim),
+                wp.add((j + 2) * dim),
+                wp.add((j + 3) * dim),
+            ];
+            for c in 0..full {
+                let xv = _mm512_loadu_ps(xp.add(c * LANES));
+                let yv = _mm512_loadu_ps(yp.add(c * LANES));
+                for u in 0..BLOCK {
+                    let p = rows[u].add(c * LANES);
+                    let w = _mm512_loadu_ps(p);
+                    let moved = _mm512_add_ps(w, _mm512_mul_ps(hv[u], _mm512_sub_ps(xv, w)));
+                    let w = if keep[u] != 0 {
+                        _mm512_storeu_ps(p, moved);
+                        moved
+                    } else {
+                        w
+                    };
+                    let d = _mm512_sub_ps(w, yv);
+                    acc[u] = _mm512_add_ps(acc[u], _mm512_mul_ps(d, d));
+                }
+            }
+            if rest > 0 {
+                let xv = _mm512_maskz_loadu_ps(tail, xp.add(full * LANES));
+                let yv = _mm512_maskz_loadu_ps(tail, yp.add(full * LANES));
+                for u in 0..BLOCK {
+                    let at = (j + u) * dim + full * LANES;
+                    let p = rows[u].add(full * LANES);
+                    let mine = tail & keep[u];
+                    let w = if at + LANES <= weights_len {
+                        // A whole chunk, the lanes past this row (the next rows' first values,
+                        // as they are now) written back unchanged: a masked store costs
+                        // several times a plain one on the reference machine.
+                        let w = _mm512_loadu_ps(p);
+                        let moved = _mm512_add_ps(w, _mm512_mul_ps(hv[u], _mm512_sub_ps(xv, w)));
+                        let w = _mm512_mask_blend_ps(mine, w, moved);
+                        if mine != 0 {
+                            _mm512_storeu_ps(p, w);
+                        }
+                        w
+                    } else {
+                        let w = _mm512_maskz_loadu_ps(tail, p);
+                        let moved = _mm512_add_ps(w, _mm512_mul_ps(hv[u], _mm512_sub_ps(xv, w)));
+                        _mm512_mask_storeu_ps(p, mine, moved);
+                        _mm512_mask_blend_ps(mine, w, moved)
+                    };
+                    let d = _mm512_maskz_sub_ps(tail, w, yv);
+                    acc[u] = _mm512_add_ps(acc[u], _mm512_mul_ps(d, d));
+                }
+            }
+        }
+        let mut q = [_mm_setzero_ps(); BLOCK];
+        for (qu, a) in q.iter_mut().zip(acc) {
+            let hi = _mm256_castpd_ps(_mm512_extractf64x4_pd::<1>(_mm512_castps_pd(a)));
+            *qu = quarter(_mm256_add_ps(_mm512_castps512_ps256(a), hi));
+        }
+        for (u, d) in sum_quarters(q).into_iter().enumerate() {
+            best.consider(j + u, d);
+        }
+    }
+    // The last units % 4 rows: the portable update, then the portable distance (same bits).
+    let done = blocks * BLOCK * dim;
+    for (k, w) in weights[done..].chunks_exact_mut(dim).enumerate() {
+        let j = blocks * BLOCK + k;
+        if super::moves::<f32>(h[j]) {
+            super::move_toward(w, x, h[j] as f32);
+        }
+        best.consider(j, super::squared_euclidean(w, y));
+    }
+    best.into_tuple()
+}
