@@ -23,7 +23,7 @@ ANCHORS = os.path.join(ROOT, "benches", "compare", "anchors.py")
 # without them (and only the anchors: nothing else here uses OpenBLAS).
 PY_ENV = {k: v for k, v in os.environ.items() if k not in ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE")}
 
-ONLINE_STEPS = 2000
+ONLINE_STEPS = 10_000
 EPOCHS = 10
 UPDATES = 10_000_000
 GYM_UPDATES = 200_000
