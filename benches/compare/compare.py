@@ -65,7 +65,7 @@ WORKLOADS = {
 
 
 def main():
-    reps = int(sys.argv[1]) if len(sys.argv) > 1 else 5
+    reps = int(sys.argv[1]) if len(sys.argv) > 1 else 9
     os.makedirs(OUT, exist_ok=True)
     run([SOMRL, "write-data", DATA])
     results = {}
