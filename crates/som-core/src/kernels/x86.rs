@@ -1,11 +1,13 @@
-//! The x86-64 kernels: [`Vector`] in AVX2 and AVX-512 registers, and the scans and updates
-//! compiled for each (chosen at run time by the caller).
+//! The x86-64 kernels: [`Vector`] in AVX2 and AVX-512 registers, the scans and updates compiled
+//! for each (chosen at run time by the caller), and the AVX-512 update fused with the next
+//! sample's winner search that online training uses.
 //!
 //! Each unit's sixteen lanes live in registers (two for AVX2 `f32`, one for AVX-512 `f32`, and
 //! twice that for `f64`), the last partial chunk is read through masked loads, and the lanes
-//! are reduced exactly as the portable code does, so every path returns the same bits. Left to itself, the compiler vectorizes the four-unit block across
-//! units, with shuffles. Only subtractions, multiplications and additions are used (no fused
-//! multiply-add, even where AVX-512 has it), for the same reason.
+//! are reduced exactly as the portable code does, so every path returns the same bits. (Left to
+//! itself, the compiler vectorizes the four-unit block across units, with shuffles.) Only
+//! subtractions, multiplications and additions are used (no fused multiply-add, even where
+//! AVX-512 has it), for the same reason.
 
 use super::{BLOCK, LANES, Vector, move_toward_all_body, scan};
 use crate::Float;
@@ -287,10 +289,10 @@ pub(super) fn argmin_distance_f32(g: &[f32], sq: &[f32]) -> usize {
 }
 
 // The update is elementwise: the compiler's own vectorization of the portable loop gives the
-// same bits at any width. Measured on the reference machine (20 x 20 units, dimension 100, f32),
-// an online step took 6.6 us with this loop in AVX2 registers, 6.6 us with hand-written AVX2,
-// and 7.1 us with hand-written AVX-512 (each 64-byte store of a row that is not 64-byte aligned
-// splits across two cache lines), so AVX2 is used for the update even where AVX-512 exists.
+// same bits at any width. On the reference machine (20 x 20 units, dimension 100, f32) this loop
+// in AVX2 registers was as fast as hand-written AVX2 and faster than hand-written AVX-512 (each
+// 64-byte store of a row that is not 64-byte aligned splits across two cache lines), so AVX2 is
+// used for a standalone update even where AVX-512 exists.
 #[target_feature(enable = "avx2")]
 pub(super) fn move_toward_all<T: Float>(weights: &mut [T], x: &[T], h: &[f64]) {
     move_toward_all_body(weights, x, h)
