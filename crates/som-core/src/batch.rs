@@ -261,6 +261,16 @@ impl BatchAccumulator {
         self.check_som(som)?;
         som.check_data(data)?;
         self.check_range(data)?;
+        self.accumulate_in_range(som, data)
+    }
+
+    /// [`accumulate`](Self::accumulate) once its checks have passed for this map's shape, this
+    /// data and this scale: the conversions below rely on `check_range`.
+    fn accumulate_in_range<T: Float, N: Sync>(
+        &mut self,
+        som: &Som<T, N>,
+        data: &Dataset<'_, T>,
+    ) -> Result<()> {
         let codebook = Codebook::new(som);
         let flat = data.as_flat();
         // Contiguous pieces, one per thread: integer sums make the result the same for any
@@ -571,9 +581,11 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
     pub fn train_batch(&mut self, data: &Dataset<'_, T>, epochs: u64) -> Result<()> {
         self.check_data(data)?;
         let mut acc = BatchAccumulator::new(self, FixedPointScale::from_data(data))?;
+        // Once: the map's shape, the data and the scale are the same in every epoch.
+        acc.check_range(data)?;
         for e in 0..epochs {
             acc.clear();
-            acc.accumulate(self, data)?;
+            acc.accumulate_in_range(self, data)?;
             self.apply_batch(&acc, e)?;
         }
         Ok(())

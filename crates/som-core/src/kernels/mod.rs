@@ -277,9 +277,9 @@ fn argmin_distance_body<T: Float>(g: &[T], sq: &[T]) -> usize {
 /// Combines per-lane minima (smallest value, then smallest index) and scans the tail from
 /// `full` on.
 #[inline(always)]
-fn finish_argmin<T: Float>(best: &[T; 8], idx: &[u32; 8], g: &[T], sq: &[T], full: usize) -> usize {
+fn finish_argmin<T: Float>(best: &[T], idx: &[u32], g: &[T], sq: &[T], full: usize) -> usize {
     let (mut b, mut bd) = (usize::MAX, T::of(f64::INFINITY));
-    for k in 0..8.min(full) {
+    for k in 0..best.len().min(full) {
         let (j, d) = (idx[k] as usize, best[k]);
         if d < bd || (d == bd && j < b) || b == usize::MAX {
             (b, bd) = (j, d);
@@ -296,6 +296,13 @@ fn finish_argmin<T: Float>(best: &[T; 8], idx: &[u32; 8], g: &[T], sq: &[T], ful
 
 /// See [`argmin_distance_body`].
 pub(crate) fn argmin_distance<T: Float>(g: &[T], sq: &[T]) -> usize {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx512()
+        && let (Some(g), Some(sq)) = (T::as_f32_slice(g), T::as_f32_slice(sq))
+    {
+        // SAFETY: the CPU supports AVX-512F, checked just above.
+        return unsafe { x86::argmin_distance_f32_avx512(g, sq) };
+    }
     #[cfg(target_arch = "x86_64")]
     if has_avx2() {
         if let (Some(g), Some(sq)) = (T::as_f32_slice(g), T::as_f32_slice(sq)) {
@@ -543,7 +550,7 @@ mod tests {
 
     #[test]
     fn lane_argmin_matches_a_sequential_scan() {
-        for n in [1usize, 5, 8, 9, 23, 400] {
+        for n in [1usize, 5, 8, 9, 16, 17, 23, 33, 400] {
             for seed in 0..20u32 {
                 // Few distinct values, so that ties across lanes happen.
                 let g: Vec<f64> = (0..n).map(|j| ((j as u32 * 7 + seed) % 5) as f64).collect();
@@ -559,6 +566,18 @@ mod tests {
                 let g32: Vec<f32> = g.iter().map(|v| *v as f32).collect();
                 let sq32: Vec<f32> = sq.iter().map(|v| *v as f32).collect();
                 assert_eq!(argmin_distance(&g32, &sq32), best, "f32 n {n} seed {seed}");
+                #[cfg(target_arch = "x86_64")]
+                {
+                    if has_avx2() {
+                        // SAFETY: the CPU supports AVX2, checked just above.
+                        assert_eq!(unsafe { x86::argmin_distance_f32(&g32, &sq32) }, best);
+                    }
+                    if has_avx512() {
+                        // SAFETY: the CPU supports AVX-512F, checked just above.
+                        let got = unsafe { x86::argmin_distance_f32_avx512(&g32, &sq32) };
+                        assert_eq!(got, best, "avx512 n {n} seed {seed}");
+                    }
+                }
             }
         }
     }

@@ -288,6 +288,47 @@ pub(super) fn argmin_distance_f32(g: &[f32], sq: &[f32]) -> usize {
     super::finish_argmin(&bv, &iv.map(|i| i as u32), g, sq, full)
 }
 
+/// [`super::argmin_distance_body`] for `f32` in sixteen AVX-512 lanes: the same per-lane
+/// minima (strict <, so each lane keeps its first), combined by value then index, so the same
+/// unit as a sequential scan.
+#[target_feature(enable = "avx512f")]
+pub(super) fn argmin_distance_f32_avx512(g: &[f32], sq: &[f32]) -> usize {
+    const L: usize = 16;
+    let n = g.len().min(sq.len());
+    let full = n - n % L;
+    if full == 0 {
+        return super::argmin_distance_body(g, sq);
+    }
+    let mut best = _mm512_set1_ps(f32::INFINITY);
+    let mut idx = _mm512_setzero_si512();
+    let mut lane_idx = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    let step = _mm512_set1_epi32(L as i32);
+    let mut base = 0;
+    while base < full {
+        // SAFETY: base + 16 <= full <= n, within both slices.
+        let (gv, sv) = unsafe {
+            (
+                _mm512_loadu_ps(g.as_ptr().add(base)),
+                _mm512_loadu_ps(sq.as_ptr().add(base)),
+            )
+        };
+        let d = _mm512_sub_ps(sv, _mm512_add_ps(gv, gv));
+        let lt = _mm512_cmp_ps_mask::<_CMP_LT_OQ>(d, best);
+        best = _mm512_mask_mov_ps(best, lt, d);
+        idx = _mm512_mask_mov_epi32(idx, lt, lane_idx);
+        lane_idx = _mm512_add_epi32(lane_idx, step);
+        base += L;
+    }
+    let mut bv = [0f32; L];
+    let mut iv = [0i32; L];
+    // SAFETY: both arrays hold 16 lanes.
+    unsafe {
+        _mm512_storeu_ps(bv.as_mut_ptr(), best);
+        _mm512_storeu_si512(iv.as_mut_ptr().cast(), idx);
+    }
+    super::finish_argmin(&bv, &iv.map(|i| i as u32), g, sq, full)
+}
+
 // The update is elementwise: the compiler's own vectorization of the portable loop gives the
 // same bits at any width. On the reference machine (20 x 20 units, dimension 100, f32) this loop
 // in AVX2 registers was as fast as hand-written AVX2 and faster than hand-written AVX-512 (each
