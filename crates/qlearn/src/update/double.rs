@@ -1,4 +1,4 @@
-use super::{UpdateRule, check};
+use super::UpdateRule;
 use crate::QTable;
 use crate::error::{Error, Result};
 use crate::table::argmax;
@@ -52,7 +52,7 @@ impl UpdateRule for DoubleQLearning {
         self.b.ensure_states(n_states);
     }
 
-    fn update<R: Rng + ?Sized>(
+    fn update_checked<R: Rng + ?Sized>(
         &mut self,
         q: &mut QTable,
         t: &Transition,
@@ -62,7 +62,6 @@ impl UpdateRule for DoubleQLearning {
         _step: u64,
         rng: &mut R,
     ) -> Result<f64> {
-        check(q, t, alpha, gamma)?;
         if self.b.n_states() != q.n_states() || self.b.n_actions() != q.n_actions() {
             return Err(Error::ShapeMismatch(
                 "double Q-learning's second table has a different shape from the agent's",

@@ -1,4 +1,4 @@
-use super::{UpdateRule, check, move_toward};
+use super::{UpdateRule, move_toward};
 use crate::QTable;
 use crate::error::{Error, Result};
 use crate::table::argmax;
@@ -34,7 +34,7 @@ impl<S> ExpectedSarsa<S> {
 
 impl<S: Schedule> UpdateRule for ExpectedSarsa<S> {
     #[inline]
-    fn update<R: Rng + ?Sized>(
+    fn update_checked<R: Rng + ?Sized>(
         &mut self,
         q: &mut QTable,
         t: &Transition,
@@ -44,7 +44,6 @@ impl<S: Schedule> UpdateRule for ExpectedSarsa<S> {
         step: u64,
         _rng: &mut R,
     ) -> Result<f64> {
-        check(q, t, alpha, gamma)?;
         let eps = self.epsilon.value(step);
         if !(0.0..=1.0).contains(&eps) {
             return Err(Error::ScheduleOutOfRange {

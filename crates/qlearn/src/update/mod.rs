@@ -61,7 +61,10 @@ pub trait UpdateRule {
 
     /// Applies transition `t` with step size `alpha` and discount `gamma` at global step
     /// `step`, and returns the TD error y - Q(s, a). `next_action` is a' for rules that need it.
+    /// Checks the states and action against the table, the reward, alpha and gamma, then runs
+    /// [`update_checked`](UpdateRule::update_checked).
     #[allow(clippy::too_many_arguments)]
+    #[inline]
     fn update<R: Rng + ?Sized>(
         &mut self,
         q: &mut QTable,
@@ -71,15 +74,18 @@ pub trait UpdateRule {
         gamma: f64,
         step: u64,
         rng: &mut R,
-    ) -> Result<f64>;
+    ) -> Result<f64> {
+        check(q, t, alpha, gamma)?;
+        self.update_checked(q, t, next_action, alpha, gamma, step, rng)
+    }
 
-    /// [`update`](UpdateRule::update) for a caller that has already checked everything
-    /// `update` checks (states and action within the table, a finite reward, alpha in (0, 1],
-    /// gamma in [0, 1]), as [`Agent`](crate::Agent) has, so that its inner loop does not check
-    /// twice. Rules may skip their checks here; the default calls `update`. Calling it with
+    /// The rule itself: [`update`](UpdateRule::update) without the checks `update` makes
+    /// first (states and action within the table, a finite reward, alpha in (0, 1], gamma in
+    /// [0, 1]), for a caller that has made them already, as [`Agent`](crate::Agent) has, so that
+    /// its inner loop does not check twice. Checks of the rule's own (a next action for SARSA,
+    /// epsilon for expected SARSA, the second table's shape) stay here. Calling it with
     /// unchecked input may panic on an index out of range.
     #[allow(clippy::too_many_arguments)]
-    #[inline]
     fn update_checked<R: Rng + ?Sized>(
         &mut self,
         q: &mut QTable,
@@ -89,9 +95,7 @@ pub trait UpdateRule {
         gamma: f64,
         step: u64,
         rng: &mut R,
-    ) -> Result<f64> {
-        self.update(q, t, next_action, alpha, gamma, step, rng)
-    }
+    ) -> Result<f64>;
 }
 
 /// Checks a transition against a table and the step size and discount; every rule's first step.

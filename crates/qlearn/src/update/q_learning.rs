@@ -1,4 +1,4 @@
-use super::{UpdateRule, check, move_toward};
+use super::{UpdateRule, move_toward};
 use crate::QTable;
 use crate::error::Result;
 use crate::table::max_of;
@@ -41,21 +41,6 @@ impl QLearning {
 }
 
 impl UpdateRule for QLearning {
-    #[inline]
-    fn update<R: Rng + ?Sized>(
-        &mut self,
-        q: &mut QTable,
-        t: &Transition,
-        next_action: Option<ActionId>,
-        alpha: f64,
-        gamma: f64,
-        step: u64,
-        rng: &mut R,
-    ) -> Result<f64> {
-        check(q, t, alpha, gamma)?;
-        self.update_checked(q, t, next_action, alpha, gamma, step, rng)
-    }
-
     #[inline]
     fn update_checked<R: Rng + ?Sized>(
         &mut self,

@@ -1,4 +1,4 @@
-use super::{UpdateRule, check, move_toward};
+use super::{UpdateRule, move_toward};
 use crate::QTable;
 use crate::error::{Error, Result};
 use rand::Rng;
@@ -19,7 +19,7 @@ impl UpdateRule for Sarsa {
     }
 
     #[inline]
-    fn update<R: Rng + ?Sized>(
+    fn update_checked<R: Rng + ?Sized>(
         &mut self,
         q: &mut QTable,
         t: &Transition,
@@ -29,7 +29,6 @@ impl UpdateRule for Sarsa {
         _step: u64,
         _rng: &mut R,
     ) -> Result<f64> {
-        check(q, t, alpha, gamma)?;
         let target = if t.terminated {
             t.reward
         } else {
