@@ -37,11 +37,5 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
 }
 
 fn main() -> ExitCode {
-    match run(&Args::parse()) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("ko_svm: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    somrl_examples::cli::exit_code("ko_svm", run(&Args::parse()))
 }

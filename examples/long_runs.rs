@@ -114,11 +114,5 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
 }
 
 fn main() -> ExitCode {
-    match run(&Args::parse()) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("long_runs: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    somrl_examples::cli::exit_code("long_runs", run(&Args::parse()))
 }

@@ -87,11 +87,5 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
 }
 
 fn main() -> ExitCode {
-    match run(&Args::parse()) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("nxt_compare: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    somrl_examples::cli::exit_code("nxt_compare", run(&Args::parse()))
 }

@@ -62,8 +62,9 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
                 (
                     k.name().to_string(),
                     serde_json::json!({
-                        "n": r.n, "mean": r.mean, "sd": r.sd, "median": r.median,
-                        "min": r.min, "max": r.max, "mean_per_iter": r.mean_per_iter,
+                        "n": r.totals.n, "mean": r.totals.mean, "sd": r.totals.sd,
+                        "median": r.totals.median, "min": r.totals.min, "max": r.totals.max,
+                        "mean_per_iter": r.mean_per_iter,
                     }),
                 )
             })
@@ -102,11 +103,5 @@ impl TapCreate for std::path::PathBuf {
 }
 
 fn main() -> ExitCode {
-    match run(&Args::parse()) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("reproduce: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    somrl_examples::cli::exit_code("reproduce", run(&Args::parse()))
 }

@@ -84,11 +84,5 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
 }
 
 fn main() -> ExitCode {
-    match run(&Args::parse()) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("vsam_camera: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    somrl_examples::cli::exit_code("vsam_camera", run(&Args::parse()))
 }

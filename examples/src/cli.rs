@@ -81,3 +81,18 @@ pub fn load_model<T: serde::de::DeserializeOwned>(path: &std::path::Path) -> Res
     serde_json::from_slice(&bytes)
         .map_err(|e| format!("{}: not a valid model: {e}", path.display()))
 }
+
+/// The exit code of a binary named `name` whose work returned `result`: success, or the error
+/// printed after the binary's name on standard error and failure.
+pub fn exit_code(
+    name: &str,
+    result: Result<(), Box<dyn std::error::Error>>,
+) -> std::process::ExitCode {
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("{name}: {e}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}

@@ -303,45 +303,29 @@ pub fn run_all(
         .collect()
 }
 
-/// One controller's row of the results table, ours.
+/// One controller's row of the results table, ours: the summary of the runs' total rewards,
+/// and its mean and standard deviation per iteration.
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct NxtRow {
-    /// Runs.
-    pub n: usize,
-    /// Mean total reward.
-    pub mean: f64,
-    /// Standard deviation.
-    pub sd: f64,
-    /// Median.
-    pub median: f64,
-    /// Minimum.
-    pub min: f64,
-    /// Maximum.
-    pub max: f64,
+    /// The summary of the total rewards (written inline in JSON).
+    #[serde(flatten)]
+    pub totals: crate::stats::Summary,
     /// Mean per iteration.
     pub mean_per_iter: f64,
     /// Standard deviation per iteration.
     pub sd_per_iter: f64,
-    /// Half-width of the 95% confidence interval of the mean.
-    pub ci95: f64,
 }
 
 impl NxtRow {
     /// The row of a set of runs of `iterations` iterations.
     pub fn of(runs: &[NxtRun], iterations: u64) -> Self {
         let totals: Vec<f64> = runs.iter().map(|r| r.total).collect();
-        let s = crate::stats::Summary::of(&totals);
+        let totals = crate::stats::Summary::of(&totals);
         let it = iterations as f64;
         Self {
-            n: s.n,
-            mean: s.mean,
-            sd: s.sd,
-            median: s.median,
-            min: s.min,
-            max: s.max,
-            mean_per_iter: s.mean / it,
-            sd_per_iter: s.sd / it,
-            ci95: s.ci95,
+            totals,
+            mean_per_iter: totals.mean / it,
+            sd_per_iter: totals.sd / it,
         }
     }
 }
@@ -377,11 +361,11 @@ pub fn table(rows: &[(Controller, NxtRow)]) -> String {
             .collect();
         format!("| {name} | {} |\n", cells.join(" | "))
     };
-    out.push_str(&line("Mean", &|r| r.mean, &|p| p.mean, 2));
-    out.push_str(&line("Std. Dev.", &|r| r.sd, &|p| p.sd, 2));
-    out.push_str(&line("Median", &|r| r.median, &|p| p.median, 2));
-    out.push_str(&line("Minimum", &|r| r.min, &|p| p.min, 2));
-    out.push_str(&line("Maximum", &|r| r.max, &|p| p.max, 2));
+    out.push_str(&line("Mean", &|r| r.totals.mean, &|p| p.mean, 2));
+    out.push_str(&line("Std. Dev.", &|r| r.totals.sd, &|p| p.sd, 2));
+    out.push_str(&line("Median", &|r| r.totals.median, &|p| p.median, 2));
+    out.push_str(&line("Minimum", &|r| r.totals.min, &|p| p.min, 2));
+    out.push_str(&line("Maximum", &|r| r.totals.max, &|p| p.max, 2));
     out.push_str(&line(
         "Mean/Iter.",
         &|r| r.mean_per_iter,
@@ -396,12 +380,12 @@ pub fn table(rows: &[(Controller, NxtRow)]) -> String {
     ));
     let ci: Vec<String> = rows
         .iter()
-        .map(|(_, r)| format!("+-{:.2}", r.ci95))
+        .map(|(_, r)| format!("+-{:.2}", r.totals.ci95))
         .collect();
     out.push_str(&format!("| 95% CI of mean | {} |\n", ci.join(" | ")));
     let n: Vec<String> = rows
         .iter()
-        .map(|(c, r)| format!("{} ({})", r.n, c.published().runs))
+        .map(|(c, r)| format!("{} ({})", r.totals.n, c.published().runs))
         .collect();
     out.push_str(&format!("| Runs | {} |\n", n.join(" | ")));
     out

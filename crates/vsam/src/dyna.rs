@@ -62,7 +62,8 @@ where
     let mut is_seen = vec![false; ns * na];
     let mut t = 0u64;
     let mut planning_updates = 0u64;
-    let mut lengths = Vec::with_capacity(episodes as usize);
+    // Reserve for the common case only: `episodes` is the caller's and may be huge.
+    let mut lengths = Vec::with_capacity(episodes.min(1 << 16) as usize);
     let env_err = |e: E::Error| Error::Environment(Box::new(e));
     let enc_err = |e: Q::Error| Error::Encoder(Box::new(e));
     let update = |q: &mut QTable, tr: &Transition, alpha: f64| -> Result<()> {

@@ -41,7 +41,8 @@ where
     Q::Error: Send + Sync + 'static,
     R: Rng + ?Sized,
 {
-    let mut curve: Vec<usize> = Vec::with_capacity(steps as usize);
+    // Reserve for the common case only: `steps` is the caller's and may be huge.
+    let mut curve: Vec<usize> = Vec::with_capacity(steps.min(1 << 16) as usize);
     record_random_observed(env, quantizer, map, steps, rng, |m: &StateActionMap| {
         curve.push(m.pairs_seen())
     })?;
