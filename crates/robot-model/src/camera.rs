@@ -207,14 +207,7 @@ impl Camera {
         scene: &Scene,
         img: &mut GrayImage,
     ) -> Result<()> {
-        if img.width() != self.width || img.height() != self.height {
-            return Err(Error::ImageSize {
-                width: self.width,
-                height: self.height,
-                found_width: img.width(),
-                found_height: img.height(),
-            });
-        }
+        img.check_size(self.width, self.height)?;
         let origin = pose.position() + pose.heading() * self.forward;
         let range = 2.0 * (arena.width() + arena.height());
         let (w, h) = (self.width, self.height);

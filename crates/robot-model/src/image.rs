@@ -60,6 +60,19 @@ impl GrayImage {
         Ok(img)
     }
 
+    /// Ok if the image is `width x height`, else the error that names both sizes.
+    pub(crate) fn check_size(&self, width: usize, height: usize) -> Result<()> {
+        if self.width == width && self.height == height {
+            return Ok(());
+        }
+        Err(Error::ImageSize {
+            width,
+            height,
+            found_width: self.width,
+            found_height: self.height,
+        })
+    }
+
     /// Width, pixels.
     pub fn width(&self) -> usize {
         self.width

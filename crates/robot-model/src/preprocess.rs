@@ -154,14 +154,7 @@ impl Preprocessor {
 
     /// The binary cells of `img`, row by row (1: at least `threshold` of the pixels black).
     pub fn cells(&self, img: &GrayImage) -> Result<Vec<u8>> {
-        if img.width() != self.width || img.height() != self.height {
-            return Err(Error::ImageSize {
-                width: self.width,
-                height: self.height,
-                found_width: img.width(),
-                found_height: img.height(),
-            });
-        }
+        img.check_size(self.width, self.height)?;
         let (w, h, c, r) = (self.width, self.height, self.cols, self.rows);
         let mut black = vec![0u32; c * r];
         let bounds: Vec<(usize, usize)> = (0..c).map(|i| (i * w / c, (i + 1) * w / c)).collect();
