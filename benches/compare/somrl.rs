@@ -80,7 +80,7 @@ fn main() {
             let mut som = map(&vec![0.0; 400 * DIM], 1);
             som.init_pca(&data).expect("PCA");
             write_f32(&d.join("data.f32"), &flat);
-            write_f32(&d.join("weights.f32"), som.weights_flat());
+            write_f32(&d.join("weights.f32"), &som.weights_flat());
             println!("{{\"samples\": 10000, \"dim\": {DIM}, \"units\": 400}}");
         }
         Some("som-online") => {

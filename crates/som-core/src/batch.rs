@@ -462,10 +462,10 @@ impl<'a, T: Float, N> Codebook<'a, T, N> {
     fn new(som: &'a Som<T, N>) -> Self {
         let (units, dim) = (som.n_units(), som.dim());
         let euclidean = (som.distance() == crate::Distance::Euclidean).then(|| {
-            let wt = nalgebra::DMatrix::from_row_slice(units, dim, &som.weights);
+            let wt = nalgebra::DMatrix::from_fn(units, dim, |j, k| som.weights.row(j)[k]);
             let sq = som
                 .weights
-                .chunks_exact(dim)
+                .rows()
                 .map(|w| w.iter().fold(T::zero(), |a, v| a + *v * *v))
                 .collect();
             (wt, sq)
@@ -491,7 +491,7 @@ impl<'a, T: Float, N> Codebook<'a, T, N> {
             None => out.extend(
                 chunk
                     .chunks_exact(dim)
-                    .map(|x| self.som.best_two_unchecked(x).0),
+                    .map(|x| self.som.winner_unchecked(x)),
             ),
         }
     }
@@ -529,7 +529,7 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
             }
         }
         let num = &s * &a;
-        for (j, w) in self.weights.chunks_exact_mut(dim).enumerate() {
+        for (j, w) in self.weights.rows_mut().enumerate() {
             if den[j] > 0.0 {
                 for (wk, n) in w.iter_mut().zip(num.column(j).iter()) {
                     *wk = T::of(n / den[j]);

@@ -7,7 +7,7 @@ use rand::{Rng, RngExt};
 impl<T: Float, N> Som<T, N> {
     /// Every weight 0: the NXT study's initialization (and that of [`Som::new`]).
     pub fn init_zeros(&mut self) {
-        self.weights.fill(T::zero());
+        self.weights.rows_mut().for_each(|w| w.fill(T::zero()));
     }
 
     /// Each weight drawn uniformly between the minimum and maximum of its dimension in `data`.
@@ -25,7 +25,7 @@ impl<T: Float, N> Som<T, N> {
                 hi[k] = hi[k].max(v.as_f64());
             }
         }
-        for w in self.weights.chunks_exact_mut(self.dim) {
+        for w in self.weights.rows_mut() {
             for (k, wk) in w.iter_mut().enumerate() {
                 let u: f64 = rng.random();
                 *wk = T::of(lo[k] + (hi[k] - lo[k]) * u);
@@ -43,7 +43,7 @@ impl<T: Float, N> Som<T, N> {
     ) -> Result<()> {
         self.check_data(data)?;
         let n = data.n_samples();
-        for w in self.weights.chunks_exact_mut(self.dim) {
+        for w in self.weights.rows_mut() {
             w.copy_from_slice(data.sample(rng.random_range(0..n)));
         }
         Ok(())
@@ -119,7 +119,7 @@ impl<T: Float, N> Som<T, N> {
             }
         };
         let (rows, cols) = (self.lattice.rows(), self.lattice.cols());
-        for (u, w) in self.weights.chunks_exact_mut(dim).enumerate() {
+        for (u, w) in self.weights.rows_mut().enumerate() {
             let (a, b) = (spread(u / cols, rows), spread(u % cols, cols));
             for (k, wk) in w.iter_mut().enumerate() {
                 *wk = T::of(mean[k] + a * pc1[k] + b * pc2[k]);

@@ -2,6 +2,7 @@
 #![cfg_attr(docsrs, feature(doc_cfg))]
 
 mod batch;
+mod codebook;
 mod dataset;
 mod distance;
 mod error;

@@ -10,8 +10,8 @@ impl<T: Float, N> Som<T, N> {
         let total: f64 = data
             .samples()
             .map(|x| {
-                let c = self.best_two_unchecked(x).0;
-                let w = &self.weights[c * self.dim..(c + 1) * self.dim];
+                let c = self.winner_unchecked(x);
+                let w = self.weights.row(c);
                 kernels::squared_euclidean(x, w).as_f64().sqrt()
             })
             .sum();
@@ -94,12 +94,8 @@ impl<T: Float, N> Som<T, N> {
     }
 
     fn weight_distance(&self, a: usize, b: usize) -> f64 {
-        let d = self.dim;
-        kernels::squared_euclidean(
-            &self.weights[a * d..(a + 1) * d],
-            &self.weights[b * d..(b + 1) * d],
-        )
-        .as_f64()
-        .sqrt()
+        kernels::squared_euclidean(self.weights.row(a), self.weights.row(b))
+            .as_f64()
+            .sqrt()
     }
 }

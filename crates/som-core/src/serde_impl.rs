@@ -30,7 +30,7 @@ impl<T: Float + Serialize, N: Serialize> Serialize for Som<T, N> {
             dim: self.dim,
             distance: self.distance,
             neighborhood: &self.neighborhood,
-            weights: &self.weights,
+            weights: &self.weights_flat(),
         }
         .serialize(s)
     }

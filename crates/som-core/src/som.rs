@@ -1,5 +1,6 @@
 //! The map: a lattice, a codebook of weight vectors, a neighbourhood and a distance.
 
+use crate::codebook::Codebook;
 use crate::error::{Error, Result, check_finite};
 use crate::neighborhood::gaussian;
 use crate::{AnyNeighborhood, Dataset, Distance, Float, Lattice, Neighborhood, kernels};
@@ -37,34 +38,38 @@ use crate::{AnyNeighborhood, Dataset, Distance, Float, Lattice, Neighborhood, ke
 pub struct Som<T: Float, N = AnyNeighborhood> {
     pub(crate) lattice: Lattice,
     pub(crate) dim: usize,
-    /// Unit j's weights at `j * dim .. (j + 1) * dim`.
-    pub(crate) weights: Vec<T>,
+    /// The units' weight vectors (rows padded for the kernels; see [`Codebook`]).
+    pub(crate) weights: Codebook<T>,
     pub(crate) neighborhood: N,
     pub(crate) distance: Distance,
-    scratch: Scratch,
+    scratch: Scratch<T>,
 }
 
 /// Buffers reused by every online step, so that a step allocates nothing.
-#[derive(Clone, Default)]
-struct Scratch {
+#[derive(Clone)]
+struct Scratch<T> {
     h: Vec<f64>,
     rows: Vec<f64>,
     cols: Vec<f64>,
+    /// Two samples laid out as codebook rows (aligned, zero-padded), so that the kernels read
+    /// them whole, chunk for chunk with the rows: the current sample and the next one.
+    samples: Codebook<T>,
 }
 
-impl std::fmt::Debug for Scratch {
+impl<T> std::fmt::Debug for Scratch<T> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str("Scratch")
     }
 }
 
-impl Scratch {
-    fn for_lattice(l: &Lattice) -> Option<Self> {
+impl<T: Float> Scratch<T> {
+    fn new(l: &Lattice, dim: usize) -> Option<Self> {
         use somrl_traits::memory::try_filled;
         Some(Self {
             h: try_filled(l.n_units(), 0.0)?,
             rows: try_filled(l.rows(), 0.0)?,
             cols: try_filled(l.cols(), 0.0)?,
+            samples: Codebook::zeros(2, dim)?,
         })
     }
 }
@@ -91,26 +96,18 @@ impl<T: Float, N> Som<T, N> {
         if dim == 0 {
             return Err(Error::ZeroDimension);
         }
-        let n = lattice
-            .n_units()
-            .checked_mul(dim)
-            .filter(|n| *n <= isize::MAX as usize / std::mem::size_of::<T>())
-            .ok_or(Error::LatticeTooLarge {
-                rows: lattice.rows(),
-                cols: lattice.cols(),
-            })?;
         let too_large = Error::LatticeTooLarge {
             rows: lattice.rows(),
             cols: lattice.cols(),
         };
-        let weights = somrl_traits::memory::try_filled(n, T::zero()).ok_or(too_large.clone())?;
+        let weights = Codebook::zeros(lattice.n_units(), dim).ok_or(too_large.clone())?;
         Ok(Self {
             lattice,
             dim,
             weights,
             neighborhood,
             distance: Distance::Euclidean,
-            scratch: Scratch::for_lattice(&lattice).ok_or(too_large)?,
+            scratch: Scratch::new(&lattice, dim).ok_or(too_large)?,
         })
     }
 
@@ -162,14 +159,44 @@ impl<T: Float, N> Som<T, N> {
         &mut self.neighborhood
     }
 
-    /// All weights, unit by unit.
-    pub fn weights_flat(&self) -> &[T] {
-        &self.weights
+    /// All weights, unit by unit: `n_units * dim` values, unit j's at `j * dim..(j + 1) * dim`.
+    ///
+    /// The map stores each unit's weights padded with zeros to a multiple of 16 values when
+    /// `dim` is 16 or more (so that every row starts on a cache line: an online step on a 20 x 20
+    /// map of 100-dimensional `f32` vectors is about a fifth faster), so this is borrowed when
+    /// no padding is needed (`dim < 16` or a multiple of 16) and a copy otherwise. To read
+    /// without copying, use [`weights`](Self::weights) (a strided view) or
+    /// [`unit_weights`](Self::unit_weights).
+    ///
+    /// ```
+    /// use som_core::{Gaussian, Lattice, Som};
+    ///
+    /// let g = Gaussian::minisom(0.5, 1.0, 10)?;
+    /// let weights: Vec<f32> = (0..4 * 20).map(|i| i as f32).collect();
+    /// let som = Som::<f32>::with_weights(Lattice::rectangular(2, 2)?, 20, g.into(), &weights)?;
+    /// assert_eq!(som.weights_flat()[..], weights[..]);
+    /// assert_eq!(som.weights().column(1).iter().next(), Some(&20.0));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn weights_flat(&self) -> std::borrow::Cow<'_, [T]> {
+        if self.weights.is_compact() {
+            std::borrow::Cow::Borrowed(self.weights.padded())
+        } else {
+            std::borrow::Cow::Owned(self.weights.to_compact())
+        }
     }
 
-    /// The codebook as a `dim x n_units` nalgebra view: column j is unit j's weights.
+    /// The codebook as a `dim x n_units` nalgebra view: column j is unit j's weights (columns
+    /// are a stride apart, see [`weights_flat`](Self::weights_flat); no copy).
     pub fn weights(&self) -> nalgebra::DMatrixView<'_, T> {
-        nalgebra::DMatrixView::from_slice(&self.weights, self.dim, self.n_units())
+        use nalgebra::{Dyn, U1};
+        nalgebra::DMatrixView::from_slice_with_strides_generic(
+            self.weights.padded(),
+            Dyn(self.dim),
+            Dyn(self.n_units()),
+            U1,
+            Dyn(self.weights.stride()),
+        )
     }
 
     /// Unit `unit`'s weight vector.
@@ -180,21 +207,22 @@ impl<T: Float, N> Som<T, N> {
                 units: self.n_units(),
             });
         }
-        Ok(&self.weights[unit * self.dim..(unit + 1) * self.dim])
+        Ok(self.weights.row(unit))
     }
 
     /// Replaces every weight (`n_units * dim` values, unit by unit, all finite).
     pub fn set_weights(&mut self, weights: &[T]) -> Result<()> {
-        if weights.len() != self.weights.len() {
+        let expected = self.n_units() * self.dim;
+        if weights.len() != expected {
             return Err(Error::WeightShape {
-                expected: self.weights.len(),
+                expected,
                 found: weights.len(),
                 units: self.n_units(),
                 dim: self.dim,
             });
         }
         check_finite("weights", weights)?;
-        self.weights.copy_from_slice(weights);
+        self.weights.copy_from_compact(weights);
         Ok(())
     }
 
@@ -223,12 +251,13 @@ impl<T: Float, N> Som<T, N> {
     /// The winner and runner-up for a checked sample (runner-up `None` on a one-unit map).
     pub(crate) fn best_two_unchecked(&self, x: &[T]) -> (usize, Option<usize>) {
         if self.distance == Distance::Euclidean {
-            let (b1, _, b2, _) = kernels::best_two(&self.weights, x);
+            let book = &self.weights;
+            let (b1, _, b2, _) = kernels::best_two(book.padded(), book.stride(), x);
             return (b1, (b2 != usize::MAX).then_some(b2));
         }
         let mut best: Option<(usize, f64)> = None;
         let mut second: Option<(usize, f64)> = None;
-        for (j, w) in self.weights.chunks_exact(self.dim).enumerate() {
+        for (j, w) in self.weights.rows().enumerate() {
             let d = self.distance.rank(x, w);
             match best {
                 Some((_, bd)) if d >= bd => {
@@ -245,11 +274,20 @@ impl<T: Float, N> Som<T, N> {
         (best.map_or(0, |b| b.0), second.map(|s| s.0))
     }
 
+    /// The winner for a checked sample: the first of [`best_two_unchecked`](Self::best_two_unchecked),
+    /// found without tracking the runner-up.
+    pub(crate) fn winner_unchecked(&self, x: &[T]) -> usize {
+        if self.distance == Distance::Euclidean {
+            return kernels::nearest(self.weights.padded(), self.weights.stride(), x);
+        }
+        self.best_two_unchecked(x).0
+    }
+
     /// The best-matching unit c of eq. 1: the unit whose weights are nearest to `x` by the
     /// map's distance (ties: the lowest index).
     pub fn best_matching_unit(&self, x: &[T]) -> Result<usize> {
         self.check_sample(x)?;
-        Ok(self.best_two_unchecked(x).0)
+        Ok(self.winner_unchecked(x))
     }
 
     /// The best and second-best matching units of `x`; the second is `None` on a one-unit map.
@@ -261,10 +299,7 @@ impl<T: Float, N> Som<T, N> {
     /// The best-matching unit of every sample.
     pub fn quantize_all(&self, data: &Dataset<'_, T>) -> Result<Vec<usize>> {
         self.check_data(data)?;
-        Ok(data
-            .samples()
-            .map(|x| self.best_two_unchecked(x).0)
-            .collect())
+        Ok(data.samples().map(|x| self.winner_unchecked(x)).collect())
     }
 }
 
@@ -275,13 +310,13 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
     /// To train on a data set, prefer [`train_ordered`](Self::train_ordered) or
     /// [`train_shuffled`](Self::train_shuffled): they give exactly the weights of `step` on each
     /// sample in turn, and on CPUs with AVX-512 they fuse each update with the next sample's
-    /// winner search (one pass over an `f32` codebook instead of two: 5.5 us against 6.4 us a
-    /// step for a 20 x 20 map of 100-dimensional vectors on the project's reference machine,
-    /// `cargo bench -p somrl-benches --bench som`).
+    /// winner search (one pass over an `f32` codebook instead of two; for the figures see
+    /// `cargo bench -p somrl-benches --bench som` and docs/benchmarks.md).
     pub fn step(&mut self, x: &[T], t: u64) -> Result<usize> {
         self.check_sample(x)?;
-        let c = self.best_two_unchecked(x).0;
-        self.update_unchecked(x, c, t);
+        self.scratch.samples.set_row(0, x);
+        let c = self.winner_of_loaded(0);
+        self.update_loaded(0, c, t);
         Ok(c)
     }
 
@@ -294,13 +329,14 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
                 units: self.n_units(),
             });
         }
-        self.update_unchecked(x, winner, t);
+        self.scratch.samples.set_row(0, x);
+        self.update_loaded(0, winner, t);
         Ok(())
     }
 
     /// h_ci(t) for every unit i, given the winner c, into `h`.
     pub(crate) fn neighborhood_row(&mut self, winner: usize, t: u64) {
-        let Scratch { h, rows, cols } = &mut self.scratch;
+        let Scratch { h, rows, cols, .. } = &mut self.scratch;
         if let Some((alpha, sigma)) = self.neighborhood.separable_gaussian(t)
             && self.lattice.axis_squared_offsets(winner, rows, cols)
         {
@@ -330,9 +366,28 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
         }
     }
 
-    pub(crate) fn update_unchecked(&mut self, x: &[T], winner: usize, t: u64) {
+    /// The winner of the sample in scratch slot `slot`. The Euclidean kernels read the sample
+    /// with its zero padding, whole chunks from aligned memory, like the rows.
+    fn winner_of_loaded(&self, slot: usize) -> usize {
+        if self.distance == Distance::Euclidean {
+            let x = self.scratch.samples.padded_row(slot);
+            kernels::nearest(self.weights.padded(), self.weights.stride(), x)
+        } else {
+            self.winner_unchecked(self.scratch.samples.row(slot))
+        }
+    }
+
+    /// The update of eq. 2 toward the sample in scratch slot `slot`.
+    fn update_loaded(&mut self, slot: usize, winner: usize, t: u64) {
         self.neighborhood_row(winner, t);
-        kernels::move_toward_all(&mut self.weights, x, &self.scratch.h);
+        let stride = self.weights.stride();
+        let Scratch { h, samples, .. } = &self.scratch;
+        kernels::move_toward_all(
+            self.weights.padded_mut(),
+            stride,
+            samples.padded_row(slot),
+            h,
+        );
     }
 
     /// Online training for `steps` steps, in order: at step t, sample t mod N (MiniSom's
@@ -378,20 +433,26 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
         let Some(first) = indices.next() else {
             return;
         };
-        let mut x = data.sample(first);
-        let mut c = self.best_two_unchecked(x).0;
+        // The current sample in scratch slot `x`, the next in the other.
+        let mut x = 0;
+        self.scratch.samples.set_row(x, data.sample(first));
+        let mut c = self.winner_of_loaded(x);
         for t in 0.. {
             let Some(next) = indices.next() else {
-                self.update_unchecked(x, c, t);
+                self.update_loaded(x, c, t);
                 return;
             };
-            let y = data.sample(next);
+            let y = 1 - x;
+            self.scratch.samples.set_row(y, data.sample(next));
             if self.distance == Distance::Euclidean {
                 self.neighborhood_row(c, t);
-                c = kernels::update_then_best_two(&mut self.weights, x, &self.scratch.h, y).0;
+                let stride = self.weights.stride();
+                let Scratch { h, samples, .. } = &self.scratch;
+                let (xs, ys) = (samples.padded_row(x), samples.padded_row(y));
+                c = kernels::update_then_nearest(self.weights.padded_mut(), stride, xs, h, ys);
             } else {
-                self.update_unchecked(x, c, t);
-                c = self.best_two_unchecked(y).0;
+                self.update_loaded(x, c, t);
+                c = self.winner_of_loaded(y);
             }
             x = y;
         }

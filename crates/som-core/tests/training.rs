@@ -170,7 +170,7 @@ fn bubble_cutoff_and_mexican_hat_shapes() {
     .into();
     let mut som = Som::<f64>::new(Lattice::rectangular(1, 5).unwrap(), 1, bubble).unwrap();
     som.update(&[2.0], 2, 0).unwrap();
-    assert_eq!(som.weights_flat(), &[0.0, 1.0, 1.0, 1.0, 0.0]);
+    assert_eq!(som.weights_flat()[..], [0.0, 1.0, 1.0, 1.0, 0.0]);
 
     let g: AnyNeighborhood = Gaussian::new(
         Constant::new(1.0).unwrap().into(),
@@ -277,7 +277,7 @@ fn f32_and_f64_maps_agree_closely() {
         .unwrap();
     b.train_ordered(&Dataset::new(&flat32, 2).unwrap(), 400)
         .unwrap();
-    for (x, y) in a.weights_flat().iter().zip(b.weights_flat()) {
+    for (x, y) in a.weights_flat().iter().zip(b.weights_flat().iter()) {
         assert!((x - *y as f64).abs() < 1e-3);
     }
 }

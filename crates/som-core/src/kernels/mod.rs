@@ -113,14 +113,18 @@ fn squared_euclidean_in<T: Float, S: Vector<T>>(a: &[T], b: &[T]) -> T {
     reduce(&S::to_array(acc))
 }
 
-/// The squared distances from `x` to the `BLOCK` consecutive rows of `w`, each computed exactly
-/// as [`squared_euclidean_in`] does (same lanes, same order), so the two agree bit for bit.
+/// The squared distances from `x` to the `BLOCK` consecutive rows of `w` (`stride` values
+/// apart, their first `x.len()` values), each computed exactly as [`squared_euclidean_in`] does
+/// (same lanes, same order), so the two agree bit for bit.
 #[inline(always)]
-fn squared_euclidean_block<T: Float, S: Vector<T>>(w: &[T], x: &[T]) -> [T; BLOCK] {
+fn squared_euclidean_block<T: Float, S: Vector<T>>(w: &[T], stride: usize, x: &[T]) -> [T; BLOCK] {
     let dim = x.len();
-    let (w0, rest) = w.split_at(dim);
-    let (w1, rest) = rest.split_at(dim);
-    let (w2, w3) = rest.split_at(dim);
+    let (w0, w1, w2, w3) = (
+        &w[..dim],
+        &w[stride..stride + dim],
+        &w[2 * stride..2 * stride + dim],
+        &w[3 * stride..3 * stride + dim],
+    );
     let mut acc = [S::zero(); BLOCK];
     let chunks = w0
         .chunks_exact(LANES)
@@ -146,27 +150,100 @@ fn squared_euclidean_block<T: Float, S: Vector<T>>(w: &[T], x: &[T]) -> [T; BLOC
     S::reduce4(acc)
 }
 
-/// The nearest and second-nearest rows of `weights` (rows of length `x.len()`) to `x` by
-/// squared Euclidean distance, `BLOCK` units at a time in the lanes of `S`; ties go to the
-/// lower index.
+/// The nearest and second-nearest rows of `weights` to `x` by squared Euclidean distance,
+/// `BLOCK` units at a time in the lanes of `S`; ties go to the lower index. Rows start `stride`
+/// values apart and their first `x.len()` values are the unit's weights (see
+/// [`Codebook`](crate::codebook::Codebook)).
 #[inline(always)]
-fn scan<T: Float, S: Vector<T>>(weights: &[T], x: &[T]) -> (usize, T, usize, T) {
+fn scan<T: Float, S: Vector<T>>(weights: &[T], stride: usize, x: &[T]) -> (usize, T, usize, T) {
     let mut best = BestTwo::new();
     let dim = x.len();
-    let blocks = weights.chunks_exact(BLOCK * dim);
+    let blocks = weights.chunks_exact(BLOCK * stride);
     let rest = blocks.remainder();
     let mut j = 0;
     for block in blocks {
-        for d in squared_euclidean_block::<T, S>(block, x) {
+        for d in squared_euclidean_block::<T, S>(block, stride, x) {
             best.consider(j, d);
             j += 1;
         }
     }
-    for w in rest.chunks_exact(dim) {
-        best.consider(j, squared_euclidean_in::<T, S>(w, x));
+    for w in rest.chunks_exact(stride) {
+        best.consider(j, squared_euclidean_in::<T, S>(&w[..dim], x));
         j += 1;
     }
     best.into_tuple()
+}
+
+/// The nearest row of `weights` to `x`: the winner [`scan`] finds, without tracking the
+/// runner-up, so that choosing it is a few branch-free selects per four units (in [`Nearest`])
+/// rather than compares and jumps per unit; on a 20 x 20 map of 100-dimensional rows they
+/// were about a third of a scan's time.
+#[inline(always)]
+fn nearest_scan<T: Float, S: Vector<T>>(weights: &[T], stride: usize, x: &[T]) -> usize {
+    let mut best = Nearest::new();
+    let dim = x.len();
+    let blocks = weights.chunks_exact(BLOCK * stride);
+    let rest = blocks.remainder();
+    for (b, block) in blocks.enumerate() {
+        best.consider4(b * BLOCK, squared_euclidean_block::<T, S>(block, stride, x));
+    }
+    let first = (weights.len() / stride) - rest.len() / stride;
+    best.finish(
+        first,
+        rest.chunks_exact(stride)
+            .map(|w| squared_euclidean_in::<T, S>(&w[..dim], x)),
+    )
+}
+
+/// The running nearest unit of each of `BLOCK` lanes (lane k sees units k, k + 4, ...), each
+/// keeping its first minimum (strict <), combined at the end by value, then index: the unit a
+/// sequential scan finds (ties to the lowest index; all distances infinite: unit 0).
+struct Nearest<T> {
+    d: [T; BLOCK],
+    j: [usize; BLOCK],
+}
+
+impl<T: Float> Nearest<T> {
+    /// Lane k starts at unit k with an infinite distance: consistent with unit k's own
+    /// distance, whatever it is, once the first block has been considered.
+    #[inline(always)]
+    fn new() -> Self {
+        Self {
+            d: [T::of(f64::INFINITY); BLOCK],
+            j: [0, 1, 2, 3],
+        }
+    }
+
+    /// Units `base..base + BLOCK` at distances `d`.
+    #[inline(always)]
+    fn consider4(&mut self, base: usize, d: [T; BLOCK]) {
+        let lanes = self.d.iter_mut().zip(&mut self.j);
+        for (k, (&dk, (bd, bj))) in d.iter().zip(lanes).enumerate() {
+            let lt = dk < *bd;
+            *bd = if lt { dk } else { *bd };
+            *bj = if lt { base + k } else { *bj };
+        }
+    }
+
+    /// The winner, given the distances of the units `first..` that no block covered (every
+    /// unit when `first` is 0).
+    #[inline(always)]
+    fn finish(self, first: usize, rest: impl Iterator<Item = T>) -> usize {
+        let (mut b, mut bd) = (usize::MAX, T::of(f64::INFINITY));
+        if first > 0 {
+            for (&j, &d) in self.j.iter().zip(&self.d) {
+                if b == usize::MAX || d < bd || (d == bd && j < b) {
+                    (b, bd) = (j, d);
+                }
+            }
+        }
+        for (j, d) in (first..).zip(rest) {
+            if b == usize::MAX || d < bd {
+                (b, bd) = (j, d);
+            }
+        }
+        b
+    }
 }
 
 /// w_j += h_j (x - w_j) for every unit whose |h_j| is at least `T::NEGLIGIBLE_H`
@@ -181,10 +258,10 @@ fn scan<T: Float, S: Vector<T>>(weights: &[T], x: &[T]) -> (usize, T, usize, T) 
 /// The units go last to first: a winner search has just read the codebook first to last, so the
 /// last units are still in the L1 cache, and the next search finds the first ones there.
 #[inline(always)]
-fn move_toward_all_body<T: Float>(weights: &mut [T], x: &[T], h: &[f64]) {
-    for (w, hj) in weights.chunks_exact_mut(x.len()).zip(h).rev() {
+fn move_toward_all_body<T: Float>(weights: &mut [T], stride: usize, x: &[T], h: &[f64]) {
+    for (w, hj) in weights.chunks_exact_mut(stride).zip(h).rev() {
         if moves::<T>(*hj) {
-            move_toward(w, x, T::of(*hj));
+            move_toward(&mut w[..x.len()], x, T::of(*hj));
         }
     }
 }
@@ -203,10 +280,16 @@ fn move_toward<T: Float>(w: &mut [T], x: &[T], h: T) {
     }
 }
 
+/// The portable nearest-unit scan.
+#[inline(always)]
+fn nearest_body<T: Float>(weights: &[T], stride: usize, x: &[T]) -> usize {
+    nearest_scan::<T, Portable>(weights, stride, x)
+}
+
 /// The portable best-two scan.
 #[inline(always)]
-fn best_two_body<T: Float>(weights: &[T], x: &[T]) -> (usize, T, usize, T) {
-    scan::<T, Portable>(weights, x)
+fn best_two_body<T: Float>(weights: &[T], stride: usize, x: &[T]) -> (usize, T, usize, T) {
+    scan::<T, Portable>(weights, stride, x)
 }
 
 /// The running best and second-best (index, distance); ties keep the lower index.
@@ -333,8 +416,9 @@ pub(crate) fn squared_euclidean<T: Float>(a: &[T], b: &[T]) -> T {
     squared_euclidean_in::<T, Portable>(a, b)
 }
 
-/// The best and second-best units for `x`; the second is `usize::MAX` on a one-unit map.
-pub(crate) fn best_two<T: Float>(weights: &[T], x: &[T]) -> (usize, T, usize, T) {
+/// The best and second-best units for `x` among the rows of `weights`, `stride` values apart;
+/// the second is `usize::MAX` on a one-unit map.
+pub(crate) fn best_two<T: Float>(weights: &[T], stride: usize, x: &[T]) -> (usize, T, usize, T) {
     #[cfg(target_arch = "x86_64")]
     {
         let wide = has_avx512();
@@ -343,9 +427,9 @@ pub(crate) fn best_two<T: Float>(weights: &[T], x: &[T]) -> (usize, T, usize, T)
                 // SAFETY: the CPU supports the instruction set chosen, checked just above.
                 let (b1, d1, b2, d2) = unsafe {
                     if wide {
-                        x86::best_two_f32_avx512(w, x)
+                        x86::best_two_f32_avx512(w, stride, x)
                     } else {
-                        x86::best_two_f32_avx2(w, x)
+                        x86::best_two_f32_avx2(w, stride, x)
                     }
                 };
                 return (b1, T::of(f64::from(d1)), b2, T::of(f64::from(d2)));
@@ -354,27 +438,60 @@ pub(crate) fn best_two<T: Float>(weights: &[T], x: &[T]) -> (usize, T, usize, T)
                 // SAFETY: the CPU supports the instruction set chosen, checked just above.
                 let (b1, d1, b2, d2) = unsafe {
                     if wide {
-                        x86::best_two_f64_avx512(w, x)
+                        x86::best_two_f64_avx512(w, stride, x)
                     } else {
-                        x86::best_two_f64_avx2(w, x)
+                        x86::best_two_f64_avx2(w, stride, x)
                     }
                 };
                 return (b1, T::of(d1), b2, T::of(d2));
             }
         }
     }
-    best_two_body(weights, x)
+    best_two_body(weights, stride, x)
 }
 
-/// The update of eq. 2 toward `x` with weights `h` ([`move_toward_all`]), then the best two
-/// units for the next sample `y` ([`best_two`]): on AVX-512 one fused pass over an `f32`
-/// codebook, elsewhere the two in turn; the same weights and answer either way.
-pub(crate) fn update_then_best_two<T: Float>(
+/// The best-matching unit for `x` among the rows of `weights`, `stride` values apart: the first
+/// unit [`best_two`] returns.
+pub(crate) fn nearest<T: Float>(weights: &[T], stride: usize, x: &[T]) -> usize {
+    #[cfg(target_arch = "x86_64")]
+    {
+        let wide = has_avx512();
+        if wide || has_avx2() {
+            if let (Some(w), Some(x)) = (T::as_f32_slice(weights), T::as_f32_slice(x)) {
+                // SAFETY: the CPU supports the instruction set chosen, checked just above.
+                return unsafe {
+                    if wide {
+                        x86::nearest_f32_avx512(w, stride, x)
+                    } else {
+                        x86::nearest_f32_avx2(w, stride, x)
+                    }
+                };
+            }
+            if let (Some(w), Some(x)) = (T::as_f64_slice(weights), T::as_f64_slice(x)) {
+                // SAFETY: the CPU supports the instruction set chosen, checked just above.
+                return unsafe {
+                    if wide {
+                        x86::nearest_f64_avx512(w, stride, x)
+                    } else {
+                        x86::nearest_f64_avx2(w, stride, x)
+                    }
+                };
+            }
+        }
+    }
+    nearest_body(weights, stride, x)
+}
+
+/// The update of eq. 2 toward `x` with weights `h` ([`move_toward_all`]), then the
+/// best-matching unit for the next sample `y` ([`nearest`]): on AVX-512 one fused pass over an
+/// `f32` codebook, elsewhere the two in turn; the same weights and answer either way.
+pub(crate) fn update_then_nearest<T: Float>(
     weights: &mut [T],
+    stride: usize,
     x: &[T],
     h: &[f64],
     y: &[T],
-) -> (usize, T, usize, T) {
+) -> usize {
     #[cfg(target_arch = "x86_64")]
     if has_avx512()
         && let (Some(w), Some(xs), Some(ys)) = (
@@ -384,83 +501,120 @@ pub(crate) fn update_then_best_two<T: Float>(
         )
     {
         // SAFETY: the CPU supports AVX-512F, checked just above.
-        let (b1, d1, b2, d2) = unsafe { x86::update_scan_f32_avx512(w, xs, h, ys) };
-        return (b1, T::of(f64::from(d1)), b2, T::of(f64::from(d2)));
+        return unsafe { x86::update_scan_f32_avx512(w, stride, xs, h, ys) };
     }
-    move_toward_all(weights, x, h);
-    best_two(weights, y)
+    move_toward_all(weights, stride, x, h);
+    nearest(weights, stride, y)
 }
 
-/// w_j += h_j (x - w_j) for every unit j with |h_j| >= `T::NEGLIGIBLE_H`.
-pub(crate) fn move_toward_all<T: Float>(weights: &mut [T], x: &[T], h: &[f64]) {
+/// w_j += h_j (x - w_j) for every unit j with |h_j| >= `T::NEGLIGIBLE_H`, the rows of
+/// `weights` `stride` values apart.
+pub(crate) fn move_toward_all<T: Float>(weights: &mut [T], stride: usize, x: &[T], h: &[f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx512()
+        && x.len() == stride
+        && stride.is_multiple_of(LANES)
+        && let (Some(w), Some(xs)) = (T::as_f32_slice_mut(weights), T::as_f32_slice(x))
+    {
+        // SAFETY: the CPU supports AVX-512F, checked just above.
+        unsafe { x86::move_toward_all_f32_avx512(w, stride, xs, h) };
+        return;
+    }
     #[cfg(target_arch = "x86_64")]
     if has_avx2() {
         // SAFETY: the CPU supports AVX2, checked just above.
-        unsafe { x86::move_toward_all(weights, x, h) };
+        unsafe { x86::move_toward_all(weights, stride, x, h) };
         return;
     }
-    move_toward_all_body(weights, x, h)
+    move_toward_all_body(weights, stride, x, h)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    /// Rows of `dim` values from `compact`, `stride` values apart, padded with zeros.
+    fn pad<T: Float>(compact: &[T], dim: usize, stride: usize) -> Vec<T> {
+        let mut out = Vec::new();
+        for row in compact.chunks_exact(dim) {
+            out.extend_from_slice(row);
+            out.resize(out.len() + stride - dim, T::zero());
+        }
+        out
+    }
+
+    /// The rows of a padded codebook back to back.
+    fn unpad<T: Float>(padded: &[T], dim: usize, stride: usize) -> Vec<T> {
+        padded
+            .chunks_exact(stride)
+            .flat_map(|r| r[..dim].iter().copied())
+            .collect()
+    }
+
+    /// The strides to test for `dim`: unpadded, the codebook's, and one more chunk.
+    fn strides(dim: usize) -> Vec<usize> {
+        let padded = crate::codebook::stride_for(dim).expect("a small dimension");
+        let mut s = vec![dim, padded, dim.next_multiple_of(16) + 16];
+        s.dedup();
+        s
+    }
+
     #[test]
     fn every_instruction_set_gives_the_portable_bits() {
+        let bits32 = |r: (usize, f32, usize, f32)| (r.0, r.1.to_bits(), r.2, r.3.to_bits());
+        let bits64 = |r: (usize, f64, usize, f64)| (r.0, r.1.to_bits(), r.2, r.3.to_bits());
         for dim in [1usize, 7, 8, 9, 15, 16, 17, 37, 100] {
             let x: Vec<f32> = (0..dim).map(|i| (i as f32 * 0.37).sin()).collect();
-            let w: Vec<f32> = (0..dim * 9).map(|i| (i as f32 * 0.11).cos()).collect();
-            let (x64, w64): (Vec<f64>, Vec<f64>) = (
+            let wc: Vec<f32> = (0..dim * 9).map(|i| (i as f32 * 0.11).cos()).collect();
+            let (x64, wc64): (Vec<f64>, Vec<f64>) = (
                 x.iter().map(|v| f64::from(*v) * 1.1).collect(),
-                w.iter().map(|v| f64::from(*v) * 0.9).collect(),
+                wc.iter().map(|v| f64::from(*v) * 0.9).collect(),
             );
-            let bits32 = |r: (usize, f32, usize, f32)| (r.0, r.1.to_bits(), r.2, r.3.to_bits());
-            let bits64 = |r: (usize, f64, usize, f64)| (r.0, r.1.to_bits(), r.2, r.3.to_bits());
             let (p32, p64) = (
-                bits32(best_two_body(&w, &x)),
-                bits64(best_two_body(&w64, &x64)),
-            );
-            assert_eq!(bits32(best_two(&w, &x)), p32, "dispatched f32, dim {dim}");
-            assert_eq!(
-                bits64(best_two(&w64, &x64)),
-                p64,
-                "dispatched f64, dim {dim}"
+                bits32(best_two_body(&wc, dim, &x)),
+                bits64(best_two_body(&wc64, dim, &x64)),
             );
             let h: Vec<f64> = (0..9).map(|j| 0.1 * j as f64).collect();
-            let mut portable = w.clone();
-            move_toward_all_body(&mut portable, &x, &h);
-            let mut portable64 = w64.clone();
-            move_toward_all_body(&mut portable64, &x64, &h);
-            #[cfg(target_arch = "x86_64")]
-            {
-                if has_avx2() {
-                    // SAFETY: the CPU supports AVX2, checked just above.
-                    unsafe {
-                        assert_eq!(bits32(x86::best_two_f32_avx2(&w, &x)), p32, "avx2 {dim}");
-                        assert_eq!(bits64(x86::best_two_f64_avx2(&w64, &x64)), p64);
-                        let (mut a, mut b) = (w.clone(), w64.clone());
-                        x86::move_toward_all(&mut a, &x, &h);
-                        x86::move_toward_all(&mut b, &x64, &h);
-                        assert_eq!((a, b), (portable.clone(), portable64.clone()), "{dim}");
+            let mut portable = wc.clone();
+            move_toward_all_body(&mut portable, dim, &x, &h);
+            let mut portable64 = wc64.clone();
+            move_toward_all_body(&mut portable64, dim, &x64, &h);
+            for s in strides(dim) {
+                let (w, w64) = (pad(&wc, dim, s), pad(&wc64, dim, s));
+                let at = format!("dim {dim} stride {s}");
+                assert_eq!(bits32(best_two_body(&w, s, &x)), p32, "portable f32, {at}");
+                assert_eq!(bits32(best_two(&w, s, &x)), p32, "dispatched f32, {at}");
+                assert_eq!(bits64(best_two(&w64, s, &x64)), p64, "dispatched f64, {at}");
+                #[cfg(target_arch = "x86_64")]
+                {
+                    if has_avx2() {
+                        // SAFETY: the CPU supports AVX2, checked just above.
+                        unsafe {
+                            assert_eq!(bits32(x86::best_two_f32_avx2(&w, s, &x)), p32, "{at}");
+                            assert_eq!(bits64(x86::best_two_f64_avx2(&w64, s, &x64)), p64);
+                            let (mut a, mut b) = (w.clone(), w64.clone());
+                            x86::move_toward_all(&mut a, s, &x, &h);
+                            x86::move_toward_all(&mut b, s, &x64, &h);
+                            assert_eq!(unpad(&a, dim, s), portable, "avx2 update, {at}");
+                            assert_eq!(unpad(&b, dim, s), portable64, "avx2 update, {at}");
+                            assert_eq!(a, pad(&portable, dim, s), "the padding stays zero");
+                        }
+                    }
+                    if has_avx512() {
+                        // SAFETY: the CPU supports AVX-512F, checked just above.
+                        unsafe {
+                            let got = x86::best_two_f32_avx512(&w, s, &x);
+                            assert_eq!(bits32(got), p32, "avx512, {at}");
+                            assert_eq!(bits64(x86::best_two_f64_avx512(&w64, s, &x64)), p64);
+                        }
                     }
                 }
-                if has_avx512() {
-                    // SAFETY: the CPU supports AVX-512F, checked just above.
-                    unsafe {
-                        assert_eq!(
-                            bits32(x86::best_two_f32_avx512(&w, &x)),
-                            p32,
-                            "avx512 {dim}"
-                        );
-                        assert_eq!(bits64(x86::best_two_f64_avx512(&w64, &x64)), p64);
-                    }
-                }
+                let (mut d32, mut d64) = (w.clone(), w64.clone());
+                move_toward_all(&mut d32, s, &x, &h);
+                move_toward_all(&mut d64, s, &x64, &h);
+                assert_eq!(d32, pad(&portable, dim, s), "dispatched update, {at}");
+                assert_eq!(d64, pad(&portable64, dim, s), "dispatched update, {at}");
             }
-            let (mut d32, mut d64) = (w.clone(), w64.clone());
-            move_toward_all(&mut d32, &x, &h);
-            move_toward_all(&mut d64, &x64, &h);
-            assert_eq!((d32, d64), (portable, portable64));
         }
     }
 
@@ -470,7 +624,7 @@ mod tests {
             for units in [1usize, 4, 5, 9, 12] {
                 let x: Vec<f32> = (0..dim).map(|i| (i as f32 * 0.37).sin()).collect();
                 let y: Vec<f32> = (0..dim).map(|i| (i as f32 * 0.71).cos()).collect();
-                let w: Vec<f32> = (0..dim * units).map(|i| (i as f32 * 0.11).cos()).collect();
+                let wc: Vec<f32> = (0..dim * units).map(|i| (i as f32 * 0.11).cos()).collect();
                 // Some units move, some have a negligible h (not written), one has h = 0.
                 let h: Vec<f64> = (0..units)
                     .map(|j| match j % 3 {
@@ -479,31 +633,26 @@ mod tests {
                         _ => 0.0,
                     })
                     .collect();
-                let mut apart = w.clone();
-                move_toward_all_body(&mut apart, &x, &h);
-                let want = best_two_body(&apart, &y);
-                let mut fused = w.clone();
-                let got = update_then_best_two(&mut fused, &x, &h, &y);
-                assert_eq!(fused, apart, "weights, dim {dim} units {units}");
-                assert_eq!(
-                    (got.0, got.1.to_bits(), got.2, got.3.to_bits()),
-                    (want.0, want.1.to_bits(), want.2, want.3.to_bits()),
-                    "winners, dim {dim} units {units}"
-                );
-                // Values just past the codebook are never written (the last row's tail goes
-                // through masks; the other rows' tails are written whole, their spill-over
-                // unchanged).
-                let mut padded = w.clone();
-                padded.extend_from_slice(&[7.0; 16]);
-                let n = w.len();
-                let got = update_then_best_two(&mut padded[..n], &x, &h, &y);
-                assert_eq!(&padded[..n], &apart[..], "padded, dim {dim} units {units}");
-                assert_eq!(
-                    &padded[n..],
-                    &[7.0; 16],
-                    "nothing past the codebook is changed"
-                );
-                assert_eq!((got.0, got.2), (want.0, want.2));
+                let mut apart = wc.clone();
+                move_toward_all_body(&mut apart, dim, &x, &h);
+                let want = best_two_body(&apart, dim, &y).0;
+                for s in strides(dim) {
+                    let at = format!("dim {dim} units {units} stride {s}");
+                    let mut fused = pad(&wc, dim, s);
+                    let got = update_then_nearest(&mut fused, s, &x, &h, &y);
+                    assert_eq!(fused, pad(&apart, dim, s), "weights, {at}");
+                    assert_eq!(got, want, "winner, {at}");
+                    // Values just past the codebook are never written (the last row's tail
+                    // goes through masks when it ends the codebook; the other rows' tails are
+                    // written whole, their spill-over unchanged).
+                    let mut spill = pad(&wc, dim, s);
+                    let n = spill.len();
+                    spill.extend_from_slice(&[7.0; 16]);
+                    let got = update_then_nearest(&mut spill[..n], s, &x, &h, &y);
+                    assert_eq!(&spill[..n], &pad(&apart, dim, s)[..], "spill, {at}");
+                    assert_eq!(&spill[n..], &[7.0; 16], "nothing past the codebook changes");
+                    assert_eq!(got, want);
+                }
             }
         }
     }
@@ -536,9 +685,9 @@ mod tests {
                 .map(|row| squared_euclidean(row, &x).to_bits())
                 .collect();
             assert_eq!(single, reference, "dim {dim}");
-            let block = squared_euclidean_block::<f32, Portable>(&w[..BLOCK * dim], &x);
+            let block = squared_euclidean_block::<f32, Portable>(&w[..BLOCK * dim], dim, &x);
             assert_eq!(block.map(f32::to_bits), reference[..BLOCK], "dim {dim}");
-            let (b1, d1, b2, d2) = best_two(&w, &x);
+            let (b1, d1, b2, d2) = best_two(&w, dim, &x);
             assert_eq!((d1.to_bits(), d2.to_bits()), (reference[b1], reference[b2]));
             let mut by_distance: Vec<usize> = (0..units).collect();
             by_distance.sort_by(|a, b| {
@@ -583,9 +732,47 @@ mod tests {
     }
 
     #[test]
+    fn the_nearest_unit_is_the_best_of_best_two_on_every_path() {
+        // Few distinct rows (ties across the lanes of a block and across blocks) and rows so
+        // far away that their distances overflow to infinity.
+        for dim in [1usize, 5, 16, 100] {
+            for units in [1usize, 2, 3, 4, 5, 8, 9, 13, 400] {
+                for seed in 0..6usize {
+                    let wc: Vec<f32> = (0..units * dim)
+                        .map(|i| match ((i / dim) * 7 + seed) % 5 {
+                            4 => 3e38,
+                            v => v as f32,
+                        })
+                        .collect();
+                    let x: Vec<f32> = (0..dim).map(|k| ((k + seed) % 3) as f32).collect();
+                    let wc64: Vec<f64> = wc.iter().map(|v| f64::from(*v) * 1e300).collect();
+                    let x64: Vec<f64> = x.iter().map(|v| f64::from(*v)).collect();
+                    for s in strides(dim) {
+                        let (w, w64) = (pad(&wc, dim, s), pad(&wc64, dim, s));
+                        let at = format!("dim {dim} units {units} seed {seed} stride {s}");
+                        let want = best_two_body(&w, s, &x).0;
+                        assert_eq!(nearest_body(&w, s, &x), want, "portable, {at}");
+                        assert_eq!(nearest(&w, s, &x), want, "dispatched, {at}");
+                        let want64 = best_two_body(&w64, s, &x64).0;
+                        assert_eq!(nearest(&w64, s, &x64), want64, "f64, {at}");
+                        #[cfg(target_arch = "x86_64")]
+                        if has_avx2() {
+                            // SAFETY: the CPU supports AVX2, checked just above.
+                            unsafe {
+                                assert_eq!(x86::nearest_f32_avx2(&w, s, &x), want, "{at}");
+                                assert_eq!(x86::nearest_f64_avx2(&w64, s, &x64), want64);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
     fn best_two_breaks_ties_low() {
         let w = [1.0f64, 1.0, 0.0, 1.0];
-        assert_eq!(best_two(&w, &[1.0]), (0, 0.0, 1, 0.0));
-        assert_eq!(best_two(&[3.0f64], &[1.0]).2, usize::MAX);
+        assert_eq!(best_two(&w, 1, &[1.0]), (0, 0.0, 1, 0.0));
+        assert_eq!(best_two(&[3.0f64], 1, &[1.0]).2, usize::MAX);
     }
 }

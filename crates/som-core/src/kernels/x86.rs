@@ -9,7 +9,7 @@
 //! subtractions, multiplications and additions are used (no fused multiply-add, even where
 //! AVX-512 has it), for the same reason.
 
-use super::{BLOCK, LANES, Vector, move_toward_all_body, scan};
+use super::{BLOCK, LANES, Vector, move_toward_all_body, nearest_scan, scan};
 use crate::Float;
 use core::arch::x86_64::*;
 
@@ -220,23 +220,59 @@ impl Vector<f64> for Avx512 {
 }
 
 #[target_feature(enable = "avx2")]
-pub(super) fn best_two_f32_avx2(weights: &[f32], x: &[f32]) -> (usize, f32, usize, f32) {
-    scan::<f32, Avx2>(weights, x)
+pub(super) fn best_two_f32_avx2(
+    weights: &[f32],
+    stride: usize,
+    x: &[f32],
+) -> (usize, f32, usize, f32) {
+    scan::<f32, Avx2>(weights, stride, x)
 }
 
 #[target_feature(enable = "avx2")]
-pub(super) fn best_two_f64_avx2(weights: &[f64], x: &[f64]) -> (usize, f64, usize, f64) {
-    scan::<f64, Avx2>(weights, x)
+pub(super) fn best_two_f64_avx2(
+    weights: &[f64],
+    stride: usize,
+    x: &[f64],
+) -> (usize, f64, usize, f64) {
+    scan::<f64, Avx2>(weights, stride, x)
 }
 
 #[target_feature(enable = "avx512f")]
-pub(super) fn best_two_f32_avx512(weights: &[f32], x: &[f32]) -> (usize, f32, usize, f32) {
-    scan::<f32, Avx512>(weights, x)
+pub(super) fn best_two_f32_avx512(
+    weights: &[f32],
+    stride: usize,
+    x: &[f32],
+) -> (usize, f32, usize, f32) {
+    scan::<f32, Avx512>(weights, stride, x)
 }
 
 #[target_feature(enable = "avx512f")]
-pub(super) fn best_two_f64_avx512(weights: &[f64], x: &[f64]) -> (usize, f64, usize, f64) {
-    scan::<f64, Avx512>(weights, x)
+pub(super) fn best_two_f64_avx512(
+    weights: &[f64],
+    stride: usize,
+    x: &[f64],
+) -> (usize, f64, usize, f64) {
+    scan::<f64, Avx512>(weights, stride, x)
+}
+
+#[target_feature(enable = "avx2")]
+pub(super) fn nearest_f32_avx2(weights: &[f32], stride: usize, x: &[f32]) -> usize {
+    nearest_scan::<f32, Avx2>(weights, stride, x)
+}
+
+#[target_feature(enable = "avx2")]
+pub(super) fn nearest_f64_avx2(weights: &[f64], stride: usize, x: &[f64]) -> usize {
+    nearest_scan::<f64, Avx2>(weights, stride, x)
+}
+
+#[target_feature(enable = "avx512f")]
+pub(super) fn nearest_f32_avx512(weights: &[f32], stride: usize, x: &[f32]) -> usize {
+    nearest_scan::<f32, Avx512>(weights, stride, x)
+}
+
+#[target_feature(enable = "avx512f")]
+pub(super) fn nearest_f64_avx512(weights: &[f64], stride: usize, x: &[f64]) -> usize {
+    nearest_scan::<f64, Avx512>(weights, stride, x)
 }
 
 #[target_feature(enable = "avx2")]
@@ -335,32 +371,65 @@ pub(super) fn argmin_distance_f32_avx512(g: &[f32], sq: &[f32]) -> usize {
 // 64-byte store of a row that is not 64-byte aligned splits across two cache lines), so AVX2 is
 // used for a standalone update even where AVX-512 exists.
 #[target_feature(enable = "avx2")]
-pub(super) fn move_toward_all<T: Float>(weights: &mut [T], x: &[T], h: &[f64]) {
-    move_toward_all_body(weights, x, h)
+pub(super) fn move_toward_all<T: Float>(weights: &mut [T], stride: usize, x: &[T], h: &[f64]) {
+    move_toward_all_body(weights, stride, x, h)
 }
 
-/// The update of eq. 2 toward `x` with weights `h` fused with the search for the best two
-/// units for the next sample `y`, in AVX-512 registers: each 16-value chunk of four units is
+/// [`super::move_toward_all_body`] in AVX-512 registers for `f32` rows that are whole chunks
+/// (`x.len() == stride`, a multiple of 16: a padded codebook and a padded sample), so that
+/// every load and store covers one cache line of an aligned codebook. The same operations on
+/// the same values as the portable loop, so the same bits.
+#[target_feature(enable = "avx512f")]
+pub(super) fn move_toward_all_f32_avx512(weights: &mut [f32], stride: usize, x: &[f32], h: &[f64]) {
+    assert!(
+        x.len() == stride && stride.is_multiple_of(LANES),
+        "rows and the sample are whole chunks"
+    );
+    let xp = x.as_ptr();
+    for (w, hj) in weights.chunks_exact_mut(stride).zip(h).rev() {
+        if !super::moves::<f32>(*hj) {
+            continue;
+        }
+        let hv = _mm512_set1_ps(*hj as f32);
+        let wp = w.as_mut_ptr();
+        for c in (0..stride).step_by(LANES) {
+            // SAFETY: c + 16 <= stride = w.len() = x.len().
+            unsafe {
+                let p = wp.add(c);
+                let wv = _mm512_loadu_ps(p);
+                let xv = _mm512_loadu_ps(xp.add(c));
+                _mm512_storeu_ps(
+                    p,
+                    _mm512_add_ps(wv, _mm512_mul_ps(hv, _mm512_sub_ps(xv, wv))),
+                );
+            }
+        }
+    }
+}
+
+/// The update of eq. 2 toward `x` with weights `h` fused with the search for the best-matching
+/// unit for the next sample `y`, in AVX-512 registers: each 16-value chunk of four units is
 /// loaded once, moved (unless its unit's h is negligible), written back and measured against
 /// `y` while still in a register. The same weights and distances, bit for bit, as the update
 /// followed by the scan: the same operations on the same values, lane by lane.
 #[target_feature(enable = "avx512f")]
 pub(super) fn update_scan_f32_avx512(
     weights: &mut [f32],
+    stride: usize,
     x: &[f32],
     h: &[f64],
     y: &[f32],
-) -> (usize, f32, usize, f32) {
+) -> usize {
     let dim = x.len();
-    let units = weights.len() / dim;
+    let units = weights.len() / stride;
     assert!(
-        y.len() == dim && h.len() >= units,
+        y.len() == dim && stride >= dim && h.len() >= units,
         "rows, samples and weights agree"
     );
     let full = dim / LANES;
     let rest = dim % LANES;
     let tail = ((1u32 << rest) - 1) as __mmask16;
-    let mut best = super::BestTwo::new();
+    let mut best = super::Nearest::new();
     let blocks = units / BLOCK;
     let (wp, xp, yp) = (weights.as_mut_ptr(), x.as_ptr(), y.as_ptr());
     let weights_len = weights.len();
@@ -378,16 +447,16 @@ pub(super) fn update_scan_f32_avx512(
                 0
             };
         }
-        // SAFETY: rows j..j + 4 hold 4 dim values inside `weights`; chunk c < full of a row and
-        // of x and y is inside them; a row's tail chunk is read and written whole only when it
-        // ends inside `weights`, else through masks that touch only the row's last `rest`
-        // values, as for x and y.
+        // SAFETY: rows j..j + 4 start `stride` values apart and hold `dim` values each inside
+        // `weights`; chunk c < full of a row and of x and y is inside them; a row's tail chunk is
+        // read and written whole only when it ends inside `weights`, else through masks that
+        // touch only the row's last `rest` values, as for x and y.
         unsafe {
             let rows = [
-                wp.add(j * dim),
-                wp.add((j + 1) * dim),
-                wp.add((j + 2) * dim),
-                wp.add((j + 3) * dim),
+                wp.add(j * stride),
+                wp.add((j + 1) * stride),
+                wp.add((j + 2) * stride),
+                wp.add((j + 3) * stride),
             ];
             for c in 0..full {
                 let xv = _mm512_loadu_ps(xp.add(c * LANES));
@@ -410,13 +479,14 @@ pub(super) fn update_scan_f32_avx512(
                 let xv = _mm512_maskz_loadu_ps(tail, xp.add(full * LANES));
                 let yv = _mm512_maskz_loadu_ps(tail, yp.add(full * LANES));
                 for u in 0..BLOCK {
-                    let at = (j + u) * dim + full * LANES;
+                    let at = (j + u) * stride + full * LANES;
                     let p = rows[u].add(full * LANES);
                     let mine = tail & keep[u];
                     let w = if at + LANES <= weights_len {
-                        // A whole chunk, the lanes past this row (the next rows' first values,
-                        // as they are now) written back unchanged: a masked store costs
-                        // several times a plain one on the reference machine.
+                        // A whole chunk, the lanes past this row (its zero padding, or the
+                        // next row's first values in an unpadded codebook) written back
+                        // unchanged: a masked store costs several times a plain one on the
+                        // reference machine.
                         let w = _mm512_loadu_ps(p);
                         let moved = _mm512_add_ps(w, _mm512_mul_ps(hv[u], _mm512_sub_ps(xv, w)));
                         let w = _mm512_mask_blend_ps(mine, w, moved);
@@ -440,18 +510,15 @@ pub(super) fn update_scan_f32_avx512(
             let hi = _mm256_castpd_ps(_mm512_extractf64x4_pd::<1>(_mm512_castps_pd(a)));
             *qu = quarter(_mm256_add_ps(_mm512_castps512_ps256(a), hi));
         }
-        for (u, d) in sum_quarters(q).into_iter().enumerate() {
-            best.consider(j + u, d);
-        }
+        best.consider4(j, sum_quarters(q));
     }
     // The last units % 4 rows: the portable update, then the portable distance (same bits).
-    let done = blocks * BLOCK * dim;
-    for (k, w) in weights[done..].chunks_exact_mut(dim).enumerate() {
-        let j = blocks * BLOCK + k;
-        if super::moves::<f32>(h[j]) {
-            super::move_toward(w, x, h[j] as f32);
+    let (first, done) = (blocks * BLOCK, blocks * BLOCK * stride);
+    for (k, w) in weights[done..].chunks_exact_mut(stride).enumerate() {
+        if super::moves::<f32>(h[first + k]) {
+            super::move_toward(&mut w[..dim], x, h[first + k] as f32);
         }
-        best.consider(j, super::squared_euclidean(w, y));
     }
-    best.into_tuple()
+    let rest = weights[done..].chunks_exact(stride);
+    best.finish(first, rest.map(|w| super::squared_euclidean(&w[..dim], y)))
 }

@@ -51,7 +51,7 @@ pub use touzet::Touzet;
 /// let mut som = Som::<f64, _>::new(Lattice::rectangular(1, 2)?, 1, WinnerOnly)?;
 /// som.set_weights(&[0.0, 10.0])?;
 /// som.step(&[4.0], 0)?;
-/// assert_eq!(som.weights_flat(), &[2.0, 10.0]);
+/// assert_eq!(som.weights_flat()[..], [2.0, 10.0]);
 /// # Ok::<(), som_core::Error>(())
 /// ```
 pub trait Neighborhood {
