@@ -179,15 +179,41 @@ impl Vector<f32> for Avx512 {
     }
     #[inline(always)]
     fn reduce4(acc: [Self::V; BLOCK]) -> [f32; BLOCK] {
-        let mut q = [unsafe { _mm_setzero_ps() }; BLOCK];
-        for (qu, v) in q.iter_mut().zip(acc) {
-            unsafe {
-                let hi = _mm256_castpd_ps(_mm512_extractf64x4_pd::<1>(_mm512_castps_pd(v)));
-                *qu = quarter(_mm256_add_ps(_mm512_castps512_ps256(v), hi));
-            }
-        }
-        sum_quarters(q)
+        reduce4_avx512(acc)
     }
+}
+
+/// [`super::reduce`] of four units' sixteen lanes in AVX-512 registers, the four units side by
+/// side so that each shuffle and addition serves all of them: the same sums in the same order,
+/// in about half the instructions of reducing each unit alone.
+#[inline(always)]
+fn reduce4_avx512(acc: [__m512; BLOCK]) -> [f32; BLOCK] {
+    let [a, b, c, d] = acc;
+    let mut out = [0.0; BLOCK];
+    unsafe {
+        // h8[k] = lane k + lane k + 8: the 256-bit halves of two units at once, giving
+        // [a.h8, b.h8] and [c.h8, d.h8].
+        let ab = _mm512_add_ps(
+            _mm512_shuffle_f32x4::<0x44>(a, b),
+            _mm512_shuffle_f32x4::<0xEE>(a, b),
+        );
+        let cd = _mm512_add_ps(
+            _mm512_shuffle_f32x4::<0x44>(c, d),
+            _mm512_shuffle_f32x4::<0xEE>(c, d),
+        );
+        // h4[k] = h8[k] + h8[k + 4], one unit per 128-bit quarter: [a.h4, b.h4, c.h4, d.h4].
+        let h4 = _mm512_add_ps(
+            _mm512_shuffle_f32x4::<0x88>(ab, cd),
+            _mm512_shuffle_f32x4::<0xDD>(ab, cd),
+        );
+        // (h4[0] + h4[1]) + (h4[2] + h4[3]) in element 0 of each quarter.
+        let pairs = _mm512_add_ps(h4, _mm512_permute_ps::<0xB1>(h4));
+        let sums = _mm512_add_ps(pairs, _mm512_permute_ps::<0x4E>(pairs));
+        let firsts = _mm512_setr_epi32(0, 4, 8, 12, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0);
+        let r = _mm512_castps512_ps128(_mm512_permutexvar_ps(firsts, sums));
+        _mm_storeu_ps(out.as_mut_ptr(), r);
+    }
+    out
 }
 
 impl Vector<f64> for Avx512 {
@@ -407,6 +433,46 @@ pub(super) fn move_toward_all_f32_avx512(weights: &mut [f32], stride: usize, x: 
     }
 }
 
+/// What [`whole_chunks`] works on: the four rows, the number of whole chunks, the samples x
+/// and y, the units' h, which units move, and the distance accumulators.
+type Whole<'a> = (
+    [*mut f32; BLOCK],
+    usize,
+    *const f32,
+    *const f32,
+    &'a [__m512; BLOCK],
+    &'a [__mmask16; BLOCK],
+    &'a mut [__m512; BLOCK],
+);
+
+/// The whole chunks of four rows in [`update_scan_f32_avx512`]: each moved toward x (every unit
+/// if `ALL`, none unless `SOME`, else those `keep` marks), written back and measured against y.
+///
+/// # Safety
+/// The rows' and samples' first `full` chunks are valid to read (and the rows' to write), and
+/// the CPU has AVX-512F.
+#[inline(always)]
+unsafe fn whole_chunks<const SOME: bool, const ALL: bool>(whole: Whole<'_>) {
+    let (rows, full, xp, yp, hv, keep, acc) = whole;
+    for c in 0..full {
+        // SAFETY: c < full, see the function's contract.
+        unsafe {
+            let xv = _mm512_loadu_ps(xp.add(c * LANES));
+            let yv = _mm512_loadu_ps(yp.add(c * LANES));
+            for u in 0..BLOCK {
+                let p = rows[u].add(c * LANES);
+                let mut w = _mm512_loadu_ps(p);
+                if ALL || (SOME && keep[u] != 0) {
+                    w = _mm512_add_ps(w, _mm512_mul_ps(hv[u], _mm512_sub_ps(xv, w)));
+                    _mm512_storeu_ps(p, w);
+                }
+                let d = _mm512_sub_ps(w, yv);
+                acc[u] = _mm512_add_ps(acc[u], _mm512_mul_ps(d, d));
+            }
+        }
+    }
+}
+
 /// The update of eq. 2 toward `x` with weights `h` fused with the search for the best-matching
 /// unit for the next sample `y`, in AVX-512 registers: each 16-value chunk of four units is
 /// loaded once, moved (unless its unit's h is negligible), written back and measured against
@@ -458,22 +524,14 @@ pub(super) fn update_scan_f32_avx512(
                 wp.add((j + 2) * stride),
                 wp.add((j + 3) * stride),
             ];
-            for c in 0..full {
-                let xv = _mm512_loadu_ps(xp.add(c * LANES));
-                let yv = _mm512_loadu_ps(yp.add(c * LANES));
-                for u in 0..BLOCK {
-                    let p = rows[u].add(c * LANES);
-                    let w = _mm512_loadu_ps(p);
-                    let moved = _mm512_add_ps(w, _mm512_mul_ps(hv[u], _mm512_sub_ps(xv, w)));
-                    let w = if keep[u] != 0 {
-                        _mm512_storeu_ps(p, moved);
-                        moved
-                    } else {
-                        w
-                    };
-                    let d = _mm512_sub_ps(w, yv);
-                    acc[u] = _mm512_add_ps(acc[u], _mm512_mul_ps(d, d));
-                }
+            // One copy of the loop for each case, so that the common ones (the four units all
+            // move, or none does) have no test per chunk.
+            let moving = keep.iter().filter(|k| **k != 0).count();
+            let whole = (rows, full, xp, yp, &hv, &keep, &mut acc);
+            match moving {
+                BLOCK => whole_chunks::<true, true>(whole),
+                0 => whole_chunks::<false, false>(whole),
+                _ => whole_chunks::<true, false>(whole),
             }
             if rest > 0 {
                 let xv = _mm512_maskz_loadu_ps(tail, xp.add(full * LANES));
@@ -505,12 +563,7 @@ pub(super) fn update_scan_f32_avx512(
                 }
             }
         }
-        let mut q = [_mm_setzero_ps(); BLOCK];
-        for (qu, a) in q.iter_mut().zip(acc) {
-            let hi = _mm256_castpd_ps(_mm512_extractf64x4_pd::<1>(_mm512_castps_pd(a)));
-            *qu = quarter(_mm256_add_ps(_mm512_castps512_ps256(a), hi));
-        }
-        best.consider4(j, sum_quarters(q));
+        best.consider4(j, reduce4_avx512(acc));
     }
     // The last units % 4 rows: the portable update, then the portable distance (same bits).
     let (first, done) = (blocks * BLOCK, blocks * BLOCK * stride);
