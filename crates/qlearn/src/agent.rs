@@ -197,7 +197,7 @@ where
         Ok(s)
     }
 
-    #[inline]
+    #[inline(always)]
     fn choose<R: Rng + ?Sized>(&mut self, s: StateId, rng: &mut R) -> Result<ActionId> {
         let values = self
             .rule

@@ -30,6 +30,9 @@ pub struct QTable {
     n_actions: usize,
     initial: f64,
     values: Vec<f64>,
+    /// `values.len() / n_actions`, kept so that the checks of every step need no division.
+    #[cfg_attr(feature = "serde", serde(skip))]
+    n_states: usize,
 }
 
 impl QTable {
@@ -47,6 +50,7 @@ impl QTable {
             n_actions,
             initial,
             values: somrl_traits::memory::try_filled(len, initial).ok_or(Error::TooManyStates)?,
+            n_states,
         })
     }
 
@@ -61,6 +65,7 @@ impl QTable {
         for v in &values {
             finite("Q-value", *v)?;
         }
+        t.n_states = values.len() / n_actions;
         t.values = values;
         Ok(t)
     }
@@ -68,7 +73,7 @@ impl QTable {
     /// The number of states.
     #[inline]
     pub fn n_states(&self) -> usize {
-        self.values.len() / self.n_actions
+        self.n_states
     }
 
     /// The number of actions.
@@ -92,13 +97,28 @@ impl QTable {
         let s = self.n_states();
         self.values
             .extend(std::iter::repeat_n(self.initial, self.n_actions));
+        self.n_states += 1;
         StateId::new(s)
     }
 
-    /// Grows the table to at least `n_states` states (new entries at the initial value).
+    /// Grows the table to at least `n_states` states (new entries at the initial value). A size
+    /// that cannot be had (more values than memory or `usize` holds) leaves the table as it is,
+    /// so that the states past its end stay errors ([`Error::StateOutOfRange`]) rather than an
+    /// abort.
     pub fn ensure_states(&mut self, n_states: usize) {
-        if n_states > self.n_states() {
-            self.values.resize(n_states * self.n_actions, self.initial);
+        if n_states <= self.n_states() {
+            return;
+        }
+        let Some(len) = n_states.checked_mul(self.n_actions) else {
+            return;
+        };
+        if self
+            .values
+            .try_reserve_exact(len - self.values.len())
+            .is_ok()
+        {
+            self.values.resize(len, self.initial);
+            self.n_states = n_states;
         }
     }
 
@@ -250,5 +270,29 @@ impl TryFrom<QTableParams> for QTable {
     type Error = Error;
     fn try_from(p: QTableParams) -> Result<Self> {
         QTable::from_values(p.n_actions, p.initial, p.values)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_state_count_follows_every_way_of_growing() {
+        let mut q = QTable::new(2, 3, 0.5).unwrap();
+        assert_eq!(q.n_states(), 2);
+        q.add_state();
+        q.ensure_states(5);
+        q.ensure_states(4);
+        assert_eq!((q.n_states(), q.values().len()), (5, 15));
+        q.ensure_states(usize::MAX / 2);
+        assert_eq!(
+            q.n_states(),
+            5,
+            "a size that overflows leaves the table as it is"
+        );
+        assert!(q.row(StateId::new(5)).is_err());
+        let t = QTable::from_values(3, 0.0, vec![1.0; 12]).unwrap();
+        assert_eq!(t.n_states(), 4);
     }
 }

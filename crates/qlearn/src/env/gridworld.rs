@@ -194,24 +194,22 @@ impl GridWorld {
     /// the cell it leads to.
     #[inline]
     fn model_at(&self, (x, y): (usize, usize), a: ActionId) -> Result<(Outcome, (usize, usize))> {
-        let (nx, ny) = match a.index() {
-            0 => (x, y.wrapping_sub(1)),
-            1 => (x + 1, y),
-            2 => (x, y + 1),
-            3 => (x.wrapping_sub(1), y),
-            i => {
-                return Err(Error::ActionOutOfRange {
-                    action: i,
-                    n_actions: 4,
-                });
-            }
+        // The moves up, right, down, left as offsets (-1 wrapping to a value past any edge),
+        // looked up and selected without a branch: an agent that explores picks its actions at
+        // random, and a branch on them would be mispredicted three times in four.
+        const DX: [usize; 4] = [0, 1, 0, usize::MAX];
+        const DY: [usize; 4] = [usize::MAX, 0, 1, 0];
+        let i = a.index();
+        let (Some(dx), Some(dy)) = (DX.get(i), DY.get(i)) else {
+            return Err(Error::ActionOutOfRange {
+                action: i,
+                n_actions: 4,
+            });
         };
+        let (nx, ny) = (x.wrapping_add(*dx), y.wrapping_add(*dy));
+        let inside = (nx < self.width) & (ny < self.height);
         let here = (x, y);
-        let to = if nx < self.width && ny < self.height {
-            (nx, ny)
-        } else {
-            here
-        };
+        let to = (if inside { nx } else { x }, if inside { ny } else { y });
         let state = |(x, y): (usize, usize)| StateId::new(y * self.width + x);
         Ok(match self.cells[to.1 * self.width + to.0] {
             Cell::Wall => ((state(here), self.step_reward, false), here),

@@ -35,7 +35,7 @@ impl<S> EpsilonGreedy<S> {
 impl<S: Schedule> Policy for EpsilonGreedy<S> {
     type Error = Error;
 
-    #[inline]
+    #[inline(always)]
     fn choose<R: Rng + ?Sized>(&self, values: &[f64], step: u64, rng: &mut R) -> Result<ActionId> {
         check_values(values)?;
         let eps = probability(&self.epsilon, step)?;
