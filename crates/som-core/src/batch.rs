@@ -462,7 +462,8 @@ impl<'a, T: Float, N> Codebook<'a, T, N> {
     fn new(som: &'a Som<T, N>) -> Self {
         let (units, dim) = (som.n_units(), som.dim());
         let euclidean = (som.distance() == crate::Distance::Euclidean).then(|| {
-            let wt = nalgebra::DMatrix::from_fn(units, dim, |j, k| som.weights.row(j)[k]);
+            let rows = som.weights.rows().flat_map(|w| w.iter().copied());
+            let wt = nalgebra::DMatrix::from_row_iterator(units, dim, rows);
             let sq = som
                 .weights
                 .rows()
