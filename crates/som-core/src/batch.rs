@@ -19,7 +19,7 @@
 //! grid keeps 62 bits below the largest value of each dimension, more than an `f64` holds.
 
 use crate::error::{Error, Result};
-use crate::neighborhood::gaussian;
+use crate::neighborhood::separable_gaussian_axes;
 use crate::{Dataset, Float, Neighborhood, Som};
 
 /// h(k, j) between two units, either from per-axis Gaussian factors or from the kernel.
@@ -546,11 +546,12 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         let l = &self.lattice;
         if let Some((alpha, sigma)) = self.neighborhood.separable_gaussian(step) {
             let (mut rows, mut cols) = (vec![0.0; l.rows()], vec![0.0; l.cols()]);
-            if l.axis_squared_offsets(0, &mut rows, &mut cols) {
-                // Offsets from unit 0 to row (col) i are those between any two rows (cols) i
-                // apart, wrapped or not.
-                rows.iter_mut().for_each(|r| *r = gaussian(*r, sigma));
-                cols.iter_mut().for_each(|c| *c = gaussian(*c, sigma));
+            let mut offsets = vec![0; l.rows() + l.cols()];
+            let mut table = vec![0.0; l.rows().max(l.cols())];
+            // Offsets from unit 0 to row (col) i are those between any two rows (cols) i apart,
+            // wrapped or not.
+            let scratch = (&mut offsets[..], &mut table[..]);
+            if separable_gaussian_axes(l, 0, sigma, scratch, &mut rows, &mut cols) {
                 return PairKernel {
                     lattice: l,
                     separable: Some((alpha, rows, cols)),

@@ -224,31 +224,24 @@ impl Lattice {
         }
     }
 
-    /// For a rectangular lattice, the squared offset along each axis, wrapped on a torus: the
-    /// separable form used by the fast Gaussian. `None` for hexagonal lattices.
-    pub(crate) fn axis_squared_offsets(
-        &self,
-        unit: usize,
-        rows: &mut [f64],
-        cols: &mut [f64],
-    ) -> bool {
+    /// For a rectangular lattice, the offset along each axis from `unit` to every row and every
+    /// column (the shorter way round on a torus): the separable form used by the fast Gaussian.
+    /// `false` for hexagonal lattices.
+    pub(crate) fn axis_offsets(&self, unit: usize, rows: &mut [usize], cols: &mut [usize]) -> bool {
         if self.topology != Topology::Rectangular {
             return false;
         }
-        let (r0, c0) = ((unit / self.cols) as i64, (unit % self.cols) as i64);
+        let torus = self.boundary == Boundary::Toroidal;
+        let offset = |from: usize, to: usize, n: usize| {
+            let d = to as i64 - from as i64;
+            (if torus { wrap(d, n as i64) } else { d }).unsigned_abs() as usize
+        };
+        let (r0, c0) = (unit / self.cols, unit % self.cols);
         for (r, slot) in rows.iter_mut().enumerate() {
-            let mut d = r as i64 - r0;
-            if self.boundary == Boundary::Toroidal {
-                d = wrap(d, self.rows as i64);
-            }
-            *slot = (d * d) as f64;
+            *slot = offset(r0, r, self.rows);
         }
         for (c, slot) in cols.iter_mut().enumerate() {
-            let mut d = c as i64 - c0;
-            if self.boundary == Boundary::Toroidal {
-                d = wrap(d, self.cols as i64);
-            }
-            *slot = (d * d) as f64;
+            *slot = offset(c0, c, self.cols);
         }
         true
     }
@@ -281,6 +274,30 @@ impl TryFrom<LatticeParams> for Lattice {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn axis_offsets_square_and_add_to_the_lattice_distance() {
+        for (rows, cols) in [(1usize, 1usize), (4, 7), (5, 5), (6, 3)] {
+            for torus in [false, true] {
+                let boundary = if torus {
+                    Boundary::Toroidal
+                } else {
+                    Boundary::Planar
+                };
+                let l = Lattice::new(rows, cols, Topology::Rectangular, boundary).unwrap();
+                let (mut r, mut c) = (vec![0; rows], vec![0; cols]);
+                for u in 0..l.n_units() {
+                    assert!(l.axis_offsets(u, &mut r, &mut c));
+                    for j in 0..l.n_units() {
+                        let (dr, dc) = (r[j / cols], c[j % cols]);
+                        assert_eq!((dr * dr + dc * dc) as f64, l.squared_distance(u, j));
+                    }
+                }
+            }
+        }
+        let hex = Lattice::hexagonal(3, 3).unwrap();
+        assert!(!hex.axis_offsets(0, &mut [0; 3], &mut [0; 3]));
+    }
 
     #[test]
     fn hexagonal_neighbors_are_all_at_distance_one() {

@@ -2,7 +2,7 @@
 
 use crate::codebook::Codebook;
 use crate::error::{Error, Result, check_finite};
-use crate::neighborhood::gaussian;
+use crate::neighborhood::separable_gaussian_axes;
 use crate::{AnyNeighborhood, Dataset, Distance, Float, Lattice, Neighborhood, kernels};
 
 /// A Kohonen self-organizing map.
@@ -51,6 +51,9 @@ struct Scratch<T> {
     h: Vec<f64>,
     rows: Vec<f64>,
     cols: Vec<f64>,
+    /// Lattice offsets and distinct exponentials for [`separable_gaussian_axes`].
+    offsets: Vec<usize>,
+    table: Vec<f64>,
     /// Two samples laid out as codebook rows (aligned, zero-padded), so that the kernels read
     /// them whole, chunk for chunk with the rows: the current sample and the next one.
     samples: Codebook<T>,
@@ -69,6 +72,8 @@ impl<T: Float> Scratch<T> {
             h: try_filled(l.n_units(), 0.0)?,
             rows: try_filled(l.rows(), 0.0)?,
             cols: try_filled(l.cols(), 0.0)?,
+            offsets: try_filled(l.rows().checked_add(l.cols())?, 0)?,
+            table: try_filled(l.rows().max(l.cols()), 0.0)?,
             samples: Codebook::zeros(2, dim)?,
         })
     }
@@ -336,18 +341,19 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
 
     /// h_ci(t) for every unit i, given the winner c, into `h`.
     pub(crate) fn neighborhood_row(&mut self, winner: usize, t: u64) {
-        let Scratch { h, rows, cols, .. } = &mut self.scratch;
+        let Scratch {
+            h,
+            rows,
+            cols,
+            offsets,
+            table,
+            ..
+        } = &mut self.scratch;
         if let Some((alpha, sigma)) = self.neighborhood.separable_gaussian(t)
-            && self.lattice.axis_squared_offsets(winner, rows, cols)
+            && separable_gaussian_axes(&self.lattice, winner, sigma, (offsets, table), rows, cols)
         {
-            // exp(-(dr^2 + dc^2) / 2s^2) = exp(-dr^2 / 2s^2) exp(-dc^2 / 2s^2): rows + cols
-            // exponentials instead of rows x cols, multiplied in MiniSom's order.
-            for r in rows.iter_mut() {
-                *r = gaussian(*r, sigma);
-            }
-            for c in cols.iter_mut() {
-                *c = gaussian(*c, sigma);
-            }
+            // exp(-(dr^2 + dc^2) / 2s^2) = exp(-dr^2 / 2s^2) exp(-dc^2 / 2s^2): at most
+            // max(rows, cols) exponentials instead of rows x cols, multiplied in MiniSom's order.
             for (hr, gr) in h.chunks_exact_mut(cols.len()).zip(rows.iter()) {
                 for (hj, gc) in hr.iter_mut().zip(cols.iter()) {
                     *hj = (gr * gc) * alpha;

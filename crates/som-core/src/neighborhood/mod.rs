@@ -84,6 +84,41 @@ impl<N: Neighborhood + ?Sized> Neighborhood for &N {
     }
 }
 
+/// The separable Gaussian of a rectangular lattice around `unit`: exp(-dr^2 / (2 sigma^2)) for
+/// each row into `rows` and exp(-dc^2 / (2 sigma^2)) for each column into `cols`, so that
+/// h = (rows[r] cols[c]) alpha. Each distinct offset's exponential is computed once (into
+/// `table`, which holds at least max(rows, cols) values), so a step on an n x n map costs at most
+/// n exponentials, not 2n. `offsets` holds at least rows + cols values. `false` (and nothing
+/// written) for a hexagonal lattice.
+pub(crate) fn separable_gaussian_axes(
+    lattice: &crate::Lattice,
+    unit: usize,
+    sigma: f64,
+    (offsets, table): (&mut [usize], &mut [f64]),
+    rows: &mut [f64],
+    cols: &mut [f64],
+) -> bool {
+    let (row_off, col_off) = offsets[..rows.len() + cols.len()].split_at_mut(rows.len());
+    if !lattice.axis_offsets(unit, row_off, col_off) {
+        return false;
+    }
+    let reach = row_off
+        .iter()
+        .chain(col_off.iter())
+        .max()
+        .map_or(0, |k| k + 1);
+    for (k, g) in table[..reach].iter_mut().enumerate() {
+        *g = gaussian((k * k) as f64, sigma);
+    }
+    for (g, k) in rows.iter_mut().zip(row_off.iter()) {
+        *g = table[*k];
+    }
+    for (g, k) in cols.iter_mut().zip(col_off.iter()) {
+        *g = table[*k];
+    }
+    true
+}
+
 /// exp(-d^2 / (2 sigma^2)), with sigma = 0 meaning the winner only (the limit).
 #[inline]
 pub(crate) fn gaussian(d2: f64, sigma: f64) -> f64 {
