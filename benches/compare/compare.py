@@ -15,7 +15,7 @@ import sys
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 OUT = os.path.join(ROOT, "target", "compare")
 DATA = os.path.join(OUT, "data")
-SOMRL = os.path.join(ROOT, "target", "release", "compare_somrl")
+SOMRL = os.path.join(ROOT, "target", "release-lto", "compare_somrl")
 RUREL = os.path.join(ROOT, "benches", "compare", "rurel-bench", "target", "release", "rurel-bench")
 PY = sys.executable
 ANCHORS = os.path.join(ROOT, "benches", "compare", "anchors.py")
