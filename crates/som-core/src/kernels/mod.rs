@@ -624,34 +624,43 @@ mod tests {
             for units in [1usize, 4, 5, 9, 12] {
                 let x: Vec<f32> = (0..dim).map(|i| (i as f32 * 0.37).sin()).collect();
                 let y: Vec<f32> = (0..dim).map(|i| (i as f32 * 0.71).cos()).collect();
-                let wc: Vec<f32> = (0..dim * units).map(|i| (i as f32 * 0.11).cos()).collect();
-                // Some units move, some have a negligible h (not written), one has h = 0.
-                let h: Vec<f64> = (0..units)
-                    .map(|j| match j % 3 {
-                        0 => 0.1 * (j + 1) as f64,
-                        1 => 1e-20,
-                        _ => 0.0,
-                    })
-                    .collect();
-                let mut apart = wc.clone();
-                move_toward_all_body(&mut apart, dim, &x, &h);
-                let want = best_two_body(&apart, dim, &y).0;
-                for s in strides(dim) {
-                    let at = format!("dim {dim} units {units} stride {s}");
-                    let mut fused = pad(&wc, dim, s);
-                    let got = update_then_nearest(&mut fused, s, &x, &h, &y);
-                    assert_eq!(fused, pad(&apart, dim, s), "weights, {at}");
-                    assert_eq!(got, want, "winner, {at}");
-                    // Values just past the codebook are never written (the last row's tail
-                    // goes through masks when it ends the codebook; the other rows' tails are
-                    // written whole, their spill-over unchanged).
-                    let mut spill = pad(&wc, dim, s);
-                    let n = spill.len();
-                    spill.extend_from_slice(&[7.0; 16]);
-                    let got = update_then_nearest(&mut spill[..n], s, &x, &h, &y);
-                    assert_eq!(&spill[..n], &pad(&apart, dim, s)[..], "spill, {at}");
-                    assert_eq!(&spill[n..], &[7.0; 16], "nothing past the codebook changes");
-                    assert_eq!(got, want);
+                for ties in [false, true] {
+                    // With `ties`, rows repeat every three units (as do the h below), so that
+                    // several units are equally near y, within a block and across blocks.
+                    let wc: Vec<f32> = (0..dim * units)
+                        .map(|i| {
+                            let row = if ties { (i / dim) % 3 } else { i / dim };
+                            ((row * dim + i % dim) as f32 * 0.11).cos()
+                        })
+                        .collect();
+                    // Some units move, some have a negligible h (not written), one has h = 0.
+                    let h: Vec<f64> = (0..units)
+                        .map(|j| match j % 3 {
+                            0 => 0.1 * (j + 1) as f64,
+                            1 => 1e-20,
+                            _ => 0.0,
+                        })
+                        .collect();
+                    let mut apart = wc.clone();
+                    move_toward_all_body(&mut apart, dim, &x, &h);
+                    let want = best_two_body(&apart, dim, &y).0;
+                    for s in strides(dim) {
+                        let at = format!("dim {dim} units {units} stride {s}");
+                        let mut fused = pad(&wc, dim, s);
+                        let got = update_then_nearest(&mut fused, s, &x, &h, &y);
+                        assert_eq!(fused, pad(&apart, dim, s), "weights, {at}");
+                        assert_eq!(got, want, "winner, {at}");
+                        // Values just past the codebook are never written (the last row's tail
+                        // goes through masks when it ends the codebook; the other rows' tails are
+                        // written whole, their spill-over unchanged).
+                        let mut spill = pad(&wc, dim, s);
+                        let n = spill.len();
+                        spill.extend_from_slice(&[7.0; 16]);
+                        let got = update_then_nearest(&mut spill[..n], s, &x, &h, &y);
+                        assert_eq!(&spill[..n], &pad(&apart, dim, s)[..], "spill, {at}");
+                        assert_eq!(&spill[n..], &[7.0; 16], "nothing past the codebook changes");
+                        assert_eq!(got, want);
+                    }
                 }
             }
         }
