@@ -170,13 +170,22 @@ impl<E, P, U: UpdateRule, S: Schedule> Agent<E, P, U, S> {
         self.visits.get(i).copied().unwrap_or(0)
     }
 
+    #[inline(always)]
     fn grow(&mut self, n_states: usize) {
         if n_states > self.table.n_states() {
-            self.table.ensure_states(n_states);
-            self.rule.ensure_states(n_states);
-            if self.step_size.needs_counts() {
-                self.visits.resize(self.table.values().len(), 0);
-            }
+            self.grow_to(n_states);
+        }
+    }
+
+    /// The table, the rule's tables and the visit counts grown to `n_states` states: rare, so
+    /// kept out of the step's loop (which it would otherwise crowd).
+    #[cold]
+    #[inline(never)]
+    fn grow_to(&mut self, n_states: usize) {
+        self.table.ensure_states(n_states);
+        self.rule.ensure_states(n_states);
+        if self.step_size.needs_counts() {
+            self.visits.resize(self.table.values().len(), 0);
         }
     }
 }
@@ -206,6 +215,14 @@ where
         // A policy of the user's own could answer out of range: the update relies on it not.
         self.table.check_action(a)?;
         Ok(a)
+    }
+
+    /// Counts the visit of (s, a) and returns the step size for it.
+    #[inline(never)]
+    fn counted_alpha(&mut self, s: StateId, a: ActionId) -> Result<f64> {
+        let i = s.index() * self.table.n_actions() + a.index();
+        self.visits[i] += 1;
+        self.step_size.alpha(self.step, self.visits[i])
     }
 
     /// Begins an episode at observation `x`; returns the first action.
@@ -238,9 +255,7 @@ where
         let s2 = self.encode(x)?;
         let t = Transition::new(s, a, reward, s2, terminated);
         let alpha = if self.step_size.needs_counts() {
-            let i = s.index() * self.table.n_actions() + a.index();
-            self.visits[i] += 1;
-            self.step_size.alpha(self.step, self.visits[i])?
+            self.counted_alpha(s, a)?
         } else {
             self.step_size.alpha(self.step, 1)?
         };
