@@ -167,22 +167,24 @@ fn main() {
             let d = dir(1);
             let flat = read_f32(&d.join("data.f32"));
             let mut out = Vec::new();
-            for threads in [1usize, 2] {
-                let pool = rayon_pool(threads);
-                for n in [1_000usize, 2_500, 5_000, 10_000] {
-                    let data = Dataset::new(&flat[..n * DIM], DIM).expect("valid");
-                    out.push(("samples", threads, n, 400, epoch_time(&pool, &data, 20)));
+            let pools = [rayon_pool(1), rayon_pool(2)];
+            let mut push = |leg, n, units, times: [f64; 2]| {
+                for (threads, t) in [1usize, 2].into_iter().zip(times) {
+                    out.push((leg, threads, n, units, t));
                 }
-                for side in [5usize, 10, 15, 20, 30] {
-                    let data = Dataset::new(&flat, DIM).expect("valid");
-                    out.push((
-                        "units",
-                        threads,
-                        10_000,
-                        side * side,
-                        epoch_time(&pool, &data, side),
-                    ));
-                }
+            };
+            for n in [1_000usize, 2_500, 5_000, 10_000] {
+                let data = Dataset::new(&flat[..n * DIM], DIM).expect("valid");
+                push("samples", n, 400, epoch_times(&pools, &data, 20));
+            }
+            for side in [5usize, 10, 15, 20, 30] {
+                let data = Dataset::new(&flat, DIM).expect("valid");
+                push(
+                    "units",
+                    10_000,
+                    side * side,
+                    epoch_times(&pools, &data, side),
+                );
             }
             let rows: Vec<String> = out
                 .iter()
@@ -205,8 +207,10 @@ fn rayon_pool(threads: usize) -> rayon::ThreadPool {
         .expect("a thread pool")
 }
 
-/// The median over 5 epochs of one batch epoch on a `side x side` map initialized by PCA.
-fn epoch_time(pool: &rayon::ThreadPool, data: &Dataset<'_, f32>, side: usize) -> f64 {
+/// The median time of one batch epoch from the same PCA-initialized map with 1 and with 2
+/// threads, the two alternating (9 times each), so that both see the same moments of a shared
+/// machine.
+fn epoch_times(pools: &[rayon::ThreadPool; 2], data: &Dataset<'_, f32>, side: usize) -> [f64; 2] {
     let mut som = Som::<f32>::new(
         Lattice::rectangular(side, side).expect("valid"),
         DIM,
@@ -214,12 +218,14 @@ fn epoch_time(pool: &rayon::ThreadPool, data: &Dataset<'_, f32>, side: usize) ->
     )
     .expect("valid");
     som.init_pca(data).expect("PCA");
-    let runs: Vec<f64> = (0..5)
-        .map(|e| {
+    let mut runs = [Vec::new(), Vec::new()];
+    for _ in 0..9 {
+        for (pool, times) in pools.iter().zip(runs.iter_mut()) {
+            let mut s = som.clone();
             let t = Instant::now();
-            pool.install(|| som.batch_epoch(data, e)).expect("epoch");
-            t.elapsed().as_secs_f64()
-        })
-        .collect();
-    median(&runs)
+            pool.install(|| s.batch_epoch(data, 0)).expect("epoch");
+            times.push(t.elapsed().as_secs_f64());
+        }
+    }
+    runs.map(|r| median(&r))
 }
