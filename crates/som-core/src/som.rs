@@ -167,11 +167,10 @@ impl<T: Float, N> Som<T, N> {
     /// All weights, unit by unit: `n_units * dim` values, unit j's at `j * dim..(j + 1) * dim`.
     ///
     /// The map stores each unit's weights padded with zeros to a multiple of 16 values when
-    /// `dim` is 16 or more (so that every row starts on a cache line: an online step on a 20 x 20
-    /// map of 100-dimensional `f32` vectors is about a fifth faster), so this is borrowed when
-    /// no padding is needed (`dim < 16` or a multiple of 16) and a copy otherwise. To read
-    /// without copying, use [`weights`](Self::weights) (a strided view) or
-    /// [`unit_weights`](Self::unit_weights).
+    /// `dim` is 16 or more, so that every row starts on a cache line and every load and store
+    /// of a step covers one line; so this is borrowed when no padding is needed (`dim < 16` or
+    /// a multiple of 16) and a compact copy otherwise. To read without copying, use
+    /// [`weights`](Self::weights) (a strided view) or [`unit_weights`](Self::unit_weights).
     ///
     /// ```
     /// use som_core::{Gaussian, Lattice, Som};
@@ -279,8 +278,8 @@ impl<T: Float, N> Som<T, N> {
         (best.map_or(0, |b| b.0), second.map(|s| s.0))
     }
 
-    /// The winner for a checked sample: the first of [`best_two_unchecked`](Self::best_two_unchecked),
-    /// found without tracking the runner-up.
+    /// The winner for a checked sample: the first unit of
+    /// [`best_two_unchecked`](Self::best_two_unchecked), found without tracking the runner-up.
     pub(crate) fn winner_unchecked(&self, x: &[T]) -> usize {
         if self.distance == Distance::Euclidean {
             return kernels::nearest(self.weights.padded(), self.weights.stride(), x);
