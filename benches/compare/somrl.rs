@@ -207,9 +207,9 @@ fn rayon_pool(threads: usize) -> rayon::ThreadPool {
         .expect("a thread pool")
 }
 
-/// The median time of one batch epoch from the same PCA-initialized map with 1 and with 2
-/// threads, the two alternating (9 times each), so that both see the same moments of a shared
-/// machine.
+/// The median time of a batch epoch from the same PCA-initialized map with 1 and with 2
+/// threads, the two alternating (7 times each, each time one warm-up epoch, then the mean of 3),
+/// so that both see the same moments of a shared machine.
 fn epoch_times(pools: &[rayon::ThreadPool; 2], data: &Dataset<'_, f32>, side: usize) -> [f64; 2] {
     let mut som = Som::<f32>::new(
         Lattice::rectangular(side, side).expect("valid"),
@@ -219,12 +219,20 @@ fn epoch_times(pools: &[rayon::ThreadPool; 2], data: &Dataset<'_, f32>, side: us
     .expect("valid");
     som.init_pca(data).expect("PCA");
     let mut runs = [Vec::new(), Vec::new()];
-    for _ in 0..9 {
+    for _ in 0..7 {
         for (pool, times) in pools.iter().zip(runs.iter_mut()) {
             let mut s = som.clone();
-            let t = Instant::now();
-            pool.install(|| s.batch_epoch(data, 0)).expect("epoch");
-            times.push(t.elapsed().as_secs_f64());
+            pool.install(|| {
+                // One epoch untimed first: a pool idle while the other ran has its threads
+                // asleep, and waking a halted vCPU of this VM takes long enough to hide the
+                // second thread in a single epoch.
+                s.batch_epoch(data, 0).expect("epoch");
+                let t = Instant::now();
+                for e in 1..=3 {
+                    s.batch_epoch(data, e).expect("epoch");
+                }
+                times.push(t.elapsed().as_secs_f64() / 3.0);
+            });
         }
     }
     runs.map(|r| median(&r))
