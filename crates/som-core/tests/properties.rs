@@ -28,8 +28,9 @@ fn lattice_strategy() -> impl Strategy<Value = Lattice> {
     })
 }
 
+/// Dimensions below one chunk of 16 (rows stored unpadded) and above it (rows padded).
 fn map_and_sample() -> impl Strategy<Value = (Lattice, usize, Vec<f64>, Vec<f64>)> {
-    (lattice_strategy(), 1usize..9).prop_flat_map(|(l, dim)| {
+    (lattice_strategy(), prop_oneof![1usize..9, 15usize..40]).prop_flat_map(|(l, dim)| {
         (
             Just(l),
             Just(dim),
@@ -67,6 +68,37 @@ proptest! {
         } else {
             prop_assert!(b2.is_none());
         }
+    }
+
+    /// f32 maps (the vector kernels, padded rows from dimension 16 on): `best_matching_unit` is
+    /// the first of `best_two_units`, `step` returns it, and `train_ordered` (which fuses each
+    /// update with the next winner search) gives exactly the weights of `step` in turn.
+    #[test]
+    fn f32_winners_and_fused_training_agree((lattice, dim, w, x) in map_and_sample()) {
+        let w32: Vec<f32> = w.iter().map(|v| *v as f32).collect();
+        let x32: Vec<f32> = x.iter().map(|v| *v as f32).collect();
+        let y32: Vec<f32> = x32.iter().rev().map(|v| v * 0.5).collect();
+        let g = Gaussian::minisom(0.5, 1.0, 6).unwrap();
+        let som = Som::<f32>::with_weights(lattice, dim, g.into(), &w32).unwrap();
+        let c = som.best_matching_unit(&x32).unwrap();
+        let d = |j: usize| -> f64 {
+            let wj = som.unit_weights(j).unwrap();
+            x32.iter().zip(wj).map(|(a, b)| f64::from(a - b).powi(2)).sum()
+        };
+        for j in 0..som.n_units() {
+            prop_assert!(d(c) <= d(j) * (1.0 + 1e-5) + 1e-6, "unit {j} is nearer than {c}");
+        }
+        prop_assert_eq!(som.best_two_units(&x32).unwrap().0, c);
+        let flat: Vec<f32> = x32.iter().chain(&y32).copied().collect();
+        let data = Dataset::new(&flat, dim).unwrap();
+        let mut stepped = som.clone();
+        prop_assert_eq!(stepped.step(&x32, 0).unwrap(), c);
+        for t in 1..6u64 {
+            stepped.step(data.sample(t as usize % 2), t).unwrap();
+        }
+        let mut trained = som.clone();
+        trained.train_ordered(&data, 6).unwrap();
+        prop_assert_eq!(trained.weights_flat(), stepped.weights_flat());
     }
 
     /// With 0 < h <= 1 an online step moves every updated unit toward the sample, never past it.
