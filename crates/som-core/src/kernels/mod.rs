@@ -6,6 +6,11 @@
 //! which add exactly nothing). On x86-64 a copy written for AVX-512 or AVX2 is chosen at run
 //! time when the CPU has it (no `target-cpu=native` needed); fused multiply-add is deliberately
 //! not used, so every copy rounds identically and a seeded run gives the same bits on every CPU.
+//!
+//! The codebook's rows lie `stride` values apart (see `codebook.rs`: padded with zeros to whole
+//! chunks from dimension 16 on). A kernel given a sample of the row's length reads the padding
+//! as data, which changes nothing (zeros against zeros); one given a sample of `dim` values
+//! reads each row's first `dim` values, the last chunk through masks.
 
 use crate::Float;
 

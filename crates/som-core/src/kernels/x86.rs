@@ -392,10 +392,10 @@ pub(super) fn argmin_distance_f32_avx512(g: &[f32], sq: &[f32]) -> usize {
 }
 
 // The update is elementwise: the compiler's own vectorization of the portable loop gives the
-// same bits at any width. On the reference machine (20 x 20 units, dimension 100, f32) this loop
-// in AVX2 registers was as fast as hand-written AVX2 and faster than hand-written AVX-512 (each
-// 64-byte store of a row that is not 64-byte aligned splits across two cache lines), so AVX2 is
-// used for a standalone update even where AVX-512 exists.
+// same bits at any width. This AVX2 copy serves `f64` and rows that are not whole chunks (or a
+// sample that is not padded); padded `f32` rows take `move_toward_all_f32_avx512` below. (On
+// rows that are not 64-byte aligned, hand-written AVX-512 was slower than this loop: each
+// 64-byte store split across two cache lines.)
 #[target_feature(enable = "avx2")]
 pub(super) fn move_toward_all<T: Float>(weights: &mut [T], stride: usize, x: &[T], h: &[f64]) {
     move_toward_all_body(weights, stride, x, h)
