@@ -421,35 +421,32 @@ pub(crate) fn squared_euclidean<T: Float>(a: &[T], b: &[T]) -> T {
     squared_euclidean_in::<T, Portable>(a, b)
 }
 
+/// The vector instruction set the scans run in: `Some(true)` for AVX-512, `Some(false)` for
+/// AVX2, `None` for neither (the portable copy).
+#[cfg(target_arch = "x86_64")]
+#[inline]
+fn vector_isa() -> Option<bool> {
+    if has_avx512() {
+        Some(true)
+    } else {
+        has_avx2().then_some(false)
+    }
+}
+
 /// The best and second-best units for `x` among the rows of `weights`, `stride` values apart;
 /// the second is `usize::MAX` on a one-unit map.
 pub(crate) fn best_two<T: Float>(weights: &[T], stride: usize, x: &[T]) -> (usize, T, usize, T) {
     #[cfg(target_arch = "x86_64")]
-    {
-        let wide = has_avx512();
-        if wide || has_avx2() {
-            if let (Some(w), Some(x)) = (T::as_f32_slice(weights), T::as_f32_slice(x)) {
-                // SAFETY: the CPU supports the instruction set chosen, checked just above.
-                let (b1, d1, b2, d2) = unsafe {
-                    if wide {
-                        x86::best_two_f32_avx512(w, stride, x)
-                    } else {
-                        x86::best_two_f32_avx2(w, stride, x)
-                    }
-                };
-                return (b1, T::of(f64::from(d1)), b2, T::of(f64::from(d2)));
-            }
-            if let (Some(w), Some(x)) = (T::as_f64_slice(weights), T::as_f64_slice(x)) {
-                // SAFETY: the CPU supports the instruction set chosen, checked just above.
-                let (b1, d1, b2, d2) = unsafe {
-                    if wide {
-                        x86::best_two_f64_avx512(w, stride, x)
-                    } else {
-                        x86::best_two_f64_avx2(w, stride, x)
-                    }
-                };
-                return (b1, T::of(d1), b2, T::of(d2));
-            }
+    if let Some(wide) = vector_isa() {
+        if let (Some(w), Some(x)) = (T::as_f32_slice(weights), T::as_f32_slice(x)) {
+            // SAFETY: `vector_isa` found the instruction set `wide` names.
+            let (b1, d1, b2, d2) = unsafe { x86::best_two_f32(wide, w, stride, x) };
+            return (b1, T::of(f64::from(d1)), b2, T::of(f64::from(d2)));
+        }
+        if let (Some(w), Some(x)) = (T::as_f64_slice(weights), T::as_f64_slice(x)) {
+            // SAFETY: as above.
+            let (b1, d1, b2, d2) = unsafe { x86::best_two_f64(wide, w, stride, x) };
+            return (b1, T::of(d1), b2, T::of(d2));
         }
     }
     best_two_body(weights, stride, x)
@@ -459,29 +456,14 @@ pub(crate) fn best_two<T: Float>(weights: &[T], stride: usize, x: &[T]) -> (usiz
 /// unit [`best_two`] returns.
 pub(crate) fn nearest<T: Float>(weights: &[T], stride: usize, x: &[T]) -> usize {
     #[cfg(target_arch = "x86_64")]
-    {
-        let wide = has_avx512();
-        if wide || has_avx2() {
-            if let (Some(w), Some(x)) = (T::as_f32_slice(weights), T::as_f32_slice(x)) {
-                // SAFETY: the CPU supports the instruction set chosen, checked just above.
-                return unsafe {
-                    if wide {
-                        x86::nearest_f32_avx512(w, stride, x)
-                    } else {
-                        x86::nearest_f32_avx2(w, stride, x)
-                    }
-                };
-            }
-            if let (Some(w), Some(x)) = (T::as_f64_slice(weights), T::as_f64_slice(x)) {
-                // SAFETY: the CPU supports the instruction set chosen, checked just above.
-                return unsafe {
-                    if wide {
-                        x86::nearest_f64_avx512(w, stride, x)
-                    } else {
-                        x86::nearest_f64_avx2(w, stride, x)
-                    }
-                };
-            }
+    if let Some(wide) = vector_isa() {
+        if let (Some(w), Some(x)) = (T::as_f32_slice(weights), T::as_f32_slice(x)) {
+            // SAFETY: `vector_isa` found the instruction set `wide` names.
+            return unsafe { x86::nearest_f32(wide, w, stride, x) };
+        }
+        if let (Some(w), Some(x)) = (T::as_f64_slice(weights), T::as_f64_slice(x)) {
+            // SAFETY: as above.
+            return unsafe { x86::nearest_f64(wide, w, stride, x) };
         }
     }
     nearest_body(weights, stride, x)

@@ -245,60 +245,42 @@ impl Vector<f64> for Avx512 {
     }
 }
 
-#[target_feature(enable = "avx2")]
-pub(super) fn best_two_f32_avx2(
-    weights: &[f32],
-    stride: usize,
-    x: &[f32],
-) -> (usize, f32, usize, f32) {
-    scan::<f32, Avx2>(weights, stride, x)
+/// For each scan and element type: its AVX-512 and AVX2 copies, and a selector that runs the
+/// one the caller has checked the CPU for.
+macro_rules! scan_copies {
+    ($($select:ident, $wide:ident, $narrow:ident: $scan:ident::<$t:ty> -> $out:ty;)*) => {$(
+        #[target_feature(enable = "avx512f")]
+        pub(super) fn $wide(weights: &[$t], stride: usize, x: &[$t]) -> $out {
+            $scan::<$t, Avx512>(weights, stride, x)
+        }
+
+        #[target_feature(enable = "avx2")]
+        pub(super) fn $narrow(weights: &[$t], stride: usize, x: &[$t]) -> $out {
+            $scan::<$t, Avx2>(weights, stride, x)
+        }
+
+        /// The AVX-512 copy if `wide`, else the AVX2 one.
+        ///
+        /// # Safety
+        /// The CPU has AVX-512F if `wide`, else AVX2.
+        pub(super) unsafe fn $select(wide: bool, weights: &[$t], stride: usize, x: &[$t]) -> $out {
+            // SAFETY: the caller checked the instruction set chosen.
+            unsafe {
+                if wide {
+                    $wide(weights, stride, x)
+                } else {
+                    $narrow(weights, stride, x)
+                }
+            }
+        }
+    )*};
 }
 
-#[target_feature(enable = "avx2")]
-pub(super) fn best_two_f64_avx2(
-    weights: &[f64],
-    stride: usize,
-    x: &[f64],
-) -> (usize, f64, usize, f64) {
-    scan::<f64, Avx2>(weights, stride, x)
-}
-
-#[target_feature(enable = "avx512f")]
-pub(super) fn best_two_f32_avx512(
-    weights: &[f32],
-    stride: usize,
-    x: &[f32],
-) -> (usize, f32, usize, f32) {
-    scan::<f32, Avx512>(weights, stride, x)
-}
-
-#[target_feature(enable = "avx512f")]
-pub(super) fn best_two_f64_avx512(
-    weights: &[f64],
-    stride: usize,
-    x: &[f64],
-) -> (usize, f64, usize, f64) {
-    scan::<f64, Avx512>(weights, stride, x)
-}
-
-#[target_feature(enable = "avx2")]
-pub(super) fn nearest_f32_avx2(weights: &[f32], stride: usize, x: &[f32]) -> usize {
-    nearest_scan::<f32, Avx2>(weights, stride, x)
-}
-
-#[target_feature(enable = "avx2")]
-pub(super) fn nearest_f64_avx2(weights: &[f64], stride: usize, x: &[f64]) -> usize {
-    nearest_scan::<f64, Avx2>(weights, stride, x)
-}
-
-#[target_feature(enable = "avx512f")]
-pub(super) fn nearest_f32_avx512(weights: &[f32], stride: usize, x: &[f32]) -> usize {
-    nearest_scan::<f32, Avx512>(weights, stride, x)
-}
-
-#[target_feature(enable = "avx512f")]
-pub(super) fn nearest_f64_avx512(weights: &[f64], stride: usize, x: &[f64]) -> usize {
-    nearest_scan::<f64, Avx512>(weights, stride, x)
+scan_copies! {
+    best_two_f32, best_two_f32_avx512, best_two_f32_avx2: scan::<f32> -> (usize, f32, usize, f32);
+    best_two_f64, best_two_f64_avx512, best_two_f64_avx2: scan::<f64> -> (usize, f64, usize, f64);
+    nearest_f32, nearest_f32_avx512, nearest_f32_avx2: nearest_scan::<f32> -> usize;
+    nearest_f64, nearest_f64_avx512, nearest_f64_avx2: nearest_scan::<f64> -> usize;
 }
 
 #[target_feature(enable = "avx2")]
