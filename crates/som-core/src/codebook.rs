@@ -97,13 +97,10 @@ impl<T: Float> Codebook<T> {
         &self.padded()[j * self.stride..(j + 1) * self.stride]
     }
 
-    /// Sets row `j` to `values` (`dim` of them; the padding stays zero) and returns it with its
-    /// padding.
-    pub(crate) fn set_row(&mut self, j: usize, values: &[T]) -> &[T] {
+    /// Sets row `j` to `values` (`dim` of them; the padding stays zero).
+    pub(crate) fn set_row(&mut self, j: usize, values: &[T]) {
         let (dim, stride) = (self.dim, self.stride);
-        let row = &mut self.padded_mut()[j * stride..(j + 1) * stride];
-        row[..dim].copy_from_slice(values);
-        row
+        self.padded_mut()[j * stride..j * stride + dim].copy_from_slice(values);
     }
 
     /// The rows in order, without their padding.

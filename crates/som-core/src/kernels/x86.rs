@@ -415,41 +415,45 @@ pub(super) fn move_toward_all_f32_avx512(weights: &mut [f32], stride: usize, x: 
     }
 }
 
-/// What [`whole_chunks`] works on: the four rows, the number of whole chunks, the samples x
-/// and y, the units' h, which units move, and the distance accumulators.
-type Whole<'a> = (
-    [*mut f32; BLOCK],
-    usize,
-    *const f32,
-    *const f32,
-    &'a [__m512; BLOCK],
-    &'a [__mmask16; BLOCK],
-    &'a mut [__m512; BLOCK],
-);
+/// What [`whole_chunks`] works on: one block of four rows.
+struct Block<'a> {
+    /// The rows' first values.
+    rows: [*mut f32; BLOCK],
+    /// How many whole chunks each row (and x and y) has.
+    full: usize,
+    /// The sample the rows move toward, and the next sample they are measured against.
+    x: *const f32,
+    y: *const f32,
+    /// Each unit's h, in every lane.
+    h: &'a [__m512; BLOCK],
+    /// Which units move (all lanes set) and which do not (none).
+    keep: &'a [__mmask16; BLOCK],
+    /// The units' distance accumulators.
+    acc: &'a mut [__m512; BLOCK],
+}
 
-/// The whole chunks of four rows in [`update_scan_f32_avx512`]: each moved toward x (every unit
+/// The whole chunks of a block in [`update_scan_f32_avx512`]: each moved toward x (every unit
 /// if `ALL`, none unless `SOME`, else those `keep` marks), written back and measured against y.
 ///
 /// # Safety
 /// The rows' and samples' first `full` chunks are valid to read (and the rows' to write), and
 /// the CPU has AVX-512F.
 #[inline(always)]
-unsafe fn whole_chunks<const SOME: bool, const ALL: bool>(whole: Whole<'_>) {
-    let (rows, full, xp, yp, hv, keep, acc) = whole;
-    for c in 0..full {
+unsafe fn whole_chunks<const SOME: bool, const ALL: bool>(b: Block<'_>) {
+    for c in 0..b.full {
         // SAFETY: c < full, see the function's contract.
         unsafe {
-            let xv = _mm512_loadu_ps(xp.add(c * LANES));
-            let yv = _mm512_loadu_ps(yp.add(c * LANES));
+            let xv = _mm512_loadu_ps(b.x.add(c * LANES));
+            let yv = _mm512_loadu_ps(b.y.add(c * LANES));
             for u in 0..BLOCK {
-                let p = rows[u].add(c * LANES);
+                let p = b.rows[u].add(c * LANES);
                 let mut w = _mm512_loadu_ps(p);
-                if ALL || (SOME && keep[u] != 0) {
-                    w = _mm512_add_ps(w, _mm512_mul_ps(hv[u], _mm512_sub_ps(xv, w)));
+                if ALL || (SOME && b.keep[u] != 0) {
+                    w = _mm512_add_ps(w, _mm512_mul_ps(b.h[u], _mm512_sub_ps(xv, w)));
                     _mm512_storeu_ps(p, w);
                 }
                 let d = _mm512_sub_ps(w, yv);
-                acc[u] = _mm512_add_ps(acc[u], _mm512_mul_ps(d, d));
+                b.acc[u] = _mm512_add_ps(b.acc[u], _mm512_mul_ps(d, d));
             }
         }
     }
@@ -509,7 +513,15 @@ pub(super) fn update_scan_f32_avx512(
             // One copy of the loop for each case, so that the common ones (the four units all
             // move, or none does) have no test per chunk.
             let moving = keep.iter().filter(|k| **k != 0).count();
-            let whole = (rows, full, xp, yp, &hv, &keep, &mut acc);
+            let whole = Block {
+                rows,
+                full,
+                x: xp,
+                y: yp,
+                h: &hv,
+                keep: &keep,
+                acc: &mut acc,
+            };
             match moving {
                 BLOCK => whole_chunks::<true, true>(whole),
                 0 => whole_chunks::<false, false>(whole),
