@@ -1,6 +1,10 @@
 //! Shared workloads of the criterion benches and the comparison harness, so that both measure
 //! the same thing.
 
+// Not published: the library crates document every error and panic; this crate's helpers
+// are internal to the binaries and tests.
+#![allow(clippy::missing_errors_doc, clippy::missing_panics_doc)]
+
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 

@@ -2,6 +2,10 @@
 //! functions (shared by the binaries and the tests), their figures, statistics, and the
 //! options every binary takes.
 
+// Not published: the library crates document every error and panic; this crate's helpers
+// are internal to the binaries and tests.
+#![allow(clippy::missing_errors_doc, clippy::missing_panics_doc)]
+
 pub mod cli;
 pub mod figures;
 pub mod ko_exp;
