@@ -58,17 +58,25 @@ pub fn write_json<T: serde::Serialize>(path: &std::path::Path, value: &T) -> std
     write_atomic(path, text.as_bytes())
 }
 
-/// Writes `bytes` to `path` through a temporary file beside it and a rename.
+/// Writes `bytes` to `path` atomically and durably with [`somrl_traits::save::write_atomic`],
+/// creating `path`'s directory first if it is missing. Errors name the file and the step.
 pub fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)?;
+        std::fs::create_dir_all(dir).map_err(|e| {
+            std::io::Error::new(
+                e.kind(),
+                format!(
+                    "cannot save {}: cannot create its directory {}: {e}",
+                    path.display(),
+                    dir.display()
+                ),
+            )
+        })?;
     }
-    let tmp = path.with_extension("tmp");
-    std::fs::write(&tmp, bytes)?;
-    std::fs::rename(&tmp, path)
+    Ok(somrl_traits::save::write_atomic(path, bytes)?)
 }
 
-/// Saves a model as JSON at `path`, atomically (a temporary file, then a rename).
+/// Saves a model as JSON at `path`, atomically and durably (see [`write_atomic`]).
 pub fn save_model<T: serde::Serialize>(path: &std::path::Path, model: &T) -> std::io::Result<()> {
     let text = serde_json::to_string(model).map_err(std::io::Error::other)?;
     write_atomic(path, text.as_bytes())

@@ -51,12 +51,21 @@ pub trait ActionValues<S: ?Sized = crate::StateId> {
     fn n_actions(&self) -> usize;
 
     /// Q(state, action).
+    ///
+    /// # Errors
+    ///
+    /// `Self::Error` when `state` or `action` is out of range, or `state` is malformed (a
+    /// feature vector of the wrong dimension or with NaN values).
     fn value(&self, state: &S, action: ActionId) -> Result<f64, Self::Error>;
 
     /// Writes Q(state, a) for every action `a` into the first `n_actions()` places of `out`.
     ///
     /// `out` must hold at least `n_actions()` values; the default writes `min(out.len(),
     /// n_actions())` of them. Implementers with a stored row override it with a copy.
+    ///
+    /// # Errors
+    ///
+    /// As [`value`](ActionValues::value): `state` out of range or malformed.
     fn values_into(&self, state: &S, out: &mut [f64]) -> Result<(), Self::Error> {
         for (a, slot) in out.iter_mut().enumerate().take(self.n_actions()) {
             *slot = self.value(state, ActionId::new(a))?;
@@ -67,6 +76,10 @@ pub trait ActionValues<S: ?Sized = crate::StateId> {
     /// The action of highest value in `state`; ties go to the lowest index, and NaN values are
     /// never chosen over a number. With zero actions it returns action 0: implementers with an
     /// error for that case override it.
+    ///
+    /// # Errors
+    ///
+    /// As [`value`](ActionValues::value): `state` out of range or malformed.
     fn greedy(&self, state: &S) -> Result<ActionId, Self::Error> {
         let mut best = 0;
         let mut best_value = f64::NEG_INFINITY;

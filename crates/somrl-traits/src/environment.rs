@@ -92,9 +92,19 @@ pub trait Environment {
     fn n_actions(&self) -> usize;
 
     /// Starts a new episode and returns its first observation.
+    ///
+    /// # Errors
+    ///
+    /// `Self::Error` when the environment cannot start an episode (e.g. an invalid
+    /// configuration found only at run time, a sensor failure of a real robot).
     fn reset<R: Rng + ?Sized>(&mut self, rng: &mut R) -> Result<Self::Observation, Self::Error>;
 
     /// Takes `action` and returns what followed.
+    ///
+    /// # Errors
+    ///
+    /// `Self::Error` when `action` is not below [`n_actions`](Environment::n_actions), or when
+    /// the environment cannot take a step (e.g. used before [`reset`](Environment::reset)).
     fn step<R: Rng + ?Sized>(
         &mut self,
         action: ActionId,

@@ -8,6 +8,7 @@ mod ids;
 pub mod memory;
 mod policy;
 mod quantizer;
+pub mod save;
 pub mod schedule;
 mod transition;
 

@@ -40,6 +40,11 @@ pub trait Policy {
 
     /// Chooses one of `0..values.len()` at learning step `step`, drawing from `rng` if the
     /// policy is random.
+    ///
+    /// # Errors
+    ///
+    /// `Self::Error` when `values` is empty or holds a value the policy cannot rank (NaN, and
+    /// for some policies infinite values).
     fn choose<R: Rng + ?Sized>(
         &self,
         values: &[f64],

@@ -50,6 +50,11 @@ pub trait Quantizer<X: ?Sized> {
     fn n_states(&self) -> usize;
 
     /// The state of observation `x`.
+    ///
+    /// # Errors
+    ///
+    /// `Self::Error` when `x` is malformed for this quantizer: wrong dimension, NaN or
+    /// infinite values, or anything else the implementer cannot place in a state.
     fn quantize(&self, x: &X) -> Result<StateId, Self::Error>;
 }
 
@@ -88,6 +93,11 @@ pub trait Quantizer<X: ?Sized> {
 /// ```
 pub trait AdaptiveQuantizer<X: ?Sized>: Quantizer<X> {
     /// Adapts to `x` at learning step `step`, then returns the state of `x`.
+    ///
+    /// # Errors
+    ///
+    /// `Self::Error` when `x` is malformed (as for [`Quantizer::quantize`]) or the
+    /// adaptation would make the quantizer invalid; the quantizer is then left unchanged.
     fn adapt(&mut self, x: &X, step: u64) -> Result<StateId, Self::Error>;
 }
 

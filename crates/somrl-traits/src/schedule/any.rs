@@ -31,6 +31,11 @@ pub enum AnySchedule {
 
 impl AnySchedule {
     /// This schedule times `factor` (finite, at least 0).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming `factor` when it is
+    /// NaN, infinite or negative.
     pub fn scaled(self, factor: f64) -> crate::Result<Self> {
         Ok(Self::Scaled(Scaled::new(Box::new(self), factor)?))
     }

@@ -20,6 +20,11 @@ pub struct Constant {
 
 impl Constant {
     /// A constant schedule; `value` must be finite and at least 0.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming `value` when it is
+    /// NaN, infinite or negative.
     pub fn new(value: f64) -> Result<Self> {
         Ok(Self {
             value: non_negative("value", value)?,

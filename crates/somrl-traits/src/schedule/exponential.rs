@@ -27,6 +27,11 @@ pub struct Exponential {
 impl Exponential {
     /// a0 exp(-t / tau): `initial` (a0) finite and at least 0, `time_constant` (tau) finite and
     /// above 0.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `initial` when it is NaN, infinite or negative, or
+    /// `time_constant` when it is NaN, infinite, 0 or negative.
     pub fn new(initial: f64, time_constant: f64) -> Result<Self> {
         Ok(Self {
             initial: non_negative("initial", initial)?,
@@ -36,6 +41,12 @@ impl Exponential {
 
     /// The exponential that goes from `start` at step 0 to `end` at step `steps`; needs
     /// `start > end > 0` and `steps >= 1`.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `start` or `end` when it is not finite and > 0,
+    /// `end` when it is not below `start`, `steps` when it is 0, or `time_constant` when
+    /// `start / end` overflows (e.g. 1e300 to 1e-300), which would give a time constant of 0.
     pub fn between(start: f64, end: f64, steps: u64) -> Result<Self> {
         let start = positive("start", start)?;
         let end = positive("end", end)?;

@@ -27,6 +27,11 @@ pub struct InverseTime {
 
 impl InverseTime {
     /// a0 / (1 + t / k): `initial` (a0) finite and at least 0, `k` finite and above 0.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming `initial` when it is
+    /// NaN, infinite or negative, or `k` when it is NaN, infinite, 0 or negative.
     pub fn new(initial: f64, k: f64) -> Result<Self> {
         Ok(Self {
             initial: non_negative("initial", initial)?,
@@ -36,6 +41,10 @@ impl InverseTime {
 
     /// MiniSom's `asymptotic_decay` for a run of `steps` iterations: k = steps / 2, computed
     /// in floating point as Python 3 does (so an odd `steps` gives a half-integer k).
+    ///
+    /// # Errors
+    ///
+    /// As [`InverseTime::new`]: `initial` NaN, infinite or negative, or `steps` = 0 (k = 0).
     pub fn minisom(initial: f64, steps: u64) -> Result<Self> {
         Self::new(initial, steps as f64 / 2.0)
     }

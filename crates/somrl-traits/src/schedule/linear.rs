@@ -36,6 +36,11 @@ pub struct LinearDecay {
 impl LinearDecay {
     /// A line from `start` to `end` over `steps` steps. Both values must be finite and at least
     /// 0; `steps` must be at least 1.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `start` or `end` when it is NaN, infinite or
+    /// negative, or `steps` when it is 0.
     pub fn new(start: f64, end: f64, steps: u64) -> Result<Self> {
         let start = non_negative("start", start)?;
         let end = non_negative("end", end)?;

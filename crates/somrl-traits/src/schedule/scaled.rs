@@ -29,6 +29,10 @@ pub struct Scaled<S> {
 
 impl<S> Scaled<S> {
     /// `factor` x `inner`; `factor` must be finite and at least 0.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming `factor` when it is NaN, infinite or negative.
     pub fn new(inner: S, factor: f64) -> Result<Self> {
         Ok(Self {
             inner,
