@@ -1,6 +1,7 @@
 //! A transition model flattened into arrays, for the planners' inner loops.
 
-use crate::model::TransitionModel;
+use crate::error::{Error, Result, finite};
+use crate::model::{TransitionModel, n_pairs};
 use somrl_traits::{ActionId, StateId};
 
 /// Every known pair's outcomes in contiguous arrays: pair p = s * n_actions + a has outcomes
@@ -19,17 +20,39 @@ pub(crate) struct Compiled {
 }
 
 impl Compiled {
-    pub fn new<M: TransitionModel + ?Sized>(m: &M) -> Self {
+    /// Flattens `m`, checking what a user's [`TransitionModel`] could get wrong: sizes whose
+    /// product overflows, next states out of range (they would index past the values),
+    /// probabilities outside [0, 1] or rewards that are not finite, more than 2^32 states (next
+    /// states are stored as `u32`), and memory that cannot be reserved.
+    pub fn new<M: TransitionModel + ?Sized>(m: &M) -> Result<Self> {
         let (ns, na) = (m.n_states(), m.n_actions());
+        let n = n_pairs(m)?;
+        let too_big = || Error::EmptyModel {
+            n_states: ns,
+            n_actions: na,
+        };
+        if u32::try_from(ns - 1).is_err() {
+            return Err(Error::InvalidParameter {
+                name: "n_states",
+                value: ns as f64,
+                expected: "at most 2^32 states for the planners",
+            });
+        }
+        let mut start = Vec::new();
+        start
+            .try_reserve_exact(n.checked_add(1).ok_or_else(too_big)?)
+            .map_err(|_| too_big())?;
+        let mut known = Vec::new();
+        known.try_reserve_exact(n).map_err(|_| too_big())?;
         let mut c = Compiled {
             n_states: ns,
             n_actions: na,
-            start: Vec::with_capacity(ns * na + 1),
+            start,
             next: Vec::new(),
             prob: Vec::new(),
             reward: Vec::new(),
             cont: Vec::new(),
-            known: Vec::with_capacity(ns * na),
+            known,
         };
         for s in 0..ns {
             for a in 0..na {
@@ -37,15 +60,29 @@ impl Compiled {
                 let outs = m.outcomes(StateId::new(s), ActionId::new(a));
                 c.known.push(!outs.is_empty());
                 for o in outs {
-                    c.next.push(o.next.index() as u32);
+                    let next = u32::try_from(o.next.index())
+                        .ok()
+                        .filter(|j| (*j as usize) < ns)
+                        .ok_or(Error::StateOutOfRange {
+                            state: o.next.index(),
+                            n_states: ns,
+                        })?;
+                    if !(0.0..=1.0).contains(&o.probability) {
+                        return Err(Error::InvalidParameter {
+                            name: "probability",
+                            value: o.probability,
+                            expected: "a probability in [0, 1]",
+                        });
+                    }
+                    c.next.push(next);
                     c.prob.push(o.probability);
-                    c.reward.push(o.reward);
+                    c.reward.push(finite("reward", o.reward)?);
                     c.cont.push(if o.terminal { 0.0 } else { 1.0 });
                 }
             }
         }
         c.start.push(c.next.len());
-        c
+        Ok(c)
     }
 
     /// sum_j p_j (r_j + gamma cont_j v[next_j]) for pair `p`.

@@ -25,6 +25,16 @@ pub struct DynaOutcome {
 /// steps each, act with `policy` on Q, apply the Q-learning update to the real step, record it in
 /// the model, then make `planning` further Q-learning updates on (state, action) pairs drawn
 /// uniformly from those seen, with outcomes drawn from the model. gamma in [0, 1).
+///
+/// # Errors
+///
+/// [`Error::InvalidParameter`] naming `gamma` outside [0, 1) or `max_steps` = 0;
+/// [`Error::Qlearn`] or [`Error::EmptyModel`] when the table or map of
+/// `quantizer.n_states() x env.n_actions()` cannot be built; [`Error::Environment`],
+/// [`Error::Encoder`] and [`Error::Policy`] with the error of the environment, quantizer or
+/// policy; the errors of [`StateActionMap::record`] for a step it refuses (a state out of
+/// range, a non-finite reward, an overflowing count or reward sum); [`Error::Qlearn`] from the
+/// step size or when an update would make a Q-value non-finite.
 #[allow(clippy::too_many_arguments)]
 pub fn dyna_q<E, Q, P, S, R>(
     env: &mut E,

@@ -60,6 +60,43 @@ pub enum Error {
         /// Actions asked for.
         n_actions: usize,
     },
+    /// A count that would pass `u64::MAX`: the map has counted all the transitions it can.
+    #[error(
+        "recording one more transition would overflow the {what} (at most u64::MAX = 18446744073709551615)"
+    )]
+    CountOverflow {
+        /// The count that is full.
+        what: &'static str,
+    },
+    /// A sum of finite rewards that would overflow to an infinity: the map sums each pair's
+    /// rewards (and each state's arrival rewards), and rewards of the size of `f64::MAX` do not
+    /// fit a sum.
+    #[error(
+        "recording reward {reward} for state {state}, action {action} -> state {next} would overflow a reward sum ({sum} + {reward} is not finite): expected sums within +-f64::MAX"
+    )]
+    RewardSumOverflow {
+        /// The state.
+        state: usize,
+        /// The action.
+        action: usize,
+        /// The next state.
+        next: usize,
+        /// The sum before the reward.
+        sum: f64,
+        /// The reward.
+        reward: f64,
+    },
+    /// Parts of a loaded map or model that disagree with each other (a corrupted or crafted
+    /// file): lengths that do not match the declared sizes, counts that do not add up.
+    #[error("inconsistent {what}: found {found}, expected {expected}")]
+    Inconsistent {
+        /// What disagrees.
+        what: &'static str,
+        /// What the data holds.
+        found: String,
+        /// What it must be.
+        expected: String,
+    },
     /// Nothing recorded or known to learn from.
     #[error("no transitions to learn from: {0}")]
     NothingToLearn(&'static str),

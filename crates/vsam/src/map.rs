@@ -1,7 +1,7 @@
 //! The state-action map: what each action led to, from each state.
 
 use crate::error::{Error, Result, finite};
-use crate::model::{Outcome, TransitionModel, check_pair};
+use crate::model::{Outcome, TransitionModel, check_pair, checked_pairs, pair_index};
 use somrl_traits::{ActionId, StateId, Transition};
 
 /// One observed successor of a (state, action): how often, with what rewards.
@@ -14,7 +14,7 @@ pub struct Successor {
     pub terminal: bool,
     /// How many times it was seen.
     pub count: u64,
-    /// The sum of its rewards.
+    /// The sum of its rewards (finite: a reward that would overflow it is refused).
     pub reward_sum: f64,
 }
 
@@ -61,15 +61,15 @@ pub struct StateActionMap {
 }
 
 impl StateActionMap {
-    /// An empty map of `n_states x n_actions` (both >= 1).
+    /// An empty map of `n_states x n_actions` (both >= 1); it takes 48 bytes per pair and 18
+    /// per state.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::EmptyModel`] when a size is 0, their product overflows `usize`, or the memory
+    /// cannot be reserved.
     pub fn new(n_states: usize, n_actions: usize) -> Result<Self> {
-        let n = n_states
-            .checked_mul(n_actions)
-            .filter(|n| *n > 0)
-            .ok_or(Error::EmptyModel {
-                n_states,
-                n_actions,
-            })?;
+        let n = checked_pairs(n_states, n_actions)?;
         let empty = || Error::EmptyModel {
             n_states,
             n_actions,
@@ -88,24 +88,59 @@ impl StateActionMap {
     }
 
     /// Records one transition (states and action in range, reward finite).
+    ///
+    /// Counts are exact `u64`s and rewards are summed per successor and per arrival slot; a
+    /// transition that would overflow either is refused, so every probability and mean reward
+    /// stays exact and finite.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::StateOutOfRange`] / [`Error::ActionOutOfRange`] for an index beyond the map,
+    /// [`Error::NonFinite`] for a NaN or infinite reward, [`Error::CountOverflow`] after
+    /// `u64::MAX` records, [`Error::RewardSumOverflow`] when the reward would make a sum
+    /// infinite (rewards near `f64::MAX`). The map is then unchanged.
     pub fn record(&mut self, t: &Transition) -> Result<()> {
         check_pair(self, t.state, t.action)?;
-        if t.next_state.index() >= self.n_states {
+        let next = t.next_state.index();
+        if next >= self.n_states {
             return Err(Error::StateOutOfRange {
-                state: t.next_state.index(),
+                state: next,
                 n_states: self.n_states,
             });
         }
         let reward = finite("reward", t.reward)?;
+        // Every pair's total and every arrival count is at most `records` (the loader checks
+        // that they add up to it), so this one check keeps all the counts exact.
+        let records = self.records.checked_add(1).ok_or(Error::CountOverflow {
+            what: "number of records",
+        })?;
         let pair = t.state.index() * self.n_actions + t.action.index();
+        let overflow = |sum: f64| Error::RewardSumOverflow {
+            state: t.state.index(),
+            action: t.action.index(),
+            next,
+            sum,
+            reward,
+        };
+        let found = self.successors[pair]
+            .iter()
+            .position(|s| s.next == t.next_state && s.terminal == t.terminated);
+        // Check both sums before changing anything.
+        if let Some(i) = found {
+            let sum = self.successors[pair][i].reward_sum;
+            if !(sum + reward).is_finite() {
+                return Err(overflow(sum));
+            }
+        }
+        let slot_sum = self.arrivals[next].1;
+        if !(slot_sum + reward).is_finite() {
+            return Err(overflow(slot_sum));
+        }
         let succ = &mut self.successors[pair];
-        match succ
-            .iter_mut()
-            .find(|s| s.next == t.next_state && s.terminal == t.terminated)
-        {
-            Some(s) => {
-                s.count += 1;
-                s.reward_sum += reward;
+        match found {
+            Some(i) => {
+                succ[i].count += 1;
+                succ[i].reward_sum += reward;
             }
             None => succ.push(Successor {
                 next: t.next_state,
@@ -116,11 +151,11 @@ impl StateActionMap {
         }
         self.refresh(pair);
         self.visited[t.state.index()] = true;
-        self.visited[t.next_state.index()] = true;
-        let slot = &mut self.arrivals[t.next_state.index()];
+        self.visited[next] = true;
+        let slot = &mut self.arrivals[next];
         slot.0 += 1;
         slot.1 += reward;
-        self.records += 1;
+        self.records = records;
         Ok(())
     }
 
@@ -139,6 +174,10 @@ impl StateActionMap {
     }
 
     /// Declares `states` mapped (in range), whether or not they were visited.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::StateOutOfRange`] for a state beyond the map; no state is then declared.
     pub fn declare_mapped(&mut self, states: &[StateId]) -> Result<()> {
         for s in states {
             if s.index() >= self.n_states {
@@ -161,25 +200,35 @@ impl StateActionMap {
 
     /// The observed successors of (state, action) (empty beyond the map).
     pub fn successors(&self, state: StateId, action: ActionId) -> &[Successor] {
-        if state.index() >= self.n_states || action.index() >= self.n_actions {
-            return &[];
-        }
-        &self.successors[state.index() * self.n_actions + action.index()]
+        pair_index(self.n_states, self.n_actions, state, action)
+            .map_or(&[], |p| self.successors[p].as_slice())
     }
 
-    /// How many times (state, action) was recorded.
+    /// How many times (state, action) was recorded (0 beyond the map).
     pub fn count(&self, state: StateId, action: ActionId) -> u64 {
         self.successors(state, action).iter().map(|s| s.count).sum()
     }
 
-    /// The mean reward of (state, action), if it was recorded.
+    /// The mean reward of (state, action), if it was recorded (`None` beyond the map).
+    ///
+    /// Successors' sums that are each finite but whose total overflows (rewards near
+    /// `f64::MAX`) are divided by the count term by term instead, so the mean stays finite.
     pub fn mean_reward(&self, state: StateId, action: ActionId) -> Option<f64> {
         let s = self.successors(state, action);
-        let n: u64 = s.iter().map(|x| x.count).sum();
-        (n > 0).then(|| s.iter().map(|x| x.reward_sum).sum::<f64>() / n as f64)
+        if s.is_empty() {
+            return None;
+        }
+        let n = self.count(state, action) as f64;
+        let mean = s.iter().map(|x| x.reward_sum).sum::<f64>() / n;
+        Some(if mean.is_finite() {
+            mean
+        } else {
+            s.iter().map(|x| x.reward_sum / n).sum()
+        })
     }
 
-    /// The most frequent next state of (state, action) (ties: the lowest index).
+    /// The most frequent next state of (state, action) (ties: the lowest index; `None` when
+    /// never recorded or beyond the map).
     pub fn most_frequent_next(&self, state: StateId, action: ActionId) -> Option<StateId> {
         let mut best: Option<(u64, StateId)> = None;
         for s in self.successors(state, action) {
@@ -253,7 +302,8 @@ impl TransitionModel for StateActionMap {
         self.n_actions
     }
     fn outcomes(&self, state: StateId, action: ActionId) -> &[Outcome] {
-        &self.outcomes[state.index() * self.n_actions + action.index()]
+        pair_index(self.n_states, self.n_actions, state, action)
+            .map_or(&[], |p| self.outcomes[p].as_slice())
     }
 }
 
@@ -273,58 +323,131 @@ struct MapParams {
 #[cfg(feature = "serde")]
 impl TryFrom<MapParams> for StateActionMap {
     type Error = Error;
+    /// Checks the declared sizes against the lengths of the lists the file holds before
+    /// allocating anything (so a small file never costs more than a small multiple of its own
+    /// size), then that the parts agree: successors in range, seen at least once, unique per
+    /// pair, with finite sums; counts adding up to `records` without overflow; arrival counts
+    /// equal to the counts of the transitions into each state; `visited` equal to the states
+    /// that occur in a transition.
     fn try_from(p: MapParams) -> Result<Self> {
-        let mut m = StateActionMap::new(p.n_states, p.n_actions)?;
-        let bad = |what: &'static str, n: usize| Error::InvalidParameter {
-            name: what,
-            value: n as f64,
-            expected: "one entry per state (or per state and action) of the map",
-        };
-        if p.successors.len() != m.successors.len() {
-            return Err(bad("successors", p.successors.len()));
-        }
-        if p.visited.len() != p.n_states || p.declared.len() != p.n_states {
-            return Err(bad("visited", p.visited.len()));
-        }
-        if p.arrivals.len() != p.n_states {
-            return Err(bad("arrivals", p.arrivals.len()));
-        }
-        let mut total = 0;
+        let (ns, na) = (p.n_states, p.n_actions);
+        let n = checked_pairs(ns, na)?;
+        let per_pair = || format!("one list per (state, action): {ns} x {na} = {n}");
+        check_length("`successors`", p.successors.len(), n, per_pair)?;
+        let per_state = || format!("one entry per state: n_states = {ns}");
+        check_length("`visited`", p.visited.len(), ns, per_state)?;
+        check_length("`declared`", p.declared.len(), ns, per_state)?;
+        check_length("`arrivals`", p.arrivals.len(), ns, per_state)?;
+        // From here every allocation is at most a few times the lists read.
+        let mut into = vec![0u64; ns];
+        let mut visited = vec![false; ns];
+        let mut total: u64 = 0;
+        let mut keys = Vec::new();
         for (i, succ) in p.successors.iter().enumerate() {
+            if !succ.is_empty() {
+                visited[i / na] = true;
+            }
+            keys.clear();
             for s in succ {
-                if s.next.index() >= p.n_states {
+                let next = s.next.index();
+                if next >= ns {
                     return Err(Error::StateOutOfRange {
-                        state: s.next.index(),
-                        n_states: p.n_states,
+                        state: next,
+                        n_states: ns,
                     });
                 }
                 if s.count == 0 {
-                    return Err(Error::InvalidParameter {
-                        name: "count",
-                        value: 0.0,
-                        expected: "a successor seen at least once",
+                    return Err(Error::Inconsistent {
+                        what: "count of a successor",
+                        found: "0".into(),
+                        expected: "a successor seen at least once".into(),
                     });
                 }
-                finite("reward", s.reward_sum)?;
-                total += s.count;
+                finite("reward sum of a successor", s.reward_sum)?;
+                total = total
+                    .checked_add(s.count)
+                    .ok_or_else(|| Error::Inconsistent {
+                        what: "sum of the successors' counts",
+                        found: "more than u64::MAX".into(),
+                        expected: format!("`records` = {}", p.records),
+                    })?;
+                // Cannot overflow: each arrival count is at most `total`.
+                into[next] += s.count;
+                visited[next] = true;
+                keys.push((next, s.terminal));
             }
-            m.successors[i] = succ.clone();
-            m.refresh(i);
-        }
-        for (_, sum) in &p.arrivals {
-            finite("reward", *sum)?;
+            keys.sort_unstable();
+            if keys.windows(2).any(|w| w[0] == w[1]) {
+                return Err(Error::Inconsistent {
+                    what: "successors of a (state, action)",
+                    found: format!("a next state listed twice for pair {i}"),
+                    expected: "each (next state, terminal) once per pair".into(),
+                });
+            }
         }
         if total != p.records {
-            return Err(Error::InvalidParameter {
-                name: "records",
-                value: p.records as f64,
-                expected: "the sum of the successors' counts",
+            return Err(Error::Inconsistent {
+                what: "`records`",
+                found: p.records.to_string(),
+                expected: format!("the sum of the successors' counts, {total}"),
             });
         }
-        m.visited = p.visited;
-        m.declared = p.declared;
-        m.arrivals = p.arrivals;
-        m.records = p.records;
+        for (j, ((count, sum), expected)) in p.arrivals.iter().zip(&into).enumerate() {
+            finite("reward sum of an arrival slot", *sum)?;
+            if count != expected || (*count == 0 && *sum != 0.0) {
+                return Err(Error::Inconsistent {
+                    what: "arrival slot",
+                    found: format!("state {j}: ({count}, {sum})"),
+                    expected: format!(
+                        "the count of transitions into state {j}, {expected}, and a sum of 0 with a count of 0"
+                    ),
+                });
+            }
+        }
+        if let Some(j) = (0..ns).find(|j| p.visited[*j] != visited[*j]) {
+            return Err(Error::Inconsistent {
+                what: "`visited`",
+                found: format!("state {j}: {}", p.visited[j]),
+                expected: format!(
+                    "{} (whether the state occurs in a recorded transition)",
+                    visited[j]
+                ),
+            });
+        }
+        let mut m = StateActionMap {
+            n_states: ns,
+            n_actions: na,
+            outcomes: vec![Vec::new(); n],
+            successors: p.successors,
+            visited,
+            declared: p.declared,
+            arrivals: p.arrivals,
+            records: p.records,
+        };
+        for i in 0..n {
+            if !m.successors[i].is_empty() {
+                m.refresh(i);
+            }
+        }
         Ok(m)
+    }
+}
+
+/// The length of a list read from a file against the length its declared sizes give.
+#[cfg(feature = "serde")]
+pub(crate) fn check_length(
+    what: &'static str,
+    found: usize,
+    expected: usize,
+    explain: impl FnOnce() -> String,
+) -> Result<()> {
+    if found == expected {
+        Ok(())
+    } else {
+        Err(Error::Inconsistent {
+            what,
+            found: format!("{found} entries"),
+            expected: explain(),
+        })
     }
 }

@@ -29,16 +29,21 @@ pub trait TransitionModel {
     fn n_states(&self) -> usize;
     /// The number of actions.
     fn n_actions(&self) -> usize;
-    /// The outcomes of `action` in `state`; empty for a pair the model knows nothing of.
-    /// Indices must be in range (callers check).
+    /// The outcomes of `action` in `state`; empty for a pair the model knows nothing of, and
+    /// for a state or an action out of range (never another pair's outcomes).
+    ///
+    /// Implementers: the next states must be below [`n_states`](TransitionModel::n_states), the
+    /// probabilities in [0, 1] summing to 1 and the rewards finite; the planners check this and
+    /// return an error for a model that breaks it.
     fn outcomes(&self, state: StateId, action: ActionId) -> &[Outcome];
 
-    /// Whether the model knows anything of (state, action).
+    /// Whether the model knows anything of (state, action); `false` out of range.
     fn is_known(&self, state: StateId, action: ActionId) -> bool {
         !self.outcomes(state, action).is_empty()
     }
 
-    /// Draws an outcome of `action` in `state` from `rng`, or `None` for an unknown pair.
+    /// Draws an outcome of `action` in `state` from `rng`, or `None` for an unknown pair (or
+    /// one out of range).
     fn sample<R: Rng + ?Sized>(
         &self,
         state: StateId,
@@ -58,6 +63,36 @@ pub trait TransitionModel {
         }
         outs.last().copied()
     }
+}
+
+/// The index of (state, action) in a dense `n_states x n_actions` layout, or `None` out of
+/// range: every lookup of the crate goes through it, so that an action >= n_actions never reads
+/// the next state's row.
+#[inline]
+pub(crate) fn pair_index(
+    n_states: usize,
+    n_actions: usize,
+    s: StateId,
+    a: ActionId,
+) -> Option<usize> {
+    (s.index() < n_states && a.index() < n_actions).then(|| s.index() * n_actions + a.index())
+}
+
+/// The number of (state, action) pairs of a model, checked: at least 1 and no overflow (a
+/// user's model may claim any sizes).
+pub(crate) fn n_pairs<M: TransitionModel + ?Sized>(m: &M) -> Result<usize> {
+    checked_pairs(m.n_states(), m.n_actions())
+}
+
+/// `n_states x n_actions`, at least 1, without overflow.
+pub(crate) fn checked_pairs(n_states: usize, n_actions: usize) -> Result<usize> {
+    n_states
+        .checked_mul(n_actions)
+        .filter(|n| *n > 0)
+        .ok_or(Error::EmptyModel {
+            n_states,
+            n_actions,
+        })
 }
 
 /// Checks that a pair is within a model.
@@ -107,15 +142,15 @@ pub struct ExplicitModel {
 }
 
 impl ExplicitModel {
-    /// A model of `n_states x n_actions` (both >= 1) that knows no pair yet.
+    /// A model of `n_states x n_actions` (both >= 1) that knows no pair yet; it takes 24 bytes
+    /// per pair.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::EmptyModel`] when a size is 0, their product overflows `usize`, or the memory
+    /// cannot be reserved.
     pub fn new(n_states: usize, n_actions: usize) -> Result<Self> {
-        let n = n_states
-            .checked_mul(n_actions)
-            .filter(|n| *n > 0)
-            .ok_or(Error::EmptyModel {
-                n_states,
-                n_actions,
-            })?;
+        let n = checked_pairs(n_states, n_actions)?;
         Ok(Self {
             n_states,
             n_actions,
@@ -128,36 +163,54 @@ impl ExplicitModel {
 
     /// Sets the outcomes of (state, action): next states in range, probabilities in [0, 1]
     /// summing to 1 (within 1e-9), finite rewards.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::StateOutOfRange`] / [`Error::ActionOutOfRange`] for the pair or a next state out
+    /// of range, [`Error::NonFinite`] for a NaN or infinite reward,
+    /// [`Error::InvalidParameter`] for a probability outside [0, 1] (NaN included),
+    /// [`Error::ProbabilitiesDoNotSumToOne`] (an empty list included); the model is then unchanged.
     pub fn set(&mut self, state: StateId, action: ActionId, outcomes: Vec<Outcome>) -> Result<()> {
         check_pair(self, state, action)?;
-        let mut sum = 0.0;
-        for o in &outcomes {
-            if o.next.index() >= self.n_states {
-                return Err(Error::StateOutOfRange {
-                    state: o.next.index(),
-                    n_states: self.n_states,
-                });
-            }
-            finite("reward", o.reward)?;
-            if !(0.0..=1.0).contains(&o.probability) {
-                return Err(Error::InvalidParameter {
-                    name: "probability",
-                    value: o.probability,
-                    expected: "a probability in [0, 1]",
-                });
-            }
-            sum += o.probability;
-        }
-        if (sum - 1.0).abs() > 1e-9 {
-            return Err(Error::ProbabilitiesDoNotSumToOne {
-                state: state.index(),
-                action: action.index(),
-                sum,
-            });
-        }
+        check_outcomes(self.n_states, state, action, &outcomes)?;
         self.outcomes[state.index() * self.n_actions + action.index()] = outcomes;
         Ok(())
     }
+}
+
+/// Checks the outcomes of one pair of a model of `n_states` states (see [`ExplicitModel::set`]).
+pub(crate) fn check_outcomes(
+    n_states: usize,
+    state: StateId,
+    action: ActionId,
+    outcomes: &[Outcome],
+) -> Result<()> {
+    let mut sum = 0.0;
+    for o in outcomes {
+        if o.next.index() >= n_states {
+            return Err(Error::StateOutOfRange {
+                state: o.next.index(),
+                n_states,
+            });
+        }
+        finite("reward", o.reward)?;
+        if !(0.0..=1.0).contains(&o.probability) {
+            return Err(Error::InvalidParameter {
+                name: "probability",
+                value: o.probability,
+                expected: "a probability in [0, 1]",
+            });
+        }
+        sum += o.probability;
+    }
+    if (sum - 1.0).abs() > 1e-9 {
+        return Err(Error::ProbabilitiesDoNotSumToOne {
+            state: state.index(),
+            action: action.index(),
+            sum,
+        });
+    }
+    Ok(())
 }
 
 impl TransitionModel for ExplicitModel {
@@ -168,7 +221,8 @@ impl TransitionModel for ExplicitModel {
         self.n_actions
     }
     fn outcomes(&self, state: StateId, action: ActionId) -> &[Outcome] {
-        &self.outcomes[state.index() * self.n_actions + action.index()]
+        pair_index(self.n_states, self.n_actions, state, action)
+            .map_or(&[], |p| self.outcomes[p].as_slice())
     }
 }
 
@@ -184,21 +238,27 @@ struct ExplicitModelParams {
 #[cfg(feature = "serde")]
 impl TryFrom<ExplicitModelParams> for ExplicitModel {
     type Error = Error;
+    /// Validates the sizes against the lists the file holds before anything is allocated, then
+    /// every pair as [`ExplicitModel::set`] does, and keeps the lists it read.
     fn try_from(p: ExplicitModelParams) -> Result<Self> {
-        let mut m = ExplicitModel::new(p.n_states, p.n_actions)?;
-        if p.outcomes.len() != p.n_states * p.n_actions {
-            return Err(Error::InvalidParameter {
-                name: "outcomes",
-                value: p.outcomes.len() as f64,
-                expected: "one list of outcomes per (state, action)",
-            });
-        }
-        for (i, outs) in p.outcomes.into_iter().enumerate() {
+        let n = checked_pairs(p.n_states, p.n_actions)?;
+        crate::map::check_length("`outcomes`", p.outcomes.len(), n, || {
+            format!(
+                "one list per (state, action): {} x {} = {n}",
+                p.n_states, p.n_actions
+            )
+        })?;
+        for (i, outs) in p.outcomes.iter().enumerate() {
+            // An empty list is a pair the model does not know.
             if !outs.is_empty() {
                 let (s, a) = (i / p.n_actions, i % p.n_actions);
-                m.set(StateId::new(s), ActionId::new(a), outs)?;
+                check_outcomes(p.n_states, StateId::new(s), ActionId::new(a), outs)?;
             }
         }
-        Ok(m)
+        Ok(Self {
+            n_states: p.n_states,
+            n_actions: p.n_actions,
+            outcomes: p.outcomes,
+        })
     }
 }

@@ -27,6 +27,10 @@ use somrl_traits::{ActionId, Environment, Quantizer, Transition};
 /// assert_eq!(*curve.last().unwrap(), map.pairs_seen());
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
+///
+/// # Errors
+///
+/// As [`record_random_observed`].
 pub fn record_random<E, Q, R>(
     env: &mut E,
     quantizer: &Q,
@@ -51,6 +55,14 @@ where
 
 /// [`record_random`], calling `after_step` with the map after each step instead of returning
 /// a curve (to measure coverage your own way, say over a chosen set of states).
+///
+/// # Errors
+///
+/// [`Error::InvalidParameter`] naming `n_actions` when the environment's action count differs
+/// from the map's; [`Error::Environment`] and [`Error::Encoder`] with the error of the
+/// environment or the quantizer; the errors of [`StateActionMap::record`] for a transition it
+/// refuses (a state beyond the map, a non-finite reward, an overflowing count or reward sum).
+/// The steps recorded before the error stay in the map.
 pub fn record_random_observed<E, Q, R>(
     env: &mut E,
     quantizer: &Q,

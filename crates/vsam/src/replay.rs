@@ -1,7 +1,7 @@
 //! Offline Q-learning by replaying a model, as the VSAM paper learns on its map.
 
 use crate::error::{Error, Result, discount};
-use crate::model::TransitionModel;
+use crate::model::{TransitionModel, n_pairs};
 use crate::{Report, Unvisited};
 use qlearn::{QTable, StepSize};
 use rand::{Rng, RngExt};
@@ -30,6 +30,15 @@ use somrl_traits::{ActionId, Schedule, StateId};
 /// assert_eq!(q.values(), &[-0.5, -1.0]);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
+///
+/// # Errors
+///
+/// [`Error::InvalidParameter`] naming `gamma` outside [0, 1) or `tolerance` not
+/// finite and >= 0, [`Error::NonFinite`] for a NaN or infinite [`Unvisited::Fixed`] value,
+/// [`Error::EmptyModel`] for a model whose sizes overflow, [`Error::NothingToLearn`] when the
+/// model knows no pair, [`Error::StateOutOfRange`] for a model that draws a next state beyond
+/// it, [`Error::Qlearn`] from the step size or when a Q-value is not finite (rewards so large
+/// that r + gamma Q overflows).
 pub fn replay_q_learning<M, S, R>(
     model: &M,
     gamma: f64,
@@ -54,7 +63,7 @@ where
     }
     let unvisited = unvisited.check()?;
     let (ns, na) = (model.n_states(), model.n_actions());
-    let known: Vec<bool> = (0..ns * na)
+    let known: Vec<bool> = (0..n_pairs(model)?)
         .map(|p| model.is_known(StateId::new(p / na), ActionId::new(p % na)))
         .collect();
     let states: Vec<usize> = (0..ns)
@@ -66,7 +75,7 @@ where
         ));
     }
     let n_known = known.iter().filter(|k| **k).count() as u64;
-    let window = 10 * n_known;
+    let window = n_known.saturating_mul(10);
     let mut q: Vec<f64> = known.iter().map(|k| unvisited.initial(*k)).collect();
     let mut visits = vec![0u64; ns * na];
     let mut report = Report {
@@ -89,6 +98,13 @@ where
         visits[p] += 1;
         let alpha = step_size.alpha(report.updates, visits[p])?;
         let n = o.next.index();
+        if n >= ns {
+            // A user's model that breaks the trait's contract; it would index past the values.
+            return Err(Error::StateOutOfRange {
+                state: n,
+                n_states: ns,
+            });
+        }
         let future = if o.terminal {
             0.0
         } else {

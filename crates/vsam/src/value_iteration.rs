@@ -20,6 +20,17 @@ use qlearn::QTable;
 /// assert!(report.converged);
 /// # Ok::<(), vsam::Error>(())
 /// ```
+///
+/// # Errors
+///
+/// [`Error::InvalidParameter`] naming `gamma` outside [0, 1) or `tolerance` not
+/// finite and > 0, [`Error::NonFinite`] for a NaN or infinite [`Unvisited::Fixed`] value;
+/// [`Error::EmptyModel`] or [`Error::InvalidParameter`] naming `n_states` for a model whose
+/// sizes overflow, whose memory cannot be reserved, or with more than 2^32 states;
+/// [`Error::StateOutOfRange`], [`Error::InvalidParameter`] naming `probability` or
+/// [`Error::NonFinite`] for a model whose outcomes break [`TransitionModel::outcomes`]'
+/// contract; [`Error::NothingToLearn`] when the model knows no pair;
+/// [`Error::Qlearn`] when a Q-value is not finite (rewards so large that r + gamma Q overflows).
 pub fn value_iteration<M: TransitionModel + ?Sized>(
     model: &M,
     gamma: f64,
@@ -36,7 +47,7 @@ pub fn value_iteration<M: TransitionModel + ?Sized>(
         });
     }
     let unvisited = unvisited.check()?;
-    let c = Compiled::new(model);
+    let c = Compiled::new(model)?;
     if c.n_known() == 0 {
         return Err(Error::NothingToLearn(
             "the model knows no (state, action) pair",
