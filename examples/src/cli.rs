@@ -104,3 +104,34 @@ pub fn exit_code(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn saving_creates_the_directory_and_failures_name_the_file() {
+        let dir = std::env::temp_dir().join(format!("somrl-cli-save-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let path = dir.join("deep").join("model.json");
+        save_model(&path, &vec![0.5f64, -1.0]).unwrap();
+        let back: Vec<f64> = load_model(&path).unwrap();
+        assert_eq!(back, [0.5, -1.0]);
+        assert_eq!(std::fs::read_dir(dir.join("deep")).unwrap().count(), 1);
+        // A directory that cannot be created (its parent is a file): the error names the file.
+        let blocked = path.join("under-a-file").join("m.json");
+        let e = save_model(&blocked, &1.0f64).unwrap_err().to_string();
+        assert!(e.contains("m.json") && e.contains("directory"), "{e}");
+        // A rename over a directory fails: the error names the file and the step.
+        let e = write_atomic(&dir.join("deep"), b"x")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("deep") && e.contains("rename"), "{e}");
+        assert_eq!(
+            std::fs::read_dir(&dir).unwrap().count(),
+            1,
+            "no temporary left"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
