@@ -69,7 +69,9 @@ pub struct SaveError {
 }
 
 fn temporary_note(temporary: Option<&Path>) -> String {
-    temporary.map_or_else(String::new, |t| format!(" {}", t.display()))
+    temporary.map_or_else(String::new, |t| {
+        format!(" (temporary file {})", t.display())
+    })
 }
 
 impl SaveError {
