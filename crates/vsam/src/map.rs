@@ -211,8 +211,10 @@ impl StateActionMap {
 
     /// The mean reward of (state, action), if it was recorded (`None` beyond the map).
     ///
-    /// Successors' sums that are each finite but whose total overflows (rewards near
-    /// `f64::MAX`) are divided by the count term by term instead, so the mean stays finite.
+    /// When the successors' sums are each finite but their total overflows (rewards near
+    /// `f64::MAX`), the mean is taken as the count-weighted mean of the successors' means,
+    /// kept within their range (where it lies exactly; rounding could step past it), so it
+    /// stays finite.
     pub fn mean_reward(&self, state: StateId, action: ActionId) -> Option<f64> {
         let s = self.successors(state, action);
         if s.is_empty() {
@@ -220,11 +222,17 @@ impl StateActionMap {
         }
         let n = self.count(state, action) as f64;
         let mean = s.iter().map(|x| x.reward_sum).sum::<f64>() / n;
-        Some(if mean.is_finite() {
-            mean
-        } else {
-            s.iter().map(|x| x.reward_sum / n).sum()
-        })
+        if mean.is_finite() {
+            return Some(mean);
+        }
+        let means = s.iter().map(|x| x.reward_sum / x.count as f64);
+        let lo = means.clone().fold(f64::INFINITY, f64::min);
+        let hi = means.fold(f64::NEG_INFINITY, f64::max);
+        let weighted: f64 = s
+            .iter()
+            .map(|x| (x.count as f64 / n) * (x.reward_sum / x.count as f64))
+            .sum();
+        Some(weighted.clamp(lo, hi))
     }
 
     /// The most frequent next state of (state, action) (ties: the lowest index; `None` when

@@ -74,6 +74,16 @@ fn the_mean_reward_of_successors_with_huge_sums_stays_finite() {
         Some(f64::MAX)
     );
     assert!(all_finite(&map));
+    // Three of them: MAX / 3 summed three times rounds past f64::MAX (found by the round-trip
+    // property below); the mean lies within the successors' means and is kept there.
+    let mut three = StateActionMap::new(4, 1).unwrap();
+    for next in 1..4 {
+        three.record(&t(0, 0, f64::MAX, next)).unwrap();
+    }
+    assert_eq!(
+        three.mean_reward(StateId::new(0), ActionId::new(0)),
+        Some(f64::MAX)
+    );
     // Planning on such rewards cannot stay finite with gamma 0.9: a typed error, no NaN table.
     map.record(&t(1, 0, f64::MAX / 2.0, 0)).unwrap();
     let e = value_iteration(&map, 0.9, 1e-9, 1000, Unvisited::Ignore).unwrap_err();
@@ -282,5 +292,38 @@ mod files {
         }
         let back: StateActionMap = serde_json::from_str(&json).unwrap();
         assert_eq!(serde_json::to_string(&back).unwrap(), json);
+    }
+}
+
+#[cfg(feature = "serde")]
+mod round_trips {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(128))]
+
+        /// Every map built by `record` passes the loader's consistency checks and loads equal,
+        /// rewards of any size included (the records that would overflow are refused).
+        #[test]
+        fn recorded_maps_load_equal(
+            declared in prop::collection::vec(0usize..9, 0..4),
+            records in prop::collection::vec(
+                (0usize..9, 0usize..3, prop_oneof![-2.0f64..2.0, Just(f64::MAX), Just(-f64::MAX)],
+                 0usize..9, any::<bool>()), 0..60)) {
+            let mut map = StateActionMap::new(9, 3).unwrap();
+            map.declare_mapped(&declared.iter().map(|s| StateId::new(*s)).collect::<Vec<_>>()).unwrap();
+            for (s, a, r, s2, end) in records {
+                let tr = Transition::new(StateId::new(s), ActionId::new(a), r, StateId::new(s2), end);
+                let before = map.clone();
+                if map.record(&tr).is_err() {
+                    prop_assert_eq!(&map, &before);
+                }
+            }
+            prop_assert!(all_finite(&map));
+            let json = serde_json::to_string(&map).unwrap();
+            let back: StateActionMap = serde_json::from_str(&json).map_err(|e| TestCaseError::fail(format!("{e}: {json}")))?;
+            prop_assert_eq!(back, map);
+        }
     }
 }
