@@ -58,17 +58,25 @@ pub fn write_json<T: serde::Serialize>(path: &std::path::Path, value: &T) -> std
     write_atomic(path, text.as_bytes())
 }
 
-/// Writes `bytes` to `path` through a temporary file beside it and a rename.
+/// Writes `bytes` to `path` atomically and durably with [`somrl_traits::save::write_atomic`],
+/// creating `path`'s directory first if it is missing. Errors name the file and the step.
 pub fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)?;
+        std::fs::create_dir_all(dir).map_err(|e| {
+            std::io::Error::new(
+                e.kind(),
+                format!(
+                    "cannot save {}: cannot create its directory {}: {e}",
+                    path.display(),
+                    dir.display()
+                ),
+            )
+        })?;
     }
-    let tmp = path.with_extension("tmp");
-    std::fs::write(&tmp, bytes)?;
-    std::fs::rename(&tmp, path)
+    Ok(somrl_traits::save::write_atomic(path, bytes)?)
 }
 
-/// Saves a model as JSON at `path`, atomically (a temporary file, then a rename).
+/// Saves a model as JSON at `path`, atomically and durably (see [`write_atomic`]).
 pub fn save_model<T: serde::Serialize>(path: &std::path::Path, model: &T) -> std::io::Result<()> {
     let text = serde_json::to_string(model).map_err(std::io::Error::other)?;
     write_atomic(path, text.as_bytes())
@@ -94,5 +102,36 @@ pub fn exit_code(
             eprintln!("{name}: {e}");
             std::process::ExitCode::FAILURE
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn saving_creates_the_directory_and_failures_name_the_file() {
+        let dir = std::env::temp_dir().join(format!("somrl-cli-save-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let path = dir.join("deep").join("model.json");
+        save_model(&path, &vec![0.5f64, -1.0]).unwrap();
+        let back: Vec<f64> = load_model(&path).unwrap();
+        assert_eq!(back, [0.5, -1.0]);
+        assert_eq!(std::fs::read_dir(dir.join("deep")).unwrap().count(), 1);
+        // A directory that cannot be created (its parent is a file): the error names the file.
+        let blocked = path.join("under-a-file").join("m.json");
+        let e = save_model(&blocked, &1.0f64).unwrap_err().to_string();
+        assert!(e.contains("m.json") && e.contains("directory"), "{e}");
+        // A rename over a directory fails: the error names the file and the step.
+        let e = write_atomic(&dir.join("deep"), b"x")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("deep") && e.contains("rename"), "{e}");
+        assert_eq!(
+            std::fs::read_dir(&dir).unwrap().count(),
+            1,
+            "no temporary left"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
