@@ -12,15 +12,45 @@ use somrl_traits::ActionId;
 /// let vsam = ActionSet::six();
 /// assert_eq!(vsam.len(), 6);
 /// let a4 = vsam.command(ActionId::new(3))?; // a4 = (-1, -1): straight back
-/// assert_eq!((a4.left, a4.right), (-1.0, -1.0));
+/// assert_eq!((a4.left(), a4.right()), (-1.0, -1.0));
 /// assert!(vsam.command(ActionId::new(6)).is_err());
 /// # Ok::<(), robot_model::Error>(())
 /// ```
+///
+/// A file holds `{"commands": [..], "names": [..]}`; loading refuses what
+/// [`ActionSet::custom`] refuses, and names that are not one per command.
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "ActionSetRaw")
+)]
 pub struct ActionSet {
     commands: Vec<MotorCommand>,
     names: Vec<String>,
+}
+
+/// An action set as a file holds it, before the checks (each command is checked as it is read).
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct ActionSetRaw {
+    commands: Vec<MotorCommand>,
+    names: Vec<String>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<ActionSetRaw> for ActionSet {
+    type Error = Error;
+    fn try_from(raw: ActionSetRaw) -> Result<Self> {
+        if raw.names.len() != raw.commands.len() {
+            return Err(Error::InvalidParameter {
+                name: "names",
+                value: raw.names.len() as f64,
+                expected: "one name per command",
+            });
+        }
+        Self::custom(raw.commands.into_iter().zip(raw.names).collect())
+    }
 }
 
 impl ActionSet {
@@ -66,6 +96,10 @@ impl ActionSet {
     }
 
     /// A set of your own (at least one command), with names.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `commands` if there are none.
     pub fn custom(commands: Vec<(MotorCommand, String)>) -> Result<Self> {
         if commands.is_empty() {
             return Err(Error::InvalidParameter {
@@ -89,6 +123,10 @@ impl ActionSet {
     }
 
     /// The command of `action`.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::ActionOutOfRange`] if `action` is not below [`len`](Self::len).
     pub fn command(&self, action: ActionId) -> Result<MotorCommand> {
         self.commands
             .get(action.index())

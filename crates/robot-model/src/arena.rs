@@ -1,6 +1,6 @@
 //! Arenas: a rectangle of walls with obstacles inside.
 
-use crate::error::{Error, Result, positive};
+use crate::error::{Error, Result, extent};
 use crate::geometry::{Point, Polygon, Segment, Vector};
 
 /// A rectangular arena `width x height` cm with its corner at the origin, walls around it, and
@@ -15,19 +15,53 @@ use crate::geometry::{Point, Polygon, Segment, Vector};
 /// assert!(!arena.circle_fits(&Point::new(45.0, 75.0), 10.0));
 /// # Ok::<(), robot_model::Error>(())
 /// ```
+///
+/// A file holds the width, the height and the obstacles (the wall pieces follow from them);
+/// loading builds the arena as [`Arena::new`] and [`Arena::with_obstacle`] do, with their checks.
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "ArenaRaw")
+)]
 pub struct Arena {
     width: f64,
     height: f64,
     obstacles: Vec<Polygon>,
+    // Derived from the rest: not written, rebuilt on loading.
+    #[cfg_attr(feature = "serde", serde(skip_serializing))]
     segments: Vec<Segment>,
 }
 
+/// An arena as a file holds it, before the checks of [`Arena::new`] and
+/// [`Arena::with_obstacle`] (a `segments` field, written by earlier versions, is ignored).
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct ArenaRaw {
+    width: f64,
+    height: f64,
+    obstacles: Vec<Polygon>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<ArenaRaw> for Arena {
+    type Error = Error;
+    fn try_from(raw: ArenaRaw) -> Result<Self> {
+        raw.obstacles
+            .into_iter()
+            .try_fold(Self::new(raw.width, raw.height)?, Self::with_obstacle)
+    }
+}
+
 impl Arena {
-    /// An empty arena of `width x height` cm (both finite and > 0).
+    /// An empty arena of `width x height` cm (both finite, > 0 and at most
+    /// [`MAX_COORDINATE`](crate::MAX_COORDINATE)).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `width` or `height` if it is out of that range.
     pub fn new(width: f64, height: f64) -> Result<Self> {
-        let (w, h) = (positive("width", width)?, positive("height", height)?);
+        let (w, h) = (extent("width", width)?, extent("height", height)?);
         let c = [
             Point::new(0.0, 0.0),
             Point::new(w, 0.0),
@@ -49,6 +83,10 @@ impl Arena {
     }
 
     /// Adds an obstacle, which must lie within the walls.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::OutsideArena`] if part of the obstacle lies outside the walls.
     pub fn with_obstacle(mut self, obstacle: Polygon) -> Result<Self> {
         let (x0, y0, x1, y1) = obstacle.bounds();
         if x0 < 0.0 || y0 < 0.0 || x1 > self.width || y1 > self.height {
@@ -80,7 +118,8 @@ impl Arena {
     }
 
     /// The distance (cm) from `origin` along unit direction `dir` to the nearest wall or
-    /// obstacle, if one is within `max_range`.
+    /// obstacle, if one is within `max_range`. A ray with a non-finite origin or direction meets
+    /// nothing (`None`).
     #[inline]
     pub fn ray_cast(&self, origin: &Point, dir: &Vector, max_range: f64) -> Option<f64> {
         let mut best = max_range;
@@ -96,13 +135,11 @@ impl Arena {
         hit.then_some(best)
     }
 
-    /// The distance (cm) from `p` to the nearest wall piece.
+    /// The distance (cm) from `p` to the nearest wall piece; NaN if a coordinate of `p` is NaN
+    /// (a NaN is carried to the result, never dropped as `f64::min` would drop it).
     #[inline]
     pub fn clearance(&self, p: &Point) -> f64 {
-        self.segments
-            .iter()
-            .map(|s| s.distance_to(p))
-            .fold(f64::INFINITY, f64::min)
+        nearest(self.segments.iter().map(|s| s.distance_to(p)))
     }
 
     /// Whether `p` lies inside the walls and outside every obstacle.
@@ -120,4 +157,14 @@ impl Arena {
     pub fn circle_fits(&self, c: &Point, radius: f64) -> bool {
         self.is_free(c) && self.clearance(c) >= radius
     }
+}
+
+/// The smallest of `distances` (infinity for none), NaN if any is NaN.
+pub(crate) fn nearest(distances: impl Iterator<Item = f64>) -> f64 {
+    distances.fold(
+        f64::INFINITY,
+        |best, d| {
+            if d < best || d.is_nan() { d } else { best }
+        },
+    )
 }

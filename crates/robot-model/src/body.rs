@@ -2,7 +2,7 @@
 
 use crate::arena::Arena;
 use crate::drive::DiffDrive;
-use crate::error::{Error, Result, positive};
+use crate::error::{Error, Result, finite, non_negative, positive};
 use crate::pose::Pose;
 
 /// A circular body of `radius` cm at a pose in an arena.
@@ -13,26 +13,40 @@ use crate::pose::Pose;
 /// contact is found by bisection within the first blocked piece, to 1/1024 of it; the body is
 /// never left inside a wall.
 ///
+/// The cost of a move does not grow with its length beyond what the arena can hold: no arc
+/// inside an arena of diagonal D is longer than pi D unless it closes into a full circle, so at
+/// most min(pi D, one full turn) of the path is checked, in at most
+/// [`MAX_PIECES`](Body::MAX_PIECES) pieces.
+///
 /// ```
 /// use robot_model::{Arena, Body, DiffDrive, Pose};
 /// let arena = Arena::new(100.0, 100.0)?;
 /// let mut body = Body::place(&arena, Pose::new(50.0, 50.0, 0.0)?, 5.0)?;
 /// let drive = DiffDrive::new(10.0, 30.0)?;
-/// let stalled = body.move_by(&arena, &drive, 30.0, 30.0, 2.0); // 60 cm: into the wall at x = 100
+/// let stalled = body.move_by(&arena, &drive, 30.0, 30.0, 2.0)?; // 60 cm: into the wall at x = 100
 /// assert!(stalled);
-/// assert!(body.pose().x <= 95.0 && body.pose().x > 94.9);
+/// assert!(body.pose().x() <= 95.0 && body.pose().x() > 94.9);
 /// assert!(Body::place(&arena, Pose::new(2.0, 50.0, 0.0)?, 5.0).is_err());
 /// # Ok::<(), robot_model::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Body {
     pose: Pose,
     radius: f64,
 }
 
 impl Body {
+    /// The most pieces of half the radius that one [`move_by`](Body::move_by) checks (2^20):
+    /// a move needing more (a body tiny for its arena, say a radius below 1/100,000 of the
+    /// arena's diagonal, on a long move) is refused rather than run for minutes.
+    pub const MAX_PIECES: usize = 1 << 20;
+
     /// A body of `radius` cm (> 0) at `pose`, which must leave it clear of every wall.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `radius` if it is not finite and > 0;
+    /// [`Error::RobotInObstacle`] if the body at `pose` overlaps a wall or an obstacle.
     pub fn place(arena: &Arena, pose: Pose, radius: f64) -> Result<Self> {
         let radius = positive("radius", radius)?;
         if !arena.circle_fits(&pose.position(), radius) {
@@ -56,7 +70,13 @@ impl Body {
     }
 
     /// Drives at wheel speeds `left`, `right` cm/s for `dt` s; returns whether the move was cut
-    /// short by a wall (stalled).
+    /// short by a wall (stalled). On an error the body does not move.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] if `left` or `right` is not finite, `dt` is not finite and
+    /// >= 0, the turn rate (right - left) / wheel base or the turn over `dt` overflows, or the
+    /// move needs more than [`MAX_PIECES`](Body::MAX_PIECES) pieces of half the radius.
     pub fn move_by(
         &mut self,
         arena: &Arena,
@@ -64,22 +84,73 @@ impl Body {
         left: f64,
         right: f64,
         dt: f64,
-    ) -> bool {
+    ) -> Result<bool> {
+        finite("left", left)?;
+        finite("right", right)?;
+        non_negative("dt", dt)?;
+        let (v, w) = drive.velocities(left, right);
+        for (name, value) in [("v", v), ("w", w), ("w dt", w * dt)] {
+            if !value.is_finite() {
+                return Err(Error::InvalidParameter {
+                    name,
+                    value,
+                    expected: "wheel speeds and a duration whose speed, turn rate and turn are finite",
+                });
+            }
+        }
         let fits = |f: f64| {
-            let p = drive.advance(&self.pose, left, right, dt * f);
-            arena.circle_fits(&p.position(), self.radius)
+            drive
+                .advance(&self.pose, left, right, dt * f)
+                .is_ok_and(|p| arena.circle_fits(&p.position(), self.radius))
         };
         // Sweep the arc in pieces no longer than half the radius, so that no wall thinner than
-        // the body is jumped over; find the first piece that ends in contact.
-        let length = 0.5 * (left + right).abs() * dt;
-        let pieces = (length / (0.5 * self.radius)).ceil().max(1.0) as usize;
-        let blocked = (1..=pieces).find(|k| !fits(*k as f64 / pieces as f64));
+        // the body is jumped over; find the first piece that ends in contact. Only the part of
+        // the path that can stay in the arena is swept: a full turn (the arc then repeats) or
+        // pi times the diagonal (no open arc in the arena is longer), whichever is shorter.
+        let length = v.abs() * dt;
+        let turn = if w == 0.0 {
+            f64::INFINITY
+        } else {
+            std::f64::consts::TAU * (v / w).abs()
+        };
+        let reach = std::f64::consts::PI * arena.width().hypot(arena.height()) + self.radius;
+        let swept = length.min(turn).min(reach);
+        // The fraction of dt swept (1 for every move shorter than both bounds, as before).
+        let end = if swept < length { swept / length } else { 1.0 };
+        let pieces = (swept / (0.5 * self.radius)).ceil().max(1.0);
+        if !(pieces <= Self::MAX_PIECES as f64) {
+            return Err(Error::InvalidParameter {
+                name: "pieces",
+                value: pieces,
+                expected: "a move of at most 2^20 pieces of half the body's radius",
+            });
+        }
+        let pieces = pieces as usize;
+        let fraction = |k: usize| {
+            if end == 1.0 {
+                k as f64 / pieces as f64
+            } else {
+                end * k as f64 / pieces as f64
+            }
+        };
+        let blocked = (1..=pieces).find(|k| !fits(fraction(*k)));
         let Some(k) = blocked else {
-            self.pose = drive.advance(&self.pose, left, right, dt);
-            return false;
+            // The whole sweep fits. A move that was cut to a full turn ends on that circle, and
+            // so fits; one cut to the arena's reach cannot fit (it would have left the arena),
+            // and stops at the end of the sweep.
+            match drive.advance(&self.pose, left, right, dt) {
+                Ok(p) if arena.circle_fits(&p.position(), self.radius) => {
+                    self.pose = p;
+                    return Ok(false);
+                }
+                _ => {
+                    self.pose = drive.advance(&self.pose, left, right, dt * end)?;
+                    return Ok(true);
+                }
+            }
         };
         // The largest fraction that fits, by bisection within that piece.
-        let (mut lo, mut hi) = ((k - 1) as f64 / pieces as f64, k as f64 / pieces as f64);
+        let (mut lo, mut hi) = (fraction(k - 1), fraction(k));
         for _ in 0..10 {
             let mid = 0.5 * (lo + hi);
             if fits(mid) {
@@ -89,8 +160,8 @@ impl Body {
             }
         }
         if lo > 0.0 {
-            self.pose = drive.advance(&self.pose, left, right, dt * lo);
+            self.pose = drive.advance(&self.pose, left, right, dt * lo)?;
         }
-        true
+        Ok(true)
     }
 }

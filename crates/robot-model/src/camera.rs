@@ -2,7 +2,7 @@
 //! and the wall.
 
 use crate::arena::Arena;
-use crate::error::{Error, Result, finite, non_negative, positive};
+use crate::error::{Error, Result, extent, finite, non_negative, positive};
 use crate::geometry::direction;
 use crate::image::GrayImage;
 use crate::pose::Pose;
@@ -12,21 +12,46 @@ use crate::pose::Pose;
 /// Defaults ([`Scene::vsam`], the VSAM arena): the wall is 40 cm high and the boundary line at its
 /// base, 5 cm high, is black (0); the floor is light (230), the wall gray (180), what is above the
 /// wall darker gray (120).
+///
+/// The fields are private so that every scene holds what [`Scene::new`] checks; a file holds
+/// every field and loading checks it the same way.
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "SceneRaw")
+)]
 pub struct Scene {
-    /// Height of the black band at the base of the wall, cm.
-    pub band_height: f64,
-    /// Height of the wall, cm.
-    pub wall_height: f64,
-    /// Gray level of the floor.
-    pub floor: u8,
-    /// Gray level of the band.
-    pub band: u8,
-    /// Gray level of the wall.
-    pub wall: u8,
-    /// Gray level above the wall.
-    pub above: u8,
+    band_height: f64,
+    wall_height: f64,
+    floor: u8,
+    band: u8,
+    wall: u8,
+    above: u8,
+}
+
+/// A scene as a file holds it, before the checks of [`Scene::new`].
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct SceneRaw {
+    band_height: f64,
+    wall_height: f64,
+    floor: u8,
+    band: u8,
+    wall: u8,
+    above: u8,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<SceneRaw> for Scene {
+    type Error = Error;
+    fn try_from(r: SceneRaw) -> Result<Self> {
+        Self::new(
+            r.band_height,
+            r.wall_height,
+            [r.floor, r.band, r.wall, r.above],
+        )
+    }
 }
 
 impl Scene {
@@ -40,6 +65,64 @@ impl Scene {
             wall: 180,
             above: 120,
         }
+    }
+
+    /// A wall `wall_height` cm high (finite, > 0, at most
+    /// [`MAX_COORDINATE`](crate::MAX_COORDINATE)) with a band `band_height` cm high at its base
+    /// (finite, in [0, wall_height]), and the gray levels `[floor, band, wall, above]`.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `wall_height` or `band_height` if it is out of range.
+    pub fn new(band_height: f64, wall_height: f64, levels: [u8; 4]) -> Result<Self> {
+        let wall_height = extent("wall_height", wall_height)?;
+        let band_height = non_negative("band_height", band_height)?;
+        if band_height > wall_height {
+            return Err(Error::InvalidParameter {
+                name: "band_height",
+                value: band_height,
+                expected: "a band no higher than the wall",
+            });
+        }
+        let [floor, band, wall, above] = levels;
+        Ok(Self {
+            band_height,
+            wall_height,
+            floor,
+            band,
+            wall,
+            above,
+        })
+    }
+
+    /// Height of the black band at the base of the wall, cm.
+    pub fn band_height(&self) -> f64 {
+        self.band_height
+    }
+
+    /// Height of the wall, cm.
+    pub fn wall_height(&self) -> f64 {
+        self.wall_height
+    }
+
+    /// Gray level of the floor.
+    pub fn floor(&self) -> u8 {
+        self.floor
+    }
+
+    /// Gray level of the band.
+    pub fn band(&self) -> u8 {
+        self.band
+    }
+
+    /// Gray level of the wall.
+    pub fn wall(&self) -> u8 {
+        self.wall
+    }
+
+    /// Gray level above the wall.
+    pub fn above(&self) -> u8 {
+        self.above
     }
 }
 
@@ -62,7 +145,7 @@ impl Scene {
 /// use robot_model::{Arena, Camera, Pose, Scene};
 /// let arena = Arena::new(90.0, 180.0)?;
 /// let cam = Camera::vsam()?;
-/// let img = cam.render(&arena, &Pose::new(45.0, 90.0, 0.0)?, &Scene::vsam());
+/// let img = cam.render(&arena, &Pose::new(45.0, 90.0, 0.0)?, &Scene::vsam())?;
 /// assert_eq!((img.width(), img.height()), (160, 120));
 /// // The bottom row sees the floor, the top row the wall.
 /// assert_eq!(img.get(80, 119), Some(230));
@@ -84,9 +167,20 @@ pub struct Camera {
 }
 
 impl Camera {
+    /// The most pixels a camera has (2^28, e.g. 16384 x 16384): its ray table then takes 2 GiB.
+    pub const MAX_PIXELS: usize = 1 << 28;
+
     /// A camera of `width x height` pixels (>= 1), `hfov` rad (in (0, pi)), `height` cm (> 0),
-    /// `forward` cm (>= 0), `tilt` rad down (finite). Error if a row of pixels looks backward or
-    /// no pixel sees the floor.
+    /// `forward` cm (>= 0), `tilt` rad down (finite), at most [`MAX_PIXELS`](Self::MAX_PIXELS)
+    /// pixels. Building it costs `width x height` steps
+    /// and 8 bytes per pixel (a table of the rays' slopes).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming the parameter out of range, `width x height` also when
+    /// there are more than `MAX_PIXELS` pixels or the tables cannot be allocated;
+    /// [`Error::CameraCannotSeeFloor`] if a row of pixels looks backward or no pixel sees the
+    /// floor.
     pub fn new(
         width: usize,
         height: usize,
@@ -95,13 +189,15 @@ impl Camera {
         forward: f64,
         tilt: f64,
     ) -> Result<Self> {
-        if width == 0 || height == 0 {
-            return Err(Error::InvalidParameter {
-                name: "width x height",
-                value: (width * height) as f64,
-                expected: "at least 1 x 1 pixels",
-            });
-        }
+        let too_big = |expected| Error::InvalidParameter {
+            name: "width x height",
+            value: width as f64 * height as f64,
+            expected,
+        };
+        let n = match width.checked_mul(height) {
+            Some(n) if n > 0 && n <= Self::MAX_PIXELS => n,
+            _ => return Err(too_big("between 1 and 2^28 pixels (Camera::MAX_PIXELS)")),
+        };
         let hfov = positive("hfov", hfov)?;
         if hfov >= std::f64::consts::PI {
             return Err(Error::InvalidParameter {
@@ -115,8 +211,13 @@ impl Camera {
         let tilt = finite("tilt", tilt)?;
         let f = (width as f64 / 2.0) / (hfov / 2.0).tan();
         let (st, ct) = tilt.sin_cos();
-        let mut slope = Vec::with_capacity(width * height);
-        let mut azimuth = Vec::with_capacity(width);
+        // Reserved fallibly: a camera too large for the machine is an error, not an abort.
+        let mut slope = Vec::new();
+        let mut azimuth = Vec::new();
+        slope
+            .try_reserve_exact(n)
+            .and_then(|()| azimuth.try_reserve_exact(width))
+            .map_err(|_| too_big("a camera whose tables (8 bytes per pixel) fit in memory"))?;
         for u in 0..width {
             let xc = (u as f64 + 0.5 - width as f64 / 2.0) / f;
             if ct <= 0.0 {
@@ -156,6 +257,11 @@ impl Camera {
     }
 
     /// The default camera (see the type's docs).
+    ///
+    /// # Errors
+    ///
+    /// None in practice: the default parameters are valid (the `Result` is that of
+    /// [`Camera::new`]).
     pub fn vsam() -> Result<Self> {
         Self::new(160, 120, 60f64.to_radians(), 20.0, 5.0, 20f64.to_radians())
     }
@@ -190,16 +296,22 @@ impl Camera {
         (self.width as f64 / 2.0) / (self.hfov / 2.0).tan()
     }
 
-    /// Renders the view from a robot at `pose`.
-    pub fn render(&self, arena: &Arena, pose: &Pose, scene: &Scene) -> GrayImage {
-        let mut img = GrayImage::new(self.width, self.height, scene.floor)
-            .expect("a camera has at least one pixel");
-        self.render_into(arena, pose, scene, &mut img)
-            .expect("the image was made to the camera's size");
-        img
+    /// Renders the view from a robot at `pose` into a new image.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] if the image's memory cannot be reserved.
+    pub fn render(&self, arena: &Arena, pose: &Pose, scene: &Scene) -> Result<GrayImage> {
+        let mut img = GrayImage::new(self.width, self.height, scene.floor)?;
+        self.render_into(arena, pose, scene, &mut img)?;
+        Ok(img)
     }
 
     /// Renders into `img`, which must be the camera's size (no allocation).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::ImageSize`] if `img` is not the camera's size.
     pub fn render_into(
         &self,
         arena: &Arena,

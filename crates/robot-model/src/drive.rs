@@ -1,22 +1,55 @@
 //! Differential-drive kinematics: two wheels, the exact arc between them.
 
 use crate::error::{Error, Result, non_negative, positive};
-use crate::pose::{Pose, wrap_angle};
+use crate::pose::Pose;
 use rand::{Rng, RngExt};
 
 /// A motor command for the (left, right) wheels, each in [-1, 1] of the maximum speed, as the
 /// papers give them: VSAM's a1 = (1, 1) ... a6 = (0, 1).
+///
+/// The fields are private so that every command holds what [`MotorCommand::new`] checks; a file
+/// holds `{"left": .., "right": ..}` and loading checks it the same way.
+///
+/// ```
+/// use robot_model::MotorCommand;
+/// let a2 = MotorCommand::new(1.0, 0.0)?;
+/// assert_eq!((a2.left(), a2.right()), (1.0, 0.0));
+/// assert!(MotorCommand::new(1.5, 0.0).is_err());
+/// # Ok::<(), robot_model::Error>(())
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "MotorCommandRaw")
+)]
 pub struct MotorCommand {
-    /// Left wheel, in [-1, 1].
-    pub left: f64,
-    /// Right wheel, in [-1, 1].
-    pub right: f64,
+    pub(crate) left: f64,
+    pub(crate) right: f64,
+}
+
+/// A motor command as a file holds it, before the checks of [`MotorCommand::new`].
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct MotorCommandRaw {
+    left: f64,
+    right: f64,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<MotorCommandRaw> for MotorCommand {
+    type Error = Error;
+    fn try_from(raw: MotorCommandRaw) -> Result<Self> {
+        Self::new(raw.left, raw.right)
+    }
 }
 
 impl MotorCommand {
     /// A command with both parts in [-1, 1] (values beyond are refused, not clamped).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `left` or `right` if it is NaN or outside [-1, 1].
     pub fn new(left: f64, right: f64) -> Result<Self> {
         for (name, v) in [("left", left), ("right", right)] {
             if !(-1.0..=1.0).contains(&v) {
@@ -28,6 +61,18 @@ impl MotorCommand {
             }
         }
         Ok(Self { left, right })
+    }
+
+    /// Left wheel, in [-1, 1].
+    #[inline]
+    pub fn left(&self) -> f64 {
+        self.left
+    }
+
+    /// Right wheel, in [-1, 1].
+    #[inline]
+    pub fn right(&self) -> f64 {
+        self.right
     }
 }
 
@@ -44,22 +89,51 @@ impl MotorCommand {
 /// use robot_model::{DiffDrive, Pose};
 /// let drive = DiffDrive::new(10.0, 20.0)?;
 /// let start = Pose::new(0.0, 0.0, 0.0)?;
-/// let ahead = drive.advance(&start, 20.0, 20.0, 1.0);
-/// assert!((ahead.x - 20.0).abs() < 1e-12 && ahead.y.abs() < 1e-12);
-/// let spun = drive.advance(&start, -5.0, 5.0, 1.0); // w = 1 rad/s in place
-/// assert!((spun.theta - 1.0).abs() < 1e-12 && spun.x.abs() < 1e-12);
+/// let ahead = drive.advance(&start, 20.0, 20.0, 1.0)?;
+/// assert!((ahead.x() - 20.0).abs() < 1e-12 && ahead.y().abs() < 1e-12);
+/// let spun = drive.advance(&start, -5.0, 5.0, 1.0)?; // w = 1 rad/s in place
+/// assert!((spun.theta() - 1.0).abs() < 1e-12 && spun.x().abs() < 1e-12);
 /// # Ok::<(), robot_model::Error>(())
 /// ```
+///
+/// A file holds `{"wheel_base": .., "max_speed": .., "noise": ..}`; loading checks it as
+/// [`DiffDrive::new`] and [`DiffDrive::with_noise`] do.
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "DiffDriveRaw")
+)]
 pub struct DiffDrive {
     wheel_base: f64,
     max_speed: f64,
     noise: f64,
 }
 
+/// A drive as a file holds it, before the checks.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct DiffDriveRaw {
+    wheel_base: f64,
+    max_speed: f64,
+    noise: f64,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<DiffDriveRaw> for DiffDrive {
+    type Error = Error;
+    fn try_from(raw: DiffDriveRaw) -> Result<Self> {
+        Self::new(raw.wheel_base, raw.max_speed)?.with_noise(raw.noise)
+    }
+}
+
 impl DiffDrive {
     /// Wheels `wheel_base` cm apart (> 0) with top speed `max_speed` cm/s (> 0), no noise.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `wheel_base` or `max_speed` if it is not finite and
+    /// > 0.
     pub fn new(wheel_base: f64, max_speed: f64) -> Result<Self> {
         Ok(Self {
             wheel_base: positive("wheel_base", wheel_base)?,
@@ -69,6 +143,10 @@ impl DiffDrive {
     }
 
     /// The same drive with wheel-speed noise `noise` in [0, 1).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `noise` if it is NaN or outside [0, 1).
     pub fn with_noise(mut self, noise: f64) -> Result<Self> {
         let noise = non_negative("noise", noise)?;
         if noise >= 1.0 {
@@ -103,11 +181,21 @@ impl DiffDrive {
         (l, r)
     }
 
+    /// The noise factor, in [0, 1).
+    pub fn noise(&self) -> f64 {
+        self.noise
+    }
+
     /// The pose after `dt` s at wheel speeds `left`, `right` cm/s (the exact arc).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] if the pose reached is not a [`Pose`]: a coordinate beyond
+    /// [`MAX_COORDINATE`](crate::MAX_COORDINATE) or not finite, or a turn that overflows (from
+    /// non-finite inputs, or finite ones whose products overflow).
     #[inline]
-    pub fn advance(&self, pose: &Pose, left: f64, right: f64, dt: f64) -> Pose {
-        let v = 0.5 * (left + right);
-        let w = (right - left) / self.wheel_base;
+    pub fn advance(&self, pose: &Pose, left: f64, right: f64, dt: f64) -> Result<Pose> {
+        let (v, w) = self.velocities(left, right);
         let dtheta = w * dt;
         let (x, y) = if dtheta.abs() < 1e-12 {
             let (s, c) = pose.theta.sin_cos();
@@ -118,10 +206,13 @@ impl DiffDrive {
             let (s1, c1) = (pose.theta + dtheta).sin_cos();
             (pose.x + r * (s1 - s0), pose.y - r * (c1 - c0))
         };
-        Pose {
-            x,
-            y,
-            theta: wrap_angle(pose.theta + dtheta),
-        }
+        Pose::new(x, y, pose.theta + dtheta)
+    }
+
+    /// The forward speed v (cm/s) and the turn rate w (rad/s) at wheel speeds `left`, `right`
+    /// cm/s, as [`advance`](Self::advance) computes them.
+    #[inline]
+    pub(crate) fn velocities(&self, left: f64, right: f64) -> (f64, f64) {
+        (0.5 * (left + right), (right - left) / self.wheel_base)
     }
 }

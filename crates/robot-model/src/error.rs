@@ -99,6 +99,34 @@ pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<f64> {
     }
 }
 
+/// Checks a coordinate or length (cm) that must be finite and at most
+/// [`MAX_COORDINATE`](crate::MAX_COORDINATE) in magnitude.
+pub(crate) fn coordinate(name: &'static str, value: f64) -> Result<f64> {
+    if value.is_finite() && value.abs() <= crate::geometry::MAX_COORDINATE {
+        Ok(value)
+    } else {
+        Err(Error::InvalidParameter {
+            name,
+            value,
+            expected: "a finite coordinate of magnitude at most 1e9 cm",
+        })
+    }
+}
+
+/// Checks a length (cm) that must be finite, > 0 and at most
+/// [`MAX_COORDINATE`](crate::MAX_COORDINATE).
+pub(crate) fn extent(name: &'static str, value: f64) -> Result<f64> {
+    if value.is_finite() && value > 0.0 && value <= crate::geometry::MAX_COORDINATE {
+        Ok(value)
+    } else {
+        Err(Error::InvalidParameter {
+            name,
+            value,
+            expected: "a finite length in (0, 1e9] cm",
+        })
+    }
+}
+
 /// Checks a parameter that must be finite.
 pub(crate) fn finite(name: &'static str, value: f64) -> Result<f64> {
     if value.is_finite() {

@@ -1,6 +1,12 @@
 //! Points, segments and polygons in the plane (cm).
 
-use crate::error::{Error, Result, finite};
+use crate::error::{Error, Result, coordinate};
+
+/// The largest magnitude (cm) of a coordinate: of a pose, of a segment's or polygon's vertex, and
+/// of an arena's width and height. 1e9 cm is 10,000 km: far beyond any arena, and small enough
+/// that the squares and products the geometry takes of coordinates never overflow, so that finite
+/// inputs always give finite distances and areas.
+pub const MAX_COORDINATE: f64 = 1e9;
 
 /// A point in the arena, cm.
 pub type Point = nalgebra::Point2<f64>;
@@ -24,25 +30,63 @@ pub fn direction(theta: f64) -> Vector {
 /// assert!(Segment::new(Point::new(1.0, 1.0), Point::new(1.0, 1.0)).is_err());
 /// # Ok::<(), robot_model::Error>(())
 /// ```
+///
+/// A file holds the two ends, `{"a": [x, y], "b": [x, y]}`; loading checks them as
+/// [`Segment::new`] does.
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "SegmentRaw")
+)]
 pub struct Segment {
-    /// One end.
-    pub a: Point,
-    /// The other end.
-    pub b: Point,
+    // Private: every segment has two distinct ends within `MAX_COORDINATE`, so that its length
+    // is > 0 and `distance_to` never divides by zero.
+    pub(crate) a: Point,
+    pub(crate) b: Point,
+}
+
+/// A segment as a file holds it, before the checks of [`Segment::new`].
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct SegmentRaw {
+    a: Point,
+    b: Point,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<SegmentRaw> for Segment {
+    type Error = Error;
+    fn try_from(raw: SegmentRaw) -> Result<Self> {
+        Self::new(raw.a, raw.b)
+    }
 }
 
 impl Segment {
-    /// A segment between two distinct finite points.
+    /// A segment between two distinct points.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] if a coordinate is not finite or beyond
+    /// [`MAX_COORDINATE`] in magnitude; [`Error::DegenerateSegment`] if the ends coincide.
     pub fn new(a: Point, b: Point) -> Result<Self> {
         for v in [a.x, a.y, b.x, b.y] {
-            finite("segment end", v)?;
+            coordinate("segment end", v)?;
         }
         if a == b {
             return Err(Error::DegenerateSegment { x: a.x, y: a.y });
         }
         Ok(Self { a, b })
+    }
+
+    /// One end.
+    pub fn a(&self) -> Point {
+        self.a
+    }
+
+    /// The other end.
+    pub fn b(&self) -> Point {
+        self.b
     }
 
     /// The length, cm.
@@ -86,21 +130,49 @@ impl Segment {
 /// assert!(Polygon::new(vec![Point::new(0.0, 0.0), Point::new(1.0, 1.0), Point::new(2.0, 2.0)]).is_err());
 /// # Ok::<(), robot_model::Error>(())
 /// ```
+///
+/// A file holds the vertices, `{"vertices": [[x, y], ...]}`; loading checks them as
+/// [`Polygon::new`] does.
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "PolygonRaw")
+)]
 pub struct Polygon {
     vertices: Vec<Point>,
 }
 
+/// A polygon as a file holds it, before the checks of [`Polygon::new`].
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct PolygonRaw {
+    vertices: Vec<Point>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<PolygonRaw> for Polygon {
+    type Error = Error;
+    fn try_from(raw: PolygonRaw) -> Result<Self> {
+        Self::new(raw.vertices)
+    }
+}
+
 impl Polygon {
-    /// A polygon with at least 3 finite vertices, no two consecutive ones equal, and an area.
+    /// A polygon with at least 3 vertices, no two consecutive ones equal, and an area.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::DegeneratePolygon`] for fewer than 3 vertices, two consecutive equal ones or no
+    /// area; [`Error::InvalidParameter`] for a coordinate that is not finite or beyond
+    /// [`MAX_COORDINATE`] in magnitude.
     pub fn new(vertices: Vec<Point>) -> Result<Self> {
         if vertices.len() < 3 {
             return Err(Error::DegeneratePolygon("fewer than 3 vertices"));
         }
         for v in &vertices {
-            finite("vertex x", v.x)?;
-            finite("vertex y", v.y)?;
+            coordinate("vertex x", v.x)?;
+            coordinate("vertex y", v.y)?;
         }
         for i in 0..vertices.len() {
             if vertices[i] == vertices[(i + 1) % vertices.len()] {
@@ -117,6 +189,11 @@ impl Polygon {
     }
 
     /// The axis-aligned rectangle with corners (x0, y0) and (x1, y1), x0 < x1, y0 < y1.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::DegeneratePolygon`] unless x0 < x1 and y0 < y1; [`Error::InvalidParameter`] for
+    /// a coordinate beyond [`MAX_COORDINATE`] in magnitude.
     pub fn rectangle(x0: f64, y0: f64, x1: f64, y1: f64) -> Result<Self> {
         if !(x0 < x1 && y0 < y1) {
             return Err(Error::DegeneratePolygon(

@@ -13,31 +13,64 @@ use crate::error::{Error, Result};
 /// assert!(GrayImage::new(0, 3, 0).is_err());
 /// # Ok::<(), robot_model::Error>(())
 /// ```
+///
+/// A file holds `{"width": .., "height": .., "pixels": [..]}`; loading refuses what
+/// [`GrayImage::from_pixels`] refuses (no allocation beyond the pixels the file holds).
 #[derive(Debug, Clone, PartialEq, Eq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "GrayImageRaw")
+)]
 pub struct GrayImage {
     width: usize,
     height: usize,
     pixels: Vec<u8>,
 }
 
+/// An image as a file holds it, before the checks of [`GrayImage::from_pixels`].
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct GrayImageRaw {
+    width: usize,
+    height: usize,
+    pixels: Vec<u8>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<GrayImageRaw> for GrayImage {
+    type Error = Error;
+    fn try_from(raw: GrayImageRaw) -> Result<Self> {
+        Self::from_pixels(raw.width, raw.height, raw.pixels)
+    }
+}
+
+/// `width x height` if both are >= 1 and the product fits in `usize`.
+fn pixel_count(width: usize, height: usize) -> Result<usize> {
+    match width.checked_mul(height) {
+        Some(n) if n > 0 => Ok(n),
+        _ => Err(Error::InvalidParameter {
+            name: "width x height",
+            value: width as f64 * height as f64,
+            expected: "an image of at least 1 x 1 pixels whose pixel count fits in usize",
+        }),
+    }
+}
+
 impl GrayImage {
     /// A `width x height` image (both >= 1) filled with `value`.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `width x height` if a side is 0, the pixel count
+    /// overflows `usize`, or the memory for the pixels cannot be reserved.
     pub fn new(width: usize, height: usize, value: u8) -> Result<Self> {
-        if width == 0 || height == 0 || width.checked_mul(height).is_none() {
-            return Err(Error::InvalidParameter {
-                name: "width x height",
-                value: width as f64 * height as f64,
-                expected: "an image of at least 1 x 1 pixels",
-            });
-        }
-        let pixels = somrl_traits::memory::try_filled(width * height, value).ok_or(
-            Error::InvalidParameter {
-                name: "width x height",
-                value: width as f64 * height as f64,
-                expected: "an image that fits in memory",
-            },
-        )?;
+        let n = pixel_count(width, height)?;
+        let pixels = somrl_traits::memory::try_filled(n, value).ok_or(Error::InvalidParameter {
+            name: "width x height",
+            value: width as f64 * height as f64,
+            expected: "an image that fits in memory",
+        })?;
         Ok(Self {
             width,
             height,
@@ -45,10 +78,16 @@ impl GrayImage {
         })
     }
 
-    /// An image from its pixels (row by row; exactly `width x height` of them).
+    /// An image from its pixels (row by row; exactly `width x height` of them). Allocates
+    /// nothing: the sizes are checked against the pixels given.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `width x height` if a side is 0 or the pixel count
+    /// overflows `usize`; [`Error::ImageSize`] (with the pixels given as a found width of that
+    /// many and a height of 1) if there are not exactly `width x height` pixels.
     pub fn from_pixels(width: usize, height: usize, pixels: Vec<u8>) -> Result<Self> {
-        let mut img = Self::new(width, height, 0)?;
-        if pixels.len() != img.pixels.len() {
+        if pixel_count(width, height)? != pixels.len() {
             return Err(Error::ImageSize {
                 width,
                 height,
@@ -56,8 +95,11 @@ impl GrayImage {
                 found_height: 1,
             });
         }
-        img.pixels = pixels;
-        Ok(img)
+        Ok(Self {
+            width,
+            height,
+            pixels,
+        })
     }
 
     /// Ok if the image is `width x height`, else the error that names both sizes.

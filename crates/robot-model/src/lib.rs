@@ -21,7 +21,7 @@ pub use body::Body;
 pub use camera::{Camera, Scene};
 pub use drive::{DiffDrive, MotorCommand};
 pub use error::{Error, Result};
-pub use geometry::{Point, Polygon, Segment, Vector, direction};
+pub use geometry::{MAX_COORDINATE, Point, Polygon, Segment, Vector, direction};
 pub use image::GrayImage;
 pub use pose::{Pose, wrap_angle};
 pub use preprocess::{BlurCombine, CellDistance, Preprocessor};

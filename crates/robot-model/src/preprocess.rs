@@ -48,8 +48,14 @@ pub enum BlurCombine {
 /// assert_eq!((v[0], v[1], v[2], v[3]), (1.0, 0.66, 0.33, 0.0));
 /// # Ok::<(), robot_model::Error>(())
 /// ```
+///
+/// A file holds every field; loading refuses what [`Preprocessor::new`] refuses.
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "PreprocessorRaw")
+)]
 pub struct Preprocessor {
     width: usize,
     height: usize,
@@ -62,7 +68,43 @@ pub struct Preprocessor {
     combine: BlurCombine,
 }
 
+/// A preprocessing as a file holds it, before the checks of [`Preprocessor::new`].
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct PreprocessorRaw {
+    width: usize,
+    height: usize,
+    cols: usize,
+    rows: usize,
+    threshold: f64,
+    black_level: u8,
+    blur: Vec<f32>,
+    distance: CellDistance,
+    combine: BlurCombine,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<PreprocessorRaw> for Preprocessor {
+    type Error = Error;
+    fn try_from(r: PreprocessorRaw) -> Result<Self> {
+        Ok(Self::new(
+            r.width,
+            r.height,
+            r.cols,
+            r.rows,
+            r.threshold,
+            r.black_level,
+            r.blur,
+        )?
+        .with_blur_rule(r.distance, r.combine))
+    }
+}
+
 impl Preprocessor {
+    /// The most blur weights C(0), C(1), ... a preprocessing takes (64): the blur costs up to
+    /// (2 x 64 - 1)^2 cell updates per set cell.
+    pub const MAX_BLUR: usize = 64;
+
     /// The paper's preprocessing of a 160 x 120 image: 12 x 9 cells, 20%, blur 1, 0.66, 0.33;
     /// black means a gray level of at most 64.
     pub fn vsam() -> Self {
@@ -81,7 +123,15 @@ impl Preprocessor {
 
     /// A preprocessing of `width x height` images into `cols x rows` cells (at least one pixel
     /// per cell), black at gray level <= `black_level`, a cell set at `threshold` in (0, 1], blur
-    /// weights C(0), C(1), ... (each in [0, 1]; empty: no blur).
+    /// weights C(0), C(1), ... (each in [0, 1], at most [`MAX_BLUR`](Self::MAX_BLUR) of
+    /// them; empty: no blur).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `width x height` if the image has no pixel or more
+    /// than `usize` holds; `cols x rows` if there is no cell, more cells than pixels across or
+    /// down, or a side whose product with the image's side overflows `usize`; `threshold` if it
+    /// is not in (0, 1]; `blur` for a weight outside [0, 1] or more than `MAX_BLUR` weights.
     pub fn new(
         width: usize,
         height: usize,
@@ -91,11 +141,26 @@ impl Preprocessor {
         black_level: u8,
         blur: Vec<f32>,
     ) -> Result<Self> {
-        if cols == 0 || rows == 0 || cols > width || rows > height {
+        if width.checked_mul(height).is_none_or(|n| n == 0) {
+            return Err(Error::InvalidParameter {
+                name: "width x height",
+                value: width as f64 * height as f64,
+                expected: "an image of at least 1 x 1 pixels whose pixel count fits in usize",
+            });
+        }
+        // The cell bounds are i * width / cols for i < cols, and likewise down: the products
+        // must fit.
+        if cols == 0
+            || rows == 0
+            || cols > width
+            || rows > height
+            || cols.checked_mul(width).is_none()
+            || rows.checked_mul(height).is_none()
+        {
             return Err(Error::InvalidParameter {
                 name: "cols x rows",
-                value: (cols * rows) as f64,
-                expected: "between 1 cell and one cell per pixel",
+                value: cols as f64 * rows as f64,
+                expected: "between 1 cell and one cell per pixel, with cols x width and rows x height fitting in usize",
             });
         }
         if !(threshold > 0.0 && threshold <= 1.0) {
@@ -103,6 +168,13 @@ impl Preprocessor {
                 name: "threshold",
                 value: threshold,
                 expected: "a fraction of black pixels in (0, 1]",
+            });
+        }
+        if blur.len() > Self::MAX_BLUR {
+            return Err(Error::InvalidParameter {
+                name: "blur",
+                value: blur.len() as f64,
+                expected: "at most 64 blur weights (Preprocessor::MAX_BLUR)",
             });
         }
         if let Some(w) = blur.iter().find(|w| !(0.0..=1.0).contains(*w)) {
@@ -153,10 +225,15 @@ impl Preprocessor {
     }
 
     /// The binary cells of `img`, row by row (1: at least `threshold` of the pixels black).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::ImageSize`] if `img` is not of the preprocessing's image size.
     pub fn cells(&self, img: &GrayImage) -> Result<Vec<u8>> {
         img.check_size(self.width, self.height)?;
         let (w, h, c, r) = (self.width, self.height, self.cols, self.rows);
-        let mut black = vec![0u32; c * r];
+        // Counts per cell: a cell holds at most w x h pixels, which fits in usize.
+        let mut black = vec![0usize; c * r];
         let bounds: Vec<(usize, usize)> = (0..c).map(|i| (i * w / c, (i + 1) * w / c)).collect();
         for (y, row) in img.pixels().chunks_exact(w).enumerate() {
             let cy = y * r / h;
@@ -164,8 +241,8 @@ impl Preprocessor {
             for (count, (x0, x1)) in counts.iter_mut().zip(&bounds) {
                 *count += row[*x0..*x1]
                     .iter()
-                    .map(|p| u32::from(*p <= self.black_level))
-                    .sum::<u32>();
+                    .filter(|p| **p <= self.black_level)
+                    .count();
             }
         }
         let span = |i: usize, n: usize, cells: usize| (i + 1) * n / cells - i * n / cells;
@@ -174,12 +251,16 @@ impl Preprocessor {
             .enumerate()
             .map(|(i, b)| {
                 let total = span(i % c, w, c) * span(i / c, h, r);
-                u8::from(f64::from(*b) >= self.threshold * total as f64)
+                u8::from(*b as f64 >= self.threshold * total as f64)
             })
             .collect())
     }
 
     /// The blur of binary `cells` (row by row, `cols x rows`).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::ImageSize`] if there are not `cols x rows` cells.
     pub fn blur(&self, cells: &[u8]) -> Result<Vec<f32>> {
         if cells.len() != self.len() {
             return Err(Error::ImageSize {
@@ -190,7 +271,8 @@ impl Preprocessor {
             });
         }
         let (c, r) = (self.cols as i64, self.rows as i64);
-        let reach = self.blur.len() as i64 - 1;
+        // Weights beyond the grid's extent reach no cell.
+        let reach = (self.blur.len() as i64 - 1).min(c.max(r) - 1);
         let mut out = vec![0.0f32; cells.len()];
         for (i, v) in cells.iter().enumerate() {
             if *v == 0 {
@@ -222,6 +304,10 @@ impl Preprocessor {
     }
 
     /// The feature vector of `img`: its cells, blurred.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::ImageSize`] if `img` is not of the preprocessing's image size.
     pub fn features(&self, img: &GrayImage) -> Result<Vec<f32>> {
         self.blur(&self.cells(img)?)
     }

@@ -15,6 +15,11 @@ pub struct RgbImage {
 
 impl RgbImage {
     /// An image from its pixels: row by row, R, G, B, exactly `3 x width x height` bytes.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::ImageSize`](crate::Error::ImageSize) (with the bytes given as a found width of
+    /// that many and a height of 3) if a side is 0 or the byte count is not `3 x width x height`.
     pub fn from_pixels(width: usize, height: usize, pixels: Vec<u8>) -> crate::Result<Self> {
         if width == 0
             || height == 0
@@ -83,18 +88,42 @@ pub struct TopDown {
 }
 
 impl TopDown {
-    /// The floor (white), walls and obstacles (dark gray).
+    /// The most pixels a picture has (2^28, e.g. 16384 x 16384; 768 MiB).
+    pub const MAX_PIXELS: usize = 1 << 28;
+
+    /// The floor (white), walls and obstacles (dark gray), at most
+    /// [`MAX_PIXELS`](Self::MAX_PIXELS) pixels.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming `scale` if it is not
+    /// finite and > 0, or if the picture would have more than `MAX_PIXELS` pixels or its memory
+    /// cannot be reserved.
     pub fn new(arena: &Arena, scale: f64) -> Result<Self> {
         let scale = positive("scale", scale)?;
-        let (w, h) = (
-            (arena.width() * scale).ceil() as usize + 1,
-            (arena.height() * scale).ceil() as usize + 1,
+        let (wf, hf) = (
+            (arena.width() * scale).ceil() + 1.0,
+            (arena.height() * scale).ceil() + 1.0,
         );
+        let too_big = |expected| crate::Error::InvalidParameter {
+            name: "scale",
+            value: scale,
+            expected,
+        };
+        // Checked in floating point before any cast: the sides are then exact integers.
+        if !(wf * hf <= Self::MAX_PIXELS as f64) {
+            return Err(too_big(
+                "a scale that draws the arena in at most 2^28 pixels (TopDown::MAX_PIXELS)",
+            ));
+        }
+        let (w, h) = (wf as usize, hf as usize);
+        let pixels = somrl_traits::memory::try_filled(3 * w * h, 255u8)
+            .ok_or_else(|| too_big("a picture that fits in memory"))?;
         let mut t = Self {
             img: RgbImage {
                 width: w,
                 height: h,
-                pixels: vec![255; 3 * w * h],
+                pixels,
             },
             scale,
             height_cm: arena.height(),
@@ -112,11 +141,40 @@ impl TopDown {
         (p.x * self.scale, (self.height_cm - p.y) * self.scale)
     }
 
+    /// Draws the segment from `a` to `b`, one dot per pixel along its longer side. Only the
+    /// part within the picture is stepped through, so that the cost is bounded by the
+    /// picture's size whatever the ends (a segment with a non-finite end is not drawn).
     fn line(&mut self, a: Point, b: Point, c: [u8; 3]) {
         let (a, b) = (self.to_px(a), self.to_px(b));
-        let n = ((b.0 - a.0).abs().max((b.1 - a.1).abs()).ceil() as usize).max(1);
-        for i in 0..=n {
-            let t = i as f64 / n as f64;
+        if ![a.0, a.1, b.0, b.1].iter().all(|v| v.is_finite()) {
+            return;
+        }
+        let n = (b.0 - a.0).abs().max((b.1 - a.1).abs()).ceil().max(1.0);
+        // The range of t in [0, 1] over which the dot lies within a pixel of the picture
+        // (Liang-Barsky clipping against [-1, w] x [-1, h]).
+        let (mut t0, mut t1) = (0.0f64, 1.0f64);
+        for (p0, d, hi) in [
+            (a.0, b.0 - a.0, self.img.width as f64),
+            (a.1, b.1 - a.1, self.img.height as f64),
+        ] {
+            if d == 0.0 {
+                if p0 < -1.0 || p0 > hi {
+                    return;
+                }
+            } else {
+                let (ta, tb) = ((-1.0 - p0) / d, (hi - p0) / d);
+                t0 = t0.max(ta.min(tb));
+                t1 = t1.min(ta.max(tb));
+            }
+        }
+        if t0 > t1 {
+            return;
+        }
+        // Whole steps i with i / n in [t0, t1], stepping through at most the picture's extent.
+        let (i0, i1) = ((t0 * n).floor() as usize, (t1 * n).ceil() as usize);
+        let n_steps = n as usize;
+        for i in i0..=i1.min(n_steps) {
+            let t = i as f64 / n;
             self.img.put(
                 (a.0 + (b.0 - a.0) * t).round() as i64,
                 (a.1 + (b.1 - a.1) * t).round() as i64,
@@ -125,13 +183,17 @@ impl TopDown {
         }
     }
 
-    /// Fills `region` (a light, a goal) with colour `c`.
+    /// Fills `region` (a light, a goal) with colour `c` (the part of it within the picture).
     pub fn region(mut self, region: &Polygon, c: [u8; 3]) -> Self {
         let (x0, y0, x1, y1) = region.bounds();
         let (px0, py1) = self.to_px(Point::new(x0, y0));
         let (px1, py0) = self.to_px(Point::new(x1, y1));
-        for py in py0.floor() as i64..=py1.ceil() as i64 {
-            for px in px0.floor() as i64..=px1.ceil() as i64 {
+        // Clamped to the picture, so that a region far larger than it costs no more than it.
+        let (w, h) = (self.img.width as f64, self.img.height as f64);
+        let (px0, px1) = (px0.floor().clamp(0.0, w), px1.ceil().clamp(-1.0, w - 1.0));
+        let (py0, py1) = (py0.floor().clamp(0.0, h), py1.ceil().clamp(-1.0, h - 1.0));
+        for py in py0 as i64..=py1 as i64 {
+            for px in px0 as i64..=px1 as i64 {
                 let p = Point::new(
                     px as f64 / self.scale,
                     self.height_cm - py as f64 / self.scale,

@@ -30,13 +30,13 @@ fn the_band_sits_where_the_pinhole_formula_puts_it() {
     ] {
         let angle = angle_deg.to_radians();
         let pose = Pose::new(45.0, y, FRAC_PI_2 + angle).unwrap();
-        let img = cam.render(&arena, &pose, &scene);
+        let img = cam.render(&arena, &pose, &scene).unwrap();
         let camera_y = y + 5.0 * (FRAC_PI_2 + angle).sin();
         let along = (180.0 - camera_y) / angle.cos();
         // The centre column of an even width is between two columns: use column 80, whose
         // azimuth is half a pixel off centre, and allow a pixel for it.
         let col: Vec<u8> = (0..120).map(|v| img.get(80, v).unwrap()).collect();
-        let band: Vec<usize> = (0..120).filter(|v| col[*v] == scene.band).collect();
+        let band: Vec<usize> = (0..120).filter(|v| col[*v] == scene.band()).collect();
         assert!(!band.is_empty(), "no band at y {y}, angle {angle_deg}");
         let (top, bottom) = (
             *band.first().unwrap() as f64,
@@ -53,9 +53,9 @@ fn the_band_sits_where_the_pinhole_formula_puts_it() {
             "bottom {bottom} vs {expect_bottom} at y {y}, {angle_deg} deg"
         );
         // Above the band the wall, below it the floor.
-        assert_eq!(col[top as usize - 1], scene.wall);
+        assert_eq!(col[top as usize - 1], scene.wall());
         if (bottom as usize) < 120 {
-            assert_eq!(col[bottom as usize], scene.floor);
+            assert_eq!(col[bottom as usize], scene.floor());
         }
     }
 }

@@ -38,7 +38,7 @@ proptest! {
         check(MotorCommand::new(a, b).map(|_| ()))?;
         check(Tactile::new(a, b, c).map(|_| ()))?;
         check(Ultrasonic::nxt().with_cone(a, 3).and_then(|u| u.with_noise(b)).and_then(|u| u.with_min_range(c)).map(|_| ()))?;
-        check(Infrared::sharp(0.0).with_noise(a).map(|_| ()))?;
+        check(Infrared::sharp(d).and_then(|i| i.with_noise(a)).map(|_| ()))?;
         check(ScalarField::new(a).map(|_| ()))?;
         check(Infrared::with_curve(a, vec![(0.0, b), (c.abs(), d)]).map(|_| ()))?;
         check(robot_model::ActionSet::custom(vec![]).map(|_| ()))?;

@@ -14,38 +14,40 @@ fn the_arc_update_matches_closed_form_poses() {
     let d = DiffDrive::new(10.0, 100.0).unwrap();
     let start = Pose::new(1.0, 2.0, 0.3).unwrap();
     // Straight: equal wheels.
-    let p = d.advance(&start, 7.0, 7.0, 2.0);
-    close(p.x, 1.0 + 14.0 * 0.3f64.cos());
-    close(p.y, 2.0 + 14.0 * 0.3f64.sin());
-    close(p.theta, 0.3);
+    let p = d.advance(&start, 7.0, 7.0, 2.0).unwrap();
+    close(p.x(), 1.0 + 14.0 * 0.3f64.cos());
+    close(p.y(), 2.0 + 14.0 * 0.3f64.sin());
+    close(p.theta(), 0.3);
     // In place: opposite wheels turn at (vr - vl) / L.
-    let p = d.advance(&start, -5.0, 5.0, 0.5);
-    close(p.x, 1.0);
-    close(p.y, 2.0);
-    close(p.theta, 0.3 + 0.5);
+    let p = d.advance(&start, -5.0, 5.0, 0.5).unwrap();
+    close(p.x(), 1.0);
+    close(p.y(), 2.0);
+    close(p.theta(), 0.3 + 0.5);
     // One wheel stopped: a circle of radius L/2 about the stopped wheel. A quarter turn.
     let p0 = Pose::new(0.0, 0.0, 0.0).unwrap();
     let w = 1.0; // right wheel at 10 cm/s over L = 10: omega = 1 rad/s
-    let p = d.advance(&p0, 0.0, 10.0, FRAC_PI_2 / w);
+    let p = d.advance(&p0, 0.0, 10.0, FRAC_PI_2 / w).unwrap();
     // The left wheel sits at (0, 5): the centre pivots about (0, 5) to (5, 5).
-    close(p.x, 5.0);
-    close(p.y, 5.0);
-    close(p.theta, FRAC_PI_2);
+    close(p.x(), 5.0);
+    close(p.y(), 5.0);
+    close(p.theta(), FRAC_PI_2);
     // A full circle returns to the start.
-    let p = d.advance(&p0, 4.0, 6.0, 2.0 * PI / 0.2);
-    close(p.x, 0.0);
-    close(p.y, 0.0);
+    let p = d.advance(&p0, 4.0, 6.0, 2.0 * PI / 0.2).unwrap();
+    close(p.x(), 0.0);
+    close(p.y(), 0.0);
 }
 
 #[test]
 fn two_half_steps_make_one_step() {
     let d = DiffDrive::new(12.0, 30.0).unwrap();
     let p = Pose::new(50.0, 50.0, -1.0).unwrap();
-    let whole = d.advance(&p, 3.0, 11.0, 1.0);
-    let half = d.advance(&d.advance(&p, 3.0, 11.0, 0.5), 3.0, 11.0, 0.5);
-    close(whole.x, half.x);
-    close(whole.y, half.y);
-    close(whole.theta, half.theta);
+    let whole = d.advance(&p, 3.0, 11.0, 1.0).unwrap();
+    let half = d
+        .advance(&d.advance(&p, 3.0, 11.0, 0.5).unwrap(), 3.0, 11.0, 0.5)
+        .unwrap();
+    close(whole.x(), half.x());
+    close(whole.y(), half.y());
+    close(whole.theta(), half.theta());
 }
 
 #[test]
@@ -72,12 +74,16 @@ fn a_body_stops_at_the_wall_and_never_enters_it() {
         .unwrap();
     let d = DiffDrive::new(10.0, 50.0).unwrap();
     let mut b = Body::place(&arena, Pose::new(20.0, 50.0, 0.0).unwrap(), 5.0).unwrap();
-    assert!(b.move_by(&arena, &d, 50.0, 50.0, 1.0));
+    assert!(b.move_by(&arena, &d, 50.0, 50.0, 1.0).unwrap());
     // Stopped just short of the obstacle's face at x = 40 (centre at 35).
-    assert!(b.pose().x <= 35.0 && b.pose().x > 34.9, "{}", b.pose().x);
+    assert!(
+        b.pose().x() <= 35.0 && b.pose().x() > 34.9,
+        "{}",
+        b.pose().x()
+    );
     assert!(arena.circle_fits(&b.pose().position(), 5.0));
     // Turning in place against the wall is always possible.
-    assert!(!b.move_by(&arena, &d, -5.0, 5.0, 1.0));
+    assert!(!b.move_by(&arena, &d, -5.0, 5.0, 1.0).unwrap());
     assert!(matches!(
         Body::place(&arena, Pose::new(50.0, 50.0, 0.0).unwrap(), 5.0),
         Err(Error::RobotInObstacle { .. })
@@ -100,7 +106,7 @@ proptest! {
         let mut body = Body::place(&cfg.arena, world.pose().unwrap(), cfg.radius).unwrap();
         for (l, r, dt) in moves {
             let (vl, vr) = cfg.drive.wheel_speeds(MotorCommand::new(l, r).unwrap(), &mut rng);
-            body.move_by(&cfg.arena, &cfg.drive, vl, vr, dt);
+            body.move_by(&cfg.arena, &cfg.drive, vl, vr, dt).unwrap();
             let p = body.pose().position();
             prop_assert!(cfg.arena.circle_fits(&p, cfg.radius), "inside a wall at {p:?}");
             prop_assert!(p.x > 0.0 && p.y > 0.0 && p.x < cfg.arena.width() && p.y < cfg.arena.height());

@@ -40,7 +40,7 @@ fn nxt_run(seed: u64) -> (Vec<(u64, u64)>, f64) {
         let s = world.step(ActionId::new(a), &mut rng).unwrap();
         total += s.reward;
         let p = world.pose().unwrap();
-        poses.push((p.x.to_bits(), p.y.to_bits()));
+        poses.push((p.x().to_bits(), p.y().to_bits()));
         assert_eq!(s.truncated, i == 799);
     }
     (poses, total)
@@ -133,7 +133,7 @@ fn tactile_ir_and_fields() {
     // A wall at the back does not press a front switch.
     let back = Pose::new(50.0, 94.5, -std::f64::consts::FRAC_PI_2).unwrap();
     assert!(!Tactile::front_left().pressed(&arena, &back, 5.0));
-    let ir = Infrared::sharp(0.0);
+    let ir = Infrared::sharp(0.0).unwrap();
     assert_eq!(ir.response(0.0), 1000.0);
     assert_eq!(ir.response(2.5), 900.0);
     assert_eq!(ir.response(100.0), 0.0);

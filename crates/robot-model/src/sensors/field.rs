@@ -1,4 +1,4 @@
-use crate::error::{Result, finite, non_negative};
+use crate::error::{Error, Result, finite, non_negative};
 use crate::geometry::{Point, Polygon};
 
 /// A scalar field over the arena, such as light or temperature: a base value, plus for each
@@ -15,27 +15,81 @@ use crate::geometry::{Point, Polygon};
 /// assert_eq!(field.value(&Point::new(90.0, 90.0)), 20.0);
 /// # Ok::<(), robot_model::Error>(())
 /// ```
+///
+/// A file holds `{"base": .., "regions": [[polygon, value, falloff], ..]}`; loading builds the
+/// field as [`ScalarField::new`] and [`ScalarField::with_region`] do, with their checks.
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "ScalarFieldRaw")
+)]
 pub struct ScalarField {
     base: f64,
     regions: Vec<(Polygon, f64, f64)>,
 }
 
+/// A field as a file holds it, before the checks.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct ScalarFieldRaw {
+    base: f64,
+    regions: Vec<(Polygon, f64, f64)>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<ScalarFieldRaw> for ScalarField {
+    type Error = Error;
+    fn try_from(raw: ScalarFieldRaw) -> Result<Self> {
+        raw.regions
+            .into_iter()
+            .try_fold(Self::new(raw.base)?, |f, (r, v, fall)| {
+                f.with_region(r, v, fall)
+            })
+    }
+}
+
+/// Checks a field value: finite and at most [`ScalarField::MAX_VALUE`] in magnitude.
+fn field_value(name: &'static str, value: f64) -> Result<f64> {
+    if finite(name, value)?.abs() <= ScalarField::MAX_VALUE {
+        Ok(value)
+    } else {
+        Err(Error::InvalidParameter {
+            name,
+            value,
+            expected: "a field value of magnitude at most 1e15 (ScalarField::MAX_VALUE)",
+        })
+    }
+}
+
 impl ScalarField {
-    /// A field of constant value `base` (finite).
+    /// The largest magnitude of the base and of a region's value (1e15): far beyond any light
+    /// or temperature, and small enough that no sum of them overflows.
+    pub const MAX_VALUE: f64 = 1e15;
+
+    /// A field of constant value `base` (finite, at most [`MAX_VALUE`](Self::MAX_VALUE) in
+    /// magnitude).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `base` if it is out of that range.
     pub fn new(base: f64) -> Result<Self> {
         Ok(Self {
-            base: finite("base", base)?,
+            base: field_value("base", base)?,
             regions: Vec::new(),
         })
     }
 
-    /// Adds `value` (finite) inside `region`, fading over `falloff` cm (>= 0) outside it.
+    /// Adds `value` (finite, at most [`MAX_VALUE`](Self::MAX_VALUE) in magnitude) inside
+    /// `region`, fading over `falloff` cm (>= 0, finite) outside it.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `value` or `falloff` if it is out of range.
     pub fn with_region(mut self, region: Polygon, value: f64, falloff: f64) -> Result<Self> {
         self.regions.push((
             region,
-            finite("value", value)?,
+            field_value("value", value)?,
             non_negative("falloff", falloff)?,
         ));
         Ok(self)
@@ -51,17 +105,17 @@ impl ScalarField {
         self.regions.iter().any(|(r, _, _)| r.contains(p))
     }
 
-    /// The field's value at `p`.
+    /// The field's value at `p` (NaN if a coordinate of `p` is not finite).
     pub fn value(&self, p: &Point) -> f64 {
+        if !(p.x.is_finite() && p.y.is_finite()) {
+            return f64::NAN;
+        }
         let mut v = self.base;
         for (region, value, falloff) in &self.regions {
             if region.contains(p) {
                 v += value;
             } else if *falloff > 0.0 {
-                let d = region
-                    .edges()
-                    .map(|e| e.distance_to(p))
-                    .fold(f64::INFINITY, f64::min);
+                let d = crate::arena::nearest(region.edges().map(|e| e.distance_to(p)));
                 if d < *falloff {
                     v += value * (1.0 - d / falloff);
                 }

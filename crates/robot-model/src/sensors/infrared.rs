@@ -1,5 +1,5 @@
 use crate::arena::Arena;
-use crate::error::{Error, Result, finite, non_negative};
+use crate::error::{Error, Result, coordinate, finite, non_negative};
 use crate::geometry::direction;
 use crate::pose::Pose;
 use rand::{Rng, RngExt};
@@ -15,7 +15,7 @@ use rand::{Rng, RngExt};
 /// ```
 /// use robot_model::{Arena, Infrared, Pose};
 /// let arena = Arena::new(100.0, 100.0)?;
-/// let ir = Infrared::sharp(0.0).with_noise(0.0)?;
+/// let ir = Infrared::sharp(0.0)?.with_noise(0.0)?;
 /// let mut rng = rand::rngs::StdRng::seed_from_u64(0);
 /// # use rand::SeedableRng;
 /// // Body radius 5 at x = 80: the wall is 15 cm from the sensor; halfway between 500 and 250.
@@ -23,17 +23,67 @@ use rand::{Rng, RngExt};
 /// assert_eq!(ir.read(&arena, &Pose::new(20.0, 50.0, 0.0)?, 5.0, &mut rng), 0.0);
 /// # Ok::<(), robot_model::Error>(())
 /// ```
+///
+/// A file holds `{"angle": .., "curve": [[d, reading], ..], "noise": ..}`; loading checks it as
+/// [`Infrared::with_curve`] and [`Infrared::with_noise`] do.
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "InfraredRaw")
+)]
 pub struct Infrared {
     angle: f64,
     curve: Vec<(f64, f64)>,
     noise: f64,
 }
 
+/// A sensor as a file holds it, before the checks.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct InfraredRaw {
+    angle: f64,
+    curve: Vec<(f64, f64)>,
+    noise: f64,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<InfraredRaw> for Infrared {
+    type Error = Error;
+    fn try_from(raw: InfraredRaw) -> Result<Self> {
+        Self::with_curve(raw.angle, raw.curve)?.with_noise(raw.noise)
+    }
+}
+
+/// Checks a reading or a noise: finite and at most [`Infrared::MAX_READING`] in magnitude.
+fn reading(name: &'static str, value: f64) -> Result<f64> {
+    if finite(name, value)?.abs() <= Infrared::MAX_READING {
+        Ok(value)
+    } else {
+        Err(Error::InvalidParameter {
+            name,
+            value,
+            expected: "a reading of magnitude at most 1e15 (Infrared::MAX_READING)",
+        })
+    }
+}
+
 impl Infrared {
+    /// The largest magnitude of a curve's reading and of the noise (1e15, far beyond any ADC):
+    /// interpolating between readings and adding noise then never overflows.
+    pub const MAX_READING: f64 = 1e15;
+
     /// A Sharp-like sensor facing `angle` rad from the heading.
-    pub fn sharp(angle: f64) -> Self {
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `angle` if it is not finite.
+    pub fn sharp(angle: f64) -> Result<Self> {
+        Ok(Self::sharp_facing(finite("angle", angle)?))
+    }
+
+    /// The Sharp-like sensor at a finite `angle`.
+    fn sharp_facing(angle: f64) -> Self {
         Self {
             angle,
             curve: vec![
@@ -50,11 +100,18 @@ impl Infrared {
 
     /// Ko et al.'s three IR sensors: right (-45 degrees), front, left (+45 degrees).
     pub fn ko_triplet() -> [Self; 3] {
-        [-45f64, 0.0, 45.0].map(|a| Self::sharp(a.to_radians()))
+        [-45f64, 0.0, 45.0].map(|a| Self::sharp_facing(a.to_radians()))
     }
 
-    /// A sensor with a curve of (distance cm, reading) pairs: at least two, distances finite,
-    /// starting at 0 and strictly increasing, readings finite.
+    /// A sensor facing `angle` rad (finite) with a curve of (distance cm, reading) pairs: at
+    /// least two, distances starting at 0, strictly increasing and at most
+    /// [`MAX_COORDINATE`](crate::MAX_COORDINATE), readings finite and at most
+    /// [`MAX_READING`](Self::MAX_READING) in magnitude; no noise.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `angle`, `curve`, `curve distance` or `curve reading`
+    /// for the first value out of range.
     pub fn with_curve(angle: f64, curve: Vec<(f64, f64)>) -> Result<Self> {
         finite("angle", angle)?;
         if curve.len() < 2 || curve[0].0 != 0.0 {
@@ -65,8 +122,8 @@ impl Infrared {
             });
         }
         for (i, (d, v)) in curve.iter().enumerate() {
-            finite("curve distance", *d)?;
-            finite("curve reading", *v)?;
+            coordinate("curve distance", *d)?;
+            reading("curve reading", *v)?;
             if i > 0 && *d <= curve[i - 1].0 {
                 return Err(Error::InvalidParameter {
                     name: "curve",
@@ -82,9 +139,14 @@ impl Infrared {
         })
     }
 
-    /// The same sensor with uniform noise of +-`noise` reading units.
+    /// The same sensor with uniform noise of +-`noise` reading units (>= 0, at most
+    /// [`MAX_READING`](Self::MAX_READING)).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `noise` if it is out of that range.
     pub fn with_noise(mut self, noise: f64) -> Result<Self> {
-        self.noise = non_negative("noise", noise)?;
+        self.noise = reading("noise", non_negative("noise", noise)?)?;
         Ok(self)
     }
 

@@ -24,17 +24,46 @@ use crate::pose::Pose;
 /// assert!(!Tactile::front_left().pressed(&arena, &Pose::new(50.0, 50.0, 0.0)?, 5.0));
 /// # Ok::<(), robot_model::Error>(())
 /// ```
+///
+/// A file holds `{"angle": .., "reach": .., "half_width": ..}`; loading checks it as
+/// [`Tactile::new`] does.
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "TactileRaw")
+)]
 pub struct Tactile {
     angle: f64,
     reach: f64,
     half_width: f64,
 }
 
+/// A switch as a file holds it, before the checks of [`Tactile::new`].
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct TactileRaw {
+    angle: f64,
+    reach: f64,
+    half_width: f64,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<TactileRaw> for Tactile {
+    type Error = crate::Error;
+    fn try_from(raw: TactileRaw) -> Result<Self> {
+        Self::new(raw.angle, raw.reach, raw.half_width)
+    }
+}
+
 impl Tactile {
     /// A switch at `angle` rad (finite) reaching `reach` cm (> 0) and covering
     /// +-`half_width` rad (> 0) of the rim.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming `angle`, `reach` or
+    /// `half_width` if it is out of range.
     pub fn new(angle: f64, reach: f64, half_width: f64) -> Result<Self> {
         Ok(Self {
             angle: finite("angle", angle)?,

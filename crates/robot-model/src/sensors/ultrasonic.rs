@@ -23,8 +23,14 @@ use rand::{Rng, RngExt};
 /// assert_eq!(d, 92);
 /// # Ok::<(), robot_model::Error>(())
 /// ```
+///
+/// A file holds every field; loading checks it as the builder methods do.
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "UltrasonicRaw")
+)]
 pub struct Ultrasonic {
     angle: f64,
     half_cone: f64,
@@ -33,7 +39,33 @@ pub struct Ultrasonic {
     min_range: f64,
 }
 
+/// A sensor as a file holds it, before the checks.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct UltrasonicRaw {
+    angle: f64,
+    half_cone: f64,
+    rays: usize,
+    noise: f64,
+    min_range: f64,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<UltrasonicRaw> for Ultrasonic {
+    type Error = Error;
+    fn try_from(raw: UltrasonicRaw) -> Result<Self> {
+        Self::nxt()
+            .with_cone(raw.half_cone, raw.rays)?
+            .with_noise(raw.noise)?
+            .with_min_range(raw.min_range)?
+            .facing(raw.angle)
+    }
+}
+
 impl Ultrasonic {
+    /// The most rays a cone has (1024): a reading casts each of them against every wall piece.
+    pub const MAX_RAYS: usize = 1024;
+
     /// The NXT ultrasonic sensor (see the type's docs for the values).
     pub fn nxt() -> Self {
         Self {
@@ -45,8 +77,12 @@ impl Ultrasonic {
         }
     }
 
-    /// The same sensor with `rays` rays (at least 1) over a half-cone of `half_cone` rad
-    /// (in [0, pi/2)).
+    /// The same sensor with `rays` rays (at least 1, at most [`MAX_RAYS`](Self::MAX_RAYS))
+    /// over a half-cone of `half_cone` rad (in [0, pi/2)).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `half_cone` or `rays` if it is out of range.
     pub fn with_cone(mut self, half_cone: f64, rays: usize) -> Result<Self> {
         let half_cone = non_negative("half_cone", half_cone)?;
         if half_cone >= std::f64::consts::FRAC_PI_2 {
@@ -56,11 +92,11 @@ impl Ultrasonic {
                 expected: "a half-cone angle in [0, pi/2) rad",
             });
         }
-        if rays == 0 {
+        if rays == 0 || rays > Self::MAX_RAYS {
             return Err(Error::InvalidParameter {
                 name: "rays",
-                value: 0.0,
-                expected: "at least one ray",
+                value: rays as f64,
+                expected: "between 1 and 1024 rays (Ultrasonic::MAX_RAYS)",
             });
         }
         self.half_cone = half_cone;
@@ -69,12 +105,20 @@ impl Ultrasonic {
     }
 
     /// The same sensor with uniform noise of +-`noise` cm (finite, >= 0).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `noise` if it is out of range.
     pub fn with_noise(mut self, noise: f64) -> Result<Self> {
         self.noise = non_negative("noise", noise)?;
         Ok(self)
     }
 
     /// The same sensor with a minimum range of `min_range` cm (in (0, 255)).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `min_range` if it is out of range.
     pub fn with_min_range(mut self, min_range: f64) -> Result<Self> {
         let m = positive("min_range", min_range)?;
         if m >= 255.0 {
@@ -89,6 +133,10 @@ impl Ultrasonic {
     }
 
     /// The same sensor facing `angle` rad from the heading.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `angle` if it is not finite.
     pub fn facing(mut self, angle: f64) -> Result<Self> {
         self.angle = crate::error::finite("angle", angle)?;
         Ok(self)

@@ -1,6 +1,6 @@
 use crate::arena::Arena;
 use crate::body::Body;
-use crate::error::{Error, Result, positive};
+use crate::error::{Error, Result, finite, positive};
 use crate::geometry::{Point, Polygon};
 use crate::pose::Pose;
 use crate::sensors::{Infrared, ScalarField, Tactile};
@@ -55,6 +55,10 @@ pub struct KoConfig {
 
 impl KoConfig {
     /// The defaults described on the type.
+    ///
+    /// # Errors
+    ///
+    /// None in practice: the defaults are valid (the `Result` is that of the constructors).
     pub fn paper() -> Result<Self> {
         let arena = Arena::new(200.0, 200.0)?
             .with_obstacle(Polygon::rectangle(60.0, 0.0, 62.0, 140.0)?)?
@@ -119,7 +123,18 @@ pub struct KoWorld {
 }
 
 impl KoWorld {
-    /// A world of `config`; the start must fit and the cell size divide the arena.
+    /// The most grid cells a world has (2^32): the states of a Q-table over them.
+    pub const MAX_CELLS: usize = 1 << 32;
+
+    /// A world of `config`; the start must fit, the cell size divide the arena into at most
+    /// [`MAX_CELLS`](Self::MAX_CELLS) cells, and the rewards be finite.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `cell` if it is not finite and > 0, does not divide
+    /// the arena's width and height, or makes more than `MAX_CELLS` cells; naming a reward that
+    /// is not finite; [`Error::RobotInObstacle`] (or the radius's error) if the body does not
+    /// fit at the start.
     pub fn new(config: KoConfig) -> Result<Self> {
         let cell = positive("cell", config.cell)?;
         let (cols, rows) = (config.arena.width() / cell, config.arena.height() / cell);
@@ -129,6 +144,22 @@ impl KoWorld {
                 value: cell,
                 expected: "a cell size that divides the arena's width and height",
             });
+        }
+        // Checked before the casts: the grid's cell count must fit (and index a Q-table).
+        if !(cols >= 1.0 && rows >= 1.0 && cols * rows <= Self::MAX_CELLS as f64) {
+            return Err(Error::InvalidParameter {
+                name: "cell",
+                value: cell,
+                expected: "a cell size that makes at most 2^32 cells (KoWorld::MAX_CELLS)",
+            });
+        }
+        for (name, r) in [
+            ("step_reward", config.step_reward),
+            ("light_reward", config.light_reward),
+            ("bump_reward", config.bump_reward),
+            ("goal_reward", config.goal_reward),
+        ] {
+            finite(name, r)?;
         }
         Body::place(&config.arena, config.start, config.radius)?;
         Ok(Self {
@@ -171,7 +202,11 @@ impl KoWorld {
         )
     }
 
-    /// Starts at `pose` (error if the body does not fit there).
+    /// Starts at `pose`.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::RobotInObstacle`] if the body does not fit there.
     pub fn reset_at(&mut self, pose: Pose) -> Result<KoObservation> {
         self.body = Some(Body::place(&self.config.arena, pose, self.config.radius)?);
         self.steps = 0;
@@ -235,7 +270,7 @@ impl Environment for KoWorld {
         let turned = Pose::new(body.pose().x, body.pose().y, heading)?;
         body = Body::place(&c.arena, turned, c.radius)?;
         let drive = crate::drive::DiffDrive::new(2.0 * c.radius, c.cell)?;
-        let blocked = body.move_by(&c.arena, &drive, c.cell, c.cell, 1.0);
+        let blocked = body.move_by(&c.arena, &drive, c.cell, c.cell, 1.0)?;
         self.body = Some(body);
         self.steps += 1;
         let obs = self.observe(blocked)?;

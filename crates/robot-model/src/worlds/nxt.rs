@@ -49,6 +49,10 @@ pub struct NxtConfig {
 
 impl NxtConfig {
     /// The course described on the type: 240 x 180 cm with two boxes.
+    ///
+    /// # Errors
+    ///
+    /// None in practice: the course is valid (the `Result` is that of the constructors).
     pub fn course() -> Result<Arena> {
         Arena::new(240.0, 180.0)?
             .with_obstacle(Polygon::rectangle(60.0, 100.0, 100.0, 140.0)?)?
@@ -56,6 +60,10 @@ impl NxtConfig {
     }
 
     /// The defaults described on the type.
+    ///
+    /// # Errors
+    ///
+    /// None in practice: the defaults are valid (the `Result` is that of the constructors).
     pub fn paper() -> Result<Self> {
         let wheel_radius = 2.8;
         let motor_speed: f64 = 540.0;
@@ -130,10 +138,25 @@ pub struct NxtWorld {
 }
 
 impl NxtWorld {
-    /// A world of `config`.
+    /// A world of `config`. A step costs the same for any `dt`: a move is swept only over
+    /// what the arena can hold (see [`Body::move_by`]).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `dt`, `radius` or `wheel_radius` if it is not finite
+    /// and > 0, `motor_speed` if it is not in (0, 900], `iterations` if it is 0, `actions` if
+    /// the set is empty.
     pub fn new(config: NxtConfig) -> Result<Self> {
         positive("dt", config.dt)?;
         positive("radius", config.radius)?;
+        positive("wheel_radius", config.wheel_radius)?;
+        if config.actions.is_empty() {
+            return Err(Error::InvalidParameter {
+                name: "actions",
+                value: 0.0,
+                expected: "at least one action",
+            });
+        }
         let speed = positive("motor_speed", config.motor_speed)?;
         if speed > 900.0 {
             return Err(Error::InvalidParameter {
@@ -187,7 +210,11 @@ impl NxtWorld {
         }
     }
 
-    /// Starts at a given pose (error if the body does not fit there).
+    /// Starts at a given pose.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::RobotInObstacle`] if the body does not fit there.
     pub fn reset_at<R: Rng + ?Sized>(&mut self, pose: Pose, rng: &mut R) -> Result<NxtObservation> {
         self.body = Some(Body::place(&self.config.arena, pose, self.config.radius)?);
         self.steps = 0;
@@ -234,12 +261,12 @@ impl Environment for NxtWorld {
         let cmd = self.config.actions.command(action)?;
         let mut body = self.body.ok_or(Error::NotReset)?;
         let (l, r) = self.config.drive.wheel_speeds(cmd, rng);
-        body.move_by(&self.config.arena, &self.config.drive, l, r, self.config.dt);
+        body.move_by(&self.config.arena, &self.config.drive, l, r, self.config.dt)?;
         self.body = Some(body);
         self.steps += 1;
         let speeds = [
-            cmd.left * self.config.motor_speed,
-            cmd.right * self.config.motor_speed,
+            cmd.left() * self.config.motor_speed,
+            cmd.right() * self.config.motor_speed,
         ];
         let obs = self.sense(speeds, rng)?;
         self.last = Some(obs);

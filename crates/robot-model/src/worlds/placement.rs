@@ -16,6 +16,12 @@ pub(crate) fn random_pose<R: Rng + ?Sized>(
         let x = rng.random::<f64>() * arena.width();
         let y = rng.random::<f64>() * arena.height();
         let theta = (rng.random::<f64>() * 2.0 - 1.0) * std::f64::consts::PI;
+        // A draw of exactly 0 gives -pi, outside the pose's (-pi, pi]: the same heading is pi.
+        let theta = if theta == -std::f64::consts::PI {
+            std::f64::consts::PI
+        } else {
+            theta
+        };
         let p = Pose { x, y, theta };
         if arena.circle_fits(&p.position(), radius) {
             return Ok(p);

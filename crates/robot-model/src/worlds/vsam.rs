@@ -49,6 +49,10 @@ pub struct VsamConfig {
 
 impl VsamConfig {
     /// The defaults described on the type.
+    ///
+    /// # Errors
+    ///
+    /// None in practice: the defaults are valid (the `Result` is that of the constructors).
     pub fn paper() -> Result<Self> {
         Ok(Self {
             arena: Arena::new(90.0, 180.0)?,
@@ -98,10 +102,25 @@ pub struct VsamWorld {
 }
 
 impl VsamWorld {
-    /// A world of `config` (checked: the preprocessing must take the camera's image size).
+    /// A world of `config` (checked: the preprocessing must take the camera's image size). A
+    /// step costs the same for any `dt`: a move is swept only over what the arena can hold (see
+    /// [`Body::move_by`]).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `dt` or `radius` if it is not finite and > 0,
+    /// `actions` if the set is empty, or the camera's image size if its memory cannot be
+    /// reserved; [`Error::ImageSize`] if the preprocessing does not take the camera's images.
     pub fn new(config: VsamConfig) -> Result<Self> {
         positive("dt", config.dt)?;
         positive("radius", config.radius)?;
+        if config.actions.is_empty() {
+            return Err(Error::InvalidParameter {
+                name: "actions",
+                value: 0.0,
+                expected: "at least one action",
+            });
+        }
         let image = GrayImage::new(config.camera.width(), config.camera.height(), 0)?;
         // The preprocessing must accept the camera's images.
         config.preprocessor.cells(&image)?;
@@ -128,7 +147,11 @@ impl VsamWorld {
         &self.image
     }
 
-    /// Starts at a given pose (error if the body does not fit there).
+    /// Starts at a given pose.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::RobotInObstacle`] if the body does not fit there.
     pub fn reset_at(&mut self, pose: Pose) -> Result<VsamObservation> {
         self.body = Some(Body::place(&self.config.arena, pose, self.config.radius)?);
         self.steps = 0;
@@ -171,7 +194,7 @@ impl Environment for VsamWorld {
         let cmd = self.config.actions.command(action)?;
         let mut body = self.body.ok_or(Error::NotReset)?;
         let (l, r) = self.config.drive.wheel_speeds(cmd, rng);
-        body.move_by(&self.config.arena, &self.config.drive, l, r, self.config.dt);
+        body.move_by(&self.config.arena, &self.config.drive, l, r, self.config.dt)?;
         self.body = Some(body);
         self.steps += 1;
         let obs = self.observe()?;
