@@ -85,7 +85,7 @@ pub fn run(exp: &KoExperiment, seed: u64) -> Result<KoOutcome, Box<dyn std::erro
         let mut poses = vec![obs.pose];
         for _ in 0..exp.max_steps {
             let a = if svm {
-                let f = qlearn_svm::ko::features(cfg, obs.pose.x, obs.pose.y);
+                let f = qlearn_svm::ko::features(cfg, obs.pose.x(), obs.pose.y());
                 result.generalizer.greedy(f.as_slice())?
             } else {
                 let Some(s) = result.cells.iter().position(|c| *c == obs.cell) else {

@@ -220,7 +220,7 @@ fn run_policy(
 /// The fewest steps from `start` to the goal, by breadth-first search over the world's moves.
 fn shortest_path(world: &mut KoWorld, start: Pose, max_steps: u64) -> Result<Option<u64>> {
     let mut rng = rand::rngs::StdRng::seed_from_u64(0);
-    let key = |p: &Pose| ((p.x * 1e6).round() as i64, (p.y * 1e6).round() as i64);
+    let key = |p: &Pose| ((p.x() * 1e6).round() as i64, (p.y() * 1e6).round() as i64);
     let mut seen = HashMap::new();
     let mut queue = VecDeque::new();
     seen.insert(key(&start), 0u64);
@@ -353,7 +353,7 @@ pub fn run_ko<R: Rng + ?Sized>(exp: &KoExperiment, rng: &mut R) -> Result<KoResu
     for start in &start_poses {
         let cfg = &exp.world;
         if let Some(n) = run_policy(&mut world, *start, exp.max_steps, |o| {
-            let f = features(cfg, o.pose.x, o.pose.y);
+            let f = features(cfg, o.pose.x(), o.pose.y());
             generalizer.greedy(f.as_slice()).ok()
         })? {
             svm_ok += 1;
