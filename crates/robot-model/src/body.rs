@@ -74,8 +74,8 @@ impl Body {
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidParameter`] if `left` or `right` is not finite, `dt` is not finite and
-    /// >= 0, the turn rate (right - left) / wheel base or the turn over `dt` overflows, or the
+    /// [`Error::InvalidParameter`] if `left` or `right` is not finite, `dt` is negative or not
+    /// finite, the turn rate (right - left) / wheel base or the turn over `dt` overflows, or the
     /// move needs more than [`MAX_PIECES`](Body::MAX_PIECES) pieces of half the radius.
     pub fn move_by(
         &mut self,
@@ -118,7 +118,8 @@ impl Body {
         // The fraction of dt swept (1 for every move shorter than both bounds, as before).
         let end = if swept < length { swept / length } else { 1.0 };
         let pieces = (swept / (0.5 * self.radius)).ceil().max(1.0);
-        if !(pieces <= Self::MAX_PIECES as f64) {
+        // Finite: every input was checked finite, and the sweep is at most `reach`.
+        if pieces > Self::MAX_PIECES as f64 {
             return Err(Error::InvalidParameter {
                 name: "pieces",
                 value: pieces,

@@ -171,7 +171,7 @@ impl Camera {
     pub const MAX_PIXELS: usize = 1 << 28;
 
     /// A camera of `width x height` pixels (>= 1), `hfov` rad (in (0, pi)), `height` cm (> 0),
-    /// `forward` cm (>= 0), `tilt` rad down (finite), at most [`MAX_PIXELS`](Self::MAX_PIXELS)
+    /// `forward` cm (>= 0; both lengths at most [`MAX_COORDINATE`](crate::MAX_COORDINATE)), `tilt` rad down (finite), at most [`MAX_PIXELS`](Self::MAX_PIXELS)
     /// pixels. Building it costs `width x height` steps
     /// and 8 bytes per pixel (a table of the rays' slopes).
     ///
@@ -206,8 +206,16 @@ impl Camera {
                 expected: "a field of view below pi rad",
             });
         }
-        let cam_height = positive("height", cam_height)?;
+        // Lengths within the arena's scale, so that rays from the camera stay finite.
+        let cam_height = extent("height", cam_height)?;
         let forward = non_negative("forward", forward)?;
+        if forward > crate::MAX_COORDINATE {
+            return Err(Error::InvalidParameter {
+                name: "forward",
+                value: forward,
+                expected: "a finite length in [0, 1e9] cm",
+            });
+        }
         let tilt = finite("tilt", tilt)?;
         let f = (width as f64 / 2.0) / (hfov / 2.0).tan();
         let (st, ct) = tilt.sin_cos();

@@ -1,6 +1,6 @@
 //! Where a robot is: position (cm) and heading (rad).
 
-use crate::error::{Error, Result, coordinate, finite};
+use crate::error::{Result, coordinate, finite};
 use crate::geometry::{Point, Vector, direction};
 
 /// A robot's position (cm) and heading (rad, counter-clockwise from +x, kept in (-pi, pi]).
@@ -40,13 +40,13 @@ struct PoseRaw {
 
 #[cfg(feature = "serde")]
 impl TryFrom<PoseRaw> for Pose {
-    type Error = Error;
+    type Error = crate::Error;
     fn try_from(raw: PoseRaw) -> Result<Self> {
         use std::f64::consts::PI;
         // The heading is taken as written (not wrapped again) so that a saved pose loads with
         // the same bits.
         if !(raw.theta > -PI && raw.theta <= PI) {
-            return Err(Error::InvalidParameter {
+            return Err(crate::Error::InvalidParameter {
                 name: "theta",
                 value: raw.theta,
                 expected: "a heading in (-pi, pi] rad",
@@ -66,7 +66,7 @@ impl Pose {
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidParameter`] naming `x`, `y` or `theta` if it is not finite, or if a
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming `x`, `y` or `theta` if it is not finite, or if a
     /// coordinate is beyond [`MAX_COORDINATE`](crate::MAX_COORDINATE) in magnitude.
     pub fn new(x: f64, y: f64, theta: f64) -> Result<Self> {
         Ok(Self {

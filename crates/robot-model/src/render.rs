@@ -110,8 +110,9 @@ impl TopDown {
             value: scale,
             expected,
         };
-        // Checked in floating point before any cast: the sides are then exact integers.
-        if !(wf * hf <= Self::MAX_PIXELS as f64) {
+        // Checked in floating point before any cast (the sides are finite or +inf, never NaN):
+        // the sides are then exact integers.
+        if wf * hf > Self::MAX_PIXELS as f64 {
             return Err(too_big(
                 "a scale that draws the arena in at most 2^28 pixels (TopDown::MAX_PIXELS)",
             ));

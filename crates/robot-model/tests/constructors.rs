@@ -7,6 +7,18 @@ use robot_model::{
     Preprocessor, ScalarField, Tactile, Ultrasonic,
 };
 
+/// Sizes log-uniform over the whole range of `usize`: 0, then 2^e for e uniform in [0, 64)
+/// (saturating at `usize::MAX`), with the extremes and the 2^40 always in the mix.
+fn any_size() -> impl Strategy<Value = usize> {
+    prop_oneof![
+        Just(0usize),
+        Just(1usize),
+        Just(1usize << 40),
+        Just(usize::MAX),
+        (0.0f64..64.0).prop_map(|e| 2f64.powf(e) as usize),
+    ]
+}
+
 fn any_f64() -> impl Strategy<Value = f64> {
     prop_oneof![
         Just(f64::NAN),
@@ -62,21 +74,68 @@ proptest! {
     }
 
     #[test]
-    fn cameras_images_preprocessing(w in 0usize..400, h in 0usize..300, fov in any_f64(),
-                                    height in any_f64(), tilt in any_f64(), cols in 0usize..30,
-                                    rows in 0usize..30, thr in any_f64()) {
-        let _ = Camera::new(w.min(200), h.min(150), fov, height, 0.0, tilt);
-        match GrayImage::new(w, h, 0) {
-            Ok(img) => {
-                let pre = Preprocessor::vsam();
-                let r = pre.cells(&img);
-                prop_assert_eq!(r.is_ok(), w == 160 && h == 120);
+    fn cameras_images_preprocessing(w in any_size(), h in any_size(), fov in any_f64(),
+                                    height in any_f64(), tilt in any_f64(), cols in any_size(),
+                                    rows in any_size(), thr in any_f64(), blur_len in any_size()) {
+        let pixels = w.checked_mul(h);
+        // Cameras: building one costs a step per pixel, so the accepted sizes are tried small;
+        // beyond Camera::MAX_PIXELS (and on overflow) the error comes before any work.
+        match pixels {
+            Some(n) if n > 0 && n <= 1 << 16 => {
+                if let Ok(cam) = Camera::new(w, h, fov, height, 0.0, tilt) {
+                    prop_assert_eq!((cam.width(), cam.height()), (w, h));
+                }
             }
-            Err(e) => prop_assert!(e.to_string().contains("width x height")),
+            Some(n) if n > 0 && n <= Camera::MAX_PIXELS => {}
+            _ => {
+                let e = Camera::new(w, h, fov, height, 0.0, tilt).unwrap_err();
+                prop_assert!(e.to_string().contains("width x height"), "{}", e);
+            }
         }
-        if let Err(e) = Preprocessor::new(160, 120, cols, rows, thr, 64, vec![1.0, 0.5]) {
-            let m = e.to_string();
-            prop_assert!(m.contains("`cols x rows`") || m.contains("`threshold`"), "{}", m);
+        // Images: from_pixels never allocates, so every size is tried; new only small ones.
+        let few = vec![0u8; 7];
+        match GrayImage::from_pixels(w, h, few) {
+            Ok(img) => prop_assert_eq!(img.pixels().len(), 7),
+            Err(e) => prop_assert!(pixels != Some(7), "{}", e),
+        }
+        if pixels.is_some_and(|n| n <= 1 << 16) {
+            match GrayImage::new(w, h, 0) {
+                Ok(img) => {
+                    let r = Preprocessor::vsam().cells(&img);
+                    prop_assert_eq!(r.is_ok(), w == 160 && h == 120);
+                }
+                Err(e) => prop_assert!(e.to_string().contains("width x height")),
+            }
+        }
+        // Preprocessing: any sizes, never a panic (the checks do not overflow); a blur of any
+        // length up to 2^12 weights (beyond the limit: refused).
+        let blur = vec![0.5f32; blur_len.min(1 << 12)];
+        match Preprocessor::new(w, h, cols, rows, thr, 64, blur.clone()) {
+            Ok(pre) => {
+                prop_assert!(cols <= w && rows <= h && blur.len() <= Preprocessor::MAX_BLUR);
+                prop_assert_eq!(pre.len(), cols * rows);
+                if pixels.is_some_and(|n| n <= 1 << 16) {
+                    let img = GrayImage::new(w, h, 0).unwrap();
+                    let v = pre.features(&img).unwrap();
+                    prop_assert!(v.iter().all(|x| (0.0..=1.0).contains(x)));
+                }
+            }
+            Err(e) => {
+                let m = e.to_string();
+                prop_assert!(m.contains("`cols x rows`") || m.contains("`threshold`")
+                    || m.contains("`width x height`") || m.contains("`blur`"), "{}", m);
+            }
+        }
+        // Sonar rays and Ko cells: any count.
+        match Ultrasonic::nxt().with_cone(0.2, blur_len) {
+            Ok(_) => prop_assert!((1..=Ultrasonic::MAX_RAYS).contains(&blur_len)),
+            Err(e) => prop_assert!(e.to_string().contains("`rays`")),
+        }
+        let mut ko = robot_model::KoConfig::paper().unwrap();
+        ko.cell = 200.0 / w.max(1) as f64;
+        match robot_model::KoWorld::new(ko) {
+            Ok(world) => prop_assert!(world.n_cells() <= robot_model::KoWorld::MAX_CELLS),
+            Err(e) => prop_assert!(!e.to_string().is_empty()),
         }
         prop_assert!(GrayImage::new(usize::MAX / 2, 3, 0).is_err());
     }
