@@ -115,8 +115,13 @@ impl Body {
         };
         let reach = std::f64::consts::PI * arena.width().hypot(arena.height()) + self.radius;
         let swept = length.min(turn).min(reach);
-        // The fraction of dt swept (1 for every move shorter than both bounds, as before).
-        let end = if swept < length { swept / length } else { 1.0 };
+        // The fraction of dt swept (1 for every move shorter than both bounds). Computed from
+        // the speed, not from the length, which may overflow to infinity (v and dt finite).
+        let end = if swept < length {
+            swept / v.abs() / dt
+        } else {
+            1.0
+        };
         let pieces = (swept / (0.5 * self.radius)).ceil().max(1.0);
         // Finite: every input was checked finite, and the sweep is at most `reach`.
         if pieces > Self::MAX_PIECES as f64 {

@@ -35,6 +35,11 @@ fn a_huge_dt_costs_no_more_than_the_arena_holds() {
     let mut body = Body::place(&arena, Pose::new(50.0, 50.0, 0.0).unwrap(), 5.0).unwrap();
     assert!(body.move_by(&arena, &drive, 1e300, 1e300, 1e10).unwrap());
     assert!(arena.circle_fits(&body.pose().position(), 5.0));
+    assert!(
+        body.pose().x() <= 95.0 && body.pose().x() > 94.9,
+        "{:?}",
+        body.pose()
+    );
     let before = *body.pose();
     let e = body
         .move_by(&arena, &drive, -f64::MAX, f64::MAX, 1.0)
@@ -224,4 +229,34 @@ fn images_and_pictures_check_sizes_before_allocating() {
         )
         .finish();
     assert_eq!(img.get(10, 170), Some([0, 200, 0]));
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(256))]
+
+    /// Wheel speeds up to 1e300 cm/s and durations up to 1e15 s: a move either ends with the
+    /// body in free space or is a typed error that leaves it where it was.
+    #[test]
+    fn any_finite_move_stays_in_free_space(l_exp in -3.0f64..300.0, r_exp in -3.0f64..300.0,
+                                           signs in 0u8..4, dt_exp in -3.0f64..15.0,
+                                           theta in -3.0f64..3.0) {
+        let arena = Arena::new(100.0, 100.0)
+            .unwrap()
+            .with_obstacle(Polygon::rectangle(70.0, 20.0, 72.0, 80.0).unwrap())
+            .unwrap();
+        let drive = DiffDrive::new(10.0, 30.0).unwrap();
+        let mut body = Body::place(&arena, Pose::new(40.0, 50.0, theta).unwrap(), 5.0).unwrap();
+        let left = 10f64.powf(l_exp) * if signs & 1 == 0 { 1.0 } else { -1.0 };
+        let right = 10f64.powf(r_exp) * if signs & 2 == 0 { 1.0 } else { -1.0 };
+        let dt = 10f64.powf(dt_exp);
+        let before = *body.pose();
+        match body.move_by(&arena, &drive, left, right, dt) {
+            Ok(_) => proptest::prop_assert!(arena.circle_fits(&body.pose().position(), 5.0),
+                                            "{:?}", body.pose()),
+            Err(e) => {
+                proptest::prop_assert!(e.to_string().contains("finite"), "{}", e);
+                proptest::prop_assert_eq!(*body.pose(), before);
+            }
+        }
+    }
 }
