@@ -17,6 +17,10 @@ use rand::rngs::StdRng;
 use serde_json::{Value, json};
 use som_core::{Dataset, Gaussian, Lattice, Som};
 use somrl_traits::{ActionId, AnySchedule, InverseTime, StateId, Transition};
+use robot_model::{
+    ActionSet, Arena, DiffDrive, GrayImage, Infrared, MotorCommand, Point, Polygon, Pose, Preprocessor, ScalarField,
+    Scene, Segment, Tactile, Ultrasonic,
+};
 use std::path::Path;
 use vsam::{ExplicitModel, Outcome, StateActionMap};
 
@@ -120,6 +124,23 @@ fn valid_models() -> Result<Vec<(&'static str, Value)>> {
         ("explicit_model", serde_json::to_value(&model)?),
         ("generalizer", serde_json::to_value(&generalizer)?),
         ("schedule_inverse_time", serde_json::to_value(&schedule)?),
+        ("gray_image", serde_json::to_value(GrayImage::from_pixels(3, 2, vec![0, 64, 128, 192, 255, 7])?)?),
+        ("polygon", serde_json::to_value(Polygon::rectangle(10.0, 20.0, 30.0, 50.0)?)?),
+        ("segment", serde_json::to_value(Segment::new(Point::new(0.0, 0.0), Point::new(3.0, 4.0))?)?),
+        ("pose", serde_json::to_value(Pose::new(45.0, 90.0, 1.0)?)?),
+        ("motor_command", serde_json::to_value(MotorCommand::new(1.0, -0.5)?)?),
+        ("diff_drive", serde_json::to_value(DiffDrive::new(20.0, 10.0)?.with_noise(0.1)?)?),
+        (
+            "arena",
+            serde_json::to_value(Arena::new(90.0, 180.0)?.with_obstacle(Polygon::rectangle(30.0, 60.0, 50.0, 80.0)?)?)?,
+        ),
+        ("action_set", serde_json::to_value(ActionSet::six())?),
+        ("preprocessor", serde_json::to_value(Preprocessor::vsam())?),
+        ("scene", serde_json::to_value(Scene::vsam())?),
+        ("tactile", serde_json::to_value(Tactile::vsam_pair()[0])?),
+        ("ultrasonic", serde_json::to_value(Ultrasonic::nxt())?),
+        ("infrared", serde_json::to_value(Infrared::ko_triplet()[1].clone())?),
+        ("scalar_field", serde_json::to_value(ScalarField::new(20.0)?)?),
     ])
 }
 
@@ -201,6 +222,15 @@ fn crafted() -> Result<Vec<(&'static str, Value)>> {
         ("crafted_model_huge_states", with(model, &["n_states"], json!(20_000_000u64))),
         ("crafted_model_probability", with(model, &["outcomes", "0", "0", "probability"], json!(1.8e19))),
         ("crafted_generalizer_one_label_row", with(g, &["labels"], json!([[false, true]]))),
+        ("crafted_gray_image_zero_width", json!({"width": 0, "height": 2, "pixels": [1, 2]})),
+        ("crafted_gray_image_huge", json!({"width": 1u64 << 32, "height": 1u64 << 32, "pixels": [1, 2]})),
+        ("crafted_polygon_empty", json!({"vertices": []})),
+        ("crafted_diff_drive_zero_base", with(&valid["diff_drive"], &["wheel_base"], json!(0.0))),
+        ("crafted_motor_command_out_of_range", with(&valid["motor_command"], &["left"], json!(3.0))),
+        ("crafted_arena_negative", with(&valid["arena"], &["width"], json!(-90.0))),
+        ("crafted_action_set_empty", with(&valid["action_set"], &["commands"], json!([]))),
+        ("crafted_preprocessor_zero_cols", with(&valid["preprocessor"], &["cols"], json!(0))),
+        ("crafted_ultrasonic_huge_rays", with(&valid["ultrasonic"], &["rays"], json!(1u64 << 40))),
         ("crafted_generalizer_ragged_features", with(g, &["features", "2"], json!([2.0, 7.0]))),
     ])
 }

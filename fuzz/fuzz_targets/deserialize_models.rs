@@ -25,4 +25,43 @@ fuzz_target!(|data: &[u8]| {
         let _ = g.decisions(&vec![0.0; g.dim()]);
     }
     let _ = serde_json::from_slice::<somrl_traits::AnySchedule>(data);
+    robot_model_types(data);
 });
+
+/// The robot model's saved types: each loaded one passes its constructor's checks, so using it
+/// never panics or produces NaN from finite values.
+fn robot_model_types(data: &[u8]) {
+    use robot_model::*;
+    if let Ok(img) = serde_json::from_slice::<GrayImage>(data) {
+        let _ = img.get(img.width() - 1, img.height() - 1).expect("a loaded image has its last pixel");
+    }
+    if let Ok(p) = serde_json::from_slice::<Polygon>(data) {
+        let _ = (p.contains(&Point::new(0.0, 0.0)), p.area(), p.bounds());
+    }
+    if let Ok(s) = serde_json::from_slice::<Segment>(data) {
+        assert!(s.length().is_finite());
+    }
+    if let Ok(cmd) = serde_json::from_slice::<MotorCommand>(data) {
+        assert!((-1.0..=1.0).contains(&cmd.left()) && (-1.0..=1.0).contains(&cmd.right()));
+    }
+    if let Ok(d) = serde_json::from_slice::<DiffDrive>(data) {
+        if let Ok(p) = d.advance(&Pose::new(0.0, 0.0, 0.0).unwrap(), d.max_speed(), -d.max_speed(), 1.0) {
+            assert!(p.x().is_finite() && p.y().is_finite() && p.theta().is_finite());
+        }
+    }
+    if let Ok(a) = serde_json::from_slice::<Arena>(data) {
+        let _ = a.clearance(&Point::new(a.width() / 2.0, a.height() / 2.0));
+    }
+    if let Ok(set) = serde_json::from_slice::<ActionSet>(data) {
+        assert!(!set.is_empty());
+    }
+    if let Ok(pre) = serde_json::from_slice::<Preprocessor>(data) {
+        let _ = pre.blur(&vec![1; pre.len()]);
+    }
+    let _ = serde_json::from_slice::<Pose>(data);
+    let _ = serde_json::from_slice::<Scene>(data);
+    let _ = serde_json::from_slice::<Tactile>(data);
+    let _ = serde_json::from_slice::<Ultrasonic>(data);
+    let _ = serde_json::from_slice::<Infrared>(data);
+    let _ = serde_json::from_slice::<ScalarField>(data);
+}
