@@ -6,6 +6,7 @@ use crate::{QLearning, QTable, StepSize, UpdateRule};
 use rand::Rng;
 use somrl_traits::{
     ActionId, AdaptiveQuantizer, AnySchedule, Policy, Quantizer, Schedule, StateId, Transition,
+    memory::try_filled,
 };
 
 /// Turns an observation into a state at learning step `t`; implemented by [`Fixed`] (any
@@ -15,6 +16,10 @@ pub trait Encoder<X: ?Sized> {
     /// How many states there are now (it may grow).
     fn n_states(&self) -> usize;
     /// The state of `x` at learning step `step`.
+    ///
+    /// # Errors
+    ///
+    /// The quantizer's error, as [`Error::Encoder`].
     fn encode(&mut self, x: &X, step: u64) -> Result<StateId>;
 }
 
@@ -110,6 +115,11 @@ pub struct Agent<E, P, U = QLearning, S = AnySchedule> {
 impl<E, P, U: UpdateRule, S: Schedule> Agent<E, P, U, S> {
     /// An agent learning into `table` with discount `gamma` in [0, 1]. The table grows to the
     /// encoder's number of states when that is larger.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] for gamma outside [0, 1]; [`Error::TooManyStates`] when the
+    /// rule's own tables or the visit counts cannot be allocated.
     pub fn new(
         encoder: E,
         policy: P,
@@ -119,14 +129,15 @@ impl<E, P, U: UpdateRule, S: Schedule> Agent<E, P, U, S> {
         table: QTable,
     ) -> Result<Self> {
         check_discount(gamma)?;
-        rule.ensure_states(table.n_states());
+        rule.ensure_states(table.n_states())?;
         let visits = if step_size.needs_counts() {
-            vec![0; table.values().len()]
+            try_filled(table.values().len(), 0).ok_or(Error::TooManyStates)?
         } else {
             Vec::new()
         };
         Ok(Self {
-            values: vec![0.0; table.n_actions()],
+            // At most QTable::MAX_ACTIONS values, and the table has at least as many.
+            values: try_filled(table.n_actions(), 0.0).ok_or(Error::TooManyStates)?,
             encoder,
             policy,
             rule,
@@ -165,28 +176,49 @@ impl<E, P, U: UpdateRule, S: Schedule> Agent<E, P, U, S> {
     }
 
     /// The visit count n(s, a), when the step size keeps them (else 0).
-    pub fn visits(&self, s: StateId, a: ActionId) -> u64 {
+    ///
+    /// # Errors
+    ///
+    /// [`Error::StateOutOfRange`] / [`Error::ActionOutOfRange`] for a state or action beyond the
+    /// table.
+    pub fn visits(&self, s: StateId, a: ActionId) -> Result<u64> {
+        self.table.check_state(s)?;
+        self.table.check_action(a)?;
+        // In range: s < n_states and a < n_actions, so the index is below the table's length.
         let i = s.index() * self.table.n_actions() + a.index();
-        self.visits.get(i).copied().unwrap_or(0)
+        Ok(self.visits.get(i).copied().unwrap_or(0))
     }
 
     #[inline(always)]
-    fn grow(&mut self, n_states: usize) {
+    fn grow(&mut self, n_states: usize) -> Result<()> {
         if n_states > self.table.n_states() {
-            self.grow_to(n_states);
+            self.grow_to(n_states)
+        } else {
+            Ok(())
         }
     }
 
     /// The table, the rule's tables and the visit counts grown to `n_states` states: rare, so
-    /// kept out of the step's loop (which it would otherwise crowd).
+    /// kept out of the step's loop (which it would otherwise crowd). The counts are reserved
+    /// first and the table grown last, so that a failure leaves the table's size as it was and
+    /// the next attempt grows everything again.
     #[cold]
     #[inline(never)]
-    fn grow_to(&mut self, n_states: usize) {
-        self.table.ensure_states(n_states);
-        self.rule.ensure_states(n_states);
+    fn grow_to(&mut self, n_states: usize) -> Result<()> {
+        let len = n_states
+            .checked_mul(self.table.n_actions())
+            .ok_or(Error::TooManyStates)?;
         if self.step_size.needs_counts() {
-            self.visits.resize(self.table.values().len(), 0);
+            self.visits
+                .try_reserve_exact(len.saturating_sub(self.visits.len()))
+                .map_err(|_| Error::TooManyStates)?;
         }
+        self.rule.ensure_states(n_states)?;
+        self.table.ensure_states(n_states)?;
+        if self.step_size.needs_counts() {
+            self.visits.resize(len, 0);
+        }
+        Ok(())
     }
 }
 
@@ -202,7 +234,9 @@ where
         E: Encoder<X>,
     {
         let s = self.encoder.encode(x, self.step)?;
-        self.grow(self.encoder.n_states().max(s.index() + 1));
+        // An encoder whose states the table cannot hold is an error here, before any state
+        // beyond the table reaches `choose` or the update.
+        self.grow(self.encoder.n_states().max(s.index().saturating_add(1)))?;
         Ok(s)
     }
 
@@ -217,15 +251,24 @@ where
         Ok(a)
     }
 
-    /// Counts the visit of (s, a) and returns the step size for it.
+    /// The step size for the next visit of (s, a), and the index of its count (counted by
+    /// the caller once the update has succeeded).
     #[inline(never)]
-    fn counted_alpha(&mut self, s: StateId, a: ActionId) -> Result<f64> {
+    fn counted_alpha(&self, s: StateId, a: ActionId) -> Result<(f64, usize)> {
         let i = s.index() * self.table.n_actions() + a.index();
-        self.visits[i] += 1;
-        self.step_size.alpha(self.step, self.visits[i])
+        let alpha = self
+            .step_size
+            .alpha(self.step, self.visits[i].saturating_add(1))?;
+        Ok((alpha, i))
     }
 
     /// Begins an episode at observation `x`; returns the first action.
+    ///
+    /// # Errors
+    ///
+    /// The encoder's error ([`Error::Encoder`]), [`Error::TooManyStates`] when the table cannot
+    /// grow to the encoder's states, and the policy's error (an epsilon or temperature out of
+    /// range, non-finite action values, an action out of range from a policy of the user's own).
     pub fn start<X: ?Sized, R: Rng + ?Sized>(&mut self, x: &X, rng: &mut R) -> Result<ActionId>
     where
         E: Encoder<X>,
@@ -239,6 +282,16 @@ where
     /// Takes the `reward` of the last action and the observation `x` it led to, learns, and
     /// returns the next action, or `None` when the episode is over (`terminated`: no value is
     /// bootstrapped from `x`; `truncated`: it is, and the episode stops all the same).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::NotStarted`] before [`start`](Agent::start) or after the end of an episode,
+    /// [`Error::NonFinite`] for a NaN or infinite reward, the errors of
+    /// [`start`](Agent::start) for the new observation, a step size out of range
+    /// ([`Error::ScheduleOutOfRange`]) and the rule's errors, among them [`Error::Overflow`]
+    /// when the rewards and values overflow `f64`. On an error of the update the table and the
+    /// visit counts are unchanged and the agent stays where it was (an adaptive encoder may
+    /// have adapted to `x`).
     pub fn step<X: ?Sized, R: Rng + ?Sized>(
         &mut self,
         reward: f64,
@@ -254,10 +307,11 @@ where
         finite("reward", reward)?;
         let s2 = self.encode(x)?;
         let t = Transition::new(s, a, reward, s2, terminated);
-        let alpha = if self.step_size.needs_counts() {
-            self.counted_alpha(s, a)?
+        let (alpha, count) = if self.step_size.needs_counts() {
+            let (alpha, i) = self.counted_alpha(s, a)?;
+            (alpha, Some(i))
         } else {
-            self.step_size.alpha(self.step, 1)?
+            (self.step_size.alpha(self.step, 1)?, None)
         };
         // The states come from the encoder (the table has grown to them), the actions from
         // `choose` (checked there), the reward was checked above, alpha by the step size and
@@ -297,6 +351,9 @@ where
             )?;
             Some(self.choose(s2, rng)?)
         };
+        if let Some(i) = count {
+            self.visits[i] = self.visits[i].saturating_add(1);
+        }
         self.step += 1;
         self.current = match next {
             Some(a2) if !truncated => Some((s2, a2)),

@@ -28,9 +28,22 @@ pub struct Bins {
     edges: Vec<f64>,
 }
 
+/// The limit on edges, as the error message states it.
+const MAX_EDGES_TEXT: &str = "at most Bins::MAX_EDGES = 16777216 edges";
+
 impl Bins {
+    /// The largest number of edges: 2^24 (128 MiB of edges, 2^24 + 1 states). It bounds the
+    /// memory and time of [`uniform`](Bins::uniform), whose count is a plain number.
+    pub const MAX_EDGES: usize = 1 << 24;
+
     /// Bins with the given edges (finite, strictly increasing; none at all gives one state).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::BadEdges`] for the first edge that is not finite or not above the one before,
+    /// [`Error::InvalidParameter`] for more than [`MAX_EDGES`](Bins::MAX_EDGES) edges.
     pub fn new(edges: Vec<f64>) -> Result<Self> {
+        check_count(edges.len())?;
         for (i, e) in edges.iter().enumerate() {
             if !e.is_finite() || (i > 0 && *e <= edges[i - 1]) {
                 return Err(Error::BadEdges {
@@ -43,6 +56,13 @@ impl Bins {
     }
 
     /// `count` edges `first, first + width, ...`: `count + 1` states.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] for a width that is not finite and positive or a count above
+    /// [`MAX_EDGES`](Bins::MAX_EDGES) (checked before anything is allocated),
+    /// [`Error::BadEdges`] when the edges are not finite (they overflow) or not strictly
+    /// increasing (a width below the spacing of `f64` at `first`).
     pub fn uniform(first: f64, width: f64, count: usize) -> Result<Self> {
         if !(width > 0.0 && width.is_finite()) {
             return Err(Error::InvalidParameter {
@@ -51,10 +71,15 @@ impl Bins {
                 expected: "a finite bin width > 0",
             });
         }
+        check_count(count)?;
         Self::new((0..count).map(|i| first + width * i as f64).collect())
     }
 
     /// A binary reading: 0 below `threshold`, 1 at or above it (a bumper pressed at 1).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::BadEdges`] for a NaN or infinite threshold.
     pub fn binary(threshold: f64) -> Result<Self> {
         Self::new(vec![threshold])
     }
@@ -81,6 +106,18 @@ impl Quantizer<f64> for Bins {
             });
         }
         Ok(StateId::new(self.edges.partition_point(|e| e <= x)))
+    }
+}
+
+fn check_count(count: usize) -> Result<()> {
+    if count <= Bins::MAX_EDGES {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter {
+            name: "count",
+            value: count as f64,
+            expected: MAX_EDGES_TEXT,
+        })
     }
 }
 
@@ -113,6 +150,11 @@ pub struct Product {
 
 impl Product {
     /// The product of `parts`, one per component (at least one; at most 2^32 states in all).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::DimensionMismatch`] for no parts, [`Error::TooManyStates`] for more than 2^32
+    /// states.
     pub fn new(parts: Vec<Bins>) -> Result<Self> {
         if parts.is_empty() {
             return Err(Error::DimensionMismatch {
@@ -235,7 +277,6 @@ impl TryFrom<BinsParams> for Bins {
 #[serde(deny_unknown_fields)]
 struct ProductParams {
     parts: Vec<Bins>,
-    #[allow(dead_code)]
     n_states: usize,
 }
 
@@ -243,6 +284,12 @@ struct ProductParams {
 impl TryFrom<ProductParams> for Product {
     type Error = Error;
     fn try_from(p: ProductParams) -> Result<Self> {
-        Product::new(p.parts)
+        let product = Product::new(p.parts)?;
+        if product.n_states != p.n_states {
+            return Err(Error::ShapeMismatch(
+                "the saved number of states is not the product of the parts' numbers of states",
+            ));
+        }
+        Ok(product)
     }
 }

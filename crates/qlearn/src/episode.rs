@@ -35,6 +35,12 @@ pub struct Episode {
 /// Runs `agent` in `env` for one episode of at most `max_steps` steps (at least 1), learning as
 /// it goes; `record` keeps every step's reward. At the step limit the last update bootstraps, as
 /// for a truncation.
+///
+/// # Errors
+///
+/// [`Error::InvalidParameter`] for `max_steps` 0, [`Error::ShapeMismatch`] when the environment
+/// and the table have different numbers of actions, the environment's errors as
+/// [`Error::Environment`], and the agent's errors ([`Agent::start`], [`Agent::step`]).
 pub fn run_episode<Env, E, P, U, S, R>(
     env: &mut Env,
     agent: &mut Agent<E, P, U, S>,

@@ -54,6 +54,18 @@ pub enum Error {
         /// The value.
         value: f64,
     },
+    /// An update whose target, TD error or new value is not finite although its inputs are: the
+    /// rewards and Q-values are too large for `f64`. The table is left as it was.
+    #[error(
+        "the update's {what} is {value}: rewards and Q-values this large overflow f64 \
+         (expected |value| <= 1.8e308); the table is unchanged"
+    )]
+    Overflow {
+        /// What overflowed: "target", "TD error", "new Q-value".
+        what: &'static str,
+        /// The value it came to (infinite or NaN).
+        value: f64,
+    },
     /// Bin edges that are not finite and strictly increasing.
     #[error("bin edges must be finite and strictly increasing: edge {index} is {value}")]
     BadEdges {

@@ -27,6 +27,13 @@ use somrl_traits::{AnySchedule, Schedule};
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+#[cfg_attr(
+    feature = "serde",
+    serde(
+        try_from = "StepSizeRaw<S>",
+        bound(deserialize = "S: serde::Deserialize<'de>")
+    )
+)]
 pub enum StepSize<S = AnySchedule> {
     /// alpha = schedule(t).
     Global(S),
@@ -39,16 +46,14 @@ pub enum StepSize<S = AnySchedule> {
 
 impl StepSize {
     /// alpha = 1 / n(s, a)^exponent, with `exponent` in (0, 1].
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] for an exponent outside (0, 1].
     pub fn visit_count(exponent: f64) -> Result<Self> {
-        if exponent > 0.0 && exponent <= 1.0 {
-            Ok(Self::VisitCount { exponent })
-        } else {
-            Err(Error::InvalidParameter {
-                name: "exponent",
-                value: exponent,
-                expected: "a number in (0, 1]",
-            })
-        }
+        Ok(Self::VisitCount {
+            exponent: check_exponent(exponent)?,
+        })
     }
 }
 
@@ -61,6 +66,11 @@ impl<S> StepSize<S> {
 
 impl<S: Schedule> StepSize<S> {
     /// alpha at global step `step` for the `visits`-th update of a pair (visits >= 1).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::ScheduleOutOfRange`] when the value is outside (0, 1] (a schedule that leaves
+    /// that range, a loaded exponent outside (0, 1]).
     #[inline]
     pub fn alpha(&self, step: u64, visits: u64) -> Result<f64> {
         let a = match self {
@@ -93,5 +103,40 @@ where
 {
     fn from(s: S) -> Self {
         Self::Global(s)
+    }
+}
+
+/// The exponent w of a visit-count step size, in (0, 1].
+fn check_exponent(exponent: f64) -> Result<f64> {
+    if exponent > 0.0 && exponent <= 1.0 {
+        Ok(exponent)
+    } else {
+        Err(Error::InvalidParameter {
+            name: "exponent",
+            value: exponent,
+            expected: "a number in (0, 1]",
+        })
+    }
+}
+
+/// A step size as saved, checked by [`StepSize::visit_count`] on load.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum StepSizeRaw<S> {
+    Global(S),
+    VisitCount { exponent: f64 },
+}
+
+#[cfg(feature = "serde")]
+impl<S> TryFrom<StepSizeRaw<S>> for StepSize<S> {
+    type Error = Error;
+    fn try_from(raw: StepSizeRaw<S>) -> Result<Self> {
+        match raw {
+            StepSizeRaw::Global(s) => Ok(Self::Global(s)),
+            StepSizeRaw::VisitCount { exponent } => Ok(Self::VisitCount {
+                exponent: check_exponent(exponent)?,
+            }),
+        }
     }
 }

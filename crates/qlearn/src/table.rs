@@ -35,13 +35,39 @@ pub struct QTable {
     n_states: usize,
 }
 
+/// Checks a number of actions: at least 1, at most [`QTable::MAX_ACTIONS`].
+pub(crate) fn check_n_actions(n_actions: usize) -> Result<usize> {
+    if n_actions == 0 {
+        return Err(Error::NoActions);
+    }
+    if n_actions > QTable::MAX_ACTIONS {
+        return Err(Error::InvalidParameter {
+            name: "n_actions",
+            value: n_actions as f64,
+            expected: "at most QTable::MAX_ACTIONS = 1048576 actions",
+        });
+    }
+    Ok(n_actions)
+}
+
 impl QTable {
+    /// The largest number of actions a table takes: 2^20. Every state costs a row of that many
+    /// values (growing by one state, choosing an action), so a bound keeps those costs bounded;
+    /// a tabular learner with more discrete actions than this would not learn anything in any
+    /// case.
+    pub const MAX_ACTIONS: usize = 1 << 20;
+
     /// A table of `n_states` states (0 for a table that grows) and `n_actions` actions (at
     /// least 1), every entry `initial` (finite).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::NoActions`] for 0 actions, [`Error::InvalidParameter`] for more than
+    /// [`MAX_ACTIONS`](QTable::MAX_ACTIONS), [`Error::NonFinite`] for a NaN or infinite
+    /// `initial`, [`Error::TooManyStates`] when `n_states x n_actions` values overflow `usize` or
+    /// cannot be allocated.
     pub fn new(n_states: usize, n_actions: usize, initial: f64) -> Result<Self> {
-        if n_actions == 0 {
-            return Err(Error::NoActions);
-        }
+        check_n_actions(n_actions)?;
         let initial = finite("initial value", initial)?;
         let len = n_states
             .checked_mul(n_actions)
@@ -55,6 +81,12 @@ impl QTable {
     }
 
     /// A table with the given values (state by state; finite; a whole number of rows).
+    ///
+    /// # Errors
+    ///
+    /// The errors of [`new`](QTable::new) for `n_actions` and `initial`,
+    /// [`Error::ShapeMismatch`] when the number of values is not a multiple of `n_actions`,
+    /// [`Error::NonFinite`] for a NaN or infinite value.
     pub fn from_values(n_actions: usize, initial: f64, values: Vec<f64>) -> Result<Self> {
         let mut t = Self::new(0, n_actions, initial)?;
         if !values.len().is_multiple_of(n_actions) {
@@ -101,25 +133,25 @@ impl QTable {
         StateId::new(s)
     }
 
-    /// Grows the table to at least `n_states` states (new entries at the initial value). A size
-    /// that cannot be had (more values than memory or `usize` holds) leaves the table as it is,
-    /// so that the states past its end stay errors ([`Error::StateOutOfRange`]) rather than an
-    /// abort.
-    pub fn ensure_states(&mut self, n_states: usize) {
+    /// Grows the table to at least `n_states` states (new entries at the initial value).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::TooManyStates`] when `n_states x n_actions` values overflow `usize` or cannot be
+    /// allocated; the table is then left as it was.
+    pub fn ensure_states(&mut self, n_states: usize) -> Result<()> {
         if n_states <= self.n_states() {
-            return;
+            return Ok(());
         }
-        let Some(len) = n_states.checked_mul(self.n_actions) else {
-            return;
-        };
-        if self
-            .values
+        let len = n_states
+            .checked_mul(self.n_actions)
+            .ok_or(Error::TooManyStates)?;
+        self.values
             .try_reserve_exact(len - self.values.len())
-            .is_ok()
-        {
-            self.values.resize(len, self.initial);
-            self.n_states = n_states;
-        }
+            .map_err(|_| Error::TooManyStates)?;
+        self.values.resize(len, self.initial);
+        self.n_states = n_states;
+        Ok(())
     }
 
     #[inline]
@@ -147,6 +179,11 @@ impl QTable {
     }
 
     /// Q(s, a).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::StateOutOfRange`] / [`Error::ActionOutOfRange`] for a state or action beyond the
+    /// table.
     #[inline]
     pub fn get(&self, s: StateId, a: ActionId) -> Result<f64> {
         self.check_state(s)?;
@@ -155,6 +192,11 @@ impl QTable {
     }
 
     /// Sets Q(s, a) to a finite `value`.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::StateOutOfRange`] / [`Error::ActionOutOfRange`] for a state or action beyond the
+    /// table, [`Error::NonFinite`] for a NaN or infinite value (the table is then unchanged).
     pub fn set(&mut self, s: StateId, a: ActionId, value: f64) -> Result<()> {
         self.check_state(s)?;
         self.check_action(a)?;
@@ -163,6 +205,10 @@ impl QTable {
     }
 
     /// The values of every action in state `s`.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::StateOutOfRange`] for a state beyond the table.
     #[inline]
     pub fn row(&self, s: StateId) -> Result<&[f64]> {
         self.check_state(s)?;
@@ -182,6 +228,10 @@ impl QTable {
     }
 
     /// max_a Q(s, a).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::StateOutOfRange`] for a state beyond the table.
     pub fn max_value(&self, s: StateId) -> Result<f64> {
         Ok(max_of(self.row(s)?))
     }
@@ -194,6 +244,12 @@ impl QTable {
     }
 
     /// The largest |Q(s, a) - other(s, a)| over all entries (same shapes), for convergence checks.
+    /// Entries of opposite signs near f64::MAX differ by more than `f64` holds: the difference
+    /// is then `f64::INFINITY`, which is still larger than every tolerance.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::ShapeMismatch`] when the tables differ in shape.
     pub fn max_abs_diff(&self, other: &QTable) -> Result<f64> {
         if self.n_actions != other.n_actions || self.values.len() != other.values.len() {
             return Err(Error::ShapeMismatch("the tables have different shapes"));
@@ -282,10 +338,13 @@ mod tests {
         let mut q = QTable::new(2, 3, 0.5).unwrap();
         assert_eq!(q.n_states(), 2);
         q.add_state();
-        q.ensure_states(5);
-        q.ensure_states(4);
+        q.ensure_states(5).unwrap();
+        q.ensure_states(4).unwrap();
         assert_eq!((q.n_states(), q.values().len()), (5, 15));
-        q.ensure_states(usize::MAX / 2);
+        assert!(matches!(
+            q.ensure_states(usize::MAX / 2),
+            Err(Error::TooManyStates)
+        ));
         assert_eq!(
             q.n_states(),
             5,

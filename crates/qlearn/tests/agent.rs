@@ -179,7 +179,7 @@ fn the_table_grows_with_a_state_space_discovered_on_the_way() {
     }
     assert_eq!(agent.table().n_states(), agent.encoder.0.n_states());
     assert!(agent.table().n_states() >= 15);
-    assert!(agent.visits(StateId::new(0), ActionId::new(0)) > 0);
+    assert!(agent.visits(StateId::new(0), ActionId::new(0)).unwrap() > 0);
 }
 
 #[test]

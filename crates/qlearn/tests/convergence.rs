@@ -188,7 +188,7 @@ fn a_stochastic_chain_is_solved_by_expected_sarsa_with_visit_count_step_sizes() 
         let row = agent.table().row(StateId::new(s)).unwrap();
         assert!(row[1] > row[0], "state {s}: {row:?}");
     }
-    assert!(agent.visits(StateId::new(0), ActionId::new(1)) > 0);
+    assert!(agent.visits(StateId::new(0), ActionId::new(1)).unwrap() > 0);
     // The model: from state 0, "right" reaches 1 with 0.8 and stays with 0.2.
     let o = chain.outcomes(StateId::new(0), ActionId::new(1)).unwrap();
     assert_eq!(o.len(), 2);

@@ -29,6 +29,11 @@ pub struct Chain {
 
 impl Chain {
     /// A deterministic chain of `n >= 2` states.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] for fewer than 2 states, [`Error::NonFinite`] for a NaN or
+    /// infinite reward.
     pub fn new(n: usize, goal_reward: f64) -> Result<Self> {
         if n < 2 {
             return Err(Error::InvalidParameter {
@@ -46,6 +51,10 @@ impl Chain {
     }
 
     /// The same chain where the other action happens with probability `slip` in [0, 1].
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] for a slip outside [0, 1].
     pub fn with_slip(mut self, slip: f64) -> Result<Self> {
         self.slip = unit_interval("slip", slip)?;
         Ok(self)
@@ -57,6 +66,11 @@ impl Chain {
     }
 
     /// The model: (next state, probability, reward, terminated) of each outcome of `a` in `s`.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::StateOutOfRange`] / [`Error::ActionOutOfRange`] for a state beyond the chain or
+    /// an action other than 0 and 1.
     pub fn outcomes(&self, s: StateId, a: ActionId) -> Result<Vec<(StateId, f64, f64, bool)>> {
         if s.index() >= self.n {
             return Err(Error::StateOutOfRange {

@@ -52,6 +52,11 @@ pub struct GridWorld {
 
 impl GridWorld {
     /// An empty grid (at least 1 x 1, at most 2^32 cells), start at (0, 0), step reward -1.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] for fewer than 1 or more than 2^32 cells,
+    /// [`Error::TooManyStates`] when the cells cannot be allocated.
     pub fn new(width: usize, height: usize) -> Result<Self> {
         let n = width
             .checked_mul(height)
@@ -76,13 +81,21 @@ impl GridWorld {
     /// Sutton and Barto's cliff walking: 12 x 4, start bottom-left, goal bottom-right, the cells
     /// between them a cliff (-100, back to the start); -1 per step, the step into the goal too.
     pub fn cliff_walking() -> Self {
-        let mut g = Self::new(12, 4).expect("a 12 x 4 grid is valid");
-        g.start = 3 * 12;
-        for x in 1..11 {
-            g.cells[3 * 12 + x] = Cell::Cliff(-100.0);
+        let mut cells = vec![Cell::Free; 12 * 4];
+        for cell in &mut cells[3 * 12 + 1..3 * 12 + 11] {
+            *cell = Cell::Cliff(-100.0);
         }
-        g.cells[3 * 12 + 11] = Cell::Goal(-1.0);
-        g
+        cells[3 * 12 + 11] = Cell::Goal(-1.0);
+        Self {
+            width: 12,
+            height: 4,
+            cells,
+            start: 3 * 12,
+            step_reward: -1.0,
+            time_limit: None,
+            at: (0, 0),
+            t: 0,
+        }
     }
 
     fn index(&self, x: usize, y: usize) -> Result<usize> {
@@ -97,6 +110,11 @@ impl GridWorld {
     }
 
     /// Makes (x, y) a cell of kind `cell` (finite rewards; not the start for walls, goals, cliffs).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::StateOutOfRange`] for a cell outside the grid, [`Error::NonFinite`] for a NaN
+    /// or infinite reward, [`Error::InvalidParameter`] for anything but a free cell at the start.
     pub fn with_cell(mut self, x: usize, y: usize, cell: Cell) -> Result<Self> {
         let i = self.index(x, y)?;
         match cell {
@@ -117,16 +135,29 @@ impl GridWorld {
     }
 
     /// A wall at (x, y).
+    ///
+    /// # Errors
+    ///
+    /// As [`with_cell`](GridWorld::with_cell).
     pub fn with_wall(self, x: usize, y: usize) -> Result<Self> {
         self.with_cell(x, y, Cell::Wall)
     }
 
     /// A goal at (x, y) with `reward`.
+    ///
+    /// # Errors
+    ///
+    /// As [`with_cell`](GridWorld::with_cell).
     pub fn with_goal(self, x: usize, y: usize, reward: f64) -> Result<Self> {
         self.with_cell(x, y, Cell::Goal(reward))
     }
 
     /// The start at (x, y), a free cell.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::StateOutOfRange`] for a cell outside the grid, [`Error::InvalidParameter`] for a
+    /// cell that is not free.
     pub fn with_start(mut self, x: usize, y: usize) -> Result<Self> {
         let i = self.index(x, y)?;
         if self.cells[i] != Cell::Free {
@@ -141,12 +172,20 @@ impl GridWorld {
     }
 
     /// The reward of an ordinary step, which must be finite.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::NonFinite`] for a NaN or infinite reward.
     pub fn with_step_reward(mut self, reward: f64) -> Result<Self> {
         self.step_reward = finite("step_reward", reward)?;
         Ok(self)
     }
 
     /// Truncates episodes after `steps` steps (at least 1).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] for 0 steps.
     pub fn with_time_limit(mut self, steps: u64) -> Result<Self> {
         if steps == 0 {
             return Err(Error::InvalidParameter {
@@ -174,12 +213,17 @@ impl GridWorld {
         self.cells.get(s.index()).copied()
     }
 
-    /// The (x, y) of state `s`.
+    /// The (x, y) of state `s` (a state of the grid: for one beyond it, y is past the last row).
     pub fn coords(&self, s: StateId) -> (usize, usize) {
         (s.index() % self.width, s.index() / self.width)
     }
 
     /// The deterministic model: (next state, reward, terminated) of action `a` in state `s`.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::StateOutOfRange`] / [`Error::ActionOutOfRange`] for a state beyond the grid or an
+    /// action other than 0-3.
     pub fn model(&self, s: StateId, a: ActionId) -> Result<(StateId, f64, bool)> {
         if s.index() >= self.cells.len() {
             return Err(Error::StateOutOfRange {
@@ -223,10 +267,17 @@ impl GridWorld {
     }
 
     /// The states visited by the greedy policy of `q` from the start, the start included, until
-    /// a goal or `max_len` states.
+    /// a goal, `max_len` states, or `n_states + 1` states: the greedy path is deterministic, so a
+    /// path that long has repeated a state and would only go round the same cycle for ever.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::StateOutOfRange`] when `q` has fewer states than the grid,
+    /// [`Error::ActionOutOfRange`] when its greedy action is not one of the grid's 4.
     pub fn greedy_path(&self, q: &QTable, max_len: usize) -> Result<Vec<StateId>> {
         let mut s = self.start();
         let mut path = vec![s];
+        let max_len = max_len.min(self.n_states().saturating_add(1));
         while path.len() < max_len {
             let a = ActionId::new(argmax(q.row(s)?));
             let (next, _, done) = self.model(s, a)?;

@@ -11,6 +11,8 @@ use somrl_traits::{ActionId, AnySchedule, Policy, Schedule};
 /// plain: P(a) = Q(a) / sum_b Q(b). For the cases it leaves open this crate chooses:
 /// negative values count as 0 (an action worth less than nothing is not favoured), and when no
 /// value is positive the random action is uniform.
+/// Values so large that their sum overflows `f64` are weighed relative to the largest, with the
+/// same proportions.
 ///
 /// ```
 /// use qlearn::EpsilonProportional;
@@ -46,13 +48,20 @@ impl<S: Schedule> Policy for EpsilonProportional<S> {
         if !(eps > 0.0 && rng.random::<f64>() < eps) {
             return Ok(ActionId::new(argmax(values)));
         }
-        let total: f64 = values.iter().map(|v| v.max(0.0)).sum();
+        let mut scale = 1.0;
+        let mut total: f64 = values.iter().map(|v| v.max(0.0)).sum();
+        if total == f64::INFINITY {
+            // Values near f64::MAX overflow their sum: weigh them relative to the largest,
+            // which keeps the proportions (only then, so that ordinary values keep their bits).
+            scale = values.iter().copied().fold(0.0, f64::max);
+            total = values.iter().map(|v| v.max(0.0) / scale).sum();
+        }
         if total <= 0.0 {
             return Ok(ActionId::new(super::uniform_index(rng, values.len())));
         }
         let mut u = rng.random::<f64>() * total;
         for (a, v) in values.iter().enumerate() {
-            let w = v.max(0.0);
+            let w = v.max(0.0) / scale;
             if u < w {
                 return Ok(ActionId::new(a));
             }

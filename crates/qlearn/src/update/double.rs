@@ -48,8 +48,8 @@ impl UpdateRule for DoubleQLearning {
         scratch
     }
 
-    fn ensure_states(&mut self, n_states: usize) {
-        self.b.ensure_states(n_states);
+    fn ensure_states(&mut self, n_states: usize) -> Result<()> {
+        self.b.ensure_states(n_states)
     }
 
     fn update_checked<R: Rng + ?Sized>(
@@ -79,6 +79,6 @@ impl UpdateRule for DoubleQLearning {
             let a_star = argmax(update.row_unchecked(s2));
             t.reward + gamma * evaluate.row_unchecked(s2)[a_star]
         };
-        Ok(super::move_toward(update, t, target, alpha))
+        super::move_toward(update, t, target, alpha)
     }
 }

@@ -57,9 +57,15 @@ impl<S: Schedule> UpdateRule for ExpectedSarsa<S> {
             t.reward
         } else {
             let row = q.row_unchecked(t.next_state.index());
-            let mean = row.iter().sum::<f64>() / row.len() as f64;
+            let n = row.len() as f64;
+            let mut mean = row.iter().sum::<f64>() / n;
+            if !mean.is_finite() {
+                // The sum of values near f64::MAX overflows where their mean does not: divide
+                // first (only then, so that ordinary values keep their bits).
+                mean = row.iter().map(|v| v / n).sum::<f64>();
+            }
             t.reward + gamma * ((1.0 - eps) * row[argmax(row)] + eps * mean)
         };
-        Ok(move_toward(q, t, target, alpha))
+        move_toward(q, t, target, alpha)
     }
 }

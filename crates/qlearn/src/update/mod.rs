@@ -57,12 +57,26 @@ pub trait UpdateRule {
     }
 
     /// Grows any table of the rule's own to `n_states` states (double Q-learning's second one).
-    fn ensure_states(&mut self, _n_states: usize) {}
+    ///
+    /// # Errors
+    ///
+    /// [`Error::TooManyStates`] when such a table cannot grow that far (more values than `usize`
+    /// or the memory holds); the rule's tables are then left as they were.
+    fn ensure_states(&mut self, _n_states: usize) -> Result<()> {
+        Ok(())
+    }
 
     /// Applies transition `t` with step size `alpha` and discount `gamma` at global step
     /// `step`, and returns the TD error y - Q(s, a). `next_action` is a' for rules that need it.
     /// Checks the states and action against the table, the reward, alpha and gamma, then runs
     /// [`update_checked`](UpdateRule::update_checked).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::StateOutOfRange`] / [`Error::ActionOutOfRange`] for a state or action beyond the
+    /// table, [`Error::NonFinite`] for a NaN or infinite reward, [`Error::InvalidParameter`] for
+    /// alpha outside (0, 1] or gamma outside [0, 1], and every error of
+    /// [`update_checked`](UpdateRule::update_checked). On an error the table is unchanged.
     #[allow(clippy::too_many_arguments)]
     #[inline]
     fn update<R: Rng + ?Sized>(
@@ -85,6 +99,19 @@ pub trait UpdateRule {
     /// its inner loop does not check twice. Checks of the rule's own (a next action for SARSA,
     /// epsilon for expected SARSA, the second table's shape) stay here. Calling it with
     /// unchecked input may panic on an index out of range.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::Overflow`] when the target r + gamma (...), the TD error or the new value is not
+    /// finite (rewards and values near f64::MAX); the rule's own checks:
+    /// [`Error::NotStarted`] without a next action for SARSA, [`Error::ScheduleOutOfRange`] for
+    /// an epsilon outside [0, 1] in expected SARSA, [`Error::ShapeMismatch`] for a second table
+    /// of another shape in double Q-learning. On an error every table is unchanged.
+    ///
+    /// # Panics
+    ///
+    /// May panic when the checks of [`update`](UpdateRule::update) would have failed (a state
+    /// or action beyond the table).
     #[allow(clippy::too_many_arguments)]
     fn update_checked<R: Rng + ?Sized>(
         &mut self,
@@ -129,11 +156,25 @@ pub(crate) fn check_discount(gamma: f64) -> Result<()> {
     }
 }
 
-/// Q(s, a) += alpha (y - Q(s, a)); returns y - Q(s, a).
+/// A value of an update that must stay finite: finite inputs can still overflow (a reward of
+/// f64::MAX plus a discounted Q-value of the same size), and an infinite Q-value would turn into
+/// NaN at the next update and into `null` in a saved table.
 #[inline]
-pub(crate) fn move_toward(q: &mut QTable, t: &Transition, target: f64, alpha: f64) -> f64 {
+pub(crate) fn no_overflow(what: &'static str, value: f64) -> Result<f64> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(Error::Overflow { what, value })
+    }
+}
+
+/// Q(s, a) += alpha (y - Q(s, a)); returns y - Q(s, a). The target, the TD error and the new
+/// value are checked before anything is written, so that an overflow leaves the table as it was.
+#[inline]
+pub(crate) fn move_toward(q: &mut QTable, t: &Transition, target: f64, alpha: f64) -> Result<f64> {
+    let target = no_overflow("target", target)?;
     let e = q.entry_mut(t.state.index(), t.action.index());
-    let td = target - *e;
-    *e += alpha * td;
-    td
+    let td = no_overflow("TD error", target - *e)?;
+    *e = no_overflow("new Q-value", *e + alpha * td)?;
+    Ok(td)
 }

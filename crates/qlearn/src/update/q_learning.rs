@@ -1,4 +1,4 @@
-use super::{UpdateRule, move_toward};
+use super::{UpdateRule, move_toward, no_overflow};
 use crate::QTable;
 use crate::error::Result;
 use crate::table::max_of;
@@ -58,11 +58,12 @@ impl UpdateRule for QLearning {
             t.reward + gamma * max_of(q.row_unchecked(t.next_state.index()))
         };
         Ok(match self.form {
-            QLearningForm::Incremental => move_toward(q, t, target, alpha),
+            QLearningForm::Incremental => move_toward(q, t, target, alpha)?,
             QLearningForm::Convex => {
+                let target = no_overflow("target", target)?;
                 let e = q.entry_mut(t.state.index(), t.action.index());
-                let td = target - *e;
-                *e = (1.0 - alpha) * *e + alpha * target;
+                let td = no_overflow("TD error", target - *e)?;
+                *e = no_overflow("new Q-value", (1.0 - alpha) * *e + alpha * target)?;
                 td
             }
         })

@@ -36,6 +36,6 @@ impl UpdateRule for Sarsa {
             q.check_action(a2)?;
             t.reward + gamma * q.row_unchecked(t.next_state.index())[a2.index()]
         };
-        Ok(move_toward(q, t, target, alpha))
+        move_toward(q, t, target, alpha)
     }
 }
