@@ -26,6 +26,12 @@ pub struct SensorClassifier {
 impl SensorClassifier {
     /// Trains on `readings` (equal lengths, finite) and the `rewards` that followed each
     /// (finite); `threshold` (finite) splits good from bad. Both kinds must occur.
+    ///
+    /// # Errors
+    ///
+    /// The errors of [`BinarySvm::fit`] for the readings and labels; [`Error::CountMismatch`]
+    /// for another number of rewards than readings, [`Error::NonFinite`] for a NaN or infinite
+    /// reward, [`Error::InvalidParameter`] for a threshold that is not finite.
     pub fn fit(
         readings: &[Vec<f64>],
         rewards: &[f64],
@@ -67,11 +73,19 @@ impl SensorClassifier {
     }
 
     /// The decision value: positive for good readings.
+    ///
+    /// # Errors
+    ///
+    /// As [`BinarySvm::decision`].
     pub fn decision(&self, reading: &[f64]) -> Result<f64> {
         self.svm.decision(reading)
     }
 
     /// Whether `reading` is good.
+    ///
+    /// # Errors
+    ///
+    /// As [`BinarySvm::decision`].
     pub fn is_good(&self, reading: &[f64]) -> Result<bool> {
         self.svm.predict(reading)
     }

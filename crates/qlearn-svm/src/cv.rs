@@ -1,6 +1,6 @@
 //! Choosing C and the kernel width by k-fold cross-validation.
 
-use crate::error::{Error, Result, check_features};
+use crate::error::{Error, Result, check_features, check_labels};
 use crate::{Generalizer, LabelRule, SvmParams};
 use rand::Rng;
 use rand::seq::SliceRandom;
@@ -18,6 +18,14 @@ pub struct CvChoice {
 /// The held-out agreement of `params` by `k`-fold cross-validation (2 <= k <= number of states):
 /// the states are shuffled with `rng`, split into k folds, each fold predicted by a generalizer
 /// trained on the others.
+///
+/// # Errors
+///
+/// For the features [`Error::EmptyTrainingSet`] (fewer than 2), [`Error::TooManySamples`],
+/// [`Error::FeatureLength`], [`Error::NonFinite`]; [`Error::CountMismatch`] for another number
+/// of label rows than of states, [`Error::LabelLength`] for a row of another length than the
+/// first; [`Error::InvalidParameter`] for `k` outside 2..=states; the errors of training a
+/// generalizer on a fold.
 pub fn cross_validate<R: Rng + ?Sized>(
     features: &[Vec<f64>],
     labels: &[Vec<bool>],
@@ -27,13 +35,8 @@ pub fn cross_validate<R: Rng + ?Sized>(
     rng: &mut R,
 ) -> Result<f64> {
     check_features(features, 2)?;
-    if labels.len() != features.len() {
-        return Err(Error::CountMismatch {
-            what: "labels",
-            expected: features.len(),
-            found: labels.len(),
-        });
-    }
+    // Every row, held out or not, is indexed by the held-out check below.
+    check_labels(labels, features.len())?;
     if k < 2 || k > features.len() {
         return Err(Error::InvalidParameter {
             name: "k",
@@ -69,6 +72,11 @@ pub fn cross_validate<R: Rng + ?Sized>(
 
 /// Picks the best of every combination of `cs` and `gammas` (RBF) by `k`-fold cross-validation;
 /// ties go to the first in the order given.
+///
+/// # Errors
+///
+/// [`Error::InvalidParameter`] for an invalid C or gamma or none of either, and the errors of
+/// [`cross_validate`].
 pub fn choose_params<R: Rng + ?Sized>(
     features: &[Vec<f64>],
     labels: &[Vec<bool>],

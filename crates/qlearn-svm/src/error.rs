@@ -29,6 +29,27 @@ pub enum Error {
         /// Its length.
         found: usize,
     },
+    /// A row of labels with another number of labels than the first row.
+    #[error("label row {index} has {found} labels: expected {expected}, one per action")]
+    LabelLength {
+        /// The offending row.
+        index: usize,
+        /// The first row's length (at least 1).
+        expected: usize,
+        /// Its length.
+        found: usize,
+    },
+    /// More training samples than the solver takes.
+    #[error(
+        "{n} training samples: expected at most BinarySvm::MAX_SAMPLES = {max} (the solver keeps \
+         an n x n kernel matrix)"
+    )]
+    TooManySamples {
+        /// The samples given.
+        n: usize,
+        /// The limit.
+        max: usize,
+    },
     /// A NaN or infinite feature, value or reward.
     #[error("{what} {index} holds a non-finite value ({value}): expected finite numbers")]
     NonFinite {
@@ -87,11 +108,19 @@ pub enum Error {
 /// `Result` with this crate's [`Error`].
 pub type Result<T> = std::result::Result<T, Error>;
 
-/// Checks a set of feature vectors: at least `needed`, equal lengths (at least 1), finite.
+/// Checks a set of feature vectors: at least `needed`, at most
+/// [`BinarySvm::MAX_SAMPLES`](crate::BinarySvm::MAX_SAMPLES), equal lengths (at least 1), finite.
 pub(crate) fn check_features(features: &[Vec<f64>], needed: usize) -> Result<usize> {
     if features.len() < needed.max(1) {
         return Err(Error::EmptyTrainingSet {
             needed: needed.max(1),
+        });
+    }
+    let max = crate::BinarySvm::MAX_SAMPLES;
+    if features.len() > max {
+        return Err(Error::TooManySamples {
+            n: features.len(),
+            max,
         });
     }
     let dim = features[0].len();
@@ -112,4 +141,27 @@ pub(crate) fn check_features(features: &[Vec<f64>], needed: usize) -> Result<usi
         }
     }
     Ok(dim)
+}
+
+/// Checks labels against `n_samples` samples: one row per sample, every row as long as the first
+/// (at least 1 label: one per action). Returns the number of actions.
+pub(crate) fn check_labels(labels: &[Vec<bool>], n_samples: usize) -> Result<usize> {
+    if labels.len() != n_samples {
+        return Err(Error::CountMismatch {
+            what: "label rows",
+            expected: n_samples,
+            found: labels.len(),
+        });
+    }
+    let n_actions = labels.first().map_or(0, Vec::len);
+    for (index, row) in labels.iter().enumerate() {
+        if row.len() != n_actions || row.is_empty() {
+            return Err(Error::LabelLength {
+                index,
+                expected: n_actions.max(1),
+                found: row.len(),
+            });
+        }
+    }
+    Ok(n_actions)
 }

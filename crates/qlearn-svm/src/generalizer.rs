@@ -1,6 +1,6 @@
 //! One SVM per action: a tabular policy made continuous.
 
-use crate::error::{Error, Result, check_features};
+use crate::error::{Error, Result, check_features, check_labels};
 use crate::{BinarySvm, LabelRule, SvmParams};
 use qlearn::QTable;
 use somrl_traits::{ActionId, ActionValues, StateId};
@@ -52,6 +52,13 @@ pub struct Generalizer {
 
 impl Generalizer {
     /// Trains on the `states` of `q` (each with its feature vector in `features`).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::CountMismatch`] when `states` and `features` differ in number; for the features
+    /// [`Error::EmptyTrainingSet`], [`Error::TooManySamples`] (more than
+    /// [`BinarySvm::MAX_SAMPLES`]), [`Error::FeatureLength`] and [`Error::NonFinite`]; a state
+    /// beyond `q` ([`Error::Qlearn`]); the solver's failure ([`Error::Solver`]).
     pub fn fit(
         q: &QTable,
         states: &[StateId],
@@ -81,19 +88,9 @@ impl Generalizer {
         rule: LabelRule,
         params: SvmParams,
     ) -> Result<Self> {
+        rule.check()?;
         let dim = check_features(&features, 1)?;
-        let n_actions = labels.first().map_or(0, Vec::len);
-        if n_actions == 0 || labels.iter().any(|l| l.len() != n_actions) {
-            return Err(Error::CountMismatch {
-                what: "labels per state",
-                expected: n_actions.max(1),
-                found: labels
-                    .iter()
-                    .map(Vec::len)
-                    .find(|l| *l != n_actions)
-                    .unwrap_or(0),
-            });
-        }
+        let n_actions = check_labels(&labels, features.len())?;
         let models = (0..n_actions)
             .map(|a| {
                 let y: Vec<bool> = labels.iter().map(|l| l[a]).collect();
@@ -138,7 +135,12 @@ impl Generalizer {
             .collect()
     }
 
-    /// The decision value of every action at `x` into `out` (one per action).
+    /// The decision value of every action at `x` (one per action).
+    ///
+    /// # Errors
+    ///
+    /// As [`value`](ActionValues::value): a feature vector of another length, non-finite
+    /// features or decision values.
     pub fn decisions(&self, x: &[f64]) -> Result<Vec<f64>> {
         (0..self.models.len())
             .map(|a| self.value(x, ActionId::new(a)))
@@ -146,6 +148,10 @@ impl Generalizer {
     }
 
     /// The fraction of the training states whose best action by the SVMs has the +1 label.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::NonFinite`] when a decision value at a training state is not finite.
     pub fn training_agreement(&self) -> Result<f64> {
         let (features, labels) = &self.training;
         let mut good = 0;

@@ -32,6 +32,11 @@ pub enum LabelRule {
 
 impl LabelRule {
     /// The labels of one state's action values (finite).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::NonFinite`] for a NaN or infinite value, [`Error::InvalidParameter`] for a margin
+    /// that is negative or not finite or a fraction outside [0, 1].
     pub fn labels(&self, q: &[f64]) -> Result<Vec<bool>> {
         if let Some((i, v)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
             return Err(Error::NonFinite {
@@ -40,27 +45,43 @@ impl LabelRule {
                 value: *v,
             });
         }
+        self.check()?;
         let best = q.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let worst = q.iter().copied().fold(f64::INFINITY, f64::min);
         let margin = match *self {
             LabelRule::Greedy => 0.0,
-            LabelRule::Margin(m) if m.is_finite() && m >= 0.0 => m,
-            LabelRule::RelativeMargin(f) if (0.0..=1.0).contains(&f) => f * (best - worst),
-            LabelRule::Margin(m) => {
-                return Err(Error::InvalidParameter {
-                    name: "margin",
-                    value: m,
-                    expected: "a finite margin >= 0",
-                });
-            }
+            // Both parameters are in range: `check` above.
+            LabelRule::Margin(m) => m,
             LabelRule::RelativeMargin(f) => {
-                return Err(Error::InvalidParameter {
-                    name: "fraction",
-                    value: f,
-                    expected: "a fraction in [0, 1]",
-                });
+                let range = best - worst;
+                if range.is_finite() {
+                    f * range
+                } else {
+                    // Values of both signs near f64::MAX: their range overflows (and 0 x inf is
+                    // NaN, which would label every action bad); the fraction of each does not.
+                    f * best - f * worst
+                }
             }
         };
         Ok(q.iter().map(|v| *v >= best - margin).collect())
+    }
+
+    /// Checks the rule's parameter (also on load, where the rule is kept with a generalizer).
+    pub(crate) fn check(&self) -> Result<()> {
+        match *self {
+            LabelRule::Margin(m) if !(m.is_finite() && m >= 0.0) => Err(Error::InvalidParameter {
+                name: "margin",
+                value: m,
+                expected: "a finite margin >= 0",
+            }),
+            LabelRule::RelativeMargin(f) if !(0.0..=1.0).contains(&f) => {
+                Err(Error::InvalidParameter {
+                    name: "fraction",
+                    value: f,
+                    expected: "a fraction in [0, 1]",
+                })
+            }
+            _ => Ok(()),
+        }
     }
 }

@@ -36,6 +36,10 @@ pub struct SvmParams {
 
 impl SvmParams {
     /// C (finite, > 0) and a kernel (RBF gamma finite, > 0).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] for a C or gamma that is not finite and positive.
     pub fn new(c: f64, kernel: Kernel) -> Result<Self> {
         if !(c.is_finite() && c > 0.0) {
             return Err(Error::InvalidParameter {

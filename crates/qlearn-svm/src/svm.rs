@@ -30,7 +30,23 @@ pub struct BinarySvm {
 }
 
 impl BinarySvm {
-    /// Trains on `features` (equal lengths, finite) with `labels` (both classes present).
+    /// The largest training set: 8192 samples. linfa-svm's solver keeps the n x n kernel matrix
+    /// (512 MiB at this size) and its time grows faster than n^2, so a larger set (or a saved
+    /// generalizer claiming one) is refused before anything is computed.
+    pub const MAX_SAMPLES: usize = 8192;
+
+    /// Trains on `features` (equal lengths, finite) with `labels` (both classes present). It
+    /// costs n^2 x 8 bytes for the kernel matrix of n samples, at most
+    /// [`MAX_SAMPLES`](BinarySvm::MAX_SAMPLES).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::EmptyTrainingSet`] for fewer than 2 samples, [`Error::TooManySamples`] for more
+    /// than [`MAX_SAMPLES`](BinarySvm::MAX_SAMPLES), [`Error::FeatureLength`] for vectors of
+    /// another length than the first (or empty), [`Error::NonFinite`] for a NaN or infinite
+    /// feature or features whose mean overflows `f64`, [`Error::CountMismatch`] for another
+    /// number of labels than samples, [`Error::SingleClass`] when every label is the same, and
+    /// [`Error::Solver`] when the solver fails.
     pub fn fit(features: &[Vec<f64>], labels: &[bool], params: SvmParams) -> Result<Self> {
         let dim = check_features(features, 2)?;
         if labels.len() != features.len() {
@@ -46,7 +62,7 @@ impl BinarySvm {
                 label: labels[0],
             });
         }
-        let scaler = Standardizer::fit(features);
+        let scaler = Standardizer::fit(features)?;
         let flat: Vec<f64> = features.iter().flat_map(|f| scaler.apply(f)).collect();
         let records = ndarray::Array2::from_shape_vec((features.len(), dim), flat)
             .map_err(|e| Error::Solver(e.to_string()))?;
@@ -102,13 +118,32 @@ impl BinarySvm {
     }
 
     /// The decision value f(x): positive for the +1 class, its size the confidence.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::FeatureLength`] for a vector of another length than the training features,
+    /// [`Error::NonFinite`] for a NaN or infinite feature, or when x lies so far from the
+    /// training data (near f64::MAX in standardized units) that f(x) is not finite.
     pub fn decision(&self, x: &[f64]) -> Result<f64> {
         self.check(x)?;
         let z = ndarray::Array1::from_vec(self.scaler.apply(x));
-        Ok(self.model.weighted_sum(&z) - self.model.rho)
+        let f = self.model.weighted_sum(&z) - self.model.rho;
+        if f.is_finite() {
+            Ok(f)
+        } else {
+            Err(Error::NonFinite {
+                what: "decision value at feature vector",
+                index: 0,
+                value: f,
+            })
+        }
     }
 
     /// Whether x falls on the +1 side (f(x) >= 0).
+    ///
+    /// # Errors
+    ///
+    /// As [`decision`](BinarySvm::decision).
     pub fn predict(&self, x: &[f64]) -> Result<bool> {
         Ok(self.decision(x)? >= 0.0)
     }
