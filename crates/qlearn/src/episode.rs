@@ -22,7 +22,8 @@ pub enum EpisodeEnd {
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Episode {
-    /// The sum of the rewards.
+    /// The sum of the rewards (infinite if the rewards' sum overflows `f64`, though each is
+    /// finite; the agent refuses updates that would overflow, with [`Error::Overflow`]).
     pub total_reward: f64,
     /// Steps taken.
     pub steps: u64,

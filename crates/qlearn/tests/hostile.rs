@@ -135,6 +135,35 @@ fn an_agent_fed_huge_rewards_errs_and_keeps_its_table_and_counts() {
 }
 
 #[test]
+fn double_q_learning_acts_on_tables_whose_sum_overflows() {
+    // A + B was inf, and every policy refused the row ("action value is inf").
+    let mut a = QTable::new(1, 3, 0.0).unwrap();
+    a.set(StateId::new(0), ActionId::new(1), f64::MAX).unwrap();
+    let mut rule = DoubleQLearning::for_table(&a);
+    let t = Transition::new(
+        StateId::new(0),
+        ActionId::new(1),
+        f64::MAX,
+        StateId::new(0),
+        true,
+    );
+    let mut r = rng();
+    // Terminal updates toward f64::MAX until B holds it too (the coin picks the table).
+    while rule
+        .second()
+        .get(StateId::new(0), ActionId::new(1))
+        .unwrap()
+        < f64::MAX
+    {
+        rule.update(&mut a, &t, None, 1.0, 0.9, 0, &mut r).unwrap();
+    }
+    let mut scratch = vec![0.0; 3];
+    let values = rule.action_values(&a, 0, &mut scratch).to_vec();
+    assert_eq!(values, vec![0.0, f64::MAX, 0.0]);
+    assert_eq!(Greedy.choose(&values, 0, &mut r).unwrap(), ActionId::new(1));
+}
+
+#[test]
 fn epsilon_proportional_keeps_its_proportions_when_the_sum_overflows() {
     // Before the fix the sum was inf and the last action came up every time.
     let p = EpsilonProportional::new(Constant::new(1.0).unwrap());

@@ -37,13 +37,26 @@ impl DoubleQLearning {
 }
 
 impl UpdateRule for DoubleQLearning {
+    /// A + B; when a sum overflows (both tables near f64::MAX), (A + B) / 2 for the whole row,
+    /// which ranks the actions the same and keeps the row finite for the policy.
     fn action_values<'a>(&'a self, q: &'a QTable, s: usize, scratch: &'a mut [f64]) -> &'a [f64] {
+        let mut finite = true;
         for ((o, a), b) in scratch
             .iter_mut()
             .zip(q.row_unchecked(s))
             .zip(self.b.row_unchecked(s))
         {
             *o = a + b;
+            finite &= o.is_finite();
+        }
+        if !finite {
+            for ((o, a), b) in scratch
+                .iter_mut()
+                .zip(q.row_unchecked(s))
+                .zip(self.b.row_unchecked(s))
+            {
+                *o = a / 2.0 + b / 2.0;
+            }
         }
         scratch
     }
