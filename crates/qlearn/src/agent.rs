@@ -101,8 +101,9 @@ pub struct Agent<E, P, U = QLearning, S = AnySchedule> {
     pub encoder: E,
     /// The behaviour policy.
     pub policy: P,
-    /// The update rule.
-    pub rule: U,
+    /// Private: a rule with tables of its own (double Q-learning) must keep their shape in step
+    /// with the agent's table, which the agent checks at construction and keeps when it grows.
+    rule: U,
     step_size: StepSize<S>,
     gamma: f64,
     table: QTable,
@@ -119,7 +120,9 @@ impl<E, P, U: UpdateRule, S: Schedule> Agent<E, P, U, S> {
     /// # Errors
     ///
     /// [`Error::InvalidParameter`] for gamma outside [0, 1]; [`Error::TooManyStates`] when the
-    /// rule's own tables or the visit counts cannot be allocated.
+    /// rule's own tables or the visit counts cannot be allocated; [`Error::ShapeMismatch`] when
+    /// the rule's own tables have another number of actions than `table` (a loaded double
+    /// Q-learning rule).
     pub fn new(
         encoder: E,
         policy: P,
@@ -130,6 +133,7 @@ impl<E, P, U: UpdateRule, S: Schedule> Agent<E, P, U, S> {
     ) -> Result<Self> {
         check_discount(gamma)?;
         rule.ensure_states(table.n_states())?;
+        rule.check_shape(&table)?;
         let visits = if step_size.needs_counts() {
             try_filled(table.values().len(), 0).ok_or(Error::TooManyStates)?
         } else {
@@ -148,6 +152,11 @@ impl<E, P, U: UpdateRule, S: Schedule> Agent<E, P, U, S> {
             step: 0,
             current: None,
         })
+    }
+
+    /// The update rule (for double Q-learning, its second table).
+    pub fn rule(&self) -> &U {
+        &self.rule
     }
 
     /// The table learned so far.

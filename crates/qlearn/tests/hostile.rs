@@ -263,7 +263,7 @@ fn an_encoder_with_more_states_than_a_table_can_hold_is_an_error() {
         Err(qlearn::Error::TooManyStates)
     ));
     assert_eq!(agent.table().n_states(), 1);
-    assert_eq!(agent.rule.second().n_states(), 1);
+    assert_eq!(agent.rule().second().n_states(), 1);
 }
 
 #[test]
@@ -306,6 +306,34 @@ fn a_greedy_path_that_cycles_stops_after_n_states_plus_one() {
 #[cfg(feature = "serde")]
 mod loaders {
     use super::*;
+
+    #[test]
+    fn a_loaded_double_q_rule_of_another_shape_is_refused_by_the_agent() {
+        // Accepted before: the agent acted on A + B summed over mismatched rows (3 actions of B
+        // against 2 of A), then every update failed.
+        let b = QTable::new(4, 3, 0.0).unwrap();
+        let json = serde_json::to_string(&DoubleQLearning::for_table(&b)).unwrap();
+        let rule: DoubleQLearning = serde_json::from_str(&json).unwrap();
+        let agent = Agent::new(
+            Fixed(Tabular::new(4)),
+            Greedy,
+            rule.clone(),
+            StepSize::Global(Constant::new(0.5).unwrap()),
+            0.9,
+            QTable::new(4, 2, 0.0).unwrap(),
+        );
+        assert!(matches!(agent, Err(qlearn::Error::ShapeMismatch(_))));
+        // More states than the agent's table: refused as well (updates need equal shapes).
+        let agent = Agent::new(
+            Fixed(Tabular::new(2)),
+            Greedy,
+            DoubleQLearning::for_table(&QTable::new(4, 2, 0.0).unwrap()),
+            StepSize::Global(Constant::new(0.5).unwrap()),
+            0.9,
+            QTable::new(2, 2, 0.0).unwrap(),
+        );
+        assert!(matches!(agent, Err(qlearn::Error::ShapeMismatch(_))));
+    }
 
     #[test]
     fn a_table_with_huge_n_actions_and_no_values_is_refused() {

@@ -61,6 +61,15 @@ impl UpdateRule for DoubleQLearning {
         scratch
     }
 
+    fn check_shape(&self, q: &QTable) -> Result<()> {
+        if self.b.n_states() != q.n_states() || self.b.n_actions() != q.n_actions() {
+            return Err(Error::ShapeMismatch(
+                "double Q-learning's second table has a different shape from the agent's",
+            ));
+        }
+        Ok(())
+    }
+
     fn ensure_states(&mut self, n_states: usize) -> Result<()> {
         self.b.ensure_states(n_states)
     }
@@ -75,11 +84,7 @@ impl UpdateRule for DoubleQLearning {
         _step: u64,
         rng: &mut R,
     ) -> Result<f64> {
-        if self.b.n_states() != q.n_states() || self.b.n_actions() != q.n_actions() {
-            return Err(Error::ShapeMismatch(
-                "double Q-learning's second table has a different shape from the agent's",
-            ));
-        }
+        self.check_shape(q)?;
         let (update, evaluate) = if rng.random::<bool>() {
             (q, &self.b)
         } else {

@@ -51,9 +51,25 @@ pub trait UpdateRule {
 
     /// The action values the agent acts on in state `s`: the table's row itself, or for double
     /// Q-learning the sum of both tables, written into `scratch` (one value per action).
+    ///
+    /// # Panics
+    ///
+    /// May panic when `s` is not a state of `q` (and of the rule's own tables), or `scratch` is
+    /// shorter than a row: the caller checks, as [`Agent`](crate::Agent) does.
     fn action_values<'a>(&'a self, q: &'a QTable, s: usize, scratch: &'a mut [f64]) -> &'a [f64] {
         let _ = scratch;
         q.row_unchecked(s)
+    }
+
+    /// Checks that any table of the rule's own has the shape of `q` (double Q-learning's
+    /// second table).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::ShapeMismatch`] when it does not.
+    fn check_shape(&self, q: &QTable) -> Result<()> {
+        let _ = q;
+        Ok(())
     }
 
     /// Grows any table of the rule's own to `n_states` states (double Q-learning's second one).
