@@ -194,6 +194,14 @@ impl ActionValues<[f64]> for Generalizer {
                 found: state.len(),
             });
         }
+        // The SVMs check this too; a constant action must not answer for a NaN either.
+        if let Some(v) = state.iter().find(|v| !v.is_finite()) {
+            return Err(Error::NonFinite {
+                what: "feature vector",
+                index: 0,
+                value: *v,
+            });
+        }
         match self.models.get(action.index()) {
             Some(ActionModel::Svm(m)) => m.decision(state),
             Some(ActionModel::Constant(l)) => Ok(if *l { 1.0 } else { -1.0 }),

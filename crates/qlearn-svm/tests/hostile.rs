@@ -134,6 +134,36 @@ fn a_relative_margin_over_values_of_both_signs_near_the_maximum() {
     );
 }
 
+#[test]
+fn a_constant_action_does_not_answer_for_a_nan_feature() {
+    // Action 1 is bad in every state: a constant -1, which was given for NaN features too.
+    use qlearn::QTable;
+    use qlearn_svm::Generalizer;
+    use somrl_traits::{ActionId, ActionValues, StateId};
+    let mut q = QTable::new(4, 2, 0.0).unwrap();
+    for s in 0..4 {
+        q.set(StateId::new(s), ActionId::new(0), 1.0).unwrap();
+    }
+    let states: Vec<StateId> = (0..4).map(StateId::new).collect();
+    let g = Generalizer::fit(
+        &q,
+        &states,
+        &line(4),
+        LabelRule::Greedy,
+        SvmParams::default(),
+    )
+    .unwrap();
+    assert_eq!(g.constant_actions().len(), 2);
+    for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        for a in 0..2 {
+            let e = g.value(&[x][..], ActionId::new(a)).unwrap_err();
+            assert!(matches!(e, Error::NonFinite { .. }), "{e}");
+        }
+        assert!(g.greedy(&[x][..]).is_err());
+    }
+    assert_eq!(g.greedy(&[1.5][..]).unwrap(), ActionId::new(0));
+}
+
 #[cfg(feature = "serde")]
 mod loaders {
     use super::*;
