@@ -164,6 +164,18 @@ fn double_q_learning_acts_on_tables_whose_sum_overflows() {
 }
 
 #[test]
+fn softmax_weighs_values_whose_difference_overflows() {
+    // [MAX, -MAX] at tau = MAX: p(1) = exp(-2) / (1 + exp(-2)) = 0.119; the difference
+    // -MAX - MAX overflowed to -inf and action 1 was never chosen.
+    let p = qlearn::Softmax::new(Constant::new(f64::MAX).unwrap());
+    let mut r = rng();
+    let ones = (0..10_000)
+        .filter(|_| p.choose(&[f64::MAX, -f64::MAX], 0, &mut r).unwrap().index() == 1)
+        .count();
+    assert!((1000..1400).contains(&ones), "{ones}");
+}
+
+#[test]
 fn epsilon_proportional_keeps_its_proportions_when_the_sum_overflows() {
     // Before the fix the sum was inf and the last action came up every time.
     let p = EpsilonProportional::new(Constant::new(1.0).unwrap());

@@ -47,7 +47,17 @@ impl<S: Schedule> Policy for Softmax<S> {
             });
         }
         let max = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let weight = |v: f64| ((v - max) / tau).exp();
+        let weight = |v: f64| {
+            let d = v - max;
+            // Values of both signs near f64::MAX: v - max overflows to -inf, and the weight to
+            // 0, where exp((v - max) / tau) can be far from 0 for a large tau; halve first.
+            let z = if d.is_finite() {
+                d / tau
+            } else {
+                (v / 2.0 - max / 2.0) / (tau / 2.0)
+            };
+            z.exp()
+        };
         let total: f64 = values.iter().map(|v| weight(*v)).sum();
         let mut u = rng.random::<f64>() * total;
         for (a, v) in values.iter().enumerate() {
