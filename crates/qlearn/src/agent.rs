@@ -121,8 +121,8 @@ impl<E, P, U: UpdateRule, S: Schedule> Agent<E, P, U, S> {
     ///
     /// [`Error::InvalidParameter`] for gamma outside [0, 1]; [`Error::TooManyStates`] when the
     /// rule's own tables or the visit counts cannot be allocated; [`Error::ShapeMismatch`] when
-    /// the rule's own tables have another number of actions than `table` (a loaded double
-    /// Q-learning rule).
+    /// the rule's own tables have another number of actions than `table`, or more states (a
+    /// loaded double Q-learning rule).
     pub fn new(
         encoder: E,
         policy: P,
