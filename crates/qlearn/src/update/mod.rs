@@ -172,25 +172,41 @@ pub(crate) fn check_discount(gamma: f64) -> Result<()> {
     }
 }
 
-/// A value of an update that must stay finite: finite inputs can still overflow (a reward of
-/// f64::MAX plus a discounted Q-value of the same size), and an infinite Q-value would turn into
-/// NaN at the next update and into `null` in a saved table.
-#[inline]
-pub(crate) fn no_overflow(what: &'static str, value: f64) -> Result<f64> {
-    if value.is_finite() {
-        Ok(value)
+/// Refuses an update whose TD error or new value is not finite: finite inputs can still
+/// overflow (a reward of f64::MAX plus a discounted Q-value of the same size), and an infinite
+/// Q-value would turn into NaN at the next update and into `null` in a saved table. A finite TD
+/// error implies a finite target (Q(s, a) is finite), so two checks cover all three; they are
+/// combined into one branch for the hot loop, and the error names the first that overflowed.
+#[inline(always)]
+pub(crate) fn check_update(target: f64, td: f64, new: f64) -> Result<()> {
+    if td.is_finite() & new.is_finite() {
+        Ok(())
     } else {
-        Err(Error::Overflow { what, value })
+        Err(overflow(target, td, new))
     }
 }
 
-/// Q(s, a) += alpha (y - Q(s, a)); returns y - Q(s, a). The target, the TD error and the new
-/// value are checked before anything is written, so that an overflow leaves the table as it was.
+#[cold]
+#[inline(never)]
+fn overflow(target: f64, td: f64, new: f64) -> Error {
+    let (what, value) = if !target.is_finite() {
+        ("target", target)
+    } else if !td.is_finite() {
+        ("TD error", td)
+    } else {
+        ("new Q-value", new)
+    };
+    Error::Overflow { what, value }
+}
+
+/// Q(s, a) += alpha (y - Q(s, a)); returns y - Q(s, a). The TD error and the new value are
+/// checked before anything is written, so that an overflow leaves the table as it was.
 #[inline]
 pub(crate) fn move_toward(q: &mut QTable, t: &Transition, target: f64, alpha: f64) -> Result<f64> {
-    let target = no_overflow("target", target)?;
     let e = q.entry_mut(t.state.index(), t.action.index());
-    let td = no_overflow("TD error", target - *e)?;
-    *e = no_overflow("new Q-value", *e + alpha * td)?;
+    let td = target - *e;
+    let new = *e + alpha * td;
+    check_update(target, td, new)?;
+    *e = new;
     Ok(td)
 }

@@ -1,4 +1,4 @@
-use super::{UpdateRule, move_toward, no_overflow};
+use super::{UpdateRule, check_update, move_toward};
 use crate::QTable;
 use crate::error::Result;
 use crate::table::max_of;
@@ -60,10 +60,11 @@ impl UpdateRule for QLearning {
         Ok(match self.form {
             QLearningForm::Incremental => move_toward(q, t, target, alpha)?,
             QLearningForm::Convex => {
-                let target = no_overflow("target", target)?;
                 let e = q.entry_mut(t.state.index(), t.action.index());
-                let td = no_overflow("TD error", target - *e)?;
-                *e = no_overflow("new Q-value", (1.0 - alpha) * *e + alpha * target)?;
+                let td = target - *e;
+                let new = (1.0 - alpha) * *e + alpha * target;
+                check_update(target, td, new)?;
+                *e = new;
                 td
             }
         })
