@@ -201,7 +201,7 @@ fn overflow(target: f64, td: f64, new: f64) -> Error {
 
 /// Q(s, a) += alpha (y - Q(s, a)); returns y - Q(s, a). The TD error and the new value are
 /// checked before anything is written, so that an overflow leaves the table as it was.
-#[inline]
+#[inline(always)]
 pub(crate) fn move_toward(q: &mut QTable, t: &Transition, target: f64, alpha: f64) -> Result<f64> {
     let e = q.entry_mut(t.state.index(), t.action.index());
     let td = target - *e;

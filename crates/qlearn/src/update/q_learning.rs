@@ -41,7 +41,7 @@ impl QLearning {
 }
 
 impl UpdateRule for QLearning {
-    #[inline]
+    #[inline(always)]
     fn update_checked<R: Rng + ?Sized>(
         &mut self,
         q: &mut QTable,
