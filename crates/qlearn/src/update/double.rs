@@ -37,19 +37,41 @@ impl DoubleQLearning {
 }
 
 impl UpdateRule for DoubleQLearning {
+    /// A + B; when a sum overflows (both tables near f64::MAX), (A + B) / 2 for the whole row,
+    /// which ranks the actions the same and keeps the row finite for the policy.
     fn action_values<'a>(&'a self, q: &'a QTable, s: usize, scratch: &'a mut [f64]) -> &'a [f64] {
+        let mut finite = true;
         for ((o, a), b) in scratch
             .iter_mut()
             .zip(q.row_unchecked(s))
             .zip(self.b.row_unchecked(s))
         {
             *o = a + b;
+            finite &= o.is_finite();
+        }
+        if !finite {
+            for ((o, a), b) in scratch
+                .iter_mut()
+                .zip(q.row_unchecked(s))
+                .zip(self.b.row_unchecked(s))
+            {
+                *o = a / 2.0 + b / 2.0;
+            }
         }
         scratch
     }
 
-    fn ensure_states(&mut self, n_states: usize) {
-        self.b.ensure_states(n_states);
+    fn check_shape(&self, q: &QTable) -> Result<()> {
+        if self.b.n_states() != q.n_states() || self.b.n_actions() != q.n_actions() {
+            return Err(Error::ShapeMismatch(
+                "double Q-learning's second table has a different shape from the agent's",
+            ));
+        }
+        Ok(())
+    }
+
+    fn ensure_states(&mut self, n_states: usize) -> Result<()> {
+        self.b.ensure_states(n_states)
     }
 
     fn update_checked<R: Rng + ?Sized>(
@@ -62,11 +84,7 @@ impl UpdateRule for DoubleQLearning {
         _step: u64,
         rng: &mut R,
     ) -> Result<f64> {
-        if self.b.n_states() != q.n_states() || self.b.n_actions() != q.n_actions() {
-            return Err(Error::ShapeMismatch(
-                "double Q-learning's second table has a different shape from the agent's",
-            ));
-        }
+        self.check_shape(q)?;
         let (update, evaluate) = if rng.random::<bool>() {
             (q, &self.b)
         } else {
@@ -79,6 +97,6 @@ impl UpdateRule for DoubleQLearning {
             let a_star = argmax(update.row_unchecked(s2));
             t.reward + gamma * evaluate.row_unchecked(s2)[a_star]
         };
-        Ok(super::move_toward(update, t, target, alpha))
+        super::move_toward(update, t, target, alpha)
     }
 }

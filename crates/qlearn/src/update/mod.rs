@@ -51,18 +51,48 @@ pub trait UpdateRule {
 
     /// The action values the agent acts on in state `s`: the table's row itself, or for double
     /// Q-learning the sum of both tables, written into `scratch` (one value per action).
+    ///
+    /// # Panics
+    ///
+    /// May panic when `s` is not a state of `q` (and of the rule's own tables), or `scratch` is
+    /// shorter than a row: the caller checks, as [`Agent`](crate::Agent) does.
     fn action_values<'a>(&'a self, q: &'a QTable, s: usize, scratch: &'a mut [f64]) -> &'a [f64] {
         let _ = scratch;
         q.row_unchecked(s)
     }
 
+    /// Checks that any table of the rule's own has the shape of `q` (double Q-learning's
+    /// second table).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::ShapeMismatch`] when it does not.
+    fn check_shape(&self, q: &QTable) -> Result<()> {
+        let _ = q;
+        Ok(())
+    }
+
     /// Grows any table of the rule's own to `n_states` states (double Q-learning's second one).
-    fn ensure_states(&mut self, _n_states: usize) {}
+    ///
+    /// # Errors
+    ///
+    /// [`Error::TooManyStates`] when such a table cannot grow that far (more values than `usize`
+    /// or the memory holds); the rule's tables are then left as they were.
+    fn ensure_states(&mut self, _n_states: usize) -> Result<()> {
+        Ok(())
+    }
 
     /// Applies transition `t` with step size `alpha` and discount `gamma` at global step
     /// `step`, and returns the TD error y - Q(s, a). `next_action` is a' for rules that need it.
     /// Checks the states and action against the table, the reward, alpha and gamma, then runs
     /// [`update_checked`](UpdateRule::update_checked).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::StateOutOfRange`] / [`Error::ActionOutOfRange`] for a state or action beyond the
+    /// table, [`Error::NonFinite`] for a NaN or infinite reward, [`Error::InvalidParameter`] for
+    /// alpha outside (0, 1] or gamma outside [0, 1], and every error of
+    /// [`update_checked`](UpdateRule::update_checked). On an error the table is unchanged.
     #[allow(clippy::too_many_arguments)]
     #[inline]
     fn update<R: Rng + ?Sized>(
@@ -85,6 +115,19 @@ pub trait UpdateRule {
     /// its inner loop does not check twice. Checks of the rule's own (a next action for SARSA,
     /// epsilon for expected SARSA, the second table's shape) stay here. Calling it with
     /// unchecked input may panic on an index out of range.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::Overflow`] when the target r + gamma (...), the TD error or the new value is not
+    /// finite (rewards and values near f64::MAX); the rule's own checks:
+    /// [`Error::NotStarted`] without a next action for SARSA, [`Error::ScheduleOutOfRange`] for
+    /// an epsilon outside [0, 1] in expected SARSA, [`Error::ShapeMismatch`] for a second table
+    /// of another shape in double Q-learning. On an error every table is unchanged.
+    ///
+    /// # Panics
+    ///
+    /// May panic when the checks of [`update`](UpdateRule::update) would have failed (a state
+    /// or action beyond the table).
     #[allow(clippy::too_many_arguments)]
     fn update_checked<R: Rng + ?Sized>(
         &mut self,
@@ -129,11 +172,41 @@ pub(crate) fn check_discount(gamma: f64) -> Result<()> {
     }
 }
 
-/// Q(s, a) += alpha (y - Q(s, a)); returns y - Q(s, a).
-#[inline]
-pub(crate) fn move_toward(q: &mut QTable, t: &Transition, target: f64, alpha: f64) -> f64 {
+/// Refuses an update whose TD error or new value is not finite: finite inputs can still
+/// overflow (a reward of f64::MAX plus a discounted Q-value of the same size), and an infinite
+/// Q-value would turn into NaN at the next update and into `null` in a saved table. A finite TD
+/// error implies a finite target (Q(s, a) is finite), so two checks cover all three; they are
+/// combined into one branch for the hot loop, and the error names the first that overflowed.
+#[inline(always)]
+pub(crate) fn check_update(target: f64, td: f64, new: f64) -> Result<()> {
+    if td.is_finite() & new.is_finite() {
+        Ok(())
+    } else {
+        Err(overflow(target, td, new))
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn overflow(target: f64, td: f64, new: f64) -> Error {
+    let (what, value) = if !target.is_finite() {
+        ("target", target)
+    } else if !td.is_finite() {
+        ("TD error", td)
+    } else {
+        ("new Q-value", new)
+    };
+    Error::Overflow { what, value }
+}
+
+/// Q(s, a) += alpha (y - Q(s, a)); returns y - Q(s, a). The TD error and the new value are
+/// checked before anything is written, so that an overflow leaves the table as it was.
+#[inline(always)]
+pub(crate) fn move_toward(q: &mut QTable, t: &Transition, target: f64, alpha: f64) -> Result<f64> {
     let e = q.entry_mut(t.state.index(), t.action.index());
     let td = target - *e;
-    *e += alpha * td;
-    td
+    let new = *e + alpha * td;
+    check_update(target, td, new)?;
+    *e = new;
+    Ok(td)
 }

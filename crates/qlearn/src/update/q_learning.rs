@@ -1,4 +1,4 @@
-use super::{UpdateRule, move_toward};
+use super::{UpdateRule, check_update, move_toward};
 use crate::QTable;
 use crate::error::Result;
 use crate::table::max_of;
@@ -41,7 +41,7 @@ impl QLearning {
 }
 
 impl UpdateRule for QLearning {
-    #[inline]
+    #[inline(always)]
     fn update_checked<R: Rng + ?Sized>(
         &mut self,
         q: &mut QTable,
@@ -58,11 +58,13 @@ impl UpdateRule for QLearning {
             t.reward + gamma * max_of(q.row_unchecked(t.next_state.index()))
         };
         Ok(match self.form {
-            QLearningForm::Incremental => move_toward(q, t, target, alpha),
+            QLearningForm::Incremental => move_toward(q, t, target, alpha)?,
             QLearningForm::Convex => {
                 let e = q.entry_mut(t.state.index(), t.action.index());
                 let td = target - *e;
-                *e = (1.0 - alpha) * *e + alpha * target;
+                let new = (1.0 - alpha) * *e + alpha * target;
+                check_update(target, td, new)?;
+                *e = new;
                 td
             }
         })
