@@ -4,8 +4,9 @@
 //!
 //! `cargo run --release --example nxt_compare -- --help`
 
-use clap::Parser;
-use somrl_examples::nxt_exp::{self, Controller, NxtRow};
+use clap::{Parser, ValueEnum};
+use robot_model::MotorEncoding;
+use somrl_examples::nxt_exp::{self, Controller, NxtRow, NxtSettings};
 use somrl_examples::{cli, figures};
 use std::process::ExitCode;
 
@@ -21,6 +22,30 @@ struct Args {
     /// Iterations per run (the paper's 800).
     #[arg(long, default_value_t = 800)]
     iterations: u64,
+    /// Motor speed at command 1, deg/s (the paper's full speed 900; before issue 16: 540).
+    #[arg(long, default_value_t = robot_model::NXT_FULL_SPEED)]
+    motor_speed: f64,
+    /// The sonar's specular limit, degrees of incidence beyond which a ray returns no echo.
+    #[arg(long, default_value_t = robot_model::NXT_SPECULAR_LIMIT_DEG, conflicts_with = "ideal_sonar")]
+    specular_limit: f64,
+    /// An ideal sonar that hears every surface at any angle (before issue 16).
+    #[arg(long)]
+    ideal_sonar: bool,
+    /// How the (a) variants' SOM input encodes the motor speeds.
+    #[arg(long, value_enum, default_value_t = Encoding::Magnitude)]
+    encoding: Encoding,
+    /// The course's size as a multiple of 240 x 180 cm (the boxes scaled with it).
+    #[arg(long, default_value_t = 1.0)]
+    arena_scale: f64,
+}
+
+/// The motor encodings (robot_model::MotorEncoding).
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum Encoding {
+    /// speed x 100/1800, in -50..50.
+    Signed,
+    /// |speed| x 100/1800, in 0..50.
+    Magnitude,
 }
 
 fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
@@ -29,18 +54,50 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     if runs < 2 || args.iterations == 0 {
         return Err("--runs must be at least 2 and --iterations at least 1".into());
     }
+    if !(args.arena_scale.is_finite() && (0.5..=10.0).contains(&args.arena_scale)) {
+        return Err("--arena-scale must be in [0.5, 10]".into());
+    }
+    let settings = NxtSettings {
+        motor_speed: args.motor_speed,
+        specular_limit_deg: (!args.ideal_sonar).then_some(args.specular_limit),
+        encoding: match args.encoding {
+            Encoding::Signed => MotorEncoding::Signed,
+            Encoding::Magnitude => MotorEncoding::Magnitude,
+        },
+        arena_scale: args.arena_scale,
+    };
     let bar = c.progress((runs * 6) as u64, "NXT controllers");
-    let all = nxt_exp::run_all(runs, args.iterations, c.seed, || bar.inc(1))?;
+    let all = nxt_exp::run_all_with(&settings, runs, args.iterations, c.seed, || bar.inc(1))?;
     bar.finish_and_clear();
     let rows: Vec<(Controller, NxtRow)> = all
         .iter()
         .map(|(k, rs)| (*k, NxtRow::of(rs, args.iterations)))
         .collect();
     println!(
-        "NXT study, {runs} runs per controller, {} iterations, seeds {}..:\n",
-        args.iterations, c.seed
+        "NXT study, {runs} runs per controller, {} iterations, seeds {}..{}; {}\n",
+        args.iterations,
+        c.seed,
+        c.seed.wrapping_add(runs as u64 - 1),
+        nxt_exp::settings_line(&settings)
     );
     println!("{}", nxt_exp::table(&rows));
+    let qa_qb = nxt_exp::qa_vs_qb(&all);
+    if let Some(w) = &qa_qb {
+        println!(
+            "Qa against Qb (Welch's t-test over the runs): t = {:.2}, df = {:.1}, p = {:.3}",
+            w.t, w.df, w.p
+        );
+    }
+    let census = nxt_exp::sonar_census(&all);
+    println!(
+        "sonar readings: {} of {} at 230 cm or more, {} without echo (255)",
+        census.at_least_230, census.readings, census.no_echo
+    );
+    let diagnosis = nxt_exp::diagnose(&all);
+    println!(
+        "\nfinal codebooks over the runs (mean lowest - mean highest weight):\n\n{}",
+        nxt_exp::diagnosis_table(&diagnosis)
+    );
     let spread = |k: Controller| {
         let rs = &all
             .iter()
@@ -78,7 +135,11 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
             &serde_json::json!({
                 "runs": runs, "iterations": args.iterations, "seed": c.seed,
                 "controllers": controllers,
+                "settings": settings,
                 "sonar_spread": {"QSOMa": a, "QSOMb": b},
+                "qa_vs_qb_welch": qa_qb,
+                "sonar_census": census,
+                "codebooks": diagnosis.iter().map(|(k, d)| (k.name().to_string(), serde_json::json!(d))).collect::<serde_json::Map<_, _>>(),
                 "figures": files,
             }),
         )?;

@@ -49,9 +49,29 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         start.elapsed().as_secs_f64()
     );
     println!("VSAM paper\n\n{}", vsam_exp::table(&vsam.numbers));
+    let nxt_settings = nxt_exp::NxtSettings::paper();
+    let qa_qb = nxt_exp::qa_vs_qb(&nxt);
+    let census = nxt_exp::sonar_census(&nxt);
+    let diagnosis = nxt_exp::diagnose(&nxt);
     println!(
-        "NXT study ({runs} runs per controller, 800 iterations)\n\n{}",
+        "NXT study ({runs} runs per controller, seeds {}..{}, 800 iterations; {})\n\n{}",
+        c.seed,
+        c.seed.wrapping_add(runs as u64 - 1),
+        nxt_exp::settings_line(&nxt_settings),
         nxt_exp::table(&rows)
+    );
+    if let Some(w) = &qa_qb {
+        println!(
+            "Qa against Qb, Welch's t-test: t = {:.2}, df = {:.1}, p = {:.3}",
+            w.t, w.df, w.p
+        );
+    }
+    println!(
+        "sonar: {} of {} readings at 230 cm or more ({} without echo)\n\nfinal codebooks (mean lowest - mean highest weight over the runs):\n\n{}",
+        census.at_least_230,
+        census.readings,
+        census.no_echo,
+        nxt_exp::diagnosis_table(&diagnosis)
     );
     println!("Ko et al.\n\n{}", ko_exp::table(&ko.numbers()));
     println!("figures under {}", root.display());
@@ -64,7 +84,9 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
                     serde_json::json!({
                         "n": r.totals.n, "mean": r.totals.mean, "sd": r.totals.sd,
                         "median": r.totals.median, "min": r.totals.min, "max": r.totals.max,
-                        "mean_per_iter": r.mean_per_iter,
+                        "mean_per_iter": r.mean_per_iter, "ci95": r.totals.ci95,
+                        "published_mean": k.published().mean,
+                        "codebook": diagnosis.iter().find(|(c, _)| c == k).map(|(_, d)| d),
                     }),
                 )
             })
@@ -75,6 +97,12 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
             &serde_json::json!({
                 "vsam": vsam.numbers,
                 "nxt": nxt_json,
+                "nxt_study": {
+                    "seeds": [c.seed, c.seed.wrapping_add(runs as u64 - 1)],
+                    "settings": nxt_settings,
+                    "qa_vs_qb_welch": qa_qb,
+                    "sonar_census": census,
+                },
                 "ko": {
                     "visited_agreement": k.visited_agreement,
                     "heldout_agreement": k.heldout_agreement,

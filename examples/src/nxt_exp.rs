@@ -4,11 +4,134 @@ use qlearn::{
     Adaptive, Agent, Bins, Encoder, EpsilonProportional, Fixed, Product, QLearning, QLearningForm,
     QTable, StepSize, run_episode,
 };
-use rand::SeedableRng;
-use robot_model::{NxtConfig, NxtObservation, NxtWorld};
+use rand::{Rng, SeedableRng};
+use robot_model::{
+    Arena, MotorEncoding, NXT_FULL_SPEED, NXT_SPECULAR_LIMIT_DEG, NxtConfig, NxtObservation,
+    NxtWorld, Polygon, Ultrasonic,
+};
 use serde::Serialize;
 use som_core::{Gaussian, Lattice, Som, Touzet};
-use somrl_traits::{AdaptiveQuantizer, AnySchedule, Constant, InverseTime, Quantizer, StateId};
+use somrl_traits::{
+    ActionId, AdaptiveQuantizer, AnySchedule, Constant, Environment, InverseTime, Quantizer,
+    StateId, Step,
+};
+
+/// The simulation's choices where the paper is silent or was misread before: motor speed,
+/// the sonar's specular limit, the motor encoding of the (a) SOM inputs, the course's size.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct NxtSettings {
+    /// Motor speed at command 1, deg/s (the paper's full speed 900; the earlier runs 540).
+    pub motor_speed: f64,
+    /// The sonar's specular limit, degrees of incidence (`None`: an ideal cone hearing every
+    /// surface).
+    pub specular_limit_deg: Option<f64>,
+    /// How the (a) variants' SOM input encodes the motor speeds.
+    #[serde(serialize_with = "encoding_name")]
+    pub encoding: MotorEncoding,
+    /// The course's size as a multiple of the 240 x 180 cm course (obstacles scaled with it).
+    pub arena_scale: f64,
+}
+
+fn encoding_name<S: serde::Serializer>(e: &MotorEncoding, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(motor_encoding_name(*e))
+}
+
+/// The name of a motor encoding in the tables and the JSON (`signed`, `magnitude`).
+pub fn motor_encoding_name(e: MotorEncoding) -> &'static str {
+    match e {
+        MotorEncoding::Signed => "signed",
+        MotorEncoding::Magnitude => "magnitude",
+    }
+}
+
+impl NxtSettings {
+    /// The reproduction's defaults: 900 deg/s, a 35 degree specular limit
+    /// ([`NXT_SPECULAR_LIMIT_DEG`]), motor speeds encoded by their magnitude (the paper's QSOMa
+    /// motor weights, 2% to 50%, are all positive, which signed speeds of -50..50 cannot give;
+    /// see docs/reproductions/nxt.md), the 240 x 180 cm course.
+    pub fn paper() -> Self {
+        Self {
+            motor_speed: NXT_FULL_SPEED,
+            specular_limit_deg: Some(NXT_SPECULAR_LIMIT_DEG),
+            encoding: MotorEncoding::Magnitude,
+            arena_scale: 1.0,
+        }
+    }
+
+    /// The settings of the reproduction before issue 16: 540 deg/s, an ideal sonar, signed
+    /// motor speeds.
+    pub fn before() -> Self {
+        Self {
+            motor_speed: 540.0,
+            specular_limit_deg: None,
+            encoding: MotorEncoding::Signed,
+            ..Self::paper()
+        }
+    }
+
+    /// The world's configuration for `iterations` iterations.
+    pub fn config(&self, iterations: u64) -> Result<NxtConfig, robot_model::Error> {
+        let base = NxtConfig::paper()?.with_motor_speed(self.motor_speed)?;
+        let sonar = match self.specular_limit_deg {
+            None => Ultrasonic::nxt(),
+            Some(deg) => Ultrasonic::nxt().with_specular_limit(deg.to_radians())?,
+        };
+        let arena = if self.arena_scale == 1.0 {
+            base.arena.clone()
+        } else {
+            scaled_course(self.arena_scale)?
+        };
+        Ok(NxtConfig {
+            iterations,
+            sonar,
+            arena,
+            ..base
+        })
+    }
+}
+
+/// [`NxtConfig::course`] with every length times `f` (walls and both boxes).
+pub fn scaled_course(f: f64) -> Result<Arena, robot_model::Error> {
+    Arena::new(240.0 * f, 180.0 * f)?
+        .with_obstacle(Polygon::rectangle(
+            60.0 * f,
+            100.0 * f,
+            100.0 * f,
+            140.0 * f,
+        )?)?
+        .with_obstacle(Polygon::rectangle(
+            155.0 * f,
+            35.0 * f,
+            185.0 * f,
+            85.0 * f,
+        )?)
+}
+
+/// The NXT world, recording every sonar reading (to count the readings without echo).
+struct Recording {
+    world: NxtWorld,
+    sonar: Vec<u8>,
+}
+
+impl Environment for Recording {
+    type Observation = NxtObservation;
+    type Error = robot_model::Error;
+    fn n_actions(&self) -> usize {
+        self.world.n_actions()
+    }
+    fn reset<R: Rng + ?Sized>(&mut self, rng: &mut R) -> Result<NxtObservation, Self::Error> {
+        self.world.reset(rng)
+    }
+    fn step<R: Rng + ?Sized>(
+        &mut self,
+        action: ActionId,
+        rng: &mut R,
+    ) -> Result<Step<NxtObservation>, Self::Error> {
+        let s = self.world.step(action, rng)?;
+        self.sonar.push(s.observation.sonar);
+        Ok(s)
+    }
+}
 
 /// The six controllers of the study.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -162,6 +285,7 @@ pub struct NxtSom {
     /// The map.
     pub som: Som<f64>,
     with_motors: bool,
+    encoding: MotorEncoding,
 }
 
 impl Quantizer<NxtObservation> for NxtSom {
@@ -171,7 +295,7 @@ impl Quantizer<NxtObservation> for NxtSom {
     }
     fn quantize(&self, o: &NxtObservation) -> Result<StateId, som_core::Error> {
         self.som
-            .best_matching_unit(&o.scaled(self.with_motors))
+            .best_matching_unit(&o.scaled_as(self.with_motors, self.encoding))
             .map(StateId::new)
     }
 }
@@ -179,7 +303,7 @@ impl Quantizer<NxtObservation> for NxtSom {
 impl AdaptiveQuantizer<NxtObservation> for NxtSom {
     fn adapt(&mut self, o: &NxtObservation, step: u64) -> Result<StateId, som_core::Error> {
         self.som
-            .step(&o.scaled(self.with_motors), step)
+            .step(&o.scaled_as(self.with_motors, self.encoding), step)
             .map(StateId::new)
     }
 }
@@ -193,18 +317,29 @@ pub struct NxtRun {
     pub rewards: Vec<f64>,
     /// The SOM's codebook at the end (units x inputs, in the scaled units), for SOM controllers.
     pub codebook: Option<Vec<Vec<f64>>>,
+    /// The sonar reading after every iteration, cm (255: no echo).
+    pub sonar: Vec<u8>,
+}
+
+/// What [`run_agent`] hands back: the run and the encoder as it ended.
+struct AgentRun<E> {
+    total: f64,
+    rewards: Vec<f64>,
+    sonar: Vec<u8>,
+    encoder: E,
 }
 
 fn run_agent<E: Encoder<NxtObservation>>(
     encoder: E,
     lr: AnySchedule,
-    iterations: u64,
+    config: NxtConfig,
     seed: u64,
-) -> Result<(f64, Vec<f64>, E), Box<dyn std::error::Error>> {
-    let mut world = NxtWorld::new(NxtConfig {
-        iterations,
-        ..NxtConfig::paper()?
-    })?;
+) -> Result<AgentRun<E>, Box<dyn std::error::Error>> {
+    let iterations = config.iterations;
+    let mut world = Recording {
+        world: NxtWorld::new(config)?,
+        sonar: Vec::new(),
+    };
     let mut agent = Agent::new(
         encoder,
         EpsilonProportional::new(lr.clone().scaled(0.25)?),
@@ -215,22 +350,34 @@ fn run_agent<E: Encoder<NxtObservation>>(
     )?;
     let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
     let ep = run_episode(&mut world, &mut agent, iterations, true, &mut rng)?;
-    Ok((
-        ep.total_reward,
-        ep.rewards.unwrap_or_default(),
-        agent.encoder,
-    ))
+    Ok(AgentRun {
+        total: ep.total_reward,
+        rewards: ep.rewards.unwrap_or_default(),
+        sonar: world.sonar,
+        encoder: agent.encoder,
+    })
 }
 
 /// Runs `controller` for `iterations` iterations from `seed`, with the study's parameters:
 /// gamma 0.5, Q starting at 0.5, lr = 1/(1 + t/100) (QT: 0.9) for the Q-table and the SOM, SOM
 /// radius 3 lr, epsilon lr/4 with the reward-proportional random choice, SOM weights starting at
-/// 0, inputs scaled by 100/(max - min).
+/// 0, inputs scaled by 100/(max - min); the simulation's choices of [`NxtSettings::paper`].
 pub fn run_controller(
     controller: Controller,
     iterations: u64,
     seed: u64,
 ) -> Result<NxtRun, Box<dyn std::error::Error>> {
+    run_controller_with(&NxtSettings::paper(), controller, iterations, seed)
+}
+
+/// [`run_controller`] with the simulation's choices of `settings`.
+pub fn run_controller_with(
+    settings: &NxtSettings,
+    controller: Controller,
+    iterations: u64,
+    seed: u64,
+) -> Result<NxtRun, Box<dyn std::error::Error>> {
+    let config = settings.config(iterations)?;
     let lr: AnySchedule = if controller.is_touzet() {
         Constant::new(0.9)?.into()
     } else {
@@ -238,11 +385,12 @@ pub fn run_controller(
     };
     if !controller.uses_som() {
         let enc = Fixed(NxtBins::new(controller == Controller::Qa));
-        let (total, rewards, _) = run_agent(enc, lr, iterations, seed)?;
+        let run = run_agent(enc, lr, config, seed)?;
         return Ok(NxtRun {
-            total,
-            rewards,
+            total: run.total,
+            rewards: run.rewards,
             codebook: None,
+            sonar: run.sonar,
         });
     }
     let with_motors = controller.with_motors();
@@ -253,9 +401,14 @@ pub fn run_controller(
         Gaussian::new(lr.clone(), lr.clone().scaled(3.0)?).into()
     };
     let som = Som::<f64>::new(Lattice::rectangular(6, 6)?, dim, neighborhood)?;
-    let enc = Adaptive(NxtSom { som, with_motors });
-    let (total, rewards, enc) = run_agent(enc, lr, iterations, seed)?;
-    let codebook = enc
+    let enc = Adaptive(NxtSom {
+        som,
+        with_motors,
+        encoding: settings.encoding,
+    });
+    let run = run_agent(enc, lr, config, seed)?;
+    let codebook = run
+        .encoder
         .0
         .som
         .weights_flat()
@@ -263,9 +416,10 @@ pub fn run_controller(
         .map(<[f64]>::to_vec)
         .collect();
     Ok(NxtRun {
-        total,
-        rewards,
+        total: run.total,
+        rewards: run.rewards,
         codebook: Some(codebook),
+        sonar: run.sonar,
     })
 }
 
@@ -278,11 +432,170 @@ pub fn sonar_spread(codebook: &[Vec<f64>]) -> f64 {
     hi - lo
 }
 
+/// The range of the components `cols` of a codebook over its units (min, max), in the scaled
+/// units, which are percent of each sensor's full scale (sonar 0..255; motors 1800 deg/s).
+pub fn weight_range(codebook: &[Vec<f64>], cols: &[usize]) -> (f64, f64) {
+    codebook
+        .iter()
+        .flat_map(|w| cols.iter().map(move |&j| w[j]))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+            (lo.min(x), hi.max(x))
+        })
+}
+
+/// The ranges of one group of weights (sonar or motors) of the final codebooks over a set of
+/// runs: the paper's diagnosis ("the encoded sonar value was stuck between 90% and 94%").
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct WeightRanges {
+    /// The mean over the runs of each codebook's lowest weight, percent.
+    pub mean_min: f64,
+    /// The mean over the runs of each codebook's highest weight, percent.
+    pub mean_max: f64,
+    /// The lowest weight of any run's codebook, percent.
+    pub lowest: f64,
+    /// The highest weight of any run's codebook, percent.
+    pub highest: f64,
+    /// Runs with a codebook.
+    pub runs: usize,
+}
+
+/// The [`WeightRanges`] of components `cols` over the codebooks of `runs` (`None` when no run
+/// has a codebook, i.e. Qa and Qb).
+pub fn weight_ranges(runs: &[NxtRun], cols: &[usize]) -> Option<WeightRanges> {
+    let ranges: Vec<(f64, f64)> = runs
+        .iter()
+        .filter_map(|r| r.codebook.as_deref().map(|cb| weight_range(cb, cols)))
+        .collect();
+    if ranges.is_empty() {
+        return None;
+    }
+    let n = ranges.len() as f64;
+    Some(WeightRanges {
+        mean_min: ranges.iter().map(|r| r.0).sum::<f64>() / n,
+        mean_max: ranges.iter().map(|r| r.1).sum::<f64>() / n,
+        lowest: ranges.iter().map(|r| r.0).fold(f64::INFINITY, f64::min),
+        highest: ranges.iter().map(|r| r.1).fold(f64::NEG_INFINITY, f64::max),
+        runs: ranges.len(),
+    })
+}
+
+/// The codebook diagnosis of one SOM controller: the sonar weights' ranges and, for the (a)
+/// variants, the motor weights' (both motors together).
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct CodebookDiagnosis {
+    /// The sonar component (column 0).
+    pub sonar: WeightRanges,
+    /// The motor components (columns 3 and 4), for QSOMa and QTa.
+    pub motors: Option<WeightRanges>,
+}
+
+/// The [`CodebookDiagnosis`] of every SOM controller among `all`, in table order.
+pub fn diagnose(all: &[ControllerRuns]) -> Vec<(Controller, CodebookDiagnosis)> {
+    all.iter()
+        .filter_map(|(c, rs)| {
+            let sonar = weight_ranges(rs, &[0])?;
+            let motors = if c.with_motors() {
+                weight_ranges(rs, &[3, 4])
+            } else {
+                None
+            };
+            Some((*c, CodebookDiagnosis { sonar, motors }))
+        })
+        .collect()
+}
+
+/// How often the sonar heard no echo, over every reading of every run.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct SonarCensus {
+    /// Readings (one per iteration and run).
+    pub readings: usize,
+    /// Readings of 230 cm or more (the paper's 90% of 255 and above).
+    pub at_least_230: usize,
+    /// Readings of 255 (no echo).
+    pub no_echo: usize,
+}
+
+/// The [`SonarCensus`] of all the runs in `all`.
+pub fn sonar_census(all: &[ControllerRuns]) -> SonarCensus {
+    let readings = all.iter().flat_map(|(_, rs)| rs).flat_map(|r| &r.sonar);
+    let (mut n, mut far, mut none) = (0, 0, 0);
+    for &d in readings {
+        n += 1;
+        far += usize::from(d >= 230);
+        none += usize::from(d == 255);
+    }
+    SonarCensus {
+        readings: n,
+        at_least_230: far,
+        no_echo: none,
+    }
+}
+
+/// The diagnosis as a markdown table: for each SOM controller, the sonar and motor weights'
+/// ranges (mean lowest - mean highest over the runs, and the extremes of any run), percent.
+pub fn diagnosis_table(d: &[(Controller, CodebookDiagnosis)]) -> String {
+    let fmt = |w: &WeightRanges| {
+        format!(
+            "{:.1} - {:.1} (any run: {:.1} - {:.1})",
+            w.mean_min, w.mean_max, w.lowest, w.highest
+        )
+    };
+    let mut out = String::from(
+        "| | sonar weights, % of 255 | motor weights, % of 1800 deg/s |\n|---|---|---|\n",
+    );
+    for (c, x) in d {
+        out.push_str(&format!(
+            "| {} | {} | {} |\n",
+            c.name(),
+            fmt(&x.sonar),
+            x.motors.as_ref().map_or_else(|| "-".to_string(), fmt)
+        ));
+    }
+    out
+}
+
+/// Welch's t-test of Qa's total rewards against Qb's (`None` if either is missing or the test
+/// is undefined).
+pub fn qa_vs_qb(all: &[ControllerRuns]) -> Option<crate::stats::Welch> {
+    let totals = |k: Controller| -> Option<Vec<f64>> {
+        all.iter()
+            .find(|(c, _)| *c == k)
+            .map(|(_, rs)| rs.iter().map(|r| r.total).collect())
+    };
+    crate::stats::welch(&totals(Controller::Qa)?, &totals(Controller::Qb)?)
+}
+
+/// One line naming the simulation's choices, for the printed tables.
+pub fn settings_line(s: &NxtSettings) -> String {
+    format!(
+        "motors {} deg/s ({} encoding), sonar {}, course x{}",
+        s.motor_speed,
+        motor_encoding_name(s.encoding),
+        s.specular_limit_deg.map_or_else(
+            || "ideal (no specular loss)".to_string(),
+            |d| format!("without echo beyond {d} degrees")
+        ),
+        s.arena_scale
+    )
+}
+
 /// A controller and its runs.
 pub type ControllerRuns = (Controller, Vec<NxtRun>);
 
-/// Every controller for `runs` runs (seeds `seed`, `seed + 1`, ...), calling `tick` after each.
+/// Every controller for `runs` runs (seeds `seed`, `seed + 1`, ...), calling `tick` after each,
+/// with the choices of [`NxtSettings::paper`].
 pub fn run_all(
+    runs: usize,
+    iterations: u64,
+    seed: u64,
+    tick: impl FnMut(),
+) -> Result<Vec<ControllerRuns>, Box<dyn std::error::Error>> {
+    run_all_with(&NxtSettings::paper(), runs, iterations, seed, tick)
+}
+
+/// [`run_all`] with the choices of `settings`.
+pub fn run_all_with(
+    settings: &NxtSettings,
     runs: usize,
     iterations: u64,
     seed: u64,
@@ -293,7 +606,7 @@ pub fn run_all(
         .map(|c| {
             let rs = (0..runs as u64)
                 .map(|i| {
-                    let r = run_controller(*c, iterations, seed.wrapping_add(i));
+                    let r = run_controller_with(settings, *c, iterations, seed.wrapping_add(i));
                     tick();
                     r
                 })

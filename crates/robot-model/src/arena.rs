@@ -96,6 +96,34 @@ impl Arena {
         hit.then_some(best)
     }
 
+    /// The distance (cm) from `origin` along unit direction `dir` to the nearest wall or
+    /// obstacle within `max_range`, with the angle of incidence (rad, [`Segment::incidence`]) on
+    /// the piece it meets (at a corner, where two pieces meet at the same distance, the smaller
+    /// angle).
+    #[inline]
+    pub fn ray_cast_incidence(
+        &self,
+        origin: &Point,
+        dir: &Vector,
+        max_range: f64,
+    ) -> Option<(f64, f64)> {
+        let mut best: Option<(f64, f64)> = None;
+        for s in &self.segments {
+            if let Some(t) = s.ray_hit(origin, dir)
+                && t <= max_range
+            {
+                let better = match best {
+                    None => true,
+                    Some((bt, bi)) => t < bt || (t == bt && s.incidence(dir) < bi),
+                };
+                if better {
+                    best = Some((t, s.incidence(dir)));
+                }
+            }
+        }
+        best
+    }
+
     /// The distance (cm) from `p` to the nearest wall piece.
     #[inline]
     pub fn clearance(&self, p: &Point) -> f64 {

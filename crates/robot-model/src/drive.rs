@@ -92,6 +92,11 @@ impl DiffDrive {
         self.max_speed
     }
 
+    /// The wheel-speed noise factor, in [0, 1).
+    pub fn noise(&self) -> f64 {
+        self.noise
+    }
+
     /// The wheel speeds (cm/s) for `cmd`, with noise drawn from `rng` if the drive has any (no
     /// draw otherwise).
     pub fn wheel_speeds<R: Rng + ?Sized>(&self, cmd: MotorCommand, rng: &mut R) -> (f64, f64) {

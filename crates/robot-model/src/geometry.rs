@@ -66,6 +66,17 @@ impl Segment {
         (t >= 0.0 && (0.0..=1.0).contains(&u)).then_some(t)
     }
 
+    /// The angle of incidence (rad, in [0, pi/2]) of a ray of unit direction `dir` on this
+    /// segment: 0 when the ray meets it head-on (along its normal), pi/2 when the ray runs
+    /// along it. A sonar's echo depends on it (see [`crate::Ultrasonic::with_specular_limit`]).
+    #[inline]
+    pub fn incidence(&self, dir: &Vector) -> f64 {
+        let e = self.b - self.a;
+        // |dir x e| / |e| is the cosine of the angle between dir and the normal.
+        let cos = ((dir.x * e.y - dir.y * e.x).abs() / e.norm()).min(1.0);
+        cos.acos()
+    }
+
     /// The shortest distance from `p` to this segment, cm.
     #[inline]
     pub fn distance_to(&self, p: &Point) -> f64 {

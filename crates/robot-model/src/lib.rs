@@ -28,6 +28,6 @@ pub use preprocess::{BlurCombine, CellDistance, Preprocessor};
 pub use render::{RgbImage, TopDown};
 pub use sensors::{Infrared, ScalarField, Tactile, Ultrasonic};
 pub use worlds::{
-    KoConfig, KoObservation, KoWorld, NxtConfig, NxtObservation, NxtWorld, VsamConfig,
-    VsamObservation, VsamWorld,
+    KoConfig, KoObservation, KoWorld, MotorEncoding, NXT_FULL_SPEED, NXT_SPECULAR_LIMIT_DEG,
+    NxtConfig, NxtObservation, NxtWorld, VsamConfig, VsamObservation, VsamWorld,
 };

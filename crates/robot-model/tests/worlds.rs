@@ -77,7 +77,8 @@ fn driving_into_a_wall_presses_the_bumpers_and_zeroes_the_reward() {
         "sonar {}",
         last.observation.sonar
     );
-    assert_eq!(last.observation.motor_speeds, [540.0, 540.0]);
+    // The paper's full speed (-900..900 deg/s), not the 540 of the reproduction before issue 16.
+    assert_eq!(last.observation.motor_speeds, [900.0, 900.0]);
 }
 
 #[test]
@@ -121,6 +122,123 @@ fn the_sonar_reads_255_without_echo_and_respects_noise_and_minimum() {
     assert_eq!(narrow.range(&corridor, &p, 5.0), None);
     assert!(Ultrasonic::nxt().with_cone(2.0, 3).is_err());
     assert!(Ultrasonic::nxt().with_noise(-1.0).is_err());
+}
+
+#[test]
+fn segment_incidence_is_the_angle_from_the_normal() {
+    let wall = robot_model::Segment::new(Point::new(10.0, -5.0), Point::new(10.0, 5.0)).unwrap();
+    let at = |deg: f64| {
+        wall.incidence(&robot_model::direction(deg.to_radians()))
+            .to_degrees()
+    };
+    assert!(at(0.0).abs() < 1e-9);
+    assert!((at(30.0) - 30.0).abs() < 1e-9);
+    assert!((at(-50.0) - 50.0).abs() < 1e-9);
+    assert!((at(90.0) - 90.0).abs() < 1e-9);
+    assert!((at(180.0)).abs() < 1e-9); // from the other side, head-on too
+    // Long walls and far-off coordinates keep it in [0, pi/2].
+    let far = robot_model::Segment::new(Point::new(1e4, 0.0), Point::new(1e4, 1e6)).unwrap();
+    for deg in [0.0, 1e-9, 45.0, 89.999] {
+        let i = far.incidence(&robot_model::direction(f64::to_radians(deg)));
+        assert!(
+            (0.0..=std::f64::consts::FRAC_PI_2).contains(&i),
+            "{deg} {i}"
+        );
+    }
+}
+
+#[test]
+fn a_specular_sonar_hears_nothing_from_an_oblique_wall() {
+    // A 300 x 1000 cm box: facing the x = 300 wall from (100, 500), the other walls out of range.
+    let arena = Arena::new(300.0, 1000.0).unwrap();
+    let mut rng = StdRng::seed_from_u64(2);
+    let ideal = Ultrasonic::nxt().with_noise(0.0).unwrap();
+    let limit = 35f64.to_radians();
+    let specular = ideal.with_specular_limit(limit).unwrap();
+    assert_eq!(specular.specular_limit(), Some(limit));
+    assert_eq!(ideal.specular_limit(), None);
+    let pose = |deg: f64| Pose::new(100.0, 500.0, deg.to_radians()).unwrap();
+    // Head-on, both hear the wall 192 cm away (the sensor sits 8 cm in front of the centre).
+    assert_eq!(ideal.read(&arena, &pose(0.0), 8.0, &mut rng), 192);
+    assert_eq!(specular.read(&arena, &pose(0.0), 8.0, &mut rng), 192);
+    // Within the limit plus the +-15 degree cone, the nearest returning ray still hears it.
+    assert!(specular.read(&arena, &pose(45.0), 8.0, &mut rng) < 255);
+    // Beyond it (rays at 37 to 67 degrees), every ray glances off: the ideal cone reads the
+    // 37-degree ray's 244 cm, the specular sonar its maximum.
+    assert!(ideal.read(&arena, &pose(25.0), 8.0, &mut rng) < 255);
+    let oblique = pose(52.0);
+    assert_eq!(ideal.read(&arena, &oblique, 8.0, &mut rng), 244);
+    assert_eq!(specular.range(&arena, &oblique, 8.0), None);
+    assert_eq!(specular.read(&arena, &oblique, 8.0, &mut rng), 255);
+    // without_specular restores the ideal cone.
+    assert_eq!(specular.without_specular(), ideal);
+    // Out-of-range limits are rejected with the range in the message.
+    for bad in [
+        0.0,
+        -0.1,
+        std::f64::consts::FRAC_PI_2,
+        2.0,
+        f64::NAN,
+        f64::INFINITY,
+        f64::MAX,
+    ] {
+        let e = ideal.with_specular_limit(bad).unwrap_err().to_string();
+        assert!(e.contains("max_incidence"), "{bad}: {e}");
+    }
+}
+
+#[test]
+fn the_nxt_world_loses_the_echo_off_an_oblique_wall_and_runs_at_900_deg_s() {
+    let cfg = NxtConfig::paper().unwrap();
+    assert_eq!(cfg.motor_speed, robot_model::NXT_FULL_SPEED);
+    assert!((cfg.drive.max_speed() - 900f64.to_radians() * 2.8).abs() < 1e-12);
+    assert_eq!(
+        cfg.sonar.specular_limit(),
+        Some(robot_model::NXT_SPECULAR_LIMIT_DEG.to_radians())
+    );
+    let mut world = NxtWorld::new(cfg.clone()).unwrap();
+    let mut rng = StdRng::seed_from_u64(4);
+    // In the open bottom-left of the course, facing the south wall 60 degrees off its normal.
+    let obs = world
+        .reset_at(
+            Pose::new(30.0, 40.0, (-30f64).to_radians()).unwrap(),
+            &mut rng,
+        )
+        .unwrap();
+    assert_eq!(obs.sonar, 255);
+    let ideal = NxtConfig {
+        sonar: Ultrasonic::nxt(),
+        ..cfg.clone()
+    };
+    let obs = NxtWorld::new(ideal)
+        .unwrap()
+        .reset_at(
+            Pose::new(30.0, 40.0, (-30f64).to_radians()).unwrap(),
+            &mut rng,
+        )
+        .unwrap();
+    assert!(obs.sonar < 230, "{}", obs.sonar);
+    // The earlier speed stays available; the drive follows the motors.
+    let slow = cfg.clone().with_motor_speed(540.0).unwrap();
+    assert_eq!(slow.motor_speed, 540.0);
+    assert!((slow.drive.max_speed() - 540f64.to_radians() * 2.8).abs() < 1e-12);
+    assert_eq!(slow.drive.noise(), cfg.drive.noise());
+    for bad in [0.0, -1.0, 900.5, 1e300, f64::NAN, f64::INFINITY] {
+        assert!(cfg.clone().with_motor_speed(bad).is_err(), "{bad}");
+    }
+    // Both motor encodings: signed in -50..50, magnitude in 0..50.
+    let o = NxtObservation {
+        sonar: 0,
+        bumpers: [false, false],
+        motor_speeds: [-900.0, 450.0],
+    };
+    use robot_model::MotorEncoding;
+    assert_eq!(o.scaled_as(true, MotorEncoding::Signed)[3..], [-50.0, 25.0]);
+    assert_eq!(
+        o.scaled_as(true, MotorEncoding::Magnitude)[3..],
+        [50.0, 25.0]
+    );
+    assert_eq!(o.scaled(true), o.scaled_as(true, MotorEncoding::Signed));
 }
 
 #[test]

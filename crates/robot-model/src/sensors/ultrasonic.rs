@@ -6,11 +6,14 @@ use rand::{Rng, RngExt};
 
 /// An ultrasonic range sensor as Webots models a sonar: the nearest echo among several rays
 /// spread evenly over a cone, in whole centimetres 0-255, 255 meaning no echo (the NXT sensor's
-/// range), with uniform noise and a minimum range.
+/// range), with uniform noise, a minimum range, and optionally the specular loss of echo of a
+/// real ultrasonic sensor: a ray that meets a surface more obliquely than the specular limit is
+/// reflected away and returns no echo ([`Ultrasonic::with_specular_limit`]).
 ///
 /// Defaults ([`Ultrasonic::nxt`]): facing forward, a cone of +-15 degrees sampled by 5 rays,
 /// mounted at the front of the body, noise +-3 cm, minimum range 3 cm (nearer echoes read 3),
-/// maximum 255.
+/// maximum 255, no specular loss (an ideal cone that hears every surface it meets; the NXT
+/// world turns the loss on, see `NxtConfig::paper`).
 ///
 /// ```
 /// use robot_model::{Arena, Pose, Ultrasonic};
@@ -31,6 +34,9 @@ pub struct Ultrasonic {
     rays: usize,
     noise: f64,
     min_range: f64,
+    /// The largest angle of incidence (rad) that still returns an echo; `None`: every angle.
+    #[cfg_attr(feature = "serde", serde(default))]
+    specular_limit: Option<f64>,
 }
 
 impl Ultrasonic {
@@ -42,7 +48,55 @@ impl Ultrasonic {
             rays: 5,
             noise: 3.0,
             min_range: 3.0,
+            specular_limit: None,
         }
+    }
+
+    /// The same sensor with specular reflection: a ray whose angle of incidence on the surface
+    /// it meets ([`crate::Segment::incidence`], 0 head-on) exceeds `max_incidence` rad returns no
+    /// echo, as the sound of a real sonar glances off a smooth oblique wall; the reading is the
+    /// nearest echo of the rays that return one, 255 when none does. The cone's half-angle adds
+    /// to it: with a +-15 degree cone and a 35 degree limit the sonar still hears a flat wall
+    /// faced up to 50 degrees off its normal.
+    ///
+    /// ```
+    /// use robot_model::{Arena, Pose, Ultrasonic};
+    /// let arena = Arena::new(200.0, 100.0)?;
+    /// let sonar = Ultrasonic::nxt().with_noise(0.0)?.with_specular_limit(35f64.to_radians())?;
+    /// # use rand::SeedableRng;
+    /// let mut rng = rand::rngs::StdRng::seed_from_u64(0);
+    /// // Facing the wall at x = 200 head-on: an echo; 60 degrees off its normal: none.
+    /// assert_eq!(sonar.read(&arena, &Pose::new(100.0, 50.0, 0.0)?, 8.0, &mut rng), 92);
+    /// assert_eq!(sonar.read(&arena, &Pose::new(100.0, 50.0, 60f64.to_radians())?, 8.0, &mut rng), 255);
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] unless `max_incidence` is finite and in (0, pi/2) rad (at
+    /// pi/2 or more nothing is lost: use [`Ultrasonic::without_specular`]).
+    pub fn with_specular_limit(mut self, max_incidence: f64) -> Result<Self> {
+        let m = positive("max_incidence", max_incidence)?;
+        if m >= std::f64::consts::FRAC_PI_2 {
+            return Err(Error::InvalidParameter {
+                name: "max_incidence",
+                value: m,
+                expected: "a specular limit in (0, pi/2) rad",
+            });
+        }
+        self.specular_limit = Some(m);
+        Ok(self)
+    }
+
+    /// The same sensor as an ideal cone that hears every surface it meets, whatever the angle.
+    pub fn without_specular(mut self) -> Self {
+        self.specular_limit = None;
+        self
+    }
+
+    /// The specular limit (rad), if the sensor has one.
+    pub fn specular_limit(&self) -> Option<f64> {
+        self.specular_limit
     }
 
     /// The same sensor with `rays` rays (at least 1) over a half-cone of `half_cone` rad
@@ -94,8 +148,9 @@ impl Ultrasonic {
         Ok(self)
     }
 
-    /// The distance in cm without noise (`None`: no echo within 255 cm), from a sensor at the
-    /// edge of a body of `radius` cm at `pose`.
+    /// The distance in cm without noise (`None`: no echo within 255 cm, or, with a specular
+    /// limit, none from a surface met at a small enough angle), from a sensor at the edge of a
+    /// body of `radius` cm at `pose`.
     #[inline]
     pub fn range(&self, arena: &Arena, pose: &Pose, radius: f64) -> Option<f64> {
         let facing = pose.theta + self.angle;
@@ -107,7 +162,14 @@ impl Ultrasonic {
             } else {
                 -self.half_cone + 2.0 * self.half_cone * i as f64 / (self.rays - 1) as f64
             };
-            if let Some(d) = arena.ray_cast(&origin, &direction(facing + off), 255.0) {
+            let echo = match self.specular_limit {
+                None => arena.ray_cast(&origin, &direction(facing + off), 255.0),
+                // The ray stops at the first surface; glancing off it, it returns nothing.
+                Some(limit) => arena
+                    .ray_cast_incidence(&origin, &direction(facing + off), 255.0)
+                    .and_then(|(d, incidence)| (incidence <= limit).then_some(d)),
+            };
+            if let Some(d) = echo {
                 best = Some(best.map_or(d, |b: f64| b.min(d)));
             }
         }

@@ -6,5 +6,7 @@ mod placement;
 mod vsam;
 
 pub use ko::{KoConfig, KoObservation, KoWorld};
-pub use nxt::{NxtConfig, NxtObservation, NxtWorld};
+pub use nxt::{
+    MotorEncoding, NXT_FULL_SPEED, NXT_SPECULAR_LIMIT_DEG, NxtConfig, NxtObservation, NxtWorld,
+};
 pub use vsam::{VsamConfig, VsamObservation, VsamWorld};

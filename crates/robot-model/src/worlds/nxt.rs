@@ -20,9 +20,12 @@ use somrl_traits::{ActionId, Environment, Step};
 /// Chosen here (the paper shows no course): a 240 x 180 cm arena with two box obstacles,
 /// 40 x 40 cm centred at (80, 120) and 30 x 50 cm centred at (170, 60) (see [`NxtConfig::course`]);
 /// the robot of the author's textbook approximated as a disc of radius 8 cm with wheels 11.5 cm
-/// apart and 2.8 cm in radius; command 1 turns a motor at 540 deg/s (26.4 cm/s); the NXT sonar of
-/// [`Ultrasonic::nxt`] and bumpers of [`Tactile::front_left`] / [`Tactile::front_right`]; wheel
-/// noise 5% (Enki's uniform factor); random start poses; episodes truncated at 800 iterations.
+/// apart and 2.8 cm in radius; command 1 turns a motor at the paper's full speed of 900 deg/s
+/// (44.0 cm/s; the paper scales motor speeds of -900..900); the NXT sonar of [`Ultrasonic::nxt`]
+/// with specular loss of echo beyond [`NXT_SPECULAR_LIMIT_DEG`] degrees of incidence (a real
+/// ultrasonic sensor reads 255 off an oblique wall), and bumpers of [`Tactile::front_left`] /
+/// [`Tactile::front_right`]; wheel noise 5% (Enki's uniform factor); random start poses; episodes
+/// truncated at 800 iterations.
 #[derive(Debug, Clone)]
 pub struct NxtConfig {
     /// The course.
@@ -58,7 +61,7 @@ impl NxtConfig {
     /// The defaults described on the type.
     pub fn paper() -> Result<Self> {
         let wheel_radius = 2.8;
-        let motor_speed: f64 = 540.0;
+        let motor_speed: f64 = NXT_FULL_SPEED;
         let wheel_speed = motor_speed.to_radians() * wheel_radius;
         Ok(Self {
             arena: Self::course()?,
@@ -67,12 +70,60 @@ impl NxtConfig {
             motor_speed,
             drive: DiffDrive::new(11.5, wheel_speed)?.with_noise(0.05)?,
             dt: 0.3,
-            sonar: Ultrasonic::nxt(),
+            sonar: Ultrasonic::nxt().with_specular_limit(NXT_SPECULAR_LIMIT_DEG.to_radians())?,
             bumpers: [Tactile::front_left(), Tactile::front_right()],
             actions: ActionSet::three(),
             iterations: 800,
         })
     }
+
+    /// The same configuration with command 1 turning a motor at `motor_speed` deg/s, the
+    /// drive's wheel speed following (the reproduction's earlier 540 deg/s is `540.0`).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] unless `motor_speed` is finite and in (0, 900].
+    pub fn with_motor_speed(mut self, motor_speed: f64) -> Result<Self> {
+        let speed = check_motor_speed(motor_speed)?;
+        self.drive = DiffDrive::new(
+            self.drive.wheel_base(),
+            speed.to_radians() * self.wheel_radius,
+        )?
+        .with_noise(self.drive.noise())?;
+        self.motor_speed = speed;
+        Ok(self)
+    }
+}
+
+/// The NXT motor's full speed, deg/s: the paper's motor speeds range over -900..900.
+pub const NXT_FULL_SPEED: f64 = 900.0;
+
+/// The specular limit of the NXT world's sonar, degrees of incidence beyond which a ray returns
+/// no echo (chosen in docs/reproductions/nxt.md: the paper gives none).
+pub const NXT_SPECULAR_LIMIT_DEG: f64 = 35.0;
+
+fn check_motor_speed(motor_speed: f64) -> Result<f64> {
+    let speed = positive("motor_speed", motor_speed)?;
+    if speed > NXT_FULL_SPEED {
+        return Err(Error::InvalidParameter {
+            name: "motor_speed",
+            value: speed,
+            expected: "a motor speed of at most 900 deg/s",
+        });
+    }
+    Ok(speed)
+}
+
+/// How the motor speeds enter the SOM input (the paper scales them by 100/1800 but does not say
+/// whether the sign is kept).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum MotorEncoding {
+    /// speed x 100/1800, in -50..50: the paper's formula applied to the signed speed.
+    Signed,
+    /// |speed| x 100/1800, in 0..50: the speed's magnitude, as LeJOS's `Motor.getSpeed` reports
+    /// it (the direction is separate).
+    Magnitude,
 }
 
 /// What the NXT robot senses after each iteration.
@@ -88,18 +139,27 @@ pub struct NxtObservation {
 
 impl NxtObservation {
     /// The SOM input of the study: each reading times 100 / (max - min) of its range (sonar
-    /// 0..255, bumpers 0..1, motor speeds -900..900). `with_motors` gives the (a) variants'
+    /// 0..255, bumpers 0..1, motor speeds -900..900, signed: [`MotorEncoding::Signed`]). `with_motors` gives the (a) variants'
     /// length-5 vector [sonar, left bumper, right bumper, left motor, right motor], otherwise the
     /// (b) variants' length-3 vector.
     pub fn scaled(&self, with_motors: bool) -> Vec<f64> {
+        self.scaled_as(with_motors, MotorEncoding::Signed)
+    }
+
+    /// [`NxtObservation::scaled`] with the motor speeds encoded as `encoding` says.
+    pub fn scaled_as(&self, with_motors: bool, encoding: MotorEncoding) -> Vec<f64> {
+        let motor = |s: f64| match encoding {
+            MotorEncoding::Signed => s,
+            MotorEncoding::Magnitude => s.abs(),
+        };
         let mut v = vec![
             f64::from(self.sonar) * 100.0 / 255.0,
             f64::from(u8::from(self.bumpers[0])) * 100.0,
             f64::from(u8::from(self.bumpers[1])) * 100.0,
         ];
         if with_motors {
-            v.push(self.motor_speeds[0] * 100.0 / 1800.0);
-            v.push(self.motor_speeds[1] * 100.0 / 1800.0);
+            v.push(motor(self.motor_speeds[0]) * 100.0 / 1800.0);
+            v.push(motor(self.motor_speeds[1]) * 100.0 / 1800.0);
         }
         v
     }
@@ -134,14 +194,7 @@ impl NxtWorld {
     pub fn new(config: NxtConfig) -> Result<Self> {
         positive("dt", config.dt)?;
         positive("radius", config.radius)?;
-        let speed = positive("motor_speed", config.motor_speed)?;
-        if speed > 900.0 {
-            return Err(Error::InvalidParameter {
-                name: "motor_speed",
-                value: speed,
-                expected: "a motor speed of at most 900 deg/s",
-            });
-        }
+        check_motor_speed(config.motor_speed)?;
         if config.iterations == 0 {
             return Err(Error::InvalidParameter {
                 name: "iterations",
