@@ -61,13 +61,16 @@ impl Ultrasonic {
     ///
     /// ```
     /// use robot_model::{Arena, Pose, Ultrasonic};
-    /// let arena = Arena::new(200.0, 100.0)?;
+    /// let arena = Arena::new(200.0, 1000.0)?;
     /// let sonar = Ultrasonic::nxt().with_noise(0.0)?.with_specular_limit(35f64.to_radians())?;
     /// # use rand::SeedableRng;
     /// let mut rng = rand::rngs::StdRng::seed_from_u64(0);
-    /// // Facing the wall at x = 200 head-on: an echo; 60 degrees off its normal: none.
-    /// assert_eq!(sonar.read(&arena, &Pose::new(100.0, 50.0, 0.0)?, 8.0, &mut rng), 92);
-    /// assert_eq!(sonar.read(&arena, &Pose::new(100.0, 50.0, 60f64.to_radians())?, 8.0, &mut rng), 255);
+    /// // Facing the wall at x = 200 head-on: an echo; 60 degrees off its normal (rays at 45 to
+    /// // 75 degrees): none, though the wall is within 255 cm.
+    /// let (head_on, oblique) = (Pose::new(100.0, 500.0, 0.0)?, Pose::new(100.0, 500.0, 60f64.to_radians())?);
+    /// assert_eq!(sonar.read(&arena, &head_on, 8.0, &mut rng), 92);
+    /// assert_eq!(sonar.read(&arena, &oblique, 8.0, &mut rng), 255);
+    /// assert!(sonar.without_specular().read(&arena, &oblique, 8.0, &mut rng) < 255);
     /// # Ok::<(), robot_model::Error>(())
     /// ```
     ///
