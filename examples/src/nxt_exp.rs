@@ -433,7 +433,8 @@ pub fn sonar_spread(codebook: &[Vec<f64>]) -> f64 {
 }
 
 /// The range of the components `cols` of a codebook over its units (min, max), in the scaled
-/// units, which are percent of each sensor's full scale (sonar 0..255; motors 1800 deg/s).
+/// units, which are percent of each sensor's full scale (sonar 0..255; motors 1800 deg/s);
+/// (inf, -inf) for an empty codebook or no columns.
 pub fn weight_range(codebook: &[Vec<f64>], cols: &[usize]) -> (f64, f64) {
     codebook
         .iter()

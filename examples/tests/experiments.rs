@@ -102,3 +102,46 @@ fn models_save_atomically_load_and_save_byte_identically_and_corruption_names_th
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn the_specular_sonar_loses_echoes_the_ideal_one_never_did() {
+    use nxt_exp::NxtSettings;
+    let paper = nxt_exp::run_all_with(&NxtSettings::paper(), 2, 800, 1, || {}).unwrap();
+    let before = nxt_exp::run_all_with(&NxtSettings::before(), 2, 800, 1, || {}).unwrap();
+    let (p, b) = (
+        nxt_exp::sonar_census(&paper),
+        nxt_exp::sonar_census(&before),
+    );
+    assert_eq!((p.readings, b.readings), (6 * 2 * 800, 6 * 2 * 800));
+    assert_eq!(b.at_least_230, 0, "{b:?}");
+    assert!(p.no_echo > 0 && p.at_least_230 >= p.no_echo, "{p:?}");
+    // The codebook diagnosis: four SOM controllers, motor ranges only for the (a) variants, and
+    // with the magnitude encoding the motor weights stay in 0..50 (signed: -50..50).
+    let d = nxt_exp::diagnose(&paper);
+    assert_eq!(d.len(), 4);
+    for (c, x) in &d {
+        assert_eq!(
+            x.motors.is_some(),
+            matches!(c, Controller::QSomA | Controller::QTa)
+        );
+        assert!(x.sonar.lowest >= 0.0 && x.sonar.highest <= 100.0, "{x:?}");
+        if let Some(m) = x.motors {
+            assert!(m.lowest >= 0.0 && m.highest <= 50.0 + 1e-9, "{m:?}");
+        }
+    }
+    let signed = nxt_exp::diagnose(&before);
+    let m = signed[0].1.motors.unwrap();
+    assert!(m.lowest < 0.0 && m.highest > 0.0, "{m:?}");
+    assert!(nxt_exp::qa_vs_qb(&paper).is_some_and(|w| (0.0..=1.0).contains(&w.p)));
+}
+
+#[test]
+fn weight_ranges_by_hand() {
+    let cb = vec![
+        vec![10.0, 0.0, 0.0, 5.0, -2.0],
+        vec![90.0, 1.0, 0.0, 40.0, 3.0],
+    ];
+    assert_eq!(nxt_exp::weight_range(&cb, &[0]), (10.0, 90.0));
+    assert_eq!(nxt_exp::weight_range(&cb, &[3, 4]), (-2.0, 40.0));
+    assert!(nxt_exp::weight_ranges(&[], &[0]).is_none());
+}
