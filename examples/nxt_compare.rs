@@ -37,7 +37,14 @@ struct Args {
     /// The course's size as a multiple of 240 x 180 cm (the boxes scaled with it).
     #[arg(long, default_value_t = 1.0)]
     arena_scale: f64,
+    /// Also run every controller at specular limits of 20 to 60 degrees (the other settings as
+    /// given) and draw nxt_specular_sweep.png.
+    #[arg(long)]
+    sweep: bool,
 }
+
+/// The specular limits of `--sweep`, degrees.
+const SWEEP: [f64; 9] = [20.0, 25.0, 30.0, 35.0, 40.0, 45.0, 50.0, 55.0, 60.0];
 
 /// The motor encodings (robot_model::MotorEncoding).
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -115,7 +122,36 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         "sonar component's spread over the 36 units (scaled 0-100): QSOMa {a:.1}, QSOMb {b:.1}"
     );
     let dir = c.out_dir("nxt")?;
-    let files = figures::nxt(&all, &dir)?;
+    let mut files = figures::nxt(&all, &dir)?;
+    if args.sweep {
+        let mut sweep = Vec::new();
+        println!(
+            "specular sweep (means over the runs):\n\n| limit | Qa | Qb | QSOMa | QSOMb | QTa | QTb | Qa vs Qb p |\n|---|---|---|---|---|---|---|---|"
+        );
+        for deg in SWEEP {
+            let s = NxtSettings {
+                specular_limit_deg: Some(deg),
+                ..settings
+            };
+            let runs_at = nxt_exp::run_all_with(&s, runs, args.iterations, c.seed, || {})?;
+            let rows_at: Vec<(Controller, NxtRow)> = runs_at
+                .iter()
+                .map(|(k, rs)| (*k, NxtRow::of(rs, args.iterations)))
+                .collect();
+            let cells: Vec<String> = rows_at
+                .iter()
+                .map(|(_, r)| format!("{:.1} +- {:.1}", r.totals.mean, r.totals.ci95))
+                .collect();
+            let p = nxt_exp::qa_vs_qb(&runs_at).map_or(f64::NAN, |w| w.p);
+            println!("| {deg} | {} | {p:.2} |", cells.join(" | "));
+            sweep.push((deg, rows_at));
+        }
+        println!();
+        files.push(figures::nxt_sweep(
+            &sweep,
+            &dir.join("nxt_specular_sweep.png"),
+        )?);
+    }
     println!("\nfigures:");
     for f in &files {
         println!("  {}", f.display());

@@ -97,6 +97,44 @@ pub fn vsam(out: &VsamOutcome, dir: &Path) -> Result<Vec<PathBuf>, Box<dyn std::
     Ok(files)
 }
 
+/// Draws the NXT controllers' mean total reward (with its 95% interval as a band) against the
+/// sonar's specular limit: `sweep` holds, per limit in degrees, each controller's row.
+pub fn nxt_sweep(
+    sweep: &[(f64, Vec<(Controller, crate::nxt_exp::NxtRow)>)],
+    path: &Path,
+) -> Result<PathBuf, Box<dyn std::error::Error>> {
+    let series: Vec<Series<'_>> = Controller::ALL
+        .iter()
+        .map(|c| {
+            let rows: Vec<(f64, crate::stats::Summary)> = sweep
+                .iter()
+                .filter_map(|(deg, rows)| {
+                    rows.iter()
+                        .find(|(k, _)| k == c)
+                        .map(|(_, r)| (*deg, r.totals))
+                })
+                .collect();
+            Series {
+                name: c.name(),
+                points: rows.iter().map(|(d, s)| (*d, s.mean)).collect(),
+                band: Some(
+                    rows.iter()
+                        .map(|(d, s)| (*d, s.mean - s.ci95, s.mean + s.ci95))
+                        .collect(),
+                ),
+            }
+        })
+        .collect();
+    plot::line_chart(
+        path,
+        "Mean total reward (95% interval) against the sonar's specular limit",
+        "specular limit, degrees of incidence",
+        "total reward over 800 iterations",
+        &series,
+    )?;
+    Ok(path.to_path_buf())
+}
+
 /// Writes the NXT figures: learning curves (mean and a band of one standard deviation over the
 /// runs, in a moving window of 25 iterations) and the codebooks of a QSOMa and a QSOMb run.
 pub fn nxt(
