@@ -107,21 +107,34 @@ impl Arena {
         dir: &Vector,
         max_range: f64,
     ) -> Option<(f64, f64)> {
-        let mut best: Option<(f64, f64)> = None;
+        self.ray_cast_incidence_cos(origin, dir, max_range)
+            .map(|(t, cos)| (t, cos.acos()))
+    }
+
+    /// [`Arena::ray_cast_incidence`] with the cosine of the angle ([`Segment::incidence_cos`]),
+    /// for the sonar's inner loop (no acos).
+    #[inline]
+    pub fn ray_cast_incidence_cos(
+        &self,
+        origin: &Point,
+        dir: &Vector,
+        max_range: f64,
+    ) -> Option<(f64, f64)> {
+        let mut best: Option<(f64, &Segment)> = None;
         for s in &self.segments {
             if let Some(t) = s.ray_hit(origin, dir)
                 && t <= max_range
             {
-                let better = match best {
-                    None => true,
-                    Some((bt, bi)) => t < bt || (t == bt && s.incidence(dir) < bi),
-                };
-                if better {
-                    best = Some((t, s.incidence(dir)));
+                match best {
+                    // The angle only for ties, and once for the piece met.
+                    Some((bt, bs))
+                        if t > bt || (t == bt && s.incidence_cos(dir) <= bs.incidence_cos(dir)) => {
+                    }
+                    _ => best = Some((t, s)),
                 }
             }
         }
-        best
+        best.map(|(t, s)| (t, s.incidence_cos(dir)))
     }
 
     /// The distance (cm) from `p` to the nearest wall piece.

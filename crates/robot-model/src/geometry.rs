@@ -71,10 +71,15 @@ impl Segment {
     /// along it. A sonar's echo depends on it (see [`crate::Ultrasonic::with_specular_limit`]).
     #[inline]
     pub fn incidence(&self, dir: &Vector) -> f64 {
+        self.incidence_cos(dir).acos()
+    }
+
+    /// The cosine of [`Segment::incidence`], in [0, 1] (cheaper: no acos).
+    #[inline]
+    pub fn incidence_cos(&self, dir: &Vector) -> f64 {
         let e = self.b - self.a;
         // |dir x e| / |e| is the cosine of the angle between dir and the normal.
-        let cos = ((dir.x * e.y - dir.y * e.x).abs() / e.norm()).min(1.0);
-        cos.acos()
+        ((dir.x * e.y - dir.y * e.x).abs() / e.norm()).min(1.0)
     }
 
     /// The shortest distance from `p` to this segment, cm.

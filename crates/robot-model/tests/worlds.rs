@@ -136,6 +136,22 @@ fn segment_incidence_is_the_angle_from_the_normal() {
     assert!((at(-50.0) - 50.0).abs() < 1e-9);
     assert!((at(90.0) - 90.0).abs() < 1e-9);
     assert!((at(180.0)).abs() < 1e-9); // from the other side, head-on too
+    let cos60 = wall.incidence_cos(&robot_model::direction(60f64.to_radians()));
+    assert!((cos60 - 0.5).abs() < 1e-12);
+    // The arena's cast reports the piece it meets first, and its angle.
+    let arena = Arena::new(100.0, 1000.0).unwrap();
+    let (d, i) = arena
+        .ray_cast_incidence(
+            &Point::new(50.0, 500.0),
+            &robot_model::direction(0.5),
+            255.0,
+        )
+        .unwrap();
+    assert!((d - 50.0 / 0.5f64.cos()).abs() < 1e-9 && (i - 0.5).abs() < 1e-12);
+    assert_eq!(
+        arena.ray_cast_incidence(&Point::new(50.0, 500.0), &robot_model::direction(0.5), 10.0),
+        None
+    );
     // Long walls and far-off coordinates keep it in [0, pi/2].
     let far = robot_model::Segment::new(Point::new(1e4, 0.0), Point::new(1e4, 1e6)).unwrap();
     for deg in [0.0, 1e-9, 45.0, 89.999] {

@@ -159,18 +159,20 @@ impl Ultrasonic {
         let facing = pose.theta + self.angle;
         let origin = pose.position() + direction(facing) * radius;
         let mut best: Option<f64> = None;
+        // incidence <= limit exactly when cos(incidence) >= cos(limit), both in [0, pi/2].
+        let min_cos = self.specular_limit.map(f64::cos);
         for i in 0..self.rays {
             let off = if self.rays == 1 {
                 0.0
             } else {
                 -self.half_cone + 2.0 * self.half_cone * i as f64 / (self.rays - 1) as f64
             };
-            let echo = match self.specular_limit {
+            let echo = match min_cos {
                 None => arena.ray_cast(&origin, &direction(facing + off), 255.0),
                 // The ray stops at the first surface; glancing off it, it returns nothing.
-                Some(limit) => arena
-                    .ray_cast_incidence(&origin, &direction(facing + off), 255.0)
-                    .and_then(|(d, incidence)| (incidence <= limit).then_some(d)),
+                Some(min_cos) => arena
+                    .ray_cast_incidence_cos(&origin, &direction(facing + off), 255.0)
+                    .and_then(|(d, cos)| (cos >= min_cos).then_some(d)),
             };
             if let Some(d) = echo {
                 best = Some(best.map_or(d, |b: f64| b.min(d)));
