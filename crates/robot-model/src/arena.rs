@@ -135,6 +135,47 @@ impl Arena {
         hit.then_some(best)
     }
 
+    /// The distance (cm) from `origin` along unit direction `dir` to the nearest wall or
+    /// obstacle within `max_range`, with the angle of incidence (rad, [`Segment::incidence`]) on
+    /// the piece it meets (at a corner, where two pieces meet at the same distance, the smaller
+    /// angle).
+    #[inline]
+    pub fn ray_cast_incidence(
+        &self,
+        origin: &Point,
+        dir: &Vector,
+        max_range: f64,
+    ) -> Option<(f64, f64)> {
+        self.ray_cast_incidence_cos(origin, dir, max_range)
+            .map(|(t, cos)| (t, cos.acos()))
+    }
+
+    /// [`Arena::ray_cast_incidence`] with the cosine of the angle ([`Segment::incidence_cos`]),
+    /// for the sonar's inner loop (no acos).
+    #[inline]
+    pub fn ray_cast_incidence_cos(
+        &self,
+        origin: &Point,
+        dir: &Vector,
+        max_range: f64,
+    ) -> Option<(f64, f64)> {
+        let mut best: Option<(f64, &Segment)> = None;
+        for s in &self.segments {
+            if let Some(t) = s.ray_hit(origin, dir)
+                && t <= max_range
+            {
+                match best {
+                    // The angle only for ties, and once for the piece met.
+                    Some((bt, bs))
+                        if t > bt || (t == bt && s.incidence_cos(dir) <= bs.incidence_cos(dir)) => {
+                    }
+                    _ => best = Some((t, s)),
+                }
+            }
+        }
+        best.map(|(t, s)| (t, s.incidence_cos(dir)))
+    }
+
     /// The distance (cm) from `p` to the nearest wall piece; NaN if a coordinate of `p` is NaN
     /// (a NaN is carried to the result, never dropped as `f64::min` would drop it).
     #[inline]

@@ -168,6 +168,15 @@ fn sensor_and_scene_files_are_checked() {
     refused::<Ultrasonic>(&sonar("1099511627776", "3"), "1024 rays");
     refused::<Ultrasonic>(&sonar("5", "300"), "`min_range`");
     round_trip(&Ultrasonic::nxt());
+    // The specular limit passes the builder's check too (a NaN would silence the sonar).
+    let specular = |limit: &str| {
+        format!(
+            r#"{{"angle":0,"half_cone":0.2,"rays":5,"noise":3,"min_range":3,"specular_limit":{limit}}}"#
+        )
+    };
+    refused::<Ultrasonic>(&specular("-0.5"), "`max_incidence`");
+    refused::<Ultrasonic>(&specular("1.6"), "`max_incidence`");
+    round_trip(&Ultrasonic::nxt().with_specular_limit(0.6).unwrap());
     refused::<Infrared>(r#"{"angle":0,"curve":[[1,5],[2,3]],"noise":0}"#, "`curve`");
     refused::<Infrared>(r#"{"angle":0,"curve":[[0,5]],"noise":0}"#, "`curve`");
     refused::<Infrared>(
