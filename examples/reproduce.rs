@@ -19,7 +19,10 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     let c = &args.common;
     let start = std::time::Instant::now();
     let runs = if c.quick { 5 } else { 30 };
-    let bar = c.progress((5 + runs * 6 + 1) as u64, "reproducing");
+    let bar = c.progress(
+        (5 + runs * 6 + ko_exp::study_runs(c.quick)) as u64,
+        "reproducing",
+    );
     let settings = if c.quick {
         vsam_exp::VsamSettings::quick()
     } else {
@@ -32,13 +35,20 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     bar.set_message("NXT controllers");
     let nxt = nxt_exp::run_all(runs, 800, c.seed, || bar.inc(1))?;
     bar.set_message("Ko et al.");
-    let ko = ko_exp::run(&ko_exp::settings(c.quick)?, c.seed)?;
-    bar.inc(1);
+    let ko = ko_exp::study(c.quick, c.seed, || bar.inc(1))?;
     bar.finish_and_clear();
     let root = c.out_dir("reproduce")?;
     let mut files = figures::vsam(&vsam, &root.join("vsam").tap_create()?)?;
     files.extend(figures::nxt(&nxt, &root.join("nxt").tap_create()?)?);
-    files.extend(figures::ko(&ko, &root.join("ko").tap_create()?)?);
+    let ko_dir = root.join("ko").tap_create()?;
+    for (p, out) in ko.protocols.iter().zip(&ko.outcomes) {
+        files.extend(figures::ko(
+            out,
+            ko_exp::protocol_name(p.protocol),
+            &ko_dir,
+        )?);
+    }
+    files.extend(figures::ko_curve(&ko, &ko_dir)?);
     let rows: Vec<(Controller, NxtRow)> = nxt
         .iter()
         .map(|(k, rs)| (*k, NxtRow::of(rs, 800)))
@@ -53,7 +63,12 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         "NXT study ({runs} runs per controller, 800 iterations)\n\n{}",
         nxt_exp::table(&rows)
     );
-    println!("Ko et al.\n\n{}", ko_exp::table(&ko.numbers()));
+    println!(
+        "Ko et al. ({})\n\n{}\nprotocol curve\n\n{}",
+        if c.quick { "quick" } else { "full" },
+        ko_exp::table(&ko),
+        ko_exp::curve_table(&ko)
+    );
     println!("figures under {}", root.display());
     if let Some(path) = &c.json {
         let nxt_json: serde_json::Map<String, serde_json::Value> = rows
@@ -69,20 +84,34 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
                 )
             })
             .collect();
-        let k = ko.numbers();
+        // The first six keys of "ko": exploring starts at --seed, as before the paper's
+        // protocol was added (for readers of older files); the rest is the study.
+        let k = ko
+            .protocols
+            .iter()
+            .zip(&ko.outcomes)
+            .find(|(p, _)| p.protocol == qlearn_svm::KoProtocol::ExploringStarts)
+            .map(|(_, o)| ko_exp::KoNumbers::of(&o.result))
+            .ok_or("the Ko study has no exploring-starts run")?;
+        let mut ko_json = ko_exp::json(&ko);
+        if let Some(obj) = ko_json.as_object_mut() {
+            for (key, v) in [
+                ("visited_agreement", k.visited_agreement),
+                ("heldout_agreement", k.heldout_agreement),
+                ("svm_success_rate", k.svm_success_rate),
+                ("tabular_success_rate", k.tabular_success_rate),
+                ("svm_mean_path", k.svm_mean_path),
+                ("shortest_mean_path", k.shortest_mean_path),
+            ] {
+                obj.insert(key.into(), serde_json::json!(v));
+            }
+        }
         cli::write_json(
             path,
             &serde_json::json!({
                 "vsam": vsam.numbers,
                 "nxt": nxt_json,
-                "ko": {
-                    "visited_agreement": k.visited_agreement,
-                    "heldout_agreement": k.heldout_agreement,
-                    "svm_success_rate": k.svm_success_rate,
-                    "tabular_success_rate": k.tabular_success_rate,
-                    "svm_mean_path": k.svm_mean_path,
-                    "shortest_mean_path": k.shortest_mean_path,
-                },
+                "ko": ko_json,
                 "figures": files,
             }),
         )?;

@@ -1,6 +1,6 @@
 //! The papers' figures, drawn from the experiments' outcomes.
 
-use crate::ko_exp::KoOutcome;
+use crate::ko_exp::{KoOutcome, KoStudy};
 use crate::nxt_exp::{Controller, ControllerRuns};
 use crate::plot::{self, Series};
 use crate::vsam_exp::VsamOutcome;
@@ -180,9 +180,14 @@ pub fn nxt(
     Ok(files)
 }
 
-/// Writes the Ko figures: the Q map (Fig. 4), the greedy paths (Fig. 5), the SVM's action
-/// preference over the whole arena (Fig. 6), the good/bad sensor classification (Fig. 7).
-pub fn ko(out: &KoOutcome, dir: &Path) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
+/// Writes the Ko figures of one run, named `ko_{name}_*.png`: the Q map (Fig. 4), the greedy
+/// paths (Fig. 5), the SVM's action preference over the whole arena (Fig. 6), the good/bad
+/// sensor classification (Fig. 7).
+pub fn ko(
+    out: &KoOutcome,
+    name: &str,
+    dir: &Path,
+) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
     let cfg = KoConfig::paper()?;
     let r = &out.result;
     let mut files = Vec::new();
@@ -199,7 +204,7 @@ pub fn ko(out: &KoOutcome, dir: &Path) -> Result<Vec<PathBuf>, Box<dyn std::erro
             .map(|(d, q)| (d.to_radians(), *q))
             .collect();
     }
-    let p = dir.join("ko_q_map.png");
+    let p = dir.join(format!("ko_{name}_q_map.png"));
     plot::arrow_grid(
         &p,
         "Learned Q-values per cell (black high; Fig. 4)",
@@ -222,7 +227,7 @@ pub fn ko(out: &KoOutcome, dir: &Path) -> Result<Vec<PathBuf>, Box<dyn std::erro
         .trajectory(&out.svm_path, [0, 90, 200])
         .robot(&cfg.start, cfg.radius, [0, 0, 0])
         .finish();
-    let p = dir.join("ko_paths.png");
+    let p = dir.join(format!("ko_{name}_paths.png"));
     plot::save_rgb(&img, &p)?;
     files.push(p);
     // The preference map: each point coloured by the SVMs' best action.
@@ -258,7 +263,7 @@ pub fn ko(out: &KoOutcome, dir: &Path) -> Result<Vec<PathBuf>, Box<dyn std::erro
         }
     }
     pic = robot_model::RgbImage::from_pixels(w, h, pixels)?;
-    let p = dir.join("ko_preference.png");
+    let p = dir.join(format!("ko_{name}_preference.png"));
     plot::save_rgb(&pic, &p)?;
     files.push(p);
     let good: Vec<(f64, f64)> = out
@@ -273,7 +278,7 @@ pub fn ko(out: &KoOutcome, dir: &Path) -> Result<Vec<PathBuf>, Box<dyn std::erro
         .filter(|(_, g)| !*g)
         .map(|(r, _)| (r[1], r[3]))
         .collect();
-    let p = dir.join("ko_sensors.png");
+    let p = dir.join(format!("ko_{name}_sensors.png"));
     plot::scatter2(
         &p,
         "Sensor readings classified good / bad (Fig. 7)",
@@ -282,4 +287,57 @@ pub fn ko(out: &KoOutcome, dir: &Path) -> Result<Vec<PathBuf>, Box<dyn std::erro
     )?;
     files.push(p);
     Ok(files)
+}
+
+/// Writes the Ko protocol curve: success of the SVM and the tabular policy from the random starts
+/// against the episodes run after the first success before the SVMs are fitted (mean and 95%
+/// interval over the seeds, clipped to [0, 100]), per protocol.
+pub fn ko_curve(study: &KoStudy, dir: &Path) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
+    let mut series = Vec::new();
+    let names = [
+        ["paper protocol: SVM", "paper protocol: tabular"],
+        ["exploring starts: SVM", "exploring starts: tabular"],
+    ];
+    for (p, names) in study.protocols.iter().zip(names) {
+        for (key, name) in ["svm_success_rate", "tabular_success_rate"]
+            .into_iter()
+            .zip(names)
+        {
+            let mut points = Vec::new();
+            let mut band = Vec::new();
+            let mut order: Vec<usize> = (0..p.after_goal.len()).collect();
+            order.sort_by_key(|i| p.after_goal[*i]);
+            for i in order {
+                let x = ((p.after_goal[i] + 1) as f64).log10();
+                if let Some((_, s)) = crate::ko_exp::summarize(&p.numbers[i])
+                    .into_iter()
+                    .find(|(k, _)| *k == key)
+                {
+                    let ci = if s.ci95.is_finite() { s.ci95 } else { 0.0 };
+                    points.push((x, 100.0 * s.mean));
+                    band.push((
+                        x,
+                        (100.0 * (s.mean - ci)).max(0.0),
+                        (100.0 * (s.mean + ci)).min(100.0),
+                    ));
+                }
+            }
+            if !points.is_empty() {
+                series.push(Series {
+                    name,
+                    points,
+                    band: Some(band),
+                });
+            }
+        }
+    }
+    let p = dir.join("ko_protocol_curve.png");
+    plot::line_chart(
+        &p,
+        "Success from random starts vs episodes before the fit (mean, 95% interval over seeds)",
+        "log10(1 + episodes after the first success); 0 = the paper's protocol",
+        "success (%)",
+        &series,
+    )?;
+    Ok(vec![p])
 }

@@ -42,8 +42,9 @@ fn every_nxt_controller_earns_between_0_and_800() {
 
 #[test]
 fn ko_quick_run_measures_are_fractions_and_paths() {
-    let out = ko_exp::run(&ko_exp::settings(true).unwrap(), 1).unwrap();
-    let n = out.numbers();
+    let exp = ko_exp::settings(qlearn_svm::KoProtocol::ExploringStarts, true).unwrap();
+    let out = ko_exp::run(&exp, 1).unwrap();
+    let n = ko_exp::KoNumbers::of(&out.result);
     for f in [
         n.visited_agreement,
         n.heldout_agreement,
@@ -101,4 +102,30 @@ fn models_save_atomically_load_and_save_byte_identically_and_corruption_names_th
         "{e}"
     );
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn ko_quick_study_puts_the_papers_protocol_first_and_repeats_single_runs() {
+    use qlearn_svm::KoProtocol;
+    let study = ko_exp::study(true, 1, || {}).unwrap();
+    assert_eq!(study.seeds, vec![1, 2, 3]);
+    assert_eq!(study.protocols[0].protocol, KoProtocol::Paper);
+    assert_eq!(study.outcomes.len(), 2);
+    for n in study.protocols[0].headline() {
+        assert_eq!(n.episodes, n.first_goal_episode, "{n:?}");
+    }
+    // The study's headline at seed 1 is the single run's, bit for bit.
+    let exp = ko_exp::settings(KoProtocol::Paper, true).unwrap();
+    let alone = ko_exp::KoNumbers::of(&ko_exp::run(&exp, 1).unwrap().result);
+    let first = study.protocols[0].headline()[0];
+    assert_eq!(
+        first.svm_success_rate.to_bits(),
+        alone.svm_success_rate.to_bits()
+    );
+    assert_eq!(first.states, alone.states);
+    let table = ko_exp::table(&study);
+    assert!(table.contains("| quantity | paper protocol | exploring starts |"));
+    assert!(ko_exp::curve_table(&study).lines().count() >= 2 + 2 * 3);
+    let json = ko_exp::json(&study);
+    assert!(json["protocols"]["paper"]["summary"]["svm_success_rate"]["ci95"].is_number());
 }

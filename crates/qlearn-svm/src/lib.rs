@@ -17,7 +17,7 @@ pub use classifier::SensorClassifier;
 pub use cv::{CvChoice, choose_params, cross_validate};
 pub use error::{Error, Result};
 pub use generalizer::Generalizer;
-pub use ko::{KoExperiment, KoResult, run_ko};
+pub use ko::{KoExperiment, KoProtocol, KoResult, run_ko, run_ko_checkpoints};
 pub use labels::LabelRule;
 pub use params::{Kernel, SvmParams};
 pub use svm::BinarySvm;
