@@ -14,13 +14,13 @@ use qlearn::QTable;
 use qlearn_svm::{Generalizer, LabelRule, SvmParams};
 use rand::SeedableRng;
 use rand::rngs::StdRng;
+use robot_model::{
+    ActionSet, Arena, DiffDrive, GrayImage, Infrared, MotorCommand, Point, Polygon, Pose,
+    Preprocessor, ScalarField, Scene, Segment, Tactile, Ultrasonic,
+};
 use serde_json::{Value, json};
 use som_core::{Dataset, Gaussian, Lattice, Som};
 use somrl_traits::{ActionId, AnySchedule, InverseTime, StateId, Transition};
-use robot_model::{
-    ActionSet, Arena, DiffDrive, GrayImage, Infrared, MotorCommand, Point, Polygon, Pose, Preprocessor, ScalarField,
-    Scene, Segment, Tactile, Ultrasonic,
-};
 use std::path::Path;
 use vsam::{ExplicitModel, Outcome, StateActionMap};
 
@@ -38,7 +38,10 @@ fn run() -> Result<()> {
     let valid = valid_models()?;
     write_dictionary(&valid, Path::new("fuzz/dict/deserialize_models.dict"))?;
     for (name, value) in valid.iter().cloned().chain(crafted()?) {
-        std::fs::write(models.join(format!("{name}.json")), serde_json::to_vec(&value)?)?;
+        std::fs::write(
+            models.join(format!("{name}.json")),
+            serde_json::to_vec(&value)?,
+        )?;
         n += 1;
     }
     // Vectors for `quantize`: little-endian floats, typical and extreme.
@@ -47,8 +50,14 @@ fn run() -> Result<()> {
     let vectors: [(&str, Vec<f64>); 4] = [
         ("unit_range", (0..8).map(|i| f64::from(i) / 8.0).collect()),
         ("offset_1e4", (0..8).map(|i| 1e4 + f64::from(i)).collect()),
-        ("huge", vec![f64::MAX, -f64::MAX, 1e300, -1e300, 0.0, 1.0, 2.0, 3.0]),
-        ("non_finite", vec![f64::NAN, f64::INFINITY, 0.0, 1.0, 2.0, 3.0, 4.0, 5.0]),
+        (
+            "huge",
+            vec![f64::MAX, -f64::MAX, 1e300, -1e300, 0.0, 1.0, 2.0, 3.0],
+        ),
+        (
+            "non_finite",
+            vec![f64::NAN, f64::INFINITY, 0.0, 1.0, 2.0, 3.0, 4.0, 5.0],
+        ),
     ];
     for (name, v) in vectors {
         let bytes: Vec<u8> = v.iter().flat_map(|x| x.to_le_bytes()).collect();
@@ -63,13 +72,19 @@ fn run() -> Result<()> {
     let mut line = vec![10u8, 10]; // 160 x 120, the camera's size
     line.extend((0..160 * 120).map(|i| if i / 160 > 90 { 0u8 } else { 255 }));
     std::fs::write(preprocess.join("camera_size_line"), &line)?;
-    std::fs::write(preprocess.join("other_size_black"), vec![3u8, 7, 0, 0, 0, 0])?;
+    std::fs::write(
+        preprocess.join("other_size_black"),
+        vec![3u8, 7, 0, 0, 0, 0],
+    )?;
     n += 2;
     // Action sequences for `world_steps`: a seed byte, then actions.
     let steps = root.join("world_steps");
     std::fs::create_dir_all(&steps)?;
     std::fs::write(steps.join("forward"), [1u8; 33])?;
-    std::fs::write(steps.join("all_actions"), [7u8, 0, 1, 2, 3, 4, 5, 6, 7, 0, 1, 2])?;
+    std::fs::write(
+        steps.join("all_actions"),
+        [7u8, 0, 1, 2, 3, 4, 5, 6, 7, 0, 1, 2],
+    )?;
     n += 2;
     println!("{n} seed files under {}", root.display());
     Ok(())
@@ -78,9 +93,15 @@ fn run() -> Result<()> {
 /// One valid saved model of every type the `deserialize_models` target loads.
 fn valid_models() -> Result<Vec<(&'static str, Value)>> {
     let mut rng = StdRng::seed_from_u64(1);
-    let flat: Vec<f64> = (0..40 * 3).map(|i| f64::from((i * 37) % 101) / 10.0).collect();
+    let flat: Vec<f64> = (0..40 * 3)
+        .map(|i| f64::from((i * 37) % 101) / 10.0)
+        .collect();
     let data = Dataset::new(&flat, 3)?;
-    let mut som = Som::<f64>::new(Lattice::hexagonal(3, 4)?, 3, Gaussian::minisom(0.5, 1.0, 50)?.into())?;
+    let mut som = Som::<f64>::new(
+        Lattice::hexagonal(3, 4)?,
+        3,
+        Gaussian::minisom(0.5, 1.0, 50)?.into(),
+    )?;
     som.init_random_samples(&data, &mut rng)?;
     som.train_ordered(&data, 50)?;
 
@@ -88,7 +109,12 @@ fn valid_models() -> Result<Vec<(&'static str, Value)>> {
     q.set(StateId::new(1), ActionId::new(0), -1.25)?;
 
     let mut map = StateActionMap::new(4, 2)?;
-    for (s, a, r, next) in [(0, 0, 0.0, 1), (0, 0, 0.0, 2), (1, 1, -1.0, 3), (3, 0, 0.5, 0)] {
+    for (s, a, r, next) in [
+        (0, 0, 0.0, 1),
+        (0, 0, 0.0, 2),
+        (1, 1, -1.0, 3),
+        (3, 0, 0.5, 0),
+    ] {
         map.record(&Transition {
             state: StateId::new(s),
             action: ActionId::new(a),
@@ -105,7 +131,11 @@ fn valid_models() -> Result<Vec<(&'static str, Value)>> {
         reward,
         terminal: next == 2,
     };
-    model.set(StateId::new(0), ActionId::new(0), vec![to(1, 0.75, 0.0), to(2, 0.25, 1.0)])?;
+    model.set(
+        StateId::new(0),
+        ActionId::new(0),
+        vec![to(1, 0.75, 0.0), to(2, 0.25, 1.0)],
+    )?;
     model.set(StateId::new(1), ActionId::new(1), vec![to(2, 1.0, 1.0)])?;
 
     let mut line = QTable::new(6, 2, 0.0)?;
@@ -114,7 +144,13 @@ fn valid_models() -> Result<Vec<(&'static str, Value)>> {
     }
     let features: Vec<Vec<f64>> = (0..6).map(|s| vec![f64::from(s)]).collect();
     let states: Vec<StateId> = (0..6).map(StateId::new).collect();
-    let generalizer = Generalizer::fit(&line, &states, &features, LabelRule::Greedy, SvmParams::default())?;
+    let generalizer = Generalizer::fit(
+        &line,
+        &states,
+        &features,
+        LabelRule::Greedy,
+        SvmParams::default(),
+    )?;
 
     let schedule = AnySchedule::from(InverseTime::new(1.0, 100.0)?);
     Ok(vec![
@@ -124,23 +160,47 @@ fn valid_models() -> Result<Vec<(&'static str, Value)>> {
         ("explicit_model", serde_json::to_value(&model)?),
         ("generalizer", serde_json::to_value(&generalizer)?),
         ("schedule_inverse_time", serde_json::to_value(&schedule)?),
-        ("gray_image", serde_json::to_value(GrayImage::from_pixels(3, 2, vec![0, 64, 128, 192, 255, 7])?)?),
-        ("polygon", serde_json::to_value(Polygon::rectangle(10.0, 20.0, 30.0, 50.0)?)?),
-        ("segment", serde_json::to_value(Segment::new(Point::new(0.0, 0.0), Point::new(3.0, 4.0))?)?),
+        (
+            "gray_image",
+            serde_json::to_value(GrayImage::from_pixels(3, 2, vec![0, 64, 128, 192, 255, 7])?)?,
+        ),
+        (
+            "polygon",
+            serde_json::to_value(Polygon::rectangle(10.0, 20.0, 30.0, 50.0)?)?,
+        ),
+        (
+            "segment",
+            serde_json::to_value(Segment::new(Point::new(0.0, 0.0), Point::new(3.0, 4.0))?)?,
+        ),
         ("pose", serde_json::to_value(Pose::new(45.0, 90.0, 1.0)?)?),
-        ("motor_command", serde_json::to_value(MotorCommand::new(1.0, -0.5)?)?),
-        ("diff_drive", serde_json::to_value(DiffDrive::new(20.0, 10.0)?.with_noise(0.1)?)?),
+        (
+            "motor_command",
+            serde_json::to_value(MotorCommand::new(1.0, -0.5)?)?,
+        ),
+        (
+            "diff_drive",
+            serde_json::to_value(DiffDrive::new(20.0, 10.0)?.with_noise(0.1)?)?,
+        ),
         (
             "arena",
-            serde_json::to_value(Arena::new(90.0, 180.0)?.with_obstacle(Polygon::rectangle(30.0, 60.0, 50.0, 80.0)?)?)?,
+            serde_json::to_value(
+                Arena::new(90.0, 180.0)?
+                    .with_obstacle(Polygon::rectangle(30.0, 60.0, 50.0, 80.0)?)?,
+            )?,
         ),
         ("action_set", serde_json::to_value(ActionSet::six())?),
         ("preprocessor", serde_json::to_value(Preprocessor::vsam())?),
         ("scene", serde_json::to_value(Scene::vsam())?),
         ("tactile", serde_json::to_value(Tactile::vsam_pair()[0])?),
         ("ultrasonic", serde_json::to_value(Ultrasonic::nxt())?),
-        ("infrared", serde_json::to_value(Infrared::ko_triplet()[1].clone())?),
-        ("scalar_field", serde_json::to_value(ScalarField::new(20.0)?)?),
+        (
+            "infrared",
+            serde_json::to_value(Infrared::ko_triplet()[1].clone())?,
+        ),
+        (
+            "scalar_field",
+            serde_json::to_value(ScalarField::new(20.0)?)?,
+        ),
     ])
 }
 
@@ -166,9 +226,22 @@ fn write_dictionary(valid: &[(&str, Value)], path: &Path) -> Result<()> {
     for (_, v) in valid {
         walk(v, &mut words);
     }
-    let numbers = ["0", "-1", "1e308", "-1e308", "1e-310", "4294967296", "18446744073709551615", "1099511627776"];
+    let numbers = [
+        "0",
+        "-1",
+        "1e308",
+        "-1e308",
+        "1e-310",
+        "4294967296",
+        "18446744073709551615",
+        "1099511627776",
+    ];
     words.extend(numbers.iter().map(|s| s.to_string()));
-    words.extend(["null", "true", "false", "[]", "{}"].iter().map(|s| s.to_string()));
+    words.extend(
+        ["null", "true", "false", "[]", "{}"]
+            .iter()
+            .map(|s| s.to_string()),
+    );
     let mut text = String::from("# Written by `cargo run --release --example fuzz_seeds`.\n");
     for w in words {
         // libFuzzer's dictionary syntax: a quoted string with \" and \\ escaped.
@@ -204,33 +277,110 @@ fn crafted() -> Result<Vec<(&'static str, Value)>> {
     let model = &valid["explicit_model"];
     let g = &valid["generalizer"];
     Ok(vec![
-        ("crafted_som_huge_dim", with(som, &["dim"], json!(100_000_000u64))),
-        ("crafted_som_dim_usize_max", with(som, &["dim"], json!(u64::MAX))),
-        ("crafted_q_table_huge_actions", json!({"n_actions": 1u64 << 62, "initial": 0.5, "values": []})),
-        ("crafted_q_table_ragged", with(q, &["values"], json!([0.5, 0.5, 0.5]))),
-        ("crafted_q_table_null_value", with(q, &["values", "0"], Value::Null)),
-        ("crafted_q_table_max_values", with(q, &["values"], json!([f64::MAX, f64::MAX, -f64::MAX, 0.0]))),
-        ("crafted_map_huge_states", with(map, &["n_states"], json!(20_000_000u64))),
-        ("crafted_map_huge_actions", with(map, &["n_actions"], json!(1u64 << 40))),
+        (
+            "crafted_som_huge_dim",
+            with(som, &["dim"], json!(100_000_000u64)),
+        ),
+        (
+            "crafted_som_dim_usize_max",
+            with(som, &["dim"], json!(u64::MAX)),
+        ),
+        (
+            "crafted_q_table_huge_actions",
+            json!({"n_actions": 1u64 << 62, "initial": 0.5, "values": []}),
+        ),
+        (
+            "crafted_q_table_ragged",
+            with(q, &["values"], json!([0.5, 0.5, 0.5])),
+        ),
+        (
+            "crafted_q_table_null_value",
+            with(q, &["values", "0"], Value::Null),
+        ),
+        (
+            "crafted_q_table_max_values",
+            with(q, &["values"], json!([f64::MAX, f64::MAX, -f64::MAX, 0.0])),
+        ),
+        (
+            "crafted_map_huge_states",
+            with(map, &["n_states"], json!(20_000_000u64)),
+        ),
+        (
+            "crafted_map_huge_actions",
+            with(map, &["n_actions"], json!(1u64 << 40)),
+        ),
         (
             "crafted_map_count_overflow",
-            with(&with(map, &["successors", "0", "0", "count"], json!(u64::MAX)), &["successors", "0", "1", "count"], json!(2)),
+            with(
+                &with(map, &["successors", "0", "0", "count"], json!(u64::MAX)),
+                &["successors", "0", "1", "count"],
+                json!(2),
+            ),
         ),
-        ("crafted_map_count_max", with(map, &["successors", "0", "0", "count"], json!(u64::MAX))),
-        ("crafted_map_arrivals_max", with(map, &["arrivals", "0", "0"], json!(u64::MAX))),
-        ("crafted_map_reward_max", with(map, &["successors", "0", "0", "reward_sum"], json!(f64::MAX))),
-        ("crafted_model_huge_states", with(model, &["n_states"], json!(20_000_000u64))),
-        ("crafted_model_probability", with(model, &["outcomes", "0", "0", "probability"], json!(1.8e19))),
-        ("crafted_generalizer_one_label_row", with(g, &["labels"], json!([[false, true]]))),
-        ("crafted_gray_image_zero_width", json!({"width": 0, "height": 2, "pixels": [1, 2]})),
-        ("crafted_gray_image_huge", json!({"width": 1u64 << 32, "height": 1u64 << 32, "pixels": [1, 2]})),
+        (
+            "crafted_map_count_max",
+            with(map, &["successors", "0", "0", "count"], json!(u64::MAX)),
+        ),
+        (
+            "crafted_map_arrivals_max",
+            with(map, &["arrivals", "0", "0"], json!(u64::MAX)),
+        ),
+        (
+            "crafted_map_reward_max",
+            with(
+                map,
+                &["successors", "0", "0", "reward_sum"],
+                json!(f64::MAX),
+            ),
+        ),
+        (
+            "crafted_model_huge_states",
+            with(model, &["n_states"], json!(20_000_000u64)),
+        ),
+        (
+            "crafted_model_probability",
+            with(model, &["outcomes", "0", "0", "probability"], json!(1.8e19)),
+        ),
+        (
+            "crafted_generalizer_one_label_row",
+            with(g, &["labels"], json!([[false, true]])),
+        ),
+        (
+            "crafted_gray_image_zero_width",
+            json!({"width": 0, "height": 2, "pixels": [1, 2]}),
+        ),
+        (
+            "crafted_gray_image_huge",
+            json!({"width": 1u64 << 32, "height": 1u64 << 32, "pixels": [1, 2]}),
+        ),
         ("crafted_polygon_empty", json!({"vertices": []})),
-        ("crafted_diff_drive_zero_base", with(&valid["diff_drive"], &["wheel_base"], json!(0.0))),
-        ("crafted_motor_command_out_of_range", with(&valid["motor_command"], &["left"], json!(3.0))),
-        ("crafted_arena_negative", with(&valid["arena"], &["width"], json!(-90.0))),
-        ("crafted_action_set_empty", with(&valid["action_set"], &["commands"], json!([]))),
-        ("crafted_preprocessor_zero_cols", with(&valid["preprocessor"], &["cols"], json!(0))),
-        ("crafted_ultrasonic_huge_rays", with(&valid["ultrasonic"], &["rays"], json!(1u64 << 40))),
-        ("crafted_generalizer_ragged_features", with(g, &["features", "2"], json!([2.0, 7.0]))),
+        (
+            "crafted_diff_drive_zero_base",
+            with(&valid["diff_drive"], &["wheel_base"], json!(0.0)),
+        ),
+        (
+            "crafted_motor_command_out_of_range",
+            with(&valid["motor_command"], &["left"], json!(3.0)),
+        ),
+        (
+            "crafted_arena_negative",
+            with(&valid["arena"], &["width"], json!(-90.0)),
+        ),
+        (
+            "crafted_action_set_empty",
+            with(&valid["action_set"], &["commands"], json!([])),
+        ),
+        (
+            "crafted_preprocessor_zero_cols",
+            with(&valid["preprocessor"], &["cols"], json!(0)),
+        ),
+        (
+            "crafted_ultrasonic_huge_rays",
+            with(&valid["ultrasonic"], &["rays"], json!(1u64 << 40)),
+        ),
+        (
+            "crafted_generalizer_ragged_features",
+            with(g, &["features", "2"], json!([2.0, 7.0])),
+        ),
     ])
 }
