@@ -4,6 +4,7 @@
 mod compiled;
 mod dyna;
 mod error;
+mod greedy;
 mod map;
 mod model;
 mod prioritized;
@@ -16,11 +17,12 @@ mod value_iteration;
 
 pub use dyna::{DynaOutcome, dyna_q};
 pub use error::{Error, Result};
+pub use greedy::greedy_recorded;
 pub use map::{StateActionMap, Successor};
 pub use model::{ExplicitModel, Outcome, TransitionModel};
 pub use prioritized::prioritized_sweeping;
 pub use record::{record_random, record_random_observed};
-pub use replay::replay_q_learning;
+pub use replay::{ReplayReward, replay_q_learning, replay_q_learning_rewarded};
 pub use report::Report;
 pub use table1::Table1;
 pub use unvisited::Unvisited;

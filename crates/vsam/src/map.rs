@@ -255,6 +255,9 @@ impl TransitionModel for StateActionMap {
     fn outcomes(&self, state: StateId, action: ActionId) -> &[Outcome] {
         &self.outcomes[state.index() * self.n_actions + action.index()]
     }
+    fn reward_slot(&self, state: StateId) -> Option<f64> {
+        StateActionMap::reward_slot(self, state)
+    }
 }
 
 #[cfg(feature = "serde")]

@@ -38,6 +38,15 @@ pub trait TransitionModel {
         !self.outcomes(state, action).is_empty()
     }
 
+    /// The state's reward slot, if the model keeps one per state: the VSAM paper's node reward
+    /// (Table 1's last column), "the immediate reward in s'" of its Q-learning algorithm. `None`
+    /// (the default) for a model whose rewards belong to transitions only, or for a state never
+    /// reached.
+    fn reward_slot(&self, state: StateId) -> Option<f64> {
+        let _ = state;
+        None
+    }
+
     /// Draws an outcome of `action` in `state` from `rng`, or `None` for an unknown pair.
     fn sample<R: Rng + ?Sized>(
         &self,

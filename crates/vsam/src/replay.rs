@@ -44,6 +44,80 @@ where
     S: Schedule,
     R: Rng + ?Sized,
 {
+    replay_q_learning_rewarded(
+        model,
+        gamma,
+        step_size,
+        max_updates,
+        tolerance,
+        unvisited,
+        ReplayReward::Transition,
+        rng,
+    )
+}
+
+/// Which reward an offline update takes for a drawn outcome (s, a) -> s'.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum ReplayReward {
+    /// The outcome's own reward: for a [`StateActionMap`](crate::StateActionMap), the mean
+    /// reward of the (s, a, s') transitions recorded (the default, and the form of
+    /// [`replay_q_learning`]).
+    #[default]
+    Transition,
+    /// The reward slot of the next node ([`TransitionModel::reward_slot`] of s'): the VSAM paper's
+    /// one reward slot per node (its Table 1) and its algorithm's "r <- immediate reward in s'".
+    /// For a map, that is the mean reward of every arrival in s', whatever the state and action
+    /// it came from.
+    NodeSlot,
+}
+
+/// [`replay_q_learning`] with the reward of each update chosen by `reward`
+/// ([`ReplayReward::NodeSlot`] is the VSAM paper's form). With [`ReplayReward::Transition`] it is
+/// [`replay_q_learning`], bit for bit.
+///
+/// ```
+/// use vsam::{ReplayReward, StateActionMap, Unvisited, replay_q_learning_rewarded};
+/// use qlearn::StepSize;
+/// use somrl_traits::{ActionId, Constant, StateId, Transition};
+/// // State 1 is reached twice: once touching (-1) from state 0, once not (0) from state 2.
+/// let mut map = StateActionMap::new(3, 1)?;
+/// let t = |s, r, n| Transition::new(StateId::new(s), ActionId::new(0), r, StateId::new(n), true);
+/// map.record(&t(0, -1.0, 1))?;
+/// map.record(&t(2, 0.0, 1))?;
+/// let alpha = StepSize::Global(Constant::new(1.0)?);
+/// let mut rng = rand::rngs::StdRng::seed_from_u64(0);
+/// # use rand::SeedableRng;
+/// let (q, _) = replay_q_learning_rewarded(&map, 0.9, &alpha, 1_000, 0.0, Unvisited::Ignore, ReplayReward::NodeSlot, &mut rng)?;
+/// assert_eq!((q.values()[0], q.values()[2]), (-0.5, -0.5)); // both take state 1's slot, -1/2
+/// let (q, _) = replay_q_learning_rewarded(&map, 0.9, &alpha, 1_000, 0.0, Unvisited::Ignore, ReplayReward::Transition, &mut rng)?;
+/// assert_eq!((q.values()[0], q.values()[2]), (-1.0, 0.0));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+///
+/// # Errors
+///
+/// Those of [`replay_q_learning`], and with [`ReplayReward::NodeSlot`]
+/// [`Error::InvalidParameter`] if the model keeps no reward slot for a next state it records
+/// (an [`ExplicitModel`](crate::ExplicitModel) keeps none).
+// Why eight arguments: replay_q_learning's seven and the reward source; a settings struct would
+// break every caller of replay_q_learning for one option.
+#[allow(clippy::too_many_arguments)]
+pub fn replay_q_learning_rewarded<M, S, R>(
+    model: &M,
+    gamma: f64,
+    step_size: &StepSize<S>,
+    max_updates: u64,
+    tolerance: f64,
+    unvisited: Unvisited,
+    reward: ReplayReward,
+    rng: &mut R,
+) -> Result<(QTable, Report)>
+where
+    M: TransitionModel + ?Sized,
+    S: Schedule,
+    R: Rng + ?Sized,
+{
     let gamma = discount(gamma)?;
     if !(tolerance >= 0.0 && tolerance.is_finite()) {
         return Err(Error::InvalidParameter {
@@ -89,12 +163,21 @@ where
         visits[p] += 1;
         let alpha = step_size.alpha(report.updates, visits[p])?;
         let n = o.next.index();
+        let r = match reward {
+            ReplayReward::Transition => o.reward,
+            ReplayReward::NodeSlot => model.reward_slot(o.next).ok_or(Error::InvalidParameter {
+                name: "reward",
+                value: n as f64,
+                expected: "a model that keeps a reward slot for every next state it records \
+                           (value: the state without one)",
+            })?,
+        };
         let future = if o.terminal {
             0.0
         } else {
             unvisited.state_value(&q[n * na..(n + 1) * na], &known[n * na..(n + 1) * na])
         };
-        let change = alpha * (o.reward + gamma * future - q[p]);
+        let change = alpha * (r + gamma * future - q[p]);
         q[p] += change;
         window_max = window_max.max(change.abs());
         report.updates += 1;
