@@ -56,17 +56,17 @@ pub fn vsam(out: &VsamOutcome, dir: &Path) -> Result<Vec<PathBuf>, Box<dyn std::
     )?;
     files.push(p);
     let arena = VsamConfig::paper()?.arena;
-    let img = TopDown::new(&arena, 3.0)?
-        .trajectory(&out.random_path, [200, 120, 120])
-        .trajectory(&out.greedy_path, [0, 90, 200])
-        .robot(
-            out.greedy_path
-                .first()
-                .unwrap_or(&robot_model::Pose::new(45.0, 90.0, 0.0)?),
-            10.0,
-            [0, 90, 200],
-        )
-        .finish();
+    let mut img = TopDown::new(&arena, 3.0)?;
+    for path in &out.random_paths {
+        img = img.trajectory(path, [220, 140, 140]);
+    }
+    for path in &out.greedy_paths {
+        img = img.trajectory(path, [0, 90, 200]);
+        if let Some(start) = path.first() {
+            img = img.robot(start, 10.0, [0, 90, 200]);
+        }
+    }
+    let img = img.finish();
     let p = dir.join("vsam_path.png");
     plot::save_rgb(&img, &p)?;
     files.push(p);
@@ -94,6 +94,55 @@ pub fn vsam(out: &VsamOutcome, dir: &Path) -> Result<Vec<PathBuf>, Box<dyn std::
         out.table1.to_markdown().as_bytes(),
     )?;
     crate::cli::write_atomic(&dir.join("vsam_table1.csv"), out.table1.to_csv().as_bytes())?;
+    Ok(files)
+}
+
+/// Draws the exploration curve: wall touches per 1,000 steps (greedy and random, mean and 95%
+/// interval over the seeds) and the pairs seen against the number of exploration actions.
+pub fn vsam_exploration(
+    curve: &[(u64, crate::vsam_exp::VsamSpread)],
+    dir: &Path,
+) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
+    let series = |key: &'static str, name: &'static str| -> Result<Series<'static>, String> {
+        let mut points = Vec::new();
+        let mut band = Vec::new();
+        for (n, sp) in curve {
+            let s = sp.get(key).ok_or(format!("no field {key}"))?;
+            let half = if s.ci95.is_finite() { s.ci95 } else { 0.0 };
+            points.push((*n as f64, s.mean));
+            band.push((*n as f64, s.mean - half, s.mean + half));
+        }
+        Ok(Series {
+            name,
+            points,
+            band: Some(band),
+        })
+    };
+    let mut files = Vec::new();
+    let p = dir.join("vsam_exploration_touches.png");
+    plot::line_chart(
+        &p,
+        "Wall touches after more exploration (mean, 95% interval over seeds)",
+        "exploration actions",
+        "wall touches per 1,000 steps",
+        &[
+            series("greedy_touches_per_1000", "greedy")?,
+            series("random_touches_per_1000", "random")?,
+        ],
+    )?;
+    files.push(p);
+    let p = dir.join("vsam_exploration_cells.png");
+    plot::line_chart(
+        &p,
+        "Ground covered after more exploration (mean, 95% interval over seeds)",
+        "exploration actions",
+        "distinct 10 cm cells per 100-step start",
+        &[
+            series("greedy_cells_per_start", "greedy")?,
+            series("random_cells_per_start", "random")?,
+        ],
+    )?;
+    files.push(p);
     Ok(files)
 }
 

@@ -57,6 +57,24 @@ impl Summary {
     }
 }
 
+impl Summary {
+    /// "mean [low, high]", the 95% interval of the mean, with `decimals` decimals (the mean
+    /// alone for a single value).
+    pub fn mean_ci(&self, decimals: usize) -> String {
+        if self.ci95.is_finite() {
+            format!(
+                "{:.d$} [{:.d$}, {:.d$}]",
+                self.mean,
+                self.mean - self.ci95,
+                self.mean + self.ci95,
+                d = decimals
+            )
+        } else {
+            format!("{:.d$}", self.mean, d = decimals)
+        }
+    }
+}
+
 /// The 97.5% quantile of Student's t with `df` degrees of freedom (exact table to 30, then the
 /// Cornish-Fisher expansion, within 1e-3).
 pub fn t_975(df: usize) -> f64 {
@@ -88,5 +106,7 @@ mod tests {
         assert!((s.sd - 1.290_994).abs() < 1e-6);
         assert!((s.ci95 - 3.182 * s.sd / 2.0).abs() < 1e-12);
         assert!((t_975(120) - 1.980).abs() < 1e-3);
+        assert_eq!(Summary::of(&[1.0, 3.0]).mean_ci(1), "2.0 [-10.7, 14.7]");
+        assert_eq!(Summary::of(&[5.0]).mean_ci(2), "5.00");
     }
 }

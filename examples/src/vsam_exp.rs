@@ -1,15 +1,44 @@
 //! The VSAM paper end to end: images, SOM, exploration into the state-action map, offline
 //! Q-learning, and the greedy policy on the simulated robot.
 
+use crate::stats::Summary;
 use qlearn::{QTable, StepSize};
 use rand::{Rng, RngExt, SeedableRng};
 use robot_model::{Pose, VsamConfig, VsamObservation, VsamWorld};
 use serde::Serialize;
 use som_core::{Dataset, Lattice, Linear, Som};
 use somrl_traits::{ActionId, Environment, Quantizer, StateId};
+use std::collections::HashSet;
 use vsam::{
-    StateActionMap, Table1, TransitionModel, Unvisited, record_random_observed, replay_q_learning,
+    ReplayReward, StateActionMap, Table1, TransitionModel, Unvisited, greedy_recorded,
+    record_random_observed, replay_q_learning_rewarded,
 };
+
+/// How the SOM's training images are collected. The paper: "201 piece of image data set
+/// collected by random movements in the environment".
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum ImageCollection {
+    /// One random walk, an image after every `every` random actions. `every = 1` is the old
+    /// collection (an image after each action: consecutive images nearly repeat, and a random
+    /// walk spends about a third of its time pressed against the wall); `every = 10` is the
+    /// reproduction's choice (the robot still moves at random, but images are ten actions apart).
+    Walk {
+        /// Random actions between two images (>= 1).
+        every: u64,
+    },
+    /// Each image at an independent uniformly random pose (no movement at all).
+    RandomPoses,
+}
+
+/// How the greedy policy breaks ties between equally valued recorded actions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum TieBreak {
+    /// Uniformly at random ([`vsam::greedy_recorded`]): the reproduction's choice.
+    Random,
+    /// The lowest action index (the old rule, kept for comparison): with most learned Q-values
+    /// exactly 0, it alternates a1 and a4 in front of a wall.
+    Lowest,
+}
 
 /// The experiment's settings; [`VsamSettings::paper`] has the paper's numbers where it gives
 /// them and documented choices where it does not.
@@ -31,6 +60,12 @@ pub struct VsamSettings {
     pub gamma: f64,
     /// Offline Q-learning updates (not given; chosen 200,000, the values have settled by then).
     pub replay_updates: u64,
+    /// How the training images are collected (see [`ImageCollection`]).
+    pub image_collection: ImageCollection,
+    /// The reward of each offline update (paper: the node's reward slot, r of s').
+    pub reward: ReplayReward,
+    /// The greedy policy's tie-breaking (paper: "an action of which Q value is maximum").
+    pub ties: TieBreak,
     /// Evaluation: starts x steps per start, for both the greedy and the random policy.
     pub eval_starts: usize,
     /// Steps per evaluation start.
@@ -49,8 +84,22 @@ impl VsamSettings {
             exploration: 600,
             gamma: 0.9,
             replay_updates: 200_000,
+            image_collection: ImageCollection::Walk { every: 10 },
+            reward: ReplayReward::NodeSlot,
+            ties: TieBreak::Random,
             eval_starts: 20,
             eval_steps: 100,
+        }
+    }
+
+    /// The experiment as it was before issue 16 (images after every action of the walk,
+    /// per-transition mean rewards, ties to the lowest action index), for comparison.
+    pub fn before_issue_16() -> Self {
+        Self {
+            image_collection: ImageCollection::Walk { every: 1 },
+            reward: ReplayReward::Transition,
+            ties: TieBreak::Lowest,
+            ..Self::paper()
         }
     }
 
@@ -77,7 +126,7 @@ impl Quantizer<VsamObservation> for SomStates<'_> {
     }
 }
 
-/// The numbers the paper reports, ours.
+/// The numbers the paper reports, ours, and the measures of the evaluation (one seed).
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct VsamNumbers {
     /// SOM units that win at least one image (paper: 70).
@@ -88,15 +137,42 @@ pub struct VsamNumbers {
     pub pairs_possible: usize,
     /// Mean Euclidean distance between neighbouring units' weights (paper: 1.4).
     pub mean_neighbor_distance: f64,
+    /// Training images taken while a tactile sensor touched the wall.
+    pub images_touching: usize,
+    /// Training images with no black cell (the line out of view).
+    pub images_blank: usize,
+    /// Distinct training images (after preprocessing).
+    pub images_distinct: usize,
+    /// Exploration steps that ended touching the wall, fraction.
+    pub explore_touching: f64,
+    /// Exploration steps whose image won a unit that no training image won, fraction (those
+    /// transitions are recorded but not counted in the pairs seen).
+    pub explore_unmapped: f64,
+    /// Mapped units the exploration arrived in at least once.
+    pub mapped_units_reached: usize,
+    /// Mapped units the exploration left fewer than 6 times (they cannot show all six actions).
+    pub mapped_units_left_under_6: usize,
+    /// Share of the exploration's steps from mapped units taken from the 10 most visited units.
+    pub top10_units_share: f64,
     /// Wall touches per 1,000 steps of the greedy policy.
     pub greedy_touches_per_1000: f64,
     /// Wall touches per 1,000 steps of the random policy, same starts and steps.
     pub random_touches_per_1000: f64,
-    /// Distance the greedy robot's centre travels per 1,000 steps, cm (a policy that avoids the
-    /// wall by standing still scores low here).
+    /// Distance the greedy robot's centre travels per 1,000 steps, cm (oscillating in front of
+    /// a wall scores high here: see the cells and reversals).
     pub greedy_distance_per_1000: f64,
     /// The same for the random robot, cm.
     pub random_distance_per_1000: f64,
+    /// Distinct 10 cm x 10 cm floor cells the greedy robot's centre visits in one start
+    /// (mean over starts; the start's cell counts).
+    pub greedy_cells_per_start: f64,
+    /// The same for the random robot.
+    pub random_cells_per_start: f64,
+    /// Direction reversals per 1,000 greedy steps: an action whose motor commands are the
+    /// negation of the previous action's (a1 after a4, a2 after a3, a5 after a6, and back).
+    pub greedy_reversals_per_1000: f64,
+    /// The same for the random policy (1/6 of its steps, about 167, by chance).
+    pub random_reversals_per_1000: f64,
 }
 
 /// Everything the experiment produced.
@@ -113,10 +189,11 @@ pub struct VsamOutcome {
     pub table: QTable,
     /// Pairs seen (of mapped units) after each exploration step.
     pub coverage: Vec<usize>,
-    /// The greedy robot's path from the first evaluation start.
-    pub greedy_path: Vec<Pose>,
-    /// The random robot's path from the same start.
-    pub random_path: Vec<Pose>,
+    /// The greedy robot's paths from the first [`PATHS_DRAWN`] evaluation starts (each begins
+    /// with the start pose).
+    pub greedy_paths: Vec<Vec<Pose>>,
+    /// The random robot's paths from the same starts.
+    pub random_paths: Vec<Vec<Pose>>,
     /// Table 1 over every mapped unit.
     pub table1: Table1,
 }
@@ -126,18 +203,119 @@ pub fn unit_label(cols: usize) -> impl Fn(StateId) -> String {
     move |s| format!("{},{}", s.index() / cols, s.index() % cols)
 }
 
-/// The greedy action among the actions the map knows from `s` (random if it knows none).
-fn greedy_known<R: Rng + ?Sized>(
+/// How many evaluation starts' paths are kept for the figure.
+pub const PATHS_DRAWN: usize = 4;
+
+/// The action whose motor commands negate those of each of the paper's six actions:
+/// a1 (1,1) <-> a4 (-1,-1), a2 (1,0) <-> a3 (-1,0), a5 (0,-1) <-> a6 (0,1).
+const OPPOSITE: [usize; 6] = [3, 2, 1, 0, 5, 4];
+
+/// The greedy action with the old tie-break: the lowest index among the best recorded actions
+/// (random if none is recorded). Kept only to measure what the random tie-break changes.
+fn greedy_lowest_index<R: Rng + ?Sized>(
     q: &QTable,
     map: &StateActionMap,
     s: StateId,
     rng: &mut R,
-) -> ActionId {
-    let row = q.row(s).expect("the SOM's units are the table's states");
+) -> Result<ActionId, Box<dyn std::error::Error>> {
+    let row = q.row(s)?;
     let best = (0..row.len())
         .filter(|a| map.is_known(s, ActionId::new(*a)))
         .max_by(|a, b| row[*a].total_cmp(&row[*b]).then(b.cmp(a)));
-    ActionId::new(best.unwrap_or_else(|| rng.random_range(0..row.len())))
+    Ok(ActionId::new(
+        best.unwrap_or_else(|| rng.random_range(0..row.len())),
+    ))
+}
+
+/// The SOM's training images, collected as `how` says, row by row (108 features each), and how
+/// many were taken touching the wall.
+fn collect_images<R: Rng + ?Sized>(
+    world: &mut VsamWorld,
+    n: usize,
+    how: ImageCollection,
+    rng: &mut R,
+) -> Result<(Vec<f32>, usize), Box<dyn std::error::Error>> {
+    let mut flat = Vec::with_capacity(n * 108);
+    let mut touching = 0;
+    let mut obs = world.reset(rng)?;
+    for _ in 0..n {
+        flat.extend_from_slice(&obs.features);
+        touching += usize::from(obs.touching.iter().any(|t| *t));
+        match how {
+            ImageCollection::Walk { every } => {
+                if every == 0 {
+                    return Err("images: `every` must be at least 1".into());
+                }
+                for _ in 0..every {
+                    obs = world
+                        .step(ActionId::new(rng.random_range(0..6)), rng)?
+                        .observation;
+                }
+            }
+            ImageCollection::RandomPoses => obs = world.reset(rng)?,
+        }
+    }
+    Ok((flat, touching))
+}
+
+/// What the exploration did: touching, unmapped winners, visits per unit.
+struct ExplorationLog {
+    touching: u64,
+    unmapped: u64,
+    /// Times each unit was left (was the state of a step).
+    left: Vec<u64>,
+    /// Whether each unit was arrived in.
+    arrived: Vec<bool>,
+}
+
+/// One evaluation episode's measures.
+#[derive(Default)]
+struct Tally {
+    touches: u64,
+    distance: f64,
+    cells: u64,
+    reversals: u64,
+}
+
+/// Runs one policy for `steps` steps from `pose`, adding its measures to `tally` and, if `path`
+/// is given, the poses to it.
+#[allow(clippy::too_many_arguments)]
+fn drive<R: Rng + ?Sized>(
+    world: &mut VsamWorld,
+    pose: Pose,
+    steps: u64,
+    mut policy: impl FnMut(&VsamObservation, &mut R) -> Result<ActionId, Box<dyn std::error::Error>>,
+    tally: &mut Tally,
+    mut path: Option<&mut Vec<Pose>>,
+    rng: &mut R,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let cell = |p: &Pose| {
+        let c = p.position();
+        ((c.x / 10.0).floor() as i64, (c.y / 10.0).floor() as i64)
+    };
+    let mut obs = world.reset_at(pose)?;
+    let mut cells = HashSet::from([cell(&pose)]);
+    if let Some(p) = path.as_deref_mut() {
+        p.push(pose);
+    }
+    let mut previous: Option<usize> = None;
+    for _ in 0..steps {
+        let a = policy(&obs, rng)?;
+        let before = world.pose().ok_or("the world was reset")?;
+        let step = world.step(a, rng)?;
+        let after = world.pose().ok_or("the world was reset")?;
+        tally.distance += (after.position() - before.position()).norm();
+        tally.touches += u64::from(step.reward < 0.0);
+        tally.reversals += u64::from(previous == Some(OPPOSITE[a.index()]));
+        previous = Some(a.index());
+        cells.insert(cell(&after));
+        if let Some(p) = path.as_deref_mut() {
+            p.push(after);
+        }
+        obs = step.observation;
+    }
+    tally.cells += cells.len() as u64;
+    Ok(())
 }
 
 /// Runs the experiment; `tick` is called as it goes (for a progress bar).
@@ -150,14 +328,21 @@ pub fn run_vsam(
     let mut world = VsamWorld::new(VsamConfig::paper()?)?;
     // 1. Images from random movement.
     tick("images");
-    let mut flat = Vec::with_capacity(settings.images * 108);
-    let mut obs = world.reset(&mut rng)?;
-    for _ in 0..settings.images {
-        flat.extend_from_slice(&obs.features);
-        obs = world
-            .step(ActionId::new(rng.random_range(0..6)), &mut rng)?
-            .observation;
-    }
+    let (flat, images_touching) = collect_images(
+        &mut world,
+        settings.images,
+        settings.image_collection,
+        &mut rng,
+    )?;
+    let images_blank = flat
+        .chunks(108)
+        .filter(|x| x.iter().all(|v| *v == 0.0))
+        .count();
+    let images_distinct = flat
+        .chunks(108)
+        .map(|x| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>())
+        .collect::<HashSet<_>>()
+        .len();
     let data = Dataset::new(&flat, 108)?;
     // 2. The SOM of eq. 2-5.
     tick("SOM");
@@ -175,6 +360,7 @@ pub fn run_vsam(
     let mut map = StateActionMap::new(som.n_units(), 6)?;
     let mapped_ids: Vec<StateId> = mapped.iter().map(|u| StateId::new(*u)).collect();
     map.declare_mapped(&mapped_ids)?;
+    let is_mapped: Vec<bool> = (0..som.n_units()).map(|u| mapped.contains(&u)).collect();
     // The paper counts pairs over the SOM's mapped units (70 x 6 = 420), so the coverage curve
     // is taken over those.
     let seen_of = |m: &StateActionMap| {
@@ -192,73 +378,108 @@ pub fn run_vsam(
         &mut rng,
         |m| coverage.push(seen_of(m)),
     )?;
+    // What the exploration did, read back from the map's counts.
+    let mut log = ExplorationLog {
+        touching: 0,
+        unmapped: 0,
+        left: vec![0; som.n_units()],
+        arrived: vec![false; som.n_units()],
+    };
+    for p in 0..som.n_units() * 6 {
+        let (s, a) = (StateId::new(p / 6), ActionId::new(p % 6));
+        log.left[s.index()] += map.count(s, a);
+        for x in map.successors(s, a) {
+            log.arrived[x.next.index()] = true;
+            if !is_mapped[x.next.index()] {
+                log.unmapped += x.count;
+            }
+            // A step's reward is -1 when touching and 0 otherwise, so -sum counts the touches.
+            log.touching += (-x.reward_sum).round() as u64;
+        }
+    }
     let pairs_seen = seen_of(&map);
     // 4. Offline Q-learning (eq. 6) on the map.
     tick("offline Q-learning");
-    let (table, _) = replay_q_learning(
+    let (table, _) = replay_q_learning_rewarded(
         &map,
         settings.gamma,
         &StepSize::visit_count(0.8)?,
         settings.replay_updates,
         0.0,
         Unvisited::Ignore,
+        settings.reward,
         &mut rng,
     )?;
     // 5. The greedy policy against a random one, from the same starts.
     tick("evaluation");
-    let (mut greedy_touches, mut random_touches) = (0u64, 0u64);
-    let (mut greedy_distance, mut random_distance) = (0.0f64, 0.0f64);
-    let (mut greedy_path, mut random_path) = (Vec::new(), Vec::new());
+    let (mut greedy, mut random) = (Tally::default(), Tally::default());
+    let (mut greedy_paths, mut random_paths) = (Vec::new(), Vec::new());
     let mut eval_rng = rand::rngs::StdRng::seed_from_u64(seed.wrapping_add(1));
     for start in 0..settings.eval_starts {
         world.reset(&mut eval_rng)?;
-        let pose = world.pose().expect("just reset");
-        for greedy in [true, false] {
-            let mut obs = world.reset_at(pose)?;
-            let path = if greedy {
-                &mut greedy_path
-            } else {
-                &mut random_path
-            };
-            for _ in 0..settings.eval_steps {
-                let a = if greedy {
-                    let s = SomStates(&som).quantize(&obs)?;
-                    greedy_known(&table, &map, s, &mut eval_rng)
-                } else {
-                    ActionId::new(eval_rng.random_range(0..6))
-                };
-                let before = world.pose().expect("reset").position();
-                let step = world.step(a, &mut eval_rng)?;
-                let moved = (world.pose().expect("reset").position() - before).norm();
-                if greedy {
-                    greedy_distance += moved;
-                } else {
-                    random_distance += moved;
+        let pose = world.pose().ok_or("the world was reset")?;
+        let keep = start < PATHS_DRAWN;
+        let mut path = Vec::new();
+        drive(
+            &mut world,
+            pose,
+            settings.eval_steps,
+            |obs, r: &mut rand::rngs::StdRng| {
+                let s = SomStates(&som).quantize(obs)?;
+                match settings.ties {
+                    TieBreak::Random => Ok(greedy_recorded(&table, &map, s, r)?),
+                    TieBreak::Lowest => greedy_lowest_index(&table, &map, s, r),
                 }
-                if step.reward < 0.0 {
-                    if greedy {
-                        greedy_touches += 1;
-                    } else {
-                        random_touches += 1;
-                    }
-                }
-                if start == 0 {
-                    path.push(world.pose().expect("reset"));
-                }
-                obs = step.observation;
-            }
+            },
+            &mut greedy,
+            keep.then_some(&mut path),
+            &mut eval_rng,
+        )?;
+        if keep {
+            greedy_paths.push(std::mem::take(&mut path));
+        }
+        drive(
+            &mut world,
+            pose,
+            settings.eval_steps,
+            |_, r: &mut rand::rngs::StdRng| Ok(ActionId::new(r.random_range(0..6))),
+            &mut random,
+            keep.then_some(&mut path),
+            &mut eval_rng,
+        )?;
+        if keep {
+            random_paths.push(path);
         }
     }
     let total = (settings.eval_starts as u64 * settings.eval_steps) as f64;
+    let per_1000 = |x: f64| 1000.0 * x / total;
+    let starts = settings.eval_starts as f64;
+    let mut left_mapped: Vec<u64> = mapped.iter().map(|u| log.left[*u]).collect();
+    left_mapped.sort_unstable_by(|a, b| b.cmp(a));
+    let from_mapped: u64 = left_mapped.iter().sum();
+    let explored = settings.exploration.max(1) as f64;
     let numbers = VsamNumbers {
         units_mapped: mapped.len(),
         pairs_seen,
         pairs_possible: 6 * mapped.len(),
         mean_neighbor_distance: som.mean_neighbor_distance(),
-        greedy_touches_per_1000: 1000.0 * greedy_touches as f64 / total,
-        random_touches_per_1000: 1000.0 * random_touches as f64 / total,
-        greedy_distance_per_1000: 1000.0 * greedy_distance / total,
-        random_distance_per_1000: 1000.0 * random_distance / total,
+        images_touching,
+        images_blank,
+        images_distinct,
+        explore_touching: log.touching as f64 / explored,
+        explore_unmapped: log.unmapped as f64 / explored,
+        mapped_units_reached: mapped.iter().filter(|u| log.arrived[**u]).count(),
+        mapped_units_left_under_6: left_mapped.iter().filter(|n| **n < 6).count(),
+        top10_units_share: left_mapped.iter().take(10).sum::<u64>() as f64
+            / from_mapped.max(1) as f64,
+        greedy_touches_per_1000: per_1000(greedy.touches as f64),
+        random_touches_per_1000: per_1000(random.touches as f64),
+        greedy_distance_per_1000: per_1000(greedy.distance),
+        random_distance_per_1000: per_1000(random.distance),
+        greedy_cells_per_start: greedy.cells as f64 / starts,
+        random_cells_per_start: random.cells as f64 / starts,
+        greedy_reversals_per_1000: per_1000(greedy.reversals as f64),
+        random_reversals_per_1000: per_1000(random.reversals as f64),
     };
     let table1 = Table1::from_map(&map, &mapped_ids, unit_label(cols));
     Ok(VsamOutcome {
@@ -268,10 +489,159 @@ pub fn run_vsam(
         map,
         table,
         coverage,
-        greedy_path,
-        random_path,
+        greedy_paths,
+        random_paths,
         table1,
     })
+}
+
+/// Runs the experiment at each seed and returns the numbers of each (and the outcome of the first
+/// seed, for the figures); `tick` is called after each seed.
+pub fn run_seeds(
+    settings: &VsamSettings,
+    seeds: &[u64],
+    mut tick: impl FnMut(u64),
+) -> Result<(Vec<VsamNumbers>, Option<VsamOutcome>), Box<dyn std::error::Error>> {
+    let mut numbers = Vec::with_capacity(seeds.len());
+    let mut first = None;
+    for seed in seeds {
+        let out = run_vsam(settings, *seed, |_| {})?;
+        numbers.push(out.numbers);
+        if first.is_none() {
+            first = Some(out);
+        }
+        tick(*seed);
+    }
+    Ok((numbers, first))
+}
+
+/// The spread of every measure of [`VsamNumbers`] over seeds, by field name.
+pub type VsamSpread = std::collections::BTreeMap<String, Summary>;
+
+/// Summarizes each field of `numbers` (at least one) over the seeds.
+pub fn spread(numbers: &[VsamNumbers]) -> Result<VsamSpread, Box<dyn std::error::Error>> {
+    let rows: Vec<serde_json::Map<String, serde_json::Value>> = numbers
+        .iter()
+        .map(|n| match serde_json::to_value(n) {
+            Ok(serde_json::Value::Object(m)) => Ok(m),
+            _ => Err("VsamNumbers serializes to an object"),
+        })
+        .collect::<Result<_, _>>()?;
+    let first = rows.first().ok_or("a spread needs at least one seed")?;
+    first
+        .keys()
+        .map(|k| {
+            let values: Vec<f64> = rows
+                .iter()
+                .map(|r| {
+                    r.get(k)
+                        .and_then(serde_json::Value::as_f64)
+                        .ok_or("a number")
+                })
+                .collect::<Result<_, _>>()?;
+            Ok((k.clone(), Summary::of(&values)))
+        })
+        .collect()
+}
+
+/// The exploration curve: the spread over `seeds` after each number of exploration actions.
+pub fn exploration_curve(
+    settings: &VsamSettings,
+    seeds: &[u64],
+    lengths: &[u64],
+    mut tick: impl FnMut(u64, u64),
+) -> Result<Vec<(u64, VsamSpread)>, Box<dyn std::error::Error>> {
+    lengths
+        .iter()
+        .map(|n| {
+            let s = VsamSettings {
+                exploration: *n,
+                ..settings.clone()
+            };
+            let (numbers, _) = run_seeds(&s, seeds, |seed| tick(*n, seed))?;
+            Ok((*n, spread(&numbers)?))
+        })
+        .collect()
+}
+
+/// The headline table over seeds: each measure's mean and 95% interval, beside the paper's.
+pub fn spread_table(sp: &VsamSpread, seeds: &str) -> Result<String, Box<dyn std::error::Error>> {
+    let f = |k: &str, d: usize| -> Result<String, Box<dyn std::error::Error>> {
+        Ok(sp.get(k).ok_or(format!("no field {k}"))?.mean_ci(d))
+    };
+    Ok(format!(
+        "| quantity (mean [95% interval] over seeds {seeds}) | paper | ours |\n|---|---|---|\n\
+         | SOM units mapped (winning >= 1 of the images) | 70 | {} |\n\
+         | (state, action) pairs seen after the exploration | 317 | {} |\n\
+         | pairs possible (6 x units mapped) | 420 | {} |\n\
+         | mean distance between neighbouring units | 1.4 | {} |\n\
+         | wall touches per 1,000 steps, greedy | (avoids the wall) | {} |\n\
+         | wall touches per 1,000 steps, random | | {} |\n\
+         | distinct 10 cm cells per 100-step start, greedy | | {} |\n\
+         | distinct 10 cm cells per 100-step start, random | | {} |\n\
+         | direction reversals per 1,000 steps, greedy | | {} |\n\
+         | direction reversals per 1,000 steps, random | | {} |\n",
+        f("units_mapped", 1)?,
+        f("pairs_seen", 1)?,
+        f("pairs_possible", 1)?,
+        f("mean_neighbor_distance", 2)?,
+        f("greedy_touches_per_1000", 1)?,
+        f("random_touches_per_1000", 1)?,
+        f("greedy_cells_per_start", 1)?,
+        f("random_cells_per_start", 1)?,
+        f("greedy_reversals_per_1000", 1)?,
+        f("random_reversals_per_1000", 1)?,
+    ))
+}
+
+/// Where the coverage gap comes from, over seeds: the training images and the exploration.
+pub fn coverage_table(sp: &VsamSpread, seeds: &str) -> Result<String, Box<dyn std::error::Error>> {
+    let f = |k: &str, d: usize| -> Result<String, Box<dyn std::error::Error>> {
+        Ok(sp.get(k).ok_or(format!("no field {k}"))?.mean_ci(d))
+    };
+    Ok(format!(
+        "| measure (mean [95% interval] over seeds {seeds}) | value |\n|---|---|\n\
+         | training images taken touching the wall | {} |\n\
+         | training images blank (no black cell) | {} |\n\
+         | distinct training images | {} |\n\
+         | exploration steps ending touching the wall (fraction) | {} |\n\
+         | exploration steps whose image wins an unmapped unit (fraction) | {} |\n\
+         | mapped units the exploration reaches | {} |\n\
+         | mapped units left fewer than 6 times | {} |\n\
+         | share of the steps from mapped units taken from the 10 most visited | {} |\n",
+        f("images_touching", 1)?,
+        f("images_blank", 1)?,
+        f("images_distinct", 1)?,
+        f("explore_touching", 3)?,
+        f("explore_unmapped", 3)?,
+        f("mapped_units_reached", 1)?,
+        f("mapped_units_left_under_6", 1)?,
+        f("top10_units_share", 3)?,
+    ))
+}
+
+/// The exploration curve as a Markdown table: the evaluation after each number of actions.
+pub fn curve_table(curve: &[(u64, VsamSpread)]) -> Result<String, Box<dyn std::error::Error>> {
+    let mut t = String::from(
+        "| exploration actions | pairs seen / possible | touches / 1,000, greedy | random | cells / start, greedy | random | reversals / 1,000, greedy | random |\n|---|---|---|---|---|---|---|---|\n",
+    );
+    for (n, sp) in curve {
+        let f = |k: &str, d: usize| -> Result<String, Box<dyn std::error::Error>> {
+            Ok(sp.get(k).ok_or(format!("no field {k}"))?.mean_ci(d))
+        };
+        t.push_str(&format!(
+            "| {n} | {} / {} | {} | {} | {} | {} | {} | {} |\n",
+            f("pairs_seen", 0)?,
+            f("pairs_possible", 0)?,
+            f("greedy_touches_per_1000", 0)?,
+            f("random_touches_per_1000", 0)?,
+            f("greedy_cells_per_start", 1)?,
+            f("random_cells_per_start", 1)?,
+            f("greedy_reversals_per_1000", 0)?,
+            f("random_reversals_per_1000", 0)?,
+        ));
+    }
+    Ok(t)
 }
 
 /// Our numbers beside the paper's, as a Markdown table.
@@ -283,7 +653,9 @@ pub fn table(n: &VsamNumbers) -> String {
          | mean distance between neighbouring units | 1.4 | {:.2} |\n\
          | wall touches per 1,000 steps, greedy policy | (avoids the wall) | {:.1} |\n\
          | wall touches per 1,000 steps, random policy | | {:.1} |\n\
-         | distance travelled per 1,000 steps, greedy / random (cm) | | {:.0} / {:.0} |\n",
+         | distance travelled per 1,000 steps, greedy / random (cm) | | {:.0} / {:.0} |\n\
+         | distinct 10 cm cells per 100-step start, greedy / random | | {:.1} / {:.1} |\n\
+         | direction reversals per 1,000 steps, greedy / random | | {:.0} / {:.0} |\n",
         n.units_mapped,
         n.pairs_seen,
         n.pairs_possible,
@@ -291,6 +663,10 @@ pub fn table(n: &VsamNumbers) -> String {
         n.greedy_touches_per_1000,
         n.random_touches_per_1000,
         n.greedy_distance_per_1000,
-        n.random_distance_per_1000
+        n.random_distance_per_1000,
+        n.greedy_cells_per_start,
+        n.random_cells_per_start,
+        n.greedy_reversals_per_1000,
+        n.random_reversals_per_1000
     )
 }
