@@ -13,22 +13,45 @@ use std::process::ExitCode;
 struct Args {
     #[command(flatten)]
     common: cli::Common,
+    /// Also run the VSAM exploration curve (600 to 6,000 exploration actions over the seeds,
+    /// about 40 more runs: 15-20 s); `vsam_camera --seeds 10 --curve` runs it alone.
+    #[arg(long)]
+    vsam_curve: bool,
 }
 
 fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     let c = &args.common;
     let start = std::time::Instant::now();
     let runs = if c.quick { 5 } else { 30 };
-    let bar = c.progress((5 + runs * 6 + 1) as u64, "reproducing");
+    // VSAM over ten seeds (three with --quick), from --seed on; the figures are the first seed's.
+    let vsam_seeds: Vec<u64> = (0..if c.quick { 3 } else { 10 })
+        .map(|i| c.seed.wrapping_add(i))
+        .collect();
+    let curve_runs = if args.vsam_curve { VSAM_CURVE.len() } else { 0 };
+    let bar = c.progress(
+        (vsam_seeds.len() * (1 + curve_runs) + runs * 6 + 1) as u64,
+        "reproducing",
+    );
     let settings = if c.quick {
         vsam_exp::VsamSettings::quick()
     } else {
         vsam_exp::VsamSettings::paper()
     };
-    let vsam = vsam_exp::run_vsam(&settings, c.seed, |stage| {
-        bar.set_message(format!("VSAM: {stage}"));
+    let (vsam_numbers, vsam) = vsam_exp::run_seeds(&settings, &vsam_seeds, |seed| {
+        bar.set_message(format!("VSAM: seed {seed}"));
         bar.inc(1);
     })?;
+    let vsam = vsam.ok_or("no VSAM seed ran")?;
+    let vsam_spread = vsam_exp::spread(&vsam_numbers)?;
+    let vsam_curve = vsam_exp::exploration_curve(
+        &settings,
+        &vsam_seeds,
+        &VSAM_CURVE[..curve_runs],
+        |n, seed| {
+            bar.set_message(format!("VSAM: {n} actions, seed {seed}"));
+            bar.inc(1);
+        },
+    )?;
     bar.set_message("NXT controllers");
     let nxt = nxt_exp::run_all(runs, 800, c.seed, || bar.inc(1))?;
     bar.set_message("Ko et al.");
@@ -36,7 +59,11 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     bar.inc(1);
     bar.finish_and_clear();
     let root = c.out_dir("reproduce")?;
-    let mut files = figures::vsam(&vsam, &root.join("vsam").tap_create()?)?;
+    let vsam_dir = root.join("vsam").tap_create()?;
+    let mut files = figures::vsam(&vsam, &vsam_dir)?;
+    if !vsam_curve.is_empty() {
+        files.extend(figures::vsam_exploration(&vsam_curve, &vsam_dir)?);
+    }
     files.extend(figures::nxt(&nxt, &root.join("nxt").tap_create()?)?);
     files.extend(figures::ko(&ko, &root.join("ko").tap_create()?)?);
     let rows: Vec<(Controller, NxtRow)> = nxt
@@ -48,7 +75,24 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         c.seed,
         start.elapsed().as_secs_f64()
     );
-    println!("VSAM paper\n\n{}", vsam_exp::table(&vsam.numbers));
+    let label = format!("{}-{}", vsam_seeds[0], vsam_seeds[vsam_seeds.len() - 1]);
+    println!(
+        "VSAM paper ({} seeds; 600 exploration actions)\n\n{}\n{}",
+        vsam_seeds.len(),
+        vsam_exp::spread_table(&vsam_spread, &label)?,
+        vsam_exp::coverage_table(&vsam_spread, &label)?
+    );
+    if !vsam_curve.is_empty() {
+        println!(
+            "VSAM exploration curve, seeds {label}\n\n{}",
+            vsam_exp::curve_table(&vsam_curve)?
+        );
+    }
+    println!(
+        "VSAM paper, seed {} (the figures)\n\n{}",
+        c.seed,
+        vsam_exp::table(&vsam.numbers)
+    );
     println!(
         "NXT study ({runs} runs per controller, 800 iterations)\n\n{}",
         nxt_exp::table(&rows)
@@ -74,6 +118,10 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
             path,
             &serde_json::json!({
                 "vsam": vsam.numbers,
+                "vsam_seeds": vsam_seeds,
+                "vsam_per_seed": vsam_numbers,
+                "vsam_spread": vsam_spread,
+                "vsam_exploration_curve": vsam_curve,
                 "nxt": nxt_json,
                 "ko": {
                     "visited_agreement": k.visited_agreement,
@@ -89,6 +137,9 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     }
     Ok(())
 }
+
+/// The exploration lengths of the VSAM exploration curve (the paper's 600, then more).
+const VSAM_CURVE: [u64; 4] = [600, 1_200, 3_000, 6_000];
 
 /// Creates a directory and hands it back.
 trait TapCreate: Sized {

@@ -141,6 +141,9 @@ pub struct VsamNumbers {
     pub images_touching: usize,
     /// Training images with no black cell (the line out of view).
     pub images_blank: usize,
+    /// Training images taken touching the wall that are blank: the tactile pair reaches 15 cm
+    /// beyond the body, and pressed against the wall the camera's view can lie above the line.
+    pub images_touching_blank: usize,
     /// Distinct training images (after preprocessing).
     pub images_distinct: usize,
     /// Exploration steps that ended touching the wall, fraction.
@@ -227,20 +230,20 @@ fn greedy_lowest_index<R: Rng + ?Sized>(
     ))
 }
 
-/// The SOM's training images, collected as `how` says, row by row (108 features each), and how
-/// many were taken touching the wall.
+/// The SOM's training images, collected as `how` says, row by row (108 features each), and
+/// whether each was taken touching the wall.
 fn collect_images<R: Rng + ?Sized>(
     world: &mut VsamWorld,
     n: usize,
     how: ImageCollection,
     rng: &mut R,
-) -> Result<(Vec<f32>, usize), Box<dyn std::error::Error>> {
+) -> Result<(Vec<f32>, Vec<bool>), Box<dyn std::error::Error>> {
     let mut flat = Vec::with_capacity(n * 108);
-    let mut touching = 0;
+    let mut touching = Vec::with_capacity(n);
     let mut obs = world.reset(rng)?;
     for _ in 0..n {
         flat.extend_from_slice(&obs.features);
-        touching += usize::from(obs.touching.iter().any(|t| *t));
+        touching.push(obs.touching.iter().any(|t| *t));
         match how {
             ImageCollection::Walk { every } => {
                 if every == 0 {
@@ -328,15 +331,22 @@ pub fn run_vsam(
     let mut world = VsamWorld::new(VsamConfig::paper()?)?;
     // 1. Images from random movement.
     tick("images");
-    let (flat, images_touching) = collect_images(
+    let (flat, touching) = collect_images(
         &mut world,
         settings.images,
         settings.image_collection,
         &mut rng,
     )?;
-    let images_blank = flat
+    let blank: Vec<bool> = flat
         .chunks(108)
-        .filter(|x| x.iter().all(|v| *v == 0.0))
+        .map(|x| x.iter().all(|v| *v == 0.0))
+        .collect();
+    let images_touching = touching.iter().filter(|t| **t).count();
+    let images_blank = blank.iter().filter(|b| **b).count();
+    let images_touching_blank = touching
+        .iter()
+        .zip(&blank)
+        .filter(|(t, b)| **t && **b)
         .count();
     let images_distinct = flat
         .chunks(108)
@@ -414,7 +424,12 @@ pub fn run_vsam(
     tick("evaluation");
     let (mut greedy, mut random) = (Tally::default(), Tally::default());
     let (mut greedy_paths, mut random_paths) = (Vec::new(), Vec::new());
+    // Three streams, so that the starts and the random policy's draws are the same whatever the
+    // greedy policy draws (its tie-breaks): the two policies drive from the same starts, and the
+    // random policy's figures do not change with the greedy policy's settings.
     let mut eval_rng = rand::rngs::StdRng::seed_from_u64(seed.wrapping_add(1));
+    let mut greedy_rng = rand::rngs::StdRng::from_rng(&mut eval_rng);
+    let mut random_rng = rand::rngs::StdRng::from_rng(&mut eval_rng);
     for start in 0..settings.eval_starts {
         world.reset(&mut eval_rng)?;
         let pose = world.pose().ok_or("the world was reset")?;
@@ -433,7 +448,7 @@ pub fn run_vsam(
             },
             &mut greedy,
             keep.then_some(&mut path),
-            &mut eval_rng,
+            &mut greedy_rng,
         )?;
         if keep {
             greedy_paths.push(std::mem::take(&mut path));
@@ -445,7 +460,7 @@ pub fn run_vsam(
             |_, r: &mut rand::rngs::StdRng| Ok(ActionId::new(r.random_range(0..6))),
             &mut random,
             keep.then_some(&mut path),
-            &mut eval_rng,
+            &mut random_rng,
         )?;
         if keep {
             random_paths.push(path);
@@ -465,6 +480,7 @@ pub fn run_vsam(
         mean_neighbor_distance: som.mean_neighbor_distance(),
         images_touching,
         images_blank,
+        images_touching_blank,
         images_distinct,
         explore_touching: log.touching as f64 / explored,
         explore_unmapped: log.unmapped as f64 / explored,
@@ -603,6 +619,7 @@ pub fn coverage_table(sp: &VsamSpread, seeds: &str) -> Result<String, Box<dyn st
         "| measure (mean [95% interval] over seeds {seeds}) | value |\n|---|---|\n\
          | training images taken touching the wall | {} |\n\
          | training images blank (no black cell) | {} |\n\
+         | training images touching the wall and blank | {} |\n\
          | distinct training images | {} |\n\
          | exploration steps ending touching the wall (fraction) | {} |\n\
          | exploration steps whose image wins an unmapped unit (fraction) | {} |\n\
@@ -611,6 +628,7 @@ pub fn coverage_table(sp: &VsamSpread, seeds: &str) -> Result<String, Box<dyn st
          | share of the steps from mapped units taken from the 10 most visited | {} |\n",
         f("images_touching", 1)?,
         f("images_blank", 1)?,
+        f("images_touching_blank", 1)?,
         f("images_distinct", 1)?,
         f("explore_touching", 3)?,
         f("explore_unmapped", 3)?,

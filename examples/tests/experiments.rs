@@ -18,6 +18,48 @@ fn vsam_quick_run_keeps_its_invariants_and_the_greedy_policy_avoids_the_wall() {
     assert!(out.coverage.windows(2).all(|w| w[1] >= w[0]));
     assert_eq!(*out.coverage.last().unwrap(), n.pairs_seen);
     assert_eq!(out.table1.rows().len(), n.units_mapped);
+    // The new measures are in range: 100-step starts visit 1..=101 cells; at most one reversal
+    // and one touch per step; the paths drawn start where the evaluation starts.
+    for c in [n.greedy_cells_per_start, n.random_cells_per_start] {
+        assert!((1.0..=101.0).contains(&c), "{n:?}");
+    }
+    for r in [n.greedy_reversals_per_1000, n.random_reversals_per_1000] {
+        assert!((0.0..=1000.0).contains(&r), "{n:?}");
+    }
+    assert!(n.images_touching_blank <= n.images_touching.min(n.images_blank));
+    assert!(n.images_distinct <= 201 && n.mapped_units_reached <= n.units_mapped);
+    assert_eq!(out.greedy_paths.len(), vsam_exp::PATHS_DRAWN);
+    assert!(out.greedy_paths.iter().all(|p| p.len() == 101));
+}
+
+#[test]
+fn vsam_before_issue_16_keeps_its_seed_1_numbers() {
+    // The old collection (an image after each action of the walk) maps 52 units and sees 155 of
+    // 312 pairs at seed 1 (the figures of docs/reproductions/vsam.md before issue 16); these do
+    // not depend on the replay or the evaluation, so the quick sizes keep them.
+    let settings = vsam_exp::VsamSettings {
+        replay_updates: 1_000,
+        eval_starts: 1,
+        ..vsam_exp::VsamSettings::before_issue_16()
+    };
+    let n = vsam_exp::run_vsam(&settings, 1, |_| {}).unwrap().numbers;
+    assert_eq!(
+        (n.units_mapped, n.pairs_seen, n.pairs_possible),
+        (52, 155, 312)
+    );
+    // The new collection maps more units at the same seed.
+    let new = vsam_exp::VsamSettings {
+        replay_updates: 1_000,
+        eval_starts: 1,
+        ..vsam_exp::VsamSettings::paper()
+    };
+    assert_eq!(
+        vsam_exp::run_vsam(&new, 1, |_| {})
+            .unwrap()
+            .numbers
+            .units_mapped,
+        70
+    );
 }
 
 #[test]
