@@ -157,6 +157,9 @@ pub struct VsamNumbers {
     pub mapped_units_left_under_6: usize,
     /// Share of the exploration's steps from mapped units taken from the 10 most visited units.
     pub top10_units_share: f64,
+    /// Recorded (state, action) pairs whose learned Q-value is exactly 0, fraction: ties that
+    /// the greedy policy must break.
+    pub q_zero_fraction: f64,
     /// Wall touches per 1,000 steps of the greedy policy.
     pub greedy_touches_per_1000: f64,
     /// Wall touches per 1,000 steps of the random policy, same starts and steps.
@@ -473,6 +476,14 @@ pub fn run_vsam(
     left_mapped.sort_unstable_by(|a, b| b.cmp(a));
     let from_mapped: u64 = left_mapped.iter().sum();
     let explored = settings.exploration.max(1) as f64;
+    let (mut recorded, mut zero) = (0usize, 0usize);
+    for p in 0..som.n_units() * 6 {
+        let (s, a) = (StateId::new(p / 6), ActionId::new(p % 6));
+        if map.is_known(s, a) {
+            recorded += 1;
+            zero += usize::from(table.get(s, a)? == 0.0);
+        }
+    }
     let numbers = VsamNumbers {
         units_mapped: mapped.len(),
         pairs_seen,
@@ -488,6 +499,7 @@ pub fn run_vsam(
         mapped_units_left_under_6: left_mapped.iter().filter(|n| **n < 6).count(),
         top10_units_share: left_mapped.iter().take(10).sum::<u64>() as f64
             / from_mapped.max(1) as f64,
+        q_zero_fraction: zero as f64 / recorded.max(1) as f64,
         greedy_touches_per_1000: per_1000(greedy.touches as f64),
         random_touches_per_1000: per_1000(random.touches as f64),
         greedy_distance_per_1000: per_1000(greedy.distance),
@@ -625,7 +637,8 @@ pub fn coverage_table(sp: &VsamSpread, seeds: &str) -> Result<String, Box<dyn st
          | exploration steps whose image wins an unmapped unit (fraction) | {} |\n\
          | mapped units the exploration reaches | {} |\n\
          | mapped units left fewer than 6 times | {} |\n\
-         | share of the steps from mapped units taken from the 10 most visited | {} |\n",
+         | share of the steps from mapped units taken from the 10 most visited | {} |\n\
+         | recorded pairs whose learned Q is exactly 0 (fraction) | {} |\n",
         f("images_touching", 1)?,
         f("images_blank", 1)?,
         f("images_touching_blank", 1)?,
@@ -635,6 +648,7 @@ pub fn coverage_table(sp: &VsamSpread, seeds: &str) -> Result<String, Box<dyn st
         f("mapped_units_reached", 1)?,
         f("mapped_units_left_under_6", 1)?,
         f("top10_units_share", 3)?,
+        f("q_zero_fraction", 3)?,
     ))
 }
 

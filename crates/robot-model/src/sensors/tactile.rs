@@ -13,8 +13,11 @@ use crate::pose::Pose;
 /// [`Tactile::front_left`] and [`Tactile::front_right`] are the NXT bumpers (+-30 degrees, 1 cm
 /// reach, +-45 degrees of coverage); [`Tactile::vsam_pair`] the VSAM robot's two tactile
 /// sensors "in front of the hand": the R3's gripper reaches ahead of the body, so the pair sits
-/// 15 cm beyond the rim (+-10 degrees, 15 cm reach, +-10 degrees of coverage), and the robot
-/// touches the wall while its camera still sees the black line.
+/// 15 cm beyond the rim (+-10 degrees, 15 cm reach, +-10 degrees of coverage). Touching does not
+/// mean the camera sees the black line: close to the wall the line can be out of view. In
+/// the VSAM reproduction's training images (docs/reproductions/vsam.md, seeds 1-10) 43% of the
+/// images taken touching are blank with one random walk (an image after each action), 35% with
+/// an image every 10th action, and every blank image was taken touching.
 ///
 /// ```
 /// use robot_model::{Arena, Pose, Tactile};
