@@ -98,6 +98,13 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         exploration: args.exploration,
         ..base
     };
+    if args.exploration == 0 || args.exploration > 1_000_000 {
+        return Err(format!(
+            "--exploration {}: expected 1 to 1,000,000 actions",
+            args.exploration
+        )
+        .into());
+    }
     if args.seeds == 0 || args.seeds > 1_000 {
         return Err(format!("--seeds {}: expected 1 to 1,000", args.seeds).into());
     }

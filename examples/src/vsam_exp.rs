@@ -249,8 +249,11 @@ fn collect_images<R: Rng + ?Sized>(
         touching.push(obs.touching.iter().any(|t| *t));
         match how {
             ImageCollection::Walk { every } => {
-                if every == 0 {
-                    return Err("images: `every` must be at least 1".into());
+                if !(1..=1_000).contains(&every) {
+                    return Err(format!(
+                        "images: an image every {every} actions; expected 1 to 1,000"
+                    )
+                    .into());
                 }
                 for _ in 0..every {
                     obs = world
@@ -382,7 +385,8 @@ pub fn run_vsam(
             .map(|s| (0..6).filter(|a| m.is_known(*s, ActionId::new(*a))).count())
             .sum::<usize>()
     };
-    let mut coverage = Vec::with_capacity(settings.exploration as usize);
+    // Reserve for the common case only: the exploration length is the caller's.
+    let mut coverage = Vec::with_capacity(settings.exploration.min(1 << 16) as usize);
     record_random_observed(
         &mut world,
         &SomStates(&som),
