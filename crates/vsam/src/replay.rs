@@ -30,6 +30,12 @@ use somrl_traits::{ActionId, Schedule, StateId};
 /// assert_eq!(q.values(), &[-0.5, -1.0]);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
+///
+/// # Errors
+///
+/// [`Error::InvalidParameter`] for `gamma` outside [0, 1) or a `tolerance` that is negative or
+/// not finite, [`Error::NonFinite`] for a non-finite [`Unvisited::Fixed`] value,
+/// [`Error::NothingToLearn`] if the model knows no pair, and the step size's errors.
 pub fn replay_q_learning<M, S, R>(
     model: &M,
     gamma: f64,
