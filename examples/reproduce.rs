@@ -13,14 +13,23 @@ use std::process::ExitCode;
 struct Args {
     #[command(flatten)]
     common: cli::Common,
+    /// Also run the VSAM exploration curve (600 to 6,000 exploration actions over the seeds,
+    /// about 40 more runs: 15-20 s); `vsam_camera --seeds 10 --curve` runs it alone.
+    #[arg(long)]
+    vsam_curve: bool,
 }
 
 fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     let c = &args.common;
     let start = std::time::Instant::now();
     let runs = if c.quick { 5 } else { 30 };
+    // VSAM over ten seeds (three with --quick), from --seed on; the figures are the first seed's.
+    let vsam_seeds: Vec<u64> = (0..if c.quick { 3 } else { 10 })
+        .map(|i| c.seed.wrapping_add(i))
+        .collect();
+    let curve_runs = if args.vsam_curve { VSAM_CURVE.len() } else { 0 };
     let bar = c.progress(
-        (5 + runs * 6 + ko_exp::study_runs(c.quick)) as u64,
+        (vsam_seeds.len() * (1 + curve_runs) + runs * 6 + ko_exp::study_runs(c.quick)) as u64,
         "reproducing",
     );
     let settings = if c.quick {
@@ -28,17 +37,32 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     } else {
         vsam_exp::VsamSettings::paper()
     };
-    let vsam = vsam_exp::run_vsam(&settings, c.seed, |stage| {
-        bar.set_message(format!("VSAM: {stage}"));
+    let (vsam_numbers, vsam) = vsam_exp::run_seeds(&settings, &vsam_seeds, |seed| {
+        bar.set_message(format!("VSAM: seed {seed}"));
         bar.inc(1);
     })?;
+    let vsam = vsam.ok_or("no VSAM seed ran")?;
+    let vsam_spread = vsam_exp::spread(&vsam_numbers)?;
+    let vsam_curve = vsam_exp::exploration_curve(
+        &settings,
+        &vsam_seeds,
+        &VSAM_CURVE[..curve_runs],
+        |n, seed| {
+            bar.set_message(format!("VSAM: {n} actions, seed {seed}"));
+            bar.inc(1);
+        },
+    )?;
     bar.set_message("NXT controllers");
     let nxt = nxt_exp::run_all(runs, 800, c.seed, || bar.inc(1))?;
     bar.set_message("Ko et al.");
     let ko = ko_exp::study(c.quick, c.seed, || bar.inc(1))?;
     bar.finish_and_clear();
     let root = c.out_dir("reproduce")?;
-    let mut files = figures::vsam(&vsam, &root.join("vsam").tap_create()?)?;
+    let vsam_dir = root.join("vsam").tap_create()?;
+    let mut files = figures::vsam(&vsam, &vsam_dir)?;
+    if !vsam_curve.is_empty() {
+        files.extend(figures::vsam_exploration(&vsam_curve, &vsam_dir)?);
+    }
     files.extend(figures::nxt(&nxt, &root.join("nxt").tap_create()?)?);
     let ko_dir = root.join("ko").tap_create()?;
     for (p, out) in ko.protocols.iter().zip(&ko.outcomes) {
@@ -58,7 +82,24 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         c.seed,
         start.elapsed().as_secs_f64()
     );
-    println!("VSAM paper\n\n{}", vsam_exp::table(&vsam.numbers));
+    let label = format!("{}-{}", vsam_seeds[0], vsam_seeds[vsam_seeds.len() - 1]);
+    println!(
+        "VSAM paper ({} seeds; 600 exploration actions)\n\n{}\n{}",
+        vsam_seeds.len(),
+        vsam_exp::spread_table(&vsam_spread, &label)?,
+        vsam_exp::coverage_table(&vsam_spread, &label)?
+    );
+    if !vsam_curve.is_empty() {
+        println!(
+            "VSAM exploration curve, seeds {label}\n\n{}",
+            vsam_exp::curve_table(&vsam_curve)?
+        );
+    }
+    println!(
+        "VSAM paper, seed {} (the figures)\n\n{}",
+        c.seed,
+        vsam_exp::table(&vsam.numbers)
+    );
     let nxt_settings = nxt_exp::NxtSettings::paper();
     let qa_qb = nxt_exp::qa_vs_qb(&nxt);
     let census = nxt_exp::sonar_census(&nxt);
@@ -132,6 +173,10 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
             path,
             &serde_json::json!({
                 "vsam": vsam.numbers,
+                "vsam_seeds": vsam_seeds,
+                "vsam_per_seed": vsam_numbers,
+                "vsam_spread": vsam_spread,
+                "vsam_exploration_curve": vsam_curve,
                 "nxt": nxt_json,
                 "nxt_study": {
                     "seeds": [c.seed, c.seed.wrapping_add(runs as u64 - 1)],
@@ -146,6 +191,9 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     }
     Ok(())
 }
+
+/// The exploration lengths of the VSAM exploration curve (the paper's 600, then more).
+const VSAM_CURVE: [u64; 4] = [600, 1_200, 3_000, 6_000];
 
 /// Creates a directory and hands it back.
 trait TapCreate: Sized {

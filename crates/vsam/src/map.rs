@@ -313,6 +313,9 @@ impl TransitionModel for StateActionMap {
         pair_index(self.n_states, self.n_actions, state, action)
             .map_or(&[], |p| self.outcomes[p].as_slice())
     }
+    fn reward_slot(&self, state: StateId) -> Option<f64> {
+        StateActionMap::reward_slot(self, state)
+    }
 }
 
 #[cfg(feature = "serde")]
