@@ -123,8 +123,9 @@ pub struct KoWorld {
 }
 
 impl KoWorld {
-    /// The most grid cells a world has (2^32): the states of a Q-table over them.
-    pub const MAX_CELLS: usize = 1 << 32;
+    /// The most grid cells a world has (2^30, so that the count fits a 32-bit `usize` too): the
+    /// states of a Q-table over them.
+    pub const MAX_CELLS: usize = 1 << 30;
 
     /// A world of `config`; the start must fit, the cell size divide the arena into at most
     /// [`MAX_CELLS`](Self::MAX_CELLS) cells, and the rewards be finite.
@@ -150,7 +151,7 @@ impl KoWorld {
             return Err(Error::InvalidParameter {
                 name: "cell",
                 value: cell,
-                expected: "a cell size that makes at most 2^32 cells (KoWorld::MAX_CELLS)",
+                expected: "a cell size that makes at most 2^30 cells (KoWorld::MAX_CELLS)",
             });
         }
         for (name, r) in [
