@@ -19,6 +19,7 @@
 //! grid keeps 62 bits below the largest value of each dimension, more than an `f64` holds.
 
 use crate::error::{Error, Result};
+use crate::gemm_winners::{Block, CHUNK, GemmWinners};
 use crate::neighborhood::separable_gaussian_axes;
 use crate::{Dataset, Float, Neighborhood, Som};
 
@@ -47,8 +48,6 @@ impl<K: Fn(f64) -> f64> PairKernel<'_, K> {
     }
 }
 
-/// Samples per block of the distance matrix product.
-const CHUNK: usize = 256;
 /// Bits kept below the largest magnitude: values are scaled to below 2^62 before truncation.
 const TOP_BIT: i32 = 62;
 /// 2^63: scaled values must stay below it to convert to `i64`.
@@ -271,7 +270,7 @@ impl BatchAccumulator {
         som: &Som<T, N>,
         data: &Dataset<'_, T>,
     ) -> Result<()> {
-        let codebook = Codebook::new(som);
+        let codebook = Codebook::new(som, data);
         let flat = data.as_flat();
         // Contiguous pieces, one per thread: integer sums make the result the same for any
         // number of pieces, and few pieces keep the merging cheap.
@@ -288,12 +287,12 @@ impl BatchAccumulator {
             p
         };
         #[cfg(feature = "parallel")]
-        let partials: Vec<Partial> = {
+        let partials: Vec<Partial<T>> = {
             use rayon::prelude::*;
             flat.par_chunks(per_piece).map(run).collect()
         };
         #[cfg(not(feature = "parallel"))]
-        let partials: Vec<Partial> = flat.chunks(per_piece).map(run).collect();
+        let partials: Vec<Partial<T>> = flat.chunks(per_piece).map(run).collect();
         for p in &partials {
             add_exactly(&mut self.sums, &mut self.counts, &p.sums, &p.counts)?;
         }
@@ -419,25 +418,27 @@ fn add_exactly(
 }
 
 /// Sums and counts of a piece of the data, before they join an accumulator.
-struct Partial {
+struct Partial<T: Float> {
     sums: Vec<i128>,
     counts: Vec<u64>,
     winners: Vec<usize>,
+    block: Block<T>,
 }
 
-impl Partial {
+impl<T: Float> Partial<T> {
     fn zeros(units: usize, dim: usize) -> Self {
         Self {
             sums: vec![0; units * dim],
             counts: vec![0; units],
             winners: Vec::with_capacity(CHUNK),
+            block: Block::default(),
         }
     }
 
     /// Adds one chunk of samples (already range-checked) to the sums of their winners.
-    fn add_chunk<T: Float, N>(&mut self, codebook: &Codebook<'_, T, N>, chunk: &[T], mult: &[f64]) {
+    fn add_chunk<N>(&mut self, codebook: &Codebook<'_, T, N>, chunk: &[T], mult: &[f64]) {
         let dim = mult.len();
-        codebook.winners(chunk, &mut self.winners);
+        codebook.winners(chunk, &mut self.block, &mut self.winners);
         for (x, &c) in chunk.chunks_exact(dim).zip(&self.winners) {
             let sums = &mut self.sums[c * dim..(c + 1) * dim];
             for ((s, v), m) in sums.iter_mut().zip(x).zip(mult) {
@@ -451,49 +452,50 @@ impl Partial {
     }
 }
 
-/// What finding winners needs of a map: for the Euclidean distance, the codebook as a
-/// `units x dim` matrix and the squared norms of its rows, computed once per accumulation.
+/// What finding winners needs of a map: for the Euclidean distance, the exact GEMM filter
+/// ([`GemmWinners`]) built once per accumulation.
 struct Codebook<'a, T: Float, N> {
     som: &'a Som<T, N>,
-    euclidean: Option<(nalgebra::DMatrix<T>, Vec<T>)>,
+    euclidean: Option<GemmWinners<'a, T>>,
 }
 
 impl<'a, T: Float, N> Codebook<'a, T, N> {
-    fn new(som: &'a Som<T, N>) -> Self {
-        let (units, dim) = (som.n_units(), som.dim());
+    /// The codebook of `som`, centred (for the Euclidean filter) on the mean of `data`.
+    fn new(som: &'a Som<T, N>, data: &Dataset<'_, T>) -> Self {
         let euclidean = (som.distance() == crate::Distance::Euclidean).then(|| {
-            let rows = som.weights.rows().flat_map(|w| w.iter().copied());
-            let wt = nalgebra::DMatrix::from_row_iterator(units, dim, rows);
-            let sq = som
-                .weights
-                .rows()
-                .map(|w| w.iter().fold(T::zero(), |a, v| a + *v * *v))
-                .collect();
-            (wt, sq)
+            let n = data.n_samples() as f64;
+            let mut mean = vec![0.0f64; som.dim()];
+            // Sum x / n rather than x, then divide: no overflow for data near f64::MAX.
+            for x in data.samples() {
+                for (m, v) in mean.iter_mut().zip(x) {
+                    *m += v.as_f64() / n;
+                }
+            }
+            let book = &som.weights;
+            GemmWinners::new(
+                book.rows().collect(),
+                book.padded(),
+                book.stride(),
+                som.dim(),
+                &mean,
+            )
         });
         Self { som, euclidean }
     }
 
-    /// The winner of each sample of `chunk` (at most CHUNK samples) into `out`; ties go to the
-    /// lower index.
-    fn winners(&self, chunk: &[T], out: &mut Vec<usize>) {
-        out.clear();
-        let dim = self.som.dim();
+    /// The winner of each sample of `chunk` (at most CHUNK samples) into `out`: the units
+    /// [`Som::best_matching_unit`] gives, ties to the lower index.
+    fn winners(&self, chunk: &[T], block: &mut Block<T>, out: &mut Vec<usize>) {
         match &self.euclidean {
-            Some((wt, sq)) => {
-                let m = chunk.len() / dim;
-                let x = nalgebra::DMatrixView::from_slice(chunk, dim, m);
-                let mut g = nalgebra::DMatrix::<T>::zeros(wt.nrows(), m);
-                g.gemm(T::one(), wt, &x, T::zero());
-                for col in g.column_iter() {
-                    out.push(crate::kernels::argmin_distance(col.as_slice(), sq));
-                }
+            Some(filter) => filter.winners(chunk, block, out),
+            None => {
+                out.clear();
+                out.extend(
+                    chunk
+                        .chunks_exact(self.som.dim())
+                        .map(|x| self.som.winner_unchecked(x)),
+                );
             }
-            None => out.extend(
-                chunk
-                    .chunks_exact(dim)
-                    .map(|x| self.som.winner_unchecked(x)),
-            ),
         }
     }
 }

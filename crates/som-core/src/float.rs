@@ -18,6 +18,12 @@ pub trait Float:
     /// The square of this type's machine epsilon, as `f64`: the smallest neighbourhood weight h
     /// for which an online step moves a unit (see [`Som::step`](crate::Som::step)).
     const NEGLIGIBLE_H: f64;
+    /// This type's machine epsilon, as `f64`.
+    const EPSILON: f64;
+    /// This type's smallest positive normal value, as `f64`.
+    const MIN_POSITIVE: f64;
+    /// This type's largest finite value, as `f64`.
+    const MAX: f64;
     /// Converts from `f64` (rounding to nearest for `f32`).
     fn of(x: f64) -> Self;
     /// Converts to `f64` exactly.
@@ -34,6 +40,9 @@ pub trait Float:
 
 impl Float for f32 {
     const NEGLIGIBLE_H: f64 = (f32::EPSILON as f64) * (f32::EPSILON as f64);
+    const EPSILON: f64 = f32::EPSILON as f64;
+    const MIN_POSITIVE: f64 = f32::MIN_POSITIVE as f64;
+    const MAX: f64 = f32::MAX as f64;
     #[inline(always)]
     fn of(x: f64) -> Self {
         x as f32
@@ -62,6 +71,9 @@ impl Float for f32 {
 
 impl Float for f64 {
     const NEGLIGIBLE_H: f64 = f64::EPSILON * f64::EPSILON;
+    const EPSILON: f64 = f64::EPSILON;
+    const MIN_POSITIVE: f64 = f64::MIN_POSITIVE;
+    const MAX: f64 = f64::MAX;
     #[inline(always)]
     fn of(x: f64) -> Self {
         x

@@ -7,6 +7,7 @@ mod dataset;
 mod distance;
 mod error;
 mod float;
+mod gemm_winners;
 mod init;
 mod kernels;
 mod lattice;

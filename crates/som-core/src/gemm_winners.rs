@@ -1,0 +1,195 @@
+//! Exact Euclidean winners for many samples at once through one matrix product.
+//!
+//! ||x - w||^2 = ||x||^2 + ||w||^2 - 2 x.w, so the unit minimising S_j = ||w_j||^2 - 2 x.w_j is
+//! the nearest, and a block of samples gets every x.w_j from one GEMM. In floating point that
+//! ranking cancels: away from zero ||w||^2 and 2 x.w are huge and nearly equal, and the product's
+//! rounding (about n u ||x|| ||w||) swamps the differences between units (with `f32`, one sample
+//! in three gets a wrong winner at an offset of 1,000). So the product is only a filter:
+//!
+//! 1. Data and codebook are centred on the data's mean (distances do not change under a shift,
+//!    and the centred norms, hence the rounding, are as small as the data's spread allows).
+//! 2. Every error is bounded: with rho_x = ||x'||, rho_j = ||w'_j|| (centred), the computed
+//!    score S_j is within B_j = K (rho_x + rho_j)^2 (+ a subnormal term) of ||x - w_j||^2 - ||x'||^2
+//!    *as the direct kernel computes it*, where K = 8 (n + 8) eps covers the product
+//!    (gamma_n ||x'|| ||w'||, Cauchy-Schwarz), the norm (gamma_n ||w'||^2), the rounding of the
+//!    centring (2 u (rho_x + rho_j)^2) and the direct kernel's own rounding (gamma_(n+2) of the
+//!    distance), with a factor of about four to spare.
+//! 3. The unit c that [`best_matching_unit`](crate::Som::best_matching_unit) returns satisfies
+//!    S_c - B_c <= S_m + B_m for the unit m of lowest score; every unit passing that test (the
+//!    candidates) gets its exact distance from the same kernel as `best_matching_unit`, and the
+//!    nearest candidate, ties to the lowest index, wins. That is the direct winner, bit for bit.
+//!
+//! Usually m is the only candidate and no distance is recomputed. When the bound cannot be
+//! evaluated in the float type (values so large that the centred norms overflow) the sample's
+//! winner comes from the direct scan.
+
+use crate::{Float, kernels};
+
+/// Samples per block of the product.
+pub(crate) const CHUNK: usize = 256;
+
+/// The centred codebook of a map, the norms of its rows and the error bound's constants, built
+/// once per accumulation.
+pub(crate) struct GemmWinners<'a, T: Float> {
+    /// The map's codebook rows, uncentred, for the exact recheck.
+    rows: Vec<&'a [T]>,
+    /// The padded codebook and its stride, for the direct scan.
+    padded: &'a [T],
+    stride: usize,
+    dim: usize,
+    /// The centre mu (the data's mean, rounded to `T`).
+    mu: Vec<T>,
+    /// units x dim: row j is fl(w_j - mu).
+    wt: nalgebra::DMatrix<T>,
+    /// fl(||w'_j||^2).
+    sq: Vec<T>,
+    /// fl(||w'_j||^2) - K fl(||w'_j||)^2: the low end of each unit's interval, less the terms in x.
+    sq_low: Vec<T>,
+    /// 2 K ||w'_j||: the cross term of the bound.
+    cross: Vec<T>,
+    /// ||w'_j||.
+    rho: Vec<T>,
+    /// max_j ||w'_j||, and whether the bound is usable at all (every centred norm finite).
+    rho_max: T,
+    usable: bool,
+    /// K and the subnormal term of the bound.
+    k: T,
+    tiny: T,
+}
+
+/// Scratch for one block: the centred samples, the products, their norms, the candidates.
+#[derive(Default)]
+pub(crate) struct Block<T: Float> {
+    xc: Vec<T>,
+    g: Option<nalgebra::DMatrix<T>>,
+    rho_x: Vec<T>,
+    candidates: Vec<usize>,
+}
+
+impl<'a, T: Float> GemmWinners<'a, T> {
+    /// The filter for `rows` (the codebook's rows, uncentred), centred on `mean`.
+    pub(crate) fn new(
+        rows: Vec<&'a [T]>,
+        padded: &'a [T],
+        stride: usize,
+        dim: usize,
+        mean: &[f64],
+    ) -> Self {
+        let units = rows.len();
+        let mu: Vec<T> = mean.iter().map(|m| T::of(*m)).collect();
+        let centred = rows
+            .iter()
+            .flat_map(|w| w.iter().zip(&mu).map(|(a, m)| *a - *m));
+        let wt = nalgebra::DMatrix::from_row_iterator(units, dim, centred);
+        let n = dim as f64 + 8.0;
+        let (k, tiny) = (
+            T::of(8.0 * n * T::EPSILON),
+            T::of(8.0 * n * T::MIN_POSITIVE),
+        );
+        let (mut sq, mut rho) = (Vec::with_capacity(units), Vec::with_capacity(units));
+        for w in wt.row_iter() {
+            let s = w.iter().fold(T::zero(), |a, v| a + *v * *v);
+            sq.push(s);
+            rho.push(s.sqrt());
+        }
+        let usable = rho.iter().all(|r| r.is_finite_value());
+        let rho_max = rho.iter().fold(T::zero(), |a, r| a.max(*r));
+        let sq_low = sq.iter().zip(&rho).map(|(s, r)| *s - k * *r * *r).collect();
+        let two = T::one() + T::one();
+        let cross = rho.iter().map(|r| two * k * *r).collect();
+        Self {
+            rows,
+            padded,
+            stride,
+            dim,
+            mu,
+            wt,
+            sq,
+            sq_low,
+            cross,
+            rho,
+            rho_max,
+            usable,
+            k,
+            tiny,
+        }
+    }
+
+    /// The winner of each sample of `chunk` (at most [`CHUNK`] samples, finite, `dim` values
+    /// each) into `out`: exactly the unit the direct scan finds.
+    pub(crate) fn winners(&self, chunk: &[T], block: &mut Block<T>, out: &mut Vec<usize>) {
+        out.clear();
+        let dim = self.dim;
+        let m = chunk.len() / dim;
+        block.xc.clear();
+        block.rho_x.clear();
+        for x in chunk.chunks_exact(dim) {
+            let start = block.xc.len();
+            block
+                .xc
+                .extend(x.iter().zip(&self.mu).map(|(a, m)| *a - *m));
+            let s = block.xc[start..].iter().fold(T::zero(), |a, v| a + *v * *v);
+            block.rho_x.push(s.sqrt());
+        }
+        let units = self.wt.nrows();
+        let g = match &mut block.g {
+            Some(g) if g.ncols() == m => g,
+            slot => slot.insert(nalgebra::DMatrix::<T>::zeros(units, m)),
+        };
+        let xv = nalgebra::DMatrixView::from_slice(&block.xc, dim, m);
+        g.gemm(T::one(), &self.wt, &xv, T::zero());
+        let four = T::of(4.0);
+        for ((col, x), &rho_x) in g
+            .column_iter()
+            .zip(chunk.chunks_exact(dim))
+            .zip(&block.rho_x)
+        {
+            let g = col.as_slice();
+            let reach = rho_x + self.rho_max;
+            if !self.usable || !(reach * reach * four).is_finite_value() {
+                out.push(kernels::nearest(self.padded, self.stride, x));
+                continue;
+            }
+            let best = kernels::argmin_distance(g, &self.sq);
+            let s_best = self.sq[best] - (g[best] + g[best]);
+            let r = rho_x + self.rho[best];
+            // A unit is a candidate if S_j - B_j <= S_m + B_m, that is
+            // sq_low_j - 2 g_j - cross_j rho_x <= S_m + B_m + K rho_x^2 + 2 tiny.
+            let limit = s_best + self.k * r * r + self.k * rho_x * rho_x + self.tiny + self.tiny;
+            let n = self.count_candidates(g, rho_x, limit);
+            if n <= 1 {
+                out.push(best);
+                continue;
+            }
+            block.candidates.clear();
+            for (j, ((gj, low), c)) in g.iter().zip(&self.sq_low).zip(&self.cross).enumerate() {
+                if *low - (*gj + *gj) - *c * rho_x <= limit {
+                    block.candidates.push(j);
+                }
+            }
+            out.push(self.nearest_of(x, &block.candidates));
+        }
+    }
+
+    /// How many units pass the candidate test (branch-free, so that it vectorizes).
+    #[inline]
+    fn count_candidates(&self, g: &[T], rho_x: T, limit: T) -> usize {
+        g.iter()
+            .zip(&self.sq_low)
+            .zip(&self.cross)
+            .map(|((gj, low), c)| usize::from(*low - (*gj + *gj) - *c * rho_x <= limit))
+            .sum()
+    }
+
+    /// The candidate nearest to `x` by the direct kernel; ties to the lowest index.
+    fn nearest_of(&self, x: &[T], candidates: &[usize]) -> usize {
+        let mut best = (usize::MAX, T::zero());
+        for &j in candidates {
+            let d = kernels::squared_euclidean(x, self.rows[j]);
+            if best.0 == usize::MAX || d < best.1 {
+                best = (j, d);
+            }
+        }
+        best.0
+    }
+}
