@@ -381,6 +381,15 @@ impl BatchAccumulator {
                 "raw parts must hold units x dim sums and one count per unit of the map",
             ));
         }
+        if counts
+            .iter()
+            .try_fold(0u64, |t, c| t.checked_add(*c))
+            .is_none()
+        {
+            return Err(Error::AccumulatorMismatch(
+                "the counts add up to more than 2^64 - 1 samples",
+            ));
+        }
         acc.sums = sums;
         acc.counts = counts;
         Ok(acc)
@@ -395,13 +404,15 @@ fn add_exactly(
     more_sums: &[i128],
     more_counts: &[u64],
 ) -> Result<()> {
-    let overflow = sums
+    // The total count too must fit, so that `n_samples` cannot overflow.
+    let total = counts
         .iter()
-        .zip(more_sums)
-        .any(|(a, b)| a.checked_add(*b).is_none())
-        || counts
+        .chain(more_counts)
+        .try_fold(0u64, |t, c| t.checked_add(*c));
+    let overflow = total.is_none()
+        || sums
             .iter()
-            .zip(more_counts)
+            .zip(more_sums)
             .any(|(a, b)| a.checked_add(*b).is_none());
     if overflow {
         return Err(Error::AccumulatorMismatch(
@@ -531,14 +542,32 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
                 }
             }
         }
-        let num = &s * &a;
-        for (j, w) in self.weights.rows_mut().enumerate() {
+        let mut num = &s * &a;
+        // The new weights, checked before any is written: sums given through
+        // `from_raw_parts`, or a neighbourhood's h, can make a mean overflow the float type.
+        for (j, mut col) in num.column_iter_mut().enumerate() {
             if den[j] > 0.0 {
-                for (wk, n) in w.iter_mut().zip(num.column(j).iter()) {
-                    *wk = T::of(n / den[j]);
+                for (k, v) in col.iter_mut().enumerate() {
+                    let w = T::of(*v / den[j]);
+                    if !w.is_finite_value() {
+                        return Err(Error::NonFiniteUpdate {
+                            unit: j,
+                            index: k,
+                            value: w.as_f64(),
+                        });
+                    }
+                    *v = w.as_f64();
                 }
             }
         }
+        for (j, w) in self.weights.rows_mut().enumerate() {
+            if den[j] > 0.0 {
+                for (wk, n) in w.iter_mut().zip(num.column(j).iter()) {
+                    *wk = T::of(*n);
+                }
+            }
+        }
+        self.refresh_weight_bound();
         Ok(())
     }
 

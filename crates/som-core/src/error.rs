@@ -24,6 +24,18 @@ pub enum Error {
         /// Columns asked for.
         cols: usize,
     },
+    /// A map whose codebook (units x dimension weights, rows padded to 16 values) cannot be
+    /// allocated.
+    #[error(
+        "a map of {units} units x dimension {dim} is too large: expected units x dim weights \
+         that fit in memory (at most isize::MAX bytes, and an allocation that succeeds)"
+    )]
+    MapTooLarge {
+        /// Units of the lattice.
+        units: usize,
+        /// The dimension asked for.
+        dim: usize,
+    },
     /// A hexagonal torus with an odd number of rows cannot close its seam.
     #[error(
         "a toroidal hexagonal lattice needs an even number of rows to wrap, got {rows}: \
@@ -135,6 +147,21 @@ pub enum Error {
         dim: usize,
         /// The largest magnitude the scale accepts.
         limit: f64,
+    },
+    /// An update or initialization whose result would not be finite in the map's float type
+    /// (it is not applied: the map keeps its weights).
+    #[error(
+        "the update would make weight {index} of unit {unit} non-finite ({value}): expected \
+         samples, weights and neighbourhood values h whose combination stays within the float \
+         type's range; the map is unchanged"
+    )]
+    NonFiniteUpdate {
+        /// The unit.
+        unit: usize,
+        /// The component.
+        index: usize,
+        /// The value it would have got.
+        value: f64,
     },
     /// A parameter error from a schedule.
     #[error(transparent)]

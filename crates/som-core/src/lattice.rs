@@ -143,26 +143,29 @@ impl Lattice {
     }
 
     /// The squared lattice distance between units `a` and `b` (both below `n_units()`).
+    ///
+    /// Computed in 128-bit integers: a side may have up to 2^32 units, whose squared offsets
+    /// (2^64) overflow 64 bits.
     pub fn squared_distance(&self, a: usize, b: usize) -> f64 {
-        let (ra, ca) = ((a / self.cols) as i64, (a % self.cols) as i64);
-        let (rb, cb) = ((b / self.cols) as i64, (b % self.cols) as i64);
+        let (ra, ca) = ((a / self.cols) as i128, (a % self.cols) as i128);
+        let (rb, cb) = ((b / self.cols) as i128, (b % self.cols) as i128);
         let (dr, dc) = (rb - ra, cb - ca);
         match (self.topology, self.boundary) {
             (Topology::Rectangular, Boundary::Planar) => (dr * dr + dc * dc) as f64,
             (Topology::Rectangular, Boundary::Toroidal) => {
-                let dr = wrap(dr, self.rows as i64);
-                let dc = wrap(dc, self.cols as i64);
+                let dr = wrap(dr, self.rows as i128);
+                let dc = wrap(dc, self.cols as i128);
                 (dr * dr + dc * dc) as f64
             }
             (Topology::Hexagonal, boundary) => {
                 // x offset in half units: 2 dc + (parity b - parity a).
                 let half = (rb & 1) - (ra & 1);
-                let images: &[i64] = match boundary {
+                let images: &[i128] = match boundary {
                     Boundary::Planar => &[0],
                     Boundary::Toroidal => &[-1, 0, 1],
                 };
-                let (rows, cols) = (self.rows as i64, self.cols as i64);
-                let mut best = i64::MAX;
+                let (rows, cols) = (self.rows as i128, self.cols as i128);
+                let mut best = i128::MAX;
                 for kr in images {
                     for kc in images {
                         let dr = dr + kr * rows;
@@ -233,8 +236,8 @@ impl Lattice {
         }
         let torus = self.boundary == Boundary::Toroidal;
         let offset = |from: usize, to: usize, n: usize| {
-            let d = to as i64 - from as i64;
-            (if torus { wrap(d, n as i64) } else { d }).unsigned_abs() as usize
+            let d = to as i128 - from as i128;
+            (if torus { wrap(d, n as i128) } else { d }).unsigned_abs() as usize
         };
         let (r0, c0) = (unit / self.cols, unit % self.cols);
         for (r, slot) in rows.iter_mut().enumerate() {
@@ -248,7 +251,7 @@ impl Lattice {
 }
 
 /// The shortest signed offset on a ring of `n`: |result| <= n / 2.
-fn wrap(d: i64, n: i64) -> i64 {
+fn wrap(d: i128, n: i128) -> i128 {
     let d = d.rem_euclid(n);
     if d > n / 2 { d - n } else { d }
 }

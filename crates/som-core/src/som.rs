@@ -42,6 +42,10 @@ pub struct Som<T: Float, N = AnyNeighborhood> {
     pub(crate) weights: Codebook<T>,
     pub(crate) neighborhood: N,
     pub(crate) distance: Distance,
+    /// An upper bound on every |weight| (exact after any write of the whole codebook, then
+    /// grown by each step's bound), so that a step can show cheaply that its update cannot
+    /// overflow; see [`Som::step`].
+    weight_bound: f64,
     scratch: Scratch<T>,
 }
 
@@ -79,6 +83,11 @@ impl<T: Float> Scratch<T> {
     }
 }
 
+/// The largest |v| of `values`, as `f64` (0 for none).
+fn max_abs<T: Float>(values: &[T]) -> f64 {
+    values.iter().fold(0.0f64, |m, v| m.max(v.as_f64().abs()))
+}
+
 impl<T: Float, N> PartialEq for Som<T, N>
 where
     N: PartialEq,
@@ -101,9 +110,9 @@ impl<T: Float, N> Som<T, N> {
         if dim == 0 {
             return Err(Error::ZeroDimension);
         }
-        let too_large = Error::LatticeTooLarge {
-            rows: lattice.rows(),
-            cols: lattice.cols(),
+        let too_large = Error::MapTooLarge {
+            units: lattice.n_units(),
+            dim,
         };
         let weights = Codebook::zeros(lattice.n_units(), dim).ok_or(too_large.clone())?;
         Ok(Self {
@@ -112,6 +121,7 @@ impl<T: Float, N> Som<T, N> {
             weights,
             neighborhood,
             distance: Distance::Euclidean,
+            weight_bound: 0.0,
             scratch: Scratch::new(&lattice, dim).ok_or(too_large)?,
         })
     }
@@ -227,7 +237,14 @@ impl<T: Float, N> Som<T, N> {
         }
         check_finite("weights", weights)?;
         self.weights.copy_from_compact(weights);
+        self.refresh_weight_bound();
         Ok(())
+    }
+
+    /// Sets the bound on |weight| to the exact largest magnitude; called after every write of
+    /// the whole codebook.
+    pub(crate) fn refresh_weight_bound(&mut self) {
+        self.weight_bound = max_abs(self.weights.padded());
     }
 
     /// Checks that a sample has the map's dimension and finite values.
@@ -320,7 +337,7 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
         self.check_sample(x)?;
         self.scratch.samples.set_row(0, x);
         let c = self.winner_of_loaded(0);
-        self.update_loaded(0, c, t);
+        self.update_loaded(0, c, t)?;
         Ok(c)
     }
 
@@ -334,8 +351,7 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
             });
         }
         self.scratch.samples.set_row(0, x);
-        self.update_loaded(0, winner, t);
-        Ok(())
+        self.update_loaded(0, winner, t)
     }
 
     /// h_ci(t) for every unit i, given the winner c, into `h`.
@@ -383,16 +399,80 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
     }
 
     /// The update of eq. 2 toward the sample in scratch slot `slot`.
-    fn update_loaded(&mut self, slot: usize, winner: usize, t: u64) {
+    fn update_loaded(&mut self, slot: usize, winner: usize, t: u64) -> Result<()> {
         self.neighborhood_row(winner, t);
-        let stride = self.weights.stride();
+        if self.update_is_safe(slot) {
+            let stride = self.weights.stride();
+            let Scratch { h, samples, .. } = &self.scratch;
+            kernels::move_toward_all(
+                self.weights.padded_mut(),
+                stride,
+                samples.padded_row(slot),
+                h,
+            );
+            Ok(())
+        } else {
+            self.update_checked(slot)
+        }
+    }
+
+    /// Whether the update toward the sample in slot `slot` with the neighbourhood row in
+    /// scratch provably stays finite (then the bound on |weight| becomes that of the result).
+    ///
+    /// With |w| <= M and |x| <= X, every intermediate of w + h (x - w) is at most
+    /// (X + M)(1 + |h|) in magnitude and the result at most |1 - h| M + |h| X <= max(M, X) F
+    /// with F = max_j (|1 - h_j| + |h_j|) (1 for h in [0, 1]), plus a few roundings. When the
+    /// running bound is too loose to show it, the exact bound is computed and the test retried,
+    /// so the answer depends only on the weights, never on the history of the bound.
+    fn update_is_safe(&mut self, slot: usize) -> bool {
+        let x_max = max_abs(self.scratch.samples.row(slot));
+        let (mut h_max, mut f) = (0.0f64, 1.0f64);
+        for h in &self.scratch.h {
+            if kernels::moves::<T>(*h) {
+                h_max = h_max.max(h.abs());
+                f = f.max((1.0 - h).abs() + h.abs());
+            }
+        }
+        let limit = T::MAX / 4.0;
+        let fits = |m: f64| {
+            let reach = (x_max + m) * (1.0 + h_max);
+            let next = x_max.max(m) * f * (1.0 + 8.0 * T::EPSILON);
+            (reach <= limit && next <= limit).then_some(next.max(m))
+        };
+        if let Some(next) = fits(self.weight_bound) {
+            self.weight_bound = next;
+            return true;
+        }
+        self.refresh_weight_bound();
+        match fits(self.weight_bound) {
+            Some(next) => {
+                self.weight_bound = next;
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// The update toward the sample in slot `slot` on a copy of the codebook, committed only
+    /// if every weight stays finite: the path of a step whose safety [`Self::update_is_safe`]
+    /// could not show. The same kernel, so the same bits as the fast path.
+    fn update_checked(&mut self, slot: usize) -> Result<()> {
+        let mut copy = self.weights.clone();
+        let stride = copy.stride();
         let Scratch { h, samples, .. } = &self.scratch;
-        kernels::move_toward_all(
-            self.weights.padded_mut(),
-            stride,
-            samples.padded_row(slot),
-            h,
-        );
+        kernels::move_toward_all(copy.padded_mut(), stride, samples.padded_row(slot), h);
+        for (unit, row) in copy.rows().enumerate() {
+            if let Some(index) = row.iter().position(|v| !v.is_finite_value()) {
+                return Err(Error::NonFiniteUpdate {
+                    unit,
+                    index,
+                    value: row[index].as_f64(),
+                });
+            }
+        }
+        self.weights = copy;
+        self.refresh_weight_bound();
+        Ok(())
     }
 
     /// Online training for `steps` steps, in order: at step t, sample t mod N (MiniSom's
@@ -400,8 +480,7 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
     pub fn train_ordered(&mut self, data: &Dataset<'_, T>, steps: u64) -> Result<()> {
         self.check_data(data)?;
         let n = data.n_samples() as u64;
-        self.train_sequence(data, (0..steps).map(|t| (t % n) as usize));
-        Ok(())
+        self.train_sequence(data, (0..steps).map(|t| (t % n) as usize))
     }
 
     /// Online training for `steps` steps in shuffled order: each pass over the data visits
@@ -425,8 +504,7 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
             next += 1;
             order[next - 1]
         });
-        self.train_sequence(data, sequence);
-        Ok(())
+        self.train_sequence(data, sequence)
     }
 
     /// Online steps t = 0, 1, ... on the samples whose indices `indices` gives (the data
@@ -434,9 +512,13 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
     /// Euclidean distance each update is handed the next sample, so that on AVX-512 it is fused
     /// with that sample's winner search (one pass over the codebook instead of two, the same
     /// weights and winners).
-    fn train_sequence(&mut self, data: &Dataset<'_, T>, mut indices: impl Iterator<Item = usize>) {
+    fn train_sequence(
+        &mut self,
+        data: &Dataset<'_, T>,
+        mut indices: impl Iterator<Item = usize>,
+    ) -> Result<()> {
         let Some(first) = indices.next() else {
-            return;
+            return Ok(());
         };
         // The current sample in scratch slot `x`, the next in the other.
         let mut x = 0;
@@ -444,22 +526,24 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
         let mut c = self.winner_of_loaded(x);
         for t in 0.. {
             let Some(next) = indices.next() else {
-                self.update_loaded(x, c, t);
-                return;
+                return self.update_loaded(x, c, t);
             };
             let y = 1 - x;
             self.scratch.samples.set_row(y, data.sample(next));
-            if self.distance == Distance::Euclidean {
+            if self.distance == Distance::Euclidean && {
                 self.neighborhood_row(c, t);
+                self.update_is_safe(x)
+            } {
                 let stride = self.weights.stride();
                 let Scratch { h, samples, .. } = &self.scratch;
                 let (xs, ys) = (samples.padded_row(x), samples.padded_row(y));
                 c = kernels::update_then_nearest(self.weights.padded_mut(), stride, xs, h, ys);
             } else {
-                self.update_loaded(x, c, t);
+                self.update_loaded(x, c, t)?;
                 c = self.winner_of_loaded(y);
             }
             x = y;
         }
+        Ok(())
     }
 }

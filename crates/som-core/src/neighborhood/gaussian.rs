@@ -5,7 +5,7 @@ use somrl_traits::{AnySchedule, Schedule};
 /// MiniSom.
 ///
 /// Every unit moves (set a [`Cutoff`](super::Cutoff) to limit it). With sigma(t) = 0 only the
-/// winner moves.
+/// winner moves, and so with a sigma so small that 2 sigma(t)^2 underflows to 0 (about 1.5e-162).
 ///
 /// ```
 /// use som_core::{Gaussian, Neighborhood};

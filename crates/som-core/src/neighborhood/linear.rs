@@ -11,7 +11,9 @@ use somrl_traits::{AnySchedule, Schedule};
 /// As written, h at the winner is alpha (N_c + 1) / N_c, more than alpha, and more than 1 when
 /// alpha > N_c / (N_c + 1): the winner then overshoots the sample. [`Linear::clamped`] caps h at
 /// 1 (the winner lands on the sample and never past it). When N_c(t) is 0 only the winner moves,
-/// with h = alpha.
+/// with h = alpha, and so when N_c(t) is so small that 1 / N_c(t) overflows (the formula's h
+/// would be infinite). A tiny positive N_c gives a huge h at the winner, as the formula says;
+/// a step whose update would then overflow returns an error (see [`Som::step`](crate::Som::step)).
 ///
 /// ```
 /// use som_core::{Linear, Neighborhood};
@@ -67,7 +69,9 @@ impl<L: Schedule, R: Schedule> Neighborhood for Linear<L, R> {
         let n_c = self.radius.value(step);
         let clamp = self.clamp;
         move |d2| {
-            let h = if n_c > 0.0 {
+            // A radius so small that 1 / N_c overflows (below about 5.6e-309) is taken as
+            // N_c = 0: the formula's h would be infinite.
+            let h = if n_c > 0.0 && (1.0 / n_c).is_finite() {
                 let d = d2.sqrt();
                 if d <= n_c {
                     alpha * (n_c + 1.0 - d) / n_c

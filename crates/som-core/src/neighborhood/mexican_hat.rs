@@ -4,7 +4,8 @@ use somrl_traits::{AnySchedule, Schedule};
 /// The Mexican hat (Ricker wavelet): h = alpha(t) exp(-d^2 / (2 sigma^2)) (1 - d^2 / sigma^2).
 ///
 /// Units beyond sigma get a negative h and are pushed away from the sample, as in MiniSom's
-/// `mexican_hat`. With sigma(t) = 0 only the winner moves.
+/// `mexican_hat`. With sigma(t) = 0 only the winner moves, and so with a sigma whose square
+/// underflows to 0.
 ///
 /// ```
 /// use som_core::{MexicanHat, Neighborhood};
@@ -40,8 +41,16 @@ impl<L: Schedule, S: Schedule> Neighborhood for MexicanHat<L, S> {
         let alpha = self.learning_rate.value(step);
         let sigma = self.sigma.value(step);
         move |d2| {
-            if sigma > 0.0 {
-                alpha * gaussian(d2, sigma) * (1.0 - d2 / (sigma * sigma))
+            let g = gaussian(d2, sigma);
+            // sigma^2 = 0 (sigma 0, or so small that its square underflows) is the winner-only
+            // limit; and where the Gaussian factor is 0, so is h (without it, 0 x -inf = NaN
+            // once d^2 / sigma^2 overflows).
+            if sigma * sigma > 0.0 {
+                if g == 0.0 {
+                    0.0
+                } else {
+                    alpha * g * (1.0 - d2 / (sigma * sigma))
+                }
             } else if d2 == 0.0 {
                 alpha
             } else {

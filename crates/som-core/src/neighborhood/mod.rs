@@ -119,11 +119,13 @@ pub(crate) fn separable_gaussian_axes(
     true
 }
 
-/// exp(-d^2 / (2 sigma^2)), with sigma = 0 meaning the winner only (the limit).
+/// exp(-d^2 / (2 sigma^2)), with sigma = 0 meaning the winner only (the limit). A sigma so
+/// small that 2 sigma^2 underflows to 0 (below about 1.5e-162) is that limit too: otherwise the
+/// winner's 0 / 0 would be NaN and no unit would move.
 #[inline]
 pub(crate) fn gaussian(d2: f64, sigma: f64) -> f64 {
-    if sigma > 0.0 {
-        let d = 2.0 * sigma * sigma;
+    let d = 2.0 * sigma * sigma;
+    if sigma > 0.0 && d > 0.0 {
         (-d2 / d).exp()
     } else if d2 == 0.0 {
         1.0
