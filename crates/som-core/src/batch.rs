@@ -92,6 +92,11 @@ impl FixedPointScale {
     }
 
     /// The scale for data whose largest magnitude in dimension d is `max_abs[d]` (finite, >= 0).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::ZeroDimension`] for an empty slice, [`Error::NonFinite`] for a negative, NaN
+    /// or infinite magnitude.
     pub fn from_max_abs(max_abs: &[f64]) -> Result<Self> {
         if max_abs.is_empty() {
             return Err(Error::ZeroDimension);
@@ -111,6 +116,10 @@ impl FixedPointScale {
     }
 
     /// The scale that fits the data of both `self` and `other`.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::DimensionMismatch`] if the two scales have different dimensions.
     pub fn merge(&self, other: &Self) -> Result<Self> {
         if self.shifts.len() != other.shifts.len() {
             return Err(Error::DimensionMismatch {
@@ -185,6 +194,10 @@ pub struct BatchAccumulator {
 
 impl BatchAccumulator {
     /// An empty accumulator for `som`'s units and dimension, on `scale`'s grid.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::DimensionMismatch`] if the scale's dimension is not the map's.
     pub fn new<T: Float, N>(som: &Som<T, N>, scale: FixedPointScale) -> Result<Self> {
         if scale.dim() != som.dim() {
             return Err(Error::DimensionMismatch {
@@ -251,7 +264,18 @@ impl BatchAccumulator {
         Ok(())
     }
 
-    /// Adds every sample of `data` to the sum and count of its winner in `som`.
+    /// Adds every sample of `data` to the sum and count of its winner in `som`: the unit
+    /// [`Som::best_matching_unit`] gives it, ties to the lowest index, at any offset of the
+    /// data from zero. For the Euclidean distance the winners come from one matrix product per
+    /// block of samples, on data and codebook centred on the data's mean; the product's
+    /// rounding error is bounded, and every unit whose score lies within that bound of the best
+    /// is rechecked with the direct distance.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::AccumulatorMismatch`] or [`Error::DimensionMismatch`] if `som` or `data` does
+    /// not match the accumulator's shape, [`Error::OutOfScale`] for a value beyond the scale's
+    /// range, [`Error::AccumulatorMismatch`] if a sum or count would overflow (nothing added).
     pub fn accumulate<T: Float, N: Sync>(
         &mut self,
         som: &Som<T, N>,
@@ -326,6 +350,11 @@ impl BatchAccumulator {
     }
 
     /// Adds `other`'s sums and counts to these (same shape and scale).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::AccumulatorMismatch`] for a different shape or scale, or if a sum or the total
+    /// count would overflow (nothing added).
     pub fn merge(&mut self, other: &BatchAccumulator) -> Result<()> {
         if self.units != other.units || self.dim != other.dim {
             return Err(Error::AccumulatorMismatch(
@@ -352,6 +381,12 @@ impl BatchAccumulator {
 
     /// An accumulator for `som`'s shape on `scale`'s grid holding the given raw sums (units x
     /// dim values, as [`raw_sums`](Self::raw_sums) gives them) and counts (one per unit).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::DimensionMismatch`] if the scale's dimension is not the map's,
+    /// [`Error::AccumulatorMismatch`] for the wrong number of sums or counts, or counts whose
+    /// total exceeds 2^64 - 1.
     ///
     /// ```
     /// use som_core::{BatchAccumulator, Dataset, FixedPointScale, Gaussian, Lattice, Som};
@@ -514,6 +549,12 @@ impl<'a, T: Float, N> Codebook<'a, T, N> {
 impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
     /// Moves every unit to the neighbourhood-weighted mean of the accumulated sums, with the
     /// neighbourhood at step `step` (one batch epoch's update).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::AccumulatorMismatch`] or [`Error::DimensionMismatch`] if the accumulator is
+    /// for another shape, [`Error::NonFiniteUpdate`] (the map unchanged) if a new weight would
+    /// not be finite in `T` (crafted sums, or a neighbourhood's h).
     pub fn apply_batch(&mut self, acc: &BatchAccumulator, step: u64) -> Result<()> {
         acc.check_som(self)?;
         let (units, dim) = (self.n_units(), self.dim);
@@ -603,6 +644,11 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
     }
 
     /// One batch epoch over `data` at step `step`: accumulate, then [`apply_batch`](Self::apply_batch).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::DimensionMismatch`] if `data`'s dimension is not the map's, and those of
+    /// [`apply_batch`](Self::apply_batch).
     pub fn batch_epoch(&mut self, data: &Dataset<'_, T>, step: u64) -> Result<()> {
         self.check_data(data)?;
         let mut acc = BatchAccumulator::new(self, FixedPointScale::from_data(data))?;
@@ -611,6 +657,10 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
     }
 
     /// Kohonen's batch map for `epochs` epochs; epoch e uses the neighbourhood at step e.
+    ///
+    /// # Errors
+    ///
+    /// As [`batch_epoch`](Self::batch_epoch); the epochs before a failing one stay applied.
     pub fn train_batch(&mut self, data: &Dataset<'_, T>, epochs: u64) -> Result<()> {
         self.check_data(data)?;
         let mut acc = BatchAccumulator::new(self, FixedPointScale::from_data(data))?;

@@ -32,6 +32,12 @@ pub struct Dataset<'a, T: Float> {
 
 impl<'a, T: Float> Dataset<'a, T> {
     /// Borrows `values`, read as rows of `dim` values each.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::ZeroDimension`] for `dim` 0, [`Error::EmptyData`] for no values,
+    /// [`Error::PartialRow`] if the length is not a multiple of `dim`, [`Error::NonFinite`] for
+    /// a NaN or infinite value.
     pub fn new(values: &'a [T], dim: usize) -> Result<Self> {
         Self::check(values, dim)?;
         Ok(Self {
@@ -41,6 +47,10 @@ impl<'a, T: Float> Dataset<'a, T> {
     }
 
     /// Takes ownership of `values`, read as rows of `dim` values each.
+    ///
+    /// # Errors
+    ///
+    /// As [`Dataset::new`].
     pub fn from_vec(values: Vec<T>, dim: usize) -> Result<Dataset<'static, T>> {
         Self::check(&values, dim)?;
         Ok(Dataset {
@@ -50,6 +60,11 @@ impl<'a, T: Float> Dataset<'a, T> {
     }
 
     /// Copies rows of equal length.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::EmptyData`] for no rows, [`Error::RaggedRows`] for a row whose length differs
+    /// from the first's, and the errors of [`Dataset::new`].
     pub fn from_rows<R: AsRef<[T]>>(rows: &[R]) -> Result<Dataset<'static, T>> {
         let first = rows.first().ok_or(Error::EmptyData { needed: 1 })?;
         let dim = first.as_ref().len();
@@ -69,6 +84,10 @@ impl<'a, T: Float> Dataset<'a, T> {
     }
 
     /// Copies a matrix with one sample per row.
+    ///
+    /// # Errors
+    ///
+    /// As [`Dataset::new`] (no columns, no rows, a non-finite value).
     pub fn from_matrix(m: &nalgebra::DMatrix<T>) -> Result<Dataset<'static, T>> {
         let values = m.transpose().as_slice().to_vec();
         Dataset::from_vec(values, m.ncols())
@@ -100,7 +119,11 @@ impl<'a, T: Float> Dataset<'a, T> {
         self.dim
     }
 
-    /// Sample `i`. Panics if `i >= n_samples()`, like slice indexing.
+    /// Sample `i`.
+    ///
+    /// # Panics
+    ///
+    /// If `i >= n_samples()`, like slice indexing.
     pub fn sample(&self, i: usize) -> &[T] {
         &self.values[i * self.dim..(i + 1) * self.dim]
     }
@@ -116,6 +139,10 @@ impl<'a, T: Float> Dataset<'a, T> {
     }
 
     /// Samples `range` as a data set of their own (borrowed), for splitting work.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::EmptyData`] if the range is empty or ends beyond the last sample.
     pub fn slice(&self, range: std::ops::Range<usize>) -> Result<Dataset<'_, T>> {
         if range.start >= range.end || range.end > self.n_samples() {
             return Err(Error::EmptyData { needed: 1 });
@@ -127,7 +154,11 @@ impl<'a, T: Float> Dataset<'a, T> {
     }
 
     /// Splits the samples into `parts` contiguous pieces of nearly equal size, for distributing
-    /// batch accumulation. `parts` must be between 1 and `n_samples()`.
+    /// batch accumulation.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] unless `parts` is between 1 and `n_samples()`.
     pub fn split(&self, parts: usize) -> Result<Vec<Dataset<'_, T>>> {
         let n = self.n_samples();
         if parts == 0 || parts > n {

@@ -61,8 +61,13 @@ pub struct Lattice {
 }
 
 impl Lattice {
-    /// A lattice of `rows x cols` units. Errors: zero rows or columns, more than 2^32 units, or
-    /// a hexagonal torus with an odd number of rows (its seam would not close).
+    /// A lattice of `rows x cols` units.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::EmptyLattice`] for zero rows or columns, [`Error::LatticeTooLarge`] for more
+    /// than 2^32 units, [`Error::OddHexagonalTorus`] for a hexagonal torus with an odd number of
+    /// rows (its seam would not close).
     pub fn new(rows: usize, cols: usize, topology: Topology, boundary: Boundary) -> Result<Self> {
         if rows == 0 || cols == 0 {
             return Err(Error::EmptyLattice { rows, cols });
@@ -85,11 +90,19 @@ impl Lattice {
     }
 
     /// A planar rectangular lattice.
+    ///
+    /// # Errors
+    ///
+    /// As [`Lattice::new`].
     pub fn rectangular(rows: usize, cols: usize) -> Result<Self> {
         Self::new(rows, cols, Topology::Rectangular, Boundary::Planar)
     }
 
     /// A planar hexagonal lattice.
+    ///
+    /// # Errors
+    ///
+    /// As [`Lattice::new`].
     pub fn hexagonal(rows: usize, cols: usize) -> Result<Self> {
         Self::new(rows, cols, Topology::Hexagonal, Boundary::Planar)
     }

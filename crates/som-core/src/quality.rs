@@ -5,6 +5,11 @@ use crate::{Dataset, Float, Som, kernels};
 
 impl<T: Float, N> Som<T, N> {
     /// The mean Euclidean distance between each sample and its best-matching unit's weights.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::DimensionMismatch`](crate::Error::DimensionMismatch) if `data`'s dimension is
+    /// not the map's.
     pub fn quantization_error(&self, data: &Dataset<'_, T>) -> Result<f64> {
         self.check_data(data)?;
         let total: f64 = data
@@ -21,6 +26,11 @@ impl<T: Float, N> Som<T, N> {
     /// The fraction of samples whose best and second-best units are not lattice neighbours
     /// (distance 1: the 4 Manhattan neighbours of a rectangular lattice, the 6 of a hexagonal
     /// one; MiniSom's rectangular version also accepts the diagonals). 0 on a one-unit map.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::DimensionMismatch`](crate::Error::DimensionMismatch) if `data`'s dimension is
+    /// not the map's.
     pub fn topographic_error(&self, data: &Dataset<'_, T>) -> Result<f64> {
         self.check_data(data)?;
         let bad = data
@@ -34,6 +44,11 @@ impl<T: Float, N> Som<T, N> {
     }
 
     /// How many samples each unit wins.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::DimensionMismatch`](crate::Error::DimensionMismatch) if `data`'s dimension is
+    /// not the map's.
     pub fn hit_counts(&self, data: &Dataset<'_, T>) -> Result<Vec<usize>> {
         let mut hits = vec![0; self.n_units()];
         for c in self.quantize_all(data)? {
@@ -43,6 +58,11 @@ impl<T: Float, N> Som<T, N> {
     }
 
     /// For each unit, the indices of the samples it wins, in increasing order.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::DimensionMismatch`](crate::Error::DimensionMismatch) if `data`'s dimension is
+    /// not the map's.
     pub fn win_map(&self, data: &Dataset<'_, T>) -> Result<Vec<Vec<usize>>> {
         let mut map = vec![Vec::new(); self.n_units()];
         for (i, c) in self.quantize_all(data)?.into_iter().enumerate() {
@@ -53,6 +73,11 @@ impl<T: Float, N> Som<T, N> {
 
     /// The units that win at least one sample, in increasing order: the VSAM paper's "mapped"
     /// units (70 of its map), which become the states.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::DimensionMismatch`](crate::Error::DimensionMismatch) if `data`'s dimension is
+    /// not the map's.
     pub fn mapped_units(&self, data: &Dataset<'_, T>) -> Result<Vec<usize>> {
         Ok(self
             .hit_counts(data)?

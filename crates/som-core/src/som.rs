@@ -106,6 +106,11 @@ impl<T: Float, N> Som<T, N> {
     ///
     /// The neighbourhood may be any type implementing [`Neighborhood`]; pass `.into()` of one
     /// of this crate's to get the default [`AnyNeighborhood`] type.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::ZeroDimension`] for `dim` 0, [`Error::MapTooLarge`] when the codebook (units x
+    /// dim weights) cannot be allocated.
     pub fn new(lattice: Lattice, dim: usize, neighborhood: N) -> Result<Self> {
         if dim == 0 {
             return Err(Error::ZeroDimension);
@@ -127,6 +132,10 @@ impl<T: Float, N> Som<T, N> {
     }
 
     /// A map with the given weights (unit by unit, `n_units * dim` values, all finite).
+    ///
+    /// # Errors
+    ///
+    /// As [`Som::new`] and [`Som::set_weights`].
     pub fn with_weights(
         lattice: Lattice,
         dim: usize,
@@ -214,6 +223,10 @@ impl<T: Float, N> Som<T, N> {
     }
 
     /// Unit `unit`'s weight vector.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::UnitOutOfRange`] if `unit >= n_units()`.
     pub fn unit_weights(&self, unit: usize) -> Result<&[T]> {
         if unit >= self.n_units() {
             return Err(Error::UnitOutOfRange {
@@ -225,6 +238,11 @@ impl<T: Float, N> Som<T, N> {
     }
 
     /// Replaces every weight (`n_units * dim` values, unit by unit, all finite).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::WeightShape`] for the wrong number of values, [`Error::NonFinite`] for a NaN
+    /// or infinite one (the map unchanged either way).
     pub fn set_weights(&mut self, weights: &[T]) -> Result<()> {
         let expected = self.n_units() * self.dim;
         if weights.len() != expected {
@@ -306,18 +324,31 @@ impl<T: Float, N> Som<T, N> {
 
     /// The best-matching unit c of eq. 1: the unit whose weights are nearest to `x` by the
     /// map's distance (ties: the lowest index).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::DimensionMismatch`] if `x` is not `dim` long, [`Error::NonFinite`] for a NaN or
+    /// infinite component.
     pub fn best_matching_unit(&self, x: &[T]) -> Result<usize> {
         self.check_sample(x)?;
         Ok(self.winner_unchecked(x))
     }
 
     /// The best and second-best matching units of `x`; the second is `None` on a one-unit map.
+    ///
+    /// # Errors
+    ///
+    /// As [`Som::best_matching_unit`].
     pub fn best_two_units(&self, x: &[T]) -> Result<(usize, Option<usize>)> {
         self.check_sample(x)?;
         Ok(self.best_two_unchecked(x))
     }
 
     /// The best-matching unit of every sample.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::DimensionMismatch`] if `data`'s dimension is not the map's.
     pub fn quantize_all(&self, data: &Dataset<'_, T>) -> Result<Vec<usize>> {
         self.check_data(data)?;
         Ok(data.samples().map(|x| self.winner_unchecked(x)).collect())
@@ -333,6 +364,17 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
     /// sample in turn, and on CPUs with AVX-512 they fuse each update with the next sample's
     /// winner search (one pass over an `f32` codebook instead of two; for the figures see
     /// `cargo bench -p somrl-benches --bench som` and docs/benchmarks.md).
+    ///
+    /// Finite in, finite out: a step whose update would make a weight infinite or NaN (samples
+    /// and weights near the float type's limits, or a neighbourhood returning a huge or
+    /// non-finite h) is refused and leaves the map unchanged. Most steps show their safety from
+    /// a running bound on |w| at the cost of a pass over h; the others run on a copy of the
+    /// codebook, checked before it replaces the map's (the same kernel, so the same bits).
+    ///
+    /// # Errors
+    ///
+    /// As [`Som::best_matching_unit`], and [`Error::NonFiniteUpdate`] (the map unchanged) for
+    /// an update that would leave a weight non-finite.
     pub fn step(&mut self, x: &[T], t: u64) -> Result<usize> {
         self.check_sample(x)?;
         self.scratch.samples.set_row(0, x);
@@ -342,6 +384,10 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
     }
 
     /// The update of eq. 2 with a given winner, as MiniSom's `update` (and its fixed points).
+    ///
+    /// # Errors
+    ///
+    /// As [`Som::step`], and [`Error::UnitOutOfRange`] if `winner >= n_units()`.
     pub fn update(&mut self, x: &[T], winner: usize, t: u64) -> Result<()> {
         self.check_sample(x)?;
         if winner >= self.n_units() {
@@ -477,6 +523,12 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
 
     /// Online training for `steps` steps, in order: at step t, sample t mod N (MiniSom's
     /// `train(data, steps, random_order=False)`).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::DimensionMismatch`] if `data`'s dimension is not the map's (nothing trained);
+    /// [`Error::NonFiniteUpdate`] at the first step that [`Som::step`] would refuse: the steps
+    /// before it stay applied, that one and the rest are not.
     pub fn train_ordered(&mut self, data: &Dataset<'_, T>, steps: u64) -> Result<()> {
         self.check_data(data)?;
         let n = data.n_samples() as u64;
@@ -486,6 +538,10 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
     /// Online training for `steps` steps in shuffled order: each pass over the data visits
     /// every sample once, in a fresh random order drawn from `rng` (Fisher-Yates) when the pass
     /// begins.
+    ///
+    /// # Errors
+    ///
+    /// As [`Som::train_ordered`].
     pub fn train_shuffled<R: rand::Rng + ?Sized>(
         &mut self,
         data: &Dataset<'_, T>,

@@ -30,6 +30,11 @@ pub enum AnyNeighborhood {
 
 impl AnyNeighborhood {
     /// This neighbourhood, 0 beyond `radius` (finite, at least 0).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) if `radius` is negative,
+    /// NaN or infinite.
     pub fn with_cutoff(self, radius: f64) -> crate::Result<Self> {
         Ok(Self::Cutoff(Box::new(Cutoff::new(self, radius)?)))
     }

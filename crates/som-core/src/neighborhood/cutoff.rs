@@ -31,6 +31,11 @@ pub struct Cutoff<N> {
 
 impl<N> Cutoff<N> {
     /// `inner` within `radius` (finite, at least 0), 0 beyond.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) if `radius` is negative,
+    /// NaN or infinite.
     pub fn new(inner: N, radius: f64) -> Result<Self> {
         Ok(Self {
             inner,

@@ -40,6 +40,11 @@ impl<L, S> Gaussian<L, S> {
 impl Gaussian {
     /// MiniSom's default Gaussian for a run of `steps` iterations: learning rate and sigma both
     /// with `asymptotic_decay`, x / (1 + t / (steps / 2)).
+    ///
+    /// # Errors
+    ///
+    /// The schedule's [`somrl_traits::Error`] if `learning_rate` or `sigma` is negative, NaN
+    /// or infinite, or `steps` is 0.
     pub fn minisom(learning_rate: f64, sigma: f64, steps: u64) -> somrl_traits::Result<Self> {
         Ok(Self::new(
             somrl_traits::InverseTime::minisom(learning_rate, steps)?.into(),

@@ -55,6 +55,11 @@ impl<L, R> Linear<L, R> {
 
 impl Linear {
     /// Eq. 3-5 of the VSAM paper: alpha(t) = alpha0 (1 - t/T), N_c(t) = (d0 - 1)(1 - t/T) + 1.
+    ///
+    /// # Errors
+    ///
+    /// The schedule's [`somrl_traits::Error`] if `alpha0` or `d0` is negative, NaN or infinite,
+    /// or `steps` is 0.
     pub fn vsam(alpha0: f64, d0: f64, steps: u64) -> somrl_traits::Result<Self> {
         Ok(Self::new(
             somrl_traits::LinearDecay::new(alpha0, 0.0, steps)?.into(),

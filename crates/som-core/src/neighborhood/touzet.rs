@@ -23,6 +23,11 @@ pub struct Touzet {
 
 impl Touzet {
     /// Rates for the winner and for its neighbours, each finite and at least 0.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming `winner` or
+    /// `neighbor` if that rate is negative, NaN or infinite.
     pub fn new(winner: f64, neighbor: f64) -> Result<Self> {
         Ok(Self {
             winner: non_negative("winner", winner)?,
