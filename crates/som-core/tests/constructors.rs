@@ -19,14 +19,45 @@ fn any_f64() -> impl Strategy<Value = f64> {
     ]
 }
 
+/// Sizes over the whole range: log-uniform from 1 to 2^40 (each power of two equally likely,
+/// then uniform within it), around 2^32 (the lattice limit) and up to usize::MAX, plus the small
+/// sizes and the edges.
 fn any_size() -> impl Strategy<Value = usize> {
+    let log_uniform = (0u32..=40, any::<u64>()).prop_map(|(e, r)| {
+        let lo = 1usize << e;
+        lo + (r as usize) % lo
+    });
+    let huge =
+        (41u32..64, any::<u64>()).prop_map(|(e, r)| (1usize << e) | (r as usize >> (64 - e)));
     prop_oneof![
-        Just(0usize),
-        Just(1),
-        Just(usize::MAX),
-        Just(1 << 33),
-        0usize..50
+        4 => log_uniform,
+        2 => huge,
+        1 => Just(0usize),
+        1 => Just(usize::MAX),
+        1 => (0usize..4).prop_map(|k| usize::MAX - k),
+        1 => (0usize..4).prop_map(|k| (1usize << 32) - 1 + k),
+        2 => 0usize..50,
     ]
+}
+
+/// Whether building a map of `units` x `dim` can be tried in a test: small enough to allocate
+/// on any machine, or so large that the codebook's size overflows `isize::MAX` bytes and it is
+/// refused before any allocation. In between, a reservation might succeed (overcommit) and
+/// then fill gigabytes, so those sizes are only checked on the lattice.
+fn buildable(units: usize, dim: usize) -> Option<bool> {
+    let stride = if dim < 16 {
+        dim
+    } else {
+        dim.checked_next_multiple_of(16).unwrap_or(usize::MAX)
+    };
+    let bytes = units.saturating_mul(stride).saturating_mul(8);
+    if units.saturating_mul(dim) <= 1 << 20 && units <= 1 << 20 {
+        Some(true)
+    } else if bytes > isize::MAX as usize {
+        Some(false)
+    } else {
+        None
+    }
 }
 
 proptest! {
@@ -39,13 +70,32 @@ proptest! {
         let b = if torus { Boundary::Toroidal } else { Boundary::Planar };
         match Lattice::new(rows, cols, t, b) {
             Ok(l) => {
-                prop_assert!(l.n_units() >= 1);
-                match Som::<f32>::new(l, dim, Touzet::default().into()) {
-                    Ok(s) => prop_assert_eq!(s.weights_flat().len(), l.n_units() * dim),
-                    Err(e) => {
+                prop_assert!(l.n_units() >= 1 && l.n_units() <= 1 << 32);
+                prop_assert_eq!(Some(l.n_units()), rows.checked_mul(cols));
+                // The farthest units are at a finite, non-negative distance (sides beyond 2^31
+                // once overflowed to negative values).
+                let last = l.n_units() - 1;
+                let d = l.squared_distance(0, last);
+                prop_assert!(d.is_finite() && d >= 0.0, "{}", d);
+                prop_assert_eq!(d, l.squared_distance(last, 0));
+                prop_assert!(l.neighbors(last).iter().all(|n| *n < l.n_units()));
+                match buildable(l.n_units(), dim) {
+                    Some(true) => match Som::<f32>::new(l, dim, Touzet::default().into()) {
+                        Ok(s) => {
+                            prop_assert!(dim > 0);
+                            prop_assert_eq!(s.weights_flat().len(), l.n_units() * dim);
+                        }
+                        Err(e) => {
+                            prop_assert_eq!(dim, 0);
+                            prop_assert!(e.to_string().contains("dimension"), "{}", e);
+                        }
+                    },
+                    Some(false) => {
+                        let e = Som::<f32>::new(l, dim, Touzet::default().into()).unwrap_err();
                         let m = e.to_string();
-                        prop_assert!(m.contains("dimension") || m.contains("too large"), "{}", m);
+                        prop_assert!(m.contains("too large") && m.contains(&dim.to_string()), "{}", m);
                     }
+                    None => {}
                 }
             }
             Err(e) => {
@@ -108,6 +158,36 @@ proptest! {
         if let Err(e) = FixedPointScale::from_max_abs(&values) {
             let m = e.to_string();
             prop_assert!(m.contains("max_abs") || m.contains("dimension"), "{}", m);
+        }
+    }
+
+    #[test]
+    fn splits_slices_and_accumulator_parts(parts in any_size(), a in any_size(), b in any_size(),
+                                           c0 in any::<u64>(), c1 in any::<u64>(), big in any::<bool>()) {
+        let flat: Vec<f64> = (0..30).map(f64::from).collect();
+        let data = Dataset::new(&flat, 3).unwrap();
+        match data.split(parts) {
+            Ok(p) => {
+                prop_assert!((1..=10).contains(&parts));
+                prop_assert_eq!(p.iter().map(Dataset::n_samples).sum::<usize>(), 10);
+            }
+            Err(e) => prop_assert!(e.to_string().contains("`parts`"), "{}", e),
+        }
+        match data.slice(a..b) {
+            Ok(s) => prop_assert_eq!(s.n_samples(), b - a),
+            Err(e) => prop_assert!(e.to_string().contains("empty"), "{}", e),
+        }
+        let som = Som::<f64>::new(Lattice::rectangular(1, 2).unwrap(), 3, Touzet::default().into())
+            .unwrap();
+        let scale = FixedPointScale::from_data(&data);
+        let counts = if big { vec![c0 | (1 << 63), c1 | (1 << 63)] } else { vec![c0 >> 1, c1 >> 1] };
+        let total = counts[0].checked_add(counts[1]);
+        match som_core::BatchAccumulator::from_raw_parts(&som, scale, vec![0; 6], counts) {
+            Ok(acc) => prop_assert_eq!(Some(acc.n_samples()), total),
+            Err(e) => {
+                prop_assert!(total.is_none());
+                prop_assert!(e.to_string().contains("2^64"), "{}", e);
+            }
         }
     }
 }
