@@ -472,13 +472,16 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
     /// so the answer depends only on the weights, never on the history of the bound.
     fn update_is_safe(&mut self, slot: usize) -> bool {
         let x_max = max_abs(self.scratch.samples.row(slot));
-        let (mut h_max, mut f) = (0.0f64, 1.0f64);
-        for h in &self.scratch.h {
-            if kernels::moves::<T>(*h) {
-                h_max = h_max.max(h.abs());
-                f = f.max((1.0 - h).abs() + h.abs());
-            }
-        }
+        // Over every unit, moving or not (a negligible h only loosens the bound by nothing
+        // measurable; `f64::max` passes over a NaN h, which the update skips too): the largest
+        // and smallest h, two reductions without branches.
+        let (lo, hi) = self
+            .scratch
+            .h
+            .iter()
+            .fold((0.0f64, 0.0f64), |(lo, hi), h| (lo.min(*h), hi.max(*h)));
+        let h_max = hi.max(-lo);
+        let f = 1.0f64.max(2.0 * hi - 1.0).max(1.0 - 2.0 * lo);
         let limit = T::MAX / 4.0;
         let fits = |m: f64| {
             let reach = (x_max + m) * (1.0 + h_max);

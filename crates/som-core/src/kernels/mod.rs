@@ -273,7 +273,7 @@ fn move_toward_all_body<T: Float>(weights: &mut [T], stride: usize, x: &[T], h: 
 
 /// Whether a unit with neighbourhood weight `h` moves (see [`move_toward_all_body`]).
 #[inline(always)]
-pub(crate) fn moves<T: Float>(h: f64) -> bool {
+fn moves<T: Float>(h: f64) -> bool {
     h.abs() >= T::NEGLIGIBLE_H
 }
 
