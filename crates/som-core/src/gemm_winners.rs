@@ -8,12 +8,16 @@
 //!
 //! 1. Data and codebook are centred on the data's mean (distances do not change under a shift,
 //!    and the centred norms, hence the rounding, are as small as the data's spread allows).
-//! 2. Every error is bounded: with rho_x = ||x'||, rho_j = ||w'_j|| (centred), the computed
-//!    score S_j is within B_j = K (rho_x + rho_j)^2 (+ a subnormal term) of ||x - w_j||^2 - ||x'||^2
-//!    *as the direct kernel computes it*, where K = 8 (n + 8) eps covers the product
-//!    (gamma_n ||x'|| ||w'||, Cauchy-Schwarz), the norm (gamma_n ||w'||^2), the rounding of the
-//!    centring (2 u (rho_x + rho_j)^2) and the direct kernel's own rounding (gamma_(n+2) of the
-//!    distance), with a factor of about four to spare.
+//! 2. Every error is bounded. With rho_x = ||x'||, rho_j = ||w'_j|| (centred), the computed
+//!    score S_j is within B_j = a rho_x rho_j + b rho_j^2 + c (rho_x + rho_j)^2 (+ a subnormal
+//!    term) of ||x - w_j||^2 - ||x'||^2 *as the direct kernel computes it*, where
+//!    a = 2 (n + 2) eps covers the product (2 gamma_n ||x'|| ||w'||, by Cauchy-Schwarz, for any
+//!    summation order or fused multiply-adds), b = (n + 2) eps the norm (gamma_n ||w'||^2) and
+//!    c = (L + 3) eps, L = ceil(n / 16) + 6, the direct kernel's own rounding (its sixteen lanes
+//!    each add ceil(n / 16) squares, then four levels of pairwise sums: gamma_L of the distance)
+//!    and the centring's (2 u (rho_x + rho_j)^2); each is twice the textbook bound (u = eps / 2,
+//!    gamma_k = k u / (1 - k u)). Beyond n eps = 0.05 the bounds would not be small, and every
+//!    winner comes from the direct scan.
 //! 3. The unit c that [`best_matching_unit`](crate::Som::best_matching_unit) returns satisfies
 //!    S_c - B_c <= S_m + B_m for the unit m of lowest score; every unit passing that test (the
 //!    candidates) gets its exact distance from the same kernel as `best_matching_unit`, and the
@@ -43,17 +47,20 @@ pub(crate) struct GemmWinners<'a, T: Float> {
     wt: nalgebra::DMatrix<T>,
     /// fl(||w'_j||^2).
     sq: Vec<T>,
-    /// fl(||w'_j||^2) - K fl(||w'_j||)^2: the low end of each unit's interval, less the terms in x.
+    /// fl(||w'_j||^2) - (b + c) fl(||w'_j||)^2: the low end of each unit's interval, less the
+    /// terms in x.
     sq_low: Vec<T>,
-    /// 2 K ||w'_j||: the cross term of the bound.
+    /// (a + 2 c) ||w'_j||: the cross term of the bound.
     cross: Vec<T>,
     /// ||w'_j||.
     rho: Vec<T>,
     /// max_j ||w'_j||, and whether the bound is usable at all (every centred norm finite).
     rho_max: T,
     usable: bool,
-    /// K and the subnormal term of the bound.
-    k: T,
+    /// The constants a, b, c of the bound, and its subnormal term.
+    a: T,
+    b: T,
+    c: T,
     tiny: T,
 }
 
@@ -81,22 +88,26 @@ impl<'a, T: Float> GemmWinners<'a, T> {
             .iter()
             .flat_map(|w| w.iter().zip(&mu).map(|(a, m)| *a - *m));
         let wt = nalgebra::DMatrix::from_row_iterator(units, dim, centred);
-        let n = dim as f64 + 8.0;
-        let (k, tiny) = (
-            T::of(8.0 * n * T::EPSILON),
-            T::of(8.0 * n * T::MIN_POSITIVE),
-        );
+        let (n, eps) = (dim as f64, T::EPSILON);
+        let lanes = (n / 16.0).ceil() + 6.0;
+        let (a, b, c) = (2.0 * (n + 2.0) * eps, (n + 2.0) * eps, (lanes + 3.0) * eps);
+        let tiny = T::of(8.0 * (n + 8.0) * T::MIN_POSITIVE);
         let (mut sq, mut rho) = (Vec::with_capacity(units), Vec::with_capacity(units));
         for w in wt.row_iter() {
             let s = w.iter().fold(T::zero(), |a, v| a + *v * *v);
             sq.push(s);
             rho.push(s.sqrt());
         }
-        let usable = rho.iter().all(|r| r.is_finite_value());
-        let rho_max = rho.iter().fold(T::zero(), |a, r| a.max(*r));
-        let sq_low = sq.iter().zip(&rho).map(|(s, r)| *s - k * *r * *r).collect();
-        let two = T::one() + T::one();
-        let cross = rho.iter().map(|r| two * k * *r).collect();
+        let usable = n * eps <= 0.05 && rho.iter().all(|r| r.is_finite_value());
+        let rho_max = rho.iter().fold(T::zero(), |m, r| m.max(*r));
+        let (low, mid) = (T::of(b + c), T::of(a + 2.0 * c));
+        let sq_low = sq
+            .iter()
+            .zip(&rho)
+            .map(|(s, r)| *s - low * *r * *r)
+            .collect();
+        let cross = rho.iter().map(|r| mid * *r).collect();
+        let (a, b, c) = (T::of(a), T::of(b), T::of(c));
         Self {
             rows,
             padded,
@@ -110,7 +121,9 @@ impl<'a, T: Float> GemmWinners<'a, T> {
             rho,
             rho_max,
             usable,
-            k,
+            a,
+            b,
+            c,
             tiny,
         }
     }
@@ -152,10 +165,12 @@ impl<'a, T: Float> GemmWinners<'a, T> {
             }
             let best = kernels::argmin_distance(g, &self.sq);
             let s_best = self.sq[best] - (g[best] + g[best]);
-            let r = rho_x + self.rho[best];
+            let rho_m = self.rho[best];
+            let r = rho_x + rho_m;
+            let b_best = self.a * rho_x * rho_m + self.b * rho_m * rho_m + self.c * r * r;
             // A unit is a candidate if S_j - B_j <= S_m + B_m, that is
-            // sq_low_j - 2 g_j - cross_j rho_x <= S_m + B_m + K rho_x^2 + 2 tiny.
-            let limit = s_best + self.k * r * r + self.k * rho_x * rho_x + self.tiny + self.tiny;
+            // sq_low_j - 2 g_j - cross_j rho_x <= S_m + B_m + c rho_x^2 + 2 tiny.
+            let limit = s_best + b_best + self.c * rho_x * rho_x + self.tiny + self.tiny;
             let n = self.count_candidates(g, rho_x, limit);
             if n <= 1 {
                 out.push(best);

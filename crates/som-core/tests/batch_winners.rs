@@ -154,3 +154,39 @@ proptest! {
         check::<f64>(r, c, d, &w, &x);
     }
 }
+
+/// Samples half way between two units, nudged by a few units in the last place: the direct
+/// kernel's own rounding decides, and the batch must follow it.
+fn near_ties<T: Float>(dim: usize, units: usize, offset: f64, seed: u64) {
+    let mut s = seed;
+    let mut next = || {
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let w: Vec<f64> = (0..units * dim).map(|_| offset + next()).collect();
+    let mut x = Vec::new();
+    for i in 0..300 {
+        let (a, b) = ((i * 7) % units, (i * 13 + 1) % units);
+        for k in 0..dim {
+            let mid = (w[a * dim + k] + w[b * dim + k]) / 2.0;
+            let nudge = (next() - 0.5) * 8.0 * T::EPSILON * (offset.abs() + 1.0);
+            x.push(mid + if i % 3 == 0 { 0.0 } else { nudge });
+        }
+    }
+    check::<T>(1, units, dim, &w, &x);
+}
+
+#[test]
+fn near_ties_in_higher_dimensions_follow_the_direct_kernel() {
+    for dim in [1usize, 3, 16, 17, 40, 100, 300] {
+        for (units, seed) in [(2usize, 1u64), (7, 2), (30, 3)] {
+            for offset in [0.0, 100.0, 1e4] {
+                near_ties::<f32>(dim, units, offset, seed);
+                near_ties::<f64>(dim, units, offset, seed);
+            }
+            near_ties::<f64>(dim, units, 1e8, seed);
+        }
+    }
+}
