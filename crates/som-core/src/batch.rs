@@ -73,8 +73,41 @@ const MIN_SHIFT: i32 = -1000;
 /// ```
 #[derive(Debug, Clone, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "RawScale"))]
 pub struct FixedPointScale {
     shifts: Vec<i32>,
+}
+
+/// A [`FixedPointScale`] as a file holds it, before its shifts are checked.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScale {
+    shifts: Vec<i32>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RawScale> for FixedPointScale {
+    type Error = Error;
+    /// The shifts [`FixedPointScale::from_max_abs`] can produce: at least one, each within
+    /// [-1000, 1000] (so that 2^shift is a finite, non-zero `f64`).
+    fn try_from(raw: RawScale) -> Result<Self> {
+        if raw.shifts.is_empty() {
+            return Err(Error::ZeroDimension);
+        }
+        if let Some(s) = raw
+            .shifts
+            .iter()
+            .find(|s| !(MIN_SHIFT..=MAX_SHIFT).contains(*s))
+        {
+            return Err(Error::InvalidParameter {
+                name: "shifts",
+                value: f64::from(*s),
+                expected: "shifts between -1000 and 1000, as FixedPointScale::from_max_abs makes",
+            });
+        }
+        Ok(Self { shifts: raw.shifts })
+    }
 }
 
 impl FixedPointScale {

@@ -186,14 +186,10 @@ impl<'a, T: Float> GemmWinners<'a, T> {
         }
     }
 
-    /// How many units pass the candidate test (branch-free, so that it vectorizes).
+    /// How many units pass the candidate test.
     #[inline]
     fn count_candidates(&self, g: &[T], rho_x: T, limit: T) -> usize {
-        g.iter()
-            .zip(&self.sq_low)
-            .zip(&self.cross)
-            .map(|((gj, low), c)| usize::from(*low - (*gj + *gj) - *c * rho_x <= limit))
-            .sum()
+        kernels::count_at_most(&self.sq_low, g, &self.cross, rho_x, limit)
     }
 
     /// The candidate nearest to `x` by the direct kernel; ties to the lowest index.

@@ -76,3 +76,24 @@ proptest! {
         prop_assert_eq!(back, som);
     }
 }
+
+#[test]
+fn a_fixed_point_scale_with_shifts_out_of_range_is_refused() {
+    use som_core::FixedPointScale;
+    let scale = FixedPointScale::from_max_abs(&[1.0, 300.0]).unwrap();
+    let json = serde_json::to_string(&scale).unwrap();
+    assert_eq!(
+        serde_json::from_str::<FixedPointScale>(&json).unwrap(),
+        scale
+    );
+    for bad in [
+        r#"{"shifts":[5000]}"#,
+        r#"{"shifts":[-2000,1]}"#,
+        r#"{"shifts":[]}"#,
+    ] {
+        let err = serde_json::from_str::<FixedPointScale>(bad)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("shifts") || err.contains("dimension"), "{err}");
+    }
+}

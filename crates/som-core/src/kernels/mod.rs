@@ -382,6 +382,28 @@ fn finish_argmin<T: Float>(best: &[T], idx: &[u32], g: &[T], sq: &[T], full: usi
     b
 }
 
+/// How many j have low_j - (g_j + g_j) - cross_j rho <= limit: the candidate test of the batch
+/// winners (see `gemm_winners`). Element by element, so every vector width gives the same count.
+#[inline(always)]
+fn count_at_most_body<T: Float>(low: &[T], g: &[T], cross: &[T], rho: T, limit: T) -> usize {
+    let mut n = 0u32;
+    for ((l, gj), c) in low.iter().zip(g).zip(cross) {
+        n += u32::from(*l - (*gj + *gj) - *c * rho <= limit);
+    }
+    n as usize
+}
+
+/// See [`count_at_most_body`]; compiled for AVX2 where the CPU has it, so that the compiler
+/// vectorizes the compares.
+pub(crate) fn count_at_most<T: Float>(low: &[T], g: &[T], cross: &[T], rho: T, limit: T) -> usize {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2() {
+        // SAFETY: the CPU supports AVX2, checked just above.
+        return unsafe { x86::count_at_most(low, g, cross, rho, limit) };
+    }
+    count_at_most_body(low, g, cross, rho, limit)
+}
+
 /// See [`argmin_distance_body`].
 pub(crate) fn argmin_distance<T: Float>(g: &[T], sq: &[T]) -> usize {
     #[cfg(target_arch = "x86_64")]

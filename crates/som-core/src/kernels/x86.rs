@@ -284,6 +284,11 @@ scan_copies! {
 }
 
 #[target_feature(enable = "avx2")]
+pub(super) fn count_at_most<T: Float>(low: &[T], g: &[T], cross: &[T], rho: T, limit: T) -> usize {
+    super::count_at_most_body(low, g, cross, rho, limit)
+}
+
+#[target_feature(enable = "avx2")]
 pub(super) fn argmin_distance<T: Float>(g: &[T], sq: &[T]) -> usize {
     super::argmin_distance_body(g, sq)
 }
