@@ -357,7 +357,8 @@ impl<T: Float, N> Som<T, N> {
 
 impl<T: Float, N: Neighborhood> Som<T, N> {
     /// One online step of eq. 2 at step `t`: finds the winner c of `x`, then moves every unit
-    /// i by m_i += h_ci(t) (x - m_i). Returns c. Allocates nothing.
+    /// i by m_i += h_ci(t) (x - m_i). Returns c. Allocates nothing, except on the rare checked
+    /// path below.
     ///
     /// To train on a data set, prefer [`train_ordered`](Self::train_ordered) or
     /// [`train_shuffled`](Self::train_shuffled): they give exactly the weights of `step` on each
