@@ -83,9 +83,45 @@ impl<T: Float> Scratch<T> {
     }
 }
 
-/// The largest |v| of `values`, as `f64` (0 for none).
+/// The largest |v| of `values`, as `f64` (0 for none; a NaN is passed over). Eight running
+/// maxima by compare-and-select, so that it vectorizes: a step calls it on every sample.
 fn max_abs<T: Float>(values: &[T]) -> f64 {
-    values.iter().fold(0.0f64, |m, v| m.max(v.as_f64().abs()))
+    let mut m = [T::zero(); 8];
+    let chunks = values.chunks_exact(8);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for (mk, v) in m.iter_mut().zip(c) {
+            let a = v.abs();
+            *mk = if a > *mk { a } else { *mk };
+        }
+    }
+    for v in rest {
+        let a = v.abs();
+        m[0] = if a > m[0] { a } else { m[0] };
+    }
+    m.iter().fold(0.0f64, |acc, v| acc.max(v.as_f64()))
+}
+
+/// The smallest and largest of 0 and the values of `h` (a NaN is passed over), eight running
+/// extremes by compare-and-select, so that it vectorizes.
+fn h_range(h: &[f64]) -> (f64, f64) {
+    let (mut lo, mut hi) = ([0.0f64; 8], [0.0f64; 8]);
+    let chunks = h.chunks_exact(8);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for ((l, u), v) in lo.iter_mut().zip(hi.iter_mut()).zip(c) {
+            *l = if *v < *l { *v } else { *l };
+            *u = if *v > *u { *v } else { *u };
+        }
+    }
+    for v in rest {
+        lo[0] = if *v < lo[0] { *v } else { lo[0] };
+        hi[0] = if *v > hi[0] { *v } else { hi[0] };
+    }
+    (
+        lo.iter().fold(0.0f64, |a, v| a.min(*v)),
+        hi.iter().fold(0.0f64, |a, v| a.max(*v)),
+    )
 }
 
 impl<T: Float, N> PartialEq for Som<T, N>
@@ -476,11 +512,7 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
         // Over every unit, moving or not (a negligible h only loosens the bound by nothing
         // measurable; `f64::max` passes over a NaN h, which the update skips too): the largest
         // and smallest h, two reductions without branches.
-        let (lo, hi) = self
-            .scratch
-            .h
-            .iter()
-            .fold((0.0f64, 0.0f64), |(lo, hi), h| (lo.min(*h), hi.max(*h)));
+        let (lo, hi) = h_range(&self.scratch.h);
         let h_max = hi.max(-lo);
         let f = 1.0f64.max(2.0 * hi - 1.0).max(1.0 - 2.0 * lo);
         let limit = T::MAX / 4.0;
