@@ -542,12 +542,13 @@ impl<'a, T: Float, N> Codebook<'a, T, N> {
     /// The codebook of `som`, centred (for the Euclidean filter) on the mean of `data`.
     fn new(som: &'a Som<T, N>, data: &Dataset<'_, T>) -> Self {
         let euclidean = (som.distance() == crate::Distance::Euclidean).then(|| {
-            let n = data.n_samples() as f64;
+            let inv = 1.0 / data.n_samples() as f64;
             let mut mean = vec![0.0f64; som.dim()];
-            // Sum x / n rather than x, then divide: no overflow for data near f64::MAX.
+            // Sum x / n rather than x, then divide: no overflow for data near f64::MAX. (Any
+            // centre gives the exact winners; the mean only keeps the rechecks rare.)
             for x in data.samples() {
                 for (m, v) in mean.iter_mut().zip(x) {
-                    *m += v.as_f64() / n;
+                    *m += v.as_f64() * inv;
                 }
             }
             let book = &som.weights;

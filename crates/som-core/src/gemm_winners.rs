@@ -29,6 +29,23 @@
 
 use crate::{Float, kernels};
 
+/// ||v||^2 in eight independent sums (any order of the n additions has the bound gamma_n the
+/// filter assumes), so that it is not one chain of dependent additions.
+fn squared_norm<T: Float>(v: &[T]) -> T {
+    let mut acc = [T::zero(); 8];
+    let chunks = v.chunks_exact(8);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for (a, x) in acc.iter_mut().zip(c) {
+            *a += *x * *x;
+        }
+    }
+    for (a, x) in acc.iter_mut().zip(rest) {
+        *a += *x * *x;
+    }
+    acc.iter().fold(T::zero(), |s, a| s + *a)
+}
+
 /// Samples per block of the product.
 pub(crate) const CHUNK: usize = 256;
 
@@ -141,8 +158,7 @@ impl<'a, T: Float> GemmWinners<'a, T> {
             block
                 .xc
                 .extend(x.iter().zip(&self.mu).map(|(a, m)| *a - *m));
-            let s = block.xc[start..].iter().fold(T::zero(), |a, v| a + *v * *v);
-            block.rho_x.push(s.sqrt());
+            block.rho_x.push(squared_norm(&block.xc[start..]).sqrt());
         }
         let units = self.wt.nrows();
         let g = match &mut block.g {
