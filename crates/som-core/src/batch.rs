@@ -19,6 +19,7 @@
 //! grid keeps 62 bits below the largest value of each dimension, more than an `f64` holds.
 
 use crate::error::{Error, Result};
+use crate::gemm_winners::{Block, CHUNK, GemmWinners};
 use crate::neighborhood::separable_gaussian_axes;
 use crate::{Dataset, Float, Neighborhood, Som};
 
@@ -47,8 +48,6 @@ impl<K: Fn(f64) -> f64> PairKernel<'_, K> {
     }
 }
 
-/// Samples per block of the distance matrix product.
-const CHUNK: usize = 256;
 /// Bits kept below the largest magnitude: values are scaled to below 2^62 before truncation.
 const TOP_BIT: i32 = 62;
 /// 2^63: scaled values must stay below it to convert to `i64`.
@@ -74,8 +73,41 @@ const MIN_SHIFT: i32 = -1000;
 /// ```
 #[derive(Debug, Clone, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "RawScale"))]
 pub struct FixedPointScale {
     shifts: Vec<i32>,
+}
+
+/// A [`FixedPointScale`] as a file holds it, before its shifts are checked.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScale {
+    shifts: Vec<i32>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RawScale> for FixedPointScale {
+    type Error = Error;
+    /// The shifts [`FixedPointScale::from_max_abs`] can produce: at least one, each within
+    /// [-1000, 1000] (so that 2^shift is a finite, non-zero `f64`).
+    fn try_from(raw: RawScale) -> Result<Self> {
+        if raw.shifts.is_empty() {
+            return Err(Error::ZeroDimension);
+        }
+        if let Some(s) = raw
+            .shifts
+            .iter()
+            .find(|s| !(MIN_SHIFT..=MAX_SHIFT).contains(*s))
+        {
+            return Err(Error::InvalidParameter {
+                name: "shifts",
+                value: f64::from(*s),
+                expected: "shifts between -1000 and 1000, as FixedPointScale::from_max_abs makes",
+            });
+        }
+        Ok(Self { shifts: raw.shifts })
+    }
 }
 
 impl FixedPointScale {
@@ -93,6 +125,11 @@ impl FixedPointScale {
     }
 
     /// The scale for data whose largest magnitude in dimension d is `max_abs[d]` (finite, >= 0).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::ZeroDimension`] for an empty slice, [`Error::NonFinite`] for a negative, NaN
+    /// or infinite magnitude.
     pub fn from_max_abs(max_abs: &[f64]) -> Result<Self> {
         if max_abs.is_empty() {
             return Err(Error::ZeroDimension);
@@ -112,6 +149,10 @@ impl FixedPointScale {
     }
 
     /// The scale that fits the data of both `self` and `other`.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::DimensionMismatch`] if the two scales have different dimensions.
     pub fn merge(&self, other: &Self) -> Result<Self> {
         if self.shifts.len() != other.shifts.len() {
             return Err(Error::DimensionMismatch {
@@ -186,6 +227,10 @@ pub struct BatchAccumulator {
 
 impl BatchAccumulator {
     /// An empty accumulator for `som`'s units and dimension, on `scale`'s grid.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::DimensionMismatch`] if the scale's dimension is not the map's.
     pub fn new<T: Float, N>(som: &Som<T, N>, scale: FixedPointScale) -> Result<Self> {
         if scale.dim() != som.dim() {
             return Err(Error::DimensionMismatch {
@@ -252,7 +297,18 @@ impl BatchAccumulator {
         Ok(())
     }
 
-    /// Adds every sample of `data` to the sum and count of its winner in `som`.
+    /// Adds every sample of `data` to the sum and count of its winner in `som`: the unit
+    /// [`Som::best_matching_unit`] gives it, ties to the lowest index, at any offset of the
+    /// data from zero. For the Euclidean distance the winners come from one matrix product per
+    /// block of samples, on data and codebook centred on the data's mean; the product's
+    /// rounding error is bounded, and every unit whose score lies within that bound of the best
+    /// is rechecked with the direct distance.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::AccumulatorMismatch`] or [`Error::DimensionMismatch`] if `som` or `data` does
+    /// not match the accumulator's shape, [`Error::OutOfScale`] for a value beyond the scale's
+    /// range, [`Error::AccumulatorMismatch`] if a sum or count would overflow (nothing added).
     pub fn accumulate<T: Float, N: Sync>(
         &mut self,
         som: &Som<T, N>,
@@ -271,7 +327,7 @@ impl BatchAccumulator {
         som: &Som<T, N>,
         data: &Dataset<'_, T>,
     ) -> Result<()> {
-        let codebook = Codebook::new(som);
+        let codebook = Codebook::new(som, data);
         let flat = data.as_flat();
         // Contiguous pieces, one per thread: integer sums make the result the same for any
         // number of pieces, and few pieces keep the merging cheap.
@@ -288,12 +344,12 @@ impl BatchAccumulator {
             p
         };
         #[cfg(feature = "parallel")]
-        let partials: Vec<Partial> = {
+        let partials: Vec<Partial<T>> = {
             use rayon::prelude::*;
             flat.par_chunks(per_piece).map(run).collect()
         };
         #[cfg(not(feature = "parallel"))]
-        let partials: Vec<Partial> = flat.chunks(per_piece).map(run).collect();
+        let partials: Vec<Partial<T>> = flat.chunks(per_piece).map(run).collect();
         for p in &partials {
             add_exactly(&mut self.sums, &mut self.counts, &p.sums, &p.counts)?;
         }
@@ -327,6 +383,11 @@ impl BatchAccumulator {
     }
 
     /// Adds `other`'s sums and counts to these (same shape and scale).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::AccumulatorMismatch`] for a different shape or scale, or if a sum or the total
+    /// count would overflow (nothing added).
     pub fn merge(&mut self, other: &BatchAccumulator) -> Result<()> {
         if self.units != other.units || self.dim != other.dim {
             return Err(Error::AccumulatorMismatch(
@@ -353,6 +414,12 @@ impl BatchAccumulator {
 
     /// An accumulator for `som`'s shape on `scale`'s grid holding the given raw sums (units x
     /// dim values, as [`raw_sums`](Self::raw_sums) gives them) and counts (one per unit).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::DimensionMismatch`] if the scale's dimension is not the map's,
+    /// [`Error::AccumulatorMismatch`] for the wrong number of sums or counts, or counts whose
+    /// total exceeds 2^64 - 1.
     ///
     /// ```
     /// use som_core::{BatchAccumulator, Dataset, FixedPointScale, Gaussian, Lattice, Som};
@@ -382,6 +449,15 @@ impl BatchAccumulator {
                 "raw parts must hold units x dim sums and one count per unit of the map",
             ));
         }
+        if counts
+            .iter()
+            .try_fold(0u64, |t, c| t.checked_add(*c))
+            .is_none()
+        {
+            return Err(Error::AccumulatorMismatch(
+                "the counts add up to more than 2^64 - 1 samples",
+            ));
+        }
         acc.sums = sums;
         acc.counts = counts;
         Ok(acc)
@@ -396,13 +472,15 @@ fn add_exactly(
     more_sums: &[i128],
     more_counts: &[u64],
 ) -> Result<()> {
-    let overflow = sums
+    // The total count too must fit, so that `n_samples` cannot overflow.
+    let total = counts
         .iter()
-        .zip(more_sums)
-        .any(|(a, b)| a.checked_add(*b).is_none())
-        || counts
+        .chain(more_counts)
+        .try_fold(0u64, |t, c| t.checked_add(*c));
+    let overflow = total.is_none()
+        || sums
             .iter()
-            .zip(more_counts)
+            .zip(more_sums)
             .any(|(a, b)| a.checked_add(*b).is_none());
     if overflow {
         return Err(Error::AccumulatorMismatch(
@@ -419,25 +497,27 @@ fn add_exactly(
 }
 
 /// Sums and counts of a piece of the data, before they join an accumulator.
-struct Partial {
+struct Partial<T: Float> {
     sums: Vec<i128>,
     counts: Vec<u64>,
     winners: Vec<usize>,
+    block: Block<T>,
 }
 
-impl Partial {
+impl<T: Float> Partial<T> {
     fn zeros(units: usize, dim: usize) -> Self {
         Self {
             sums: vec![0; units * dim],
             counts: vec![0; units],
             winners: Vec::with_capacity(CHUNK),
+            block: Block::default(),
         }
     }
 
     /// Adds one chunk of samples (already range-checked) to the sums of their winners.
-    fn add_chunk<T: Float, N>(&mut self, codebook: &Codebook<'_, T, N>, chunk: &[T], mult: &[f64]) {
+    fn add_chunk<N>(&mut self, codebook: &Codebook<'_, T, N>, chunk: &[T], mult: &[f64]) {
         let dim = mult.len();
-        codebook.winners(chunk, &mut self.winners);
+        codebook.winners(chunk, &mut self.block, &mut self.winners);
         for (x, &c) in chunk.chunks_exact(dim).zip(&self.winners) {
             let sums = &mut self.sums[c * dim..(c + 1) * dim];
             for ((s, v), m) in sums.iter_mut().zip(x).zip(mult) {
@@ -451,49 +531,51 @@ impl Partial {
     }
 }
 
-/// What finding winners needs of a map: for the Euclidean distance, the codebook as a
-/// `units x dim` matrix and the squared norms of its rows, computed once per accumulation.
+/// What finding winners needs of a map: for the Euclidean distance, the exact GEMM filter
+/// ([`GemmWinners`]) built once per accumulation.
 struct Codebook<'a, T: Float, N> {
     som: &'a Som<T, N>,
-    euclidean: Option<(nalgebra::DMatrix<T>, Vec<T>)>,
+    euclidean: Option<GemmWinners<'a, T>>,
 }
 
 impl<'a, T: Float, N> Codebook<'a, T, N> {
-    fn new(som: &'a Som<T, N>) -> Self {
-        let (units, dim) = (som.n_units(), som.dim());
+    /// The codebook of `som`, centred (for the Euclidean filter) on the mean of `data`.
+    fn new(som: &'a Som<T, N>, data: &Dataset<'_, T>) -> Self {
         let euclidean = (som.distance() == crate::Distance::Euclidean).then(|| {
-            let rows = som.weights.rows().flat_map(|w| w.iter().copied());
-            let wt = nalgebra::DMatrix::from_row_iterator(units, dim, rows);
-            let sq = som
-                .weights
-                .rows()
-                .map(|w| w.iter().fold(T::zero(), |a, v| a + *v * *v))
-                .collect();
-            (wt, sq)
+            let inv = 1.0 / data.n_samples() as f64;
+            let mut mean = vec![0.0f64; som.dim()];
+            // Sum x / n rather than x, then divide: no overflow for data near f64::MAX. (Any
+            // centre gives the exact winners; the mean only keeps the rechecks rare.)
+            for x in data.samples() {
+                for (m, v) in mean.iter_mut().zip(x) {
+                    *m += v.as_f64() * inv;
+                }
+            }
+            let book = &som.weights;
+            GemmWinners::new(
+                book.rows().collect(),
+                book.padded(),
+                book.stride(),
+                som.dim(),
+                &mean,
+            )
         });
         Self { som, euclidean }
     }
 
-    /// The winner of each sample of `chunk` (at most CHUNK samples) into `out`; ties go to the
-    /// lower index.
-    fn winners(&self, chunk: &[T], out: &mut Vec<usize>) {
-        out.clear();
-        let dim = self.som.dim();
+    /// The winner of each sample of `chunk` (at most CHUNK samples) into `out`: the units
+    /// [`Som::best_matching_unit`] gives, ties to the lower index.
+    fn winners(&self, chunk: &[T], block: &mut Block<T>, out: &mut Vec<usize>) {
         match &self.euclidean {
-            Some((wt, sq)) => {
-                let m = chunk.len() / dim;
-                let x = nalgebra::DMatrixView::from_slice(chunk, dim, m);
-                let mut g = nalgebra::DMatrix::<T>::zeros(wt.nrows(), m);
-                g.gemm(T::one(), wt, &x, T::zero());
-                for col in g.column_iter() {
-                    out.push(crate::kernels::argmin_distance(col.as_slice(), sq));
-                }
+            Some(filter) => filter.winners(chunk, block, out),
+            None => {
+                out.clear();
+                out.extend(
+                    chunk
+                        .chunks_exact(self.som.dim())
+                        .map(|x| self.som.winner_unchecked(x)),
+                );
             }
-            None => out.extend(
-                chunk
-                    .chunks_exact(dim)
-                    .map(|x| self.som.winner_unchecked(x)),
-            ),
         }
     }
 }
@@ -501,6 +583,12 @@ impl<'a, T: Float, N> Codebook<'a, T, N> {
 impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
     /// Moves every unit to the neighbourhood-weighted mean of the accumulated sums, with the
     /// neighbourhood at step `step` (one batch epoch's update).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::AccumulatorMismatch`] or [`Error::DimensionMismatch`] if the accumulator is
+    /// for another shape, [`Error::NonFiniteUpdate`] (the map unchanged) if a new weight would
+    /// not be finite in `T` (crafted sums, or a neighbourhood's h).
     pub fn apply_batch(&mut self, acc: &BatchAccumulator, step: u64) -> Result<()> {
         acc.check_som(self)?;
         let (units, dim) = (self.n_units(), self.dim);
@@ -529,14 +617,32 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
                 }
             }
         }
-        let num = &s * &a;
-        for (j, w) in self.weights.rows_mut().enumerate() {
+        let mut num = &s * &a;
+        // The new weights, checked before any is written: sums given through
+        // `from_raw_parts`, or a neighbourhood's h, can make a mean overflow the float type.
+        for (j, mut col) in num.column_iter_mut().enumerate() {
             if den[j] > 0.0 {
-                for (wk, n) in w.iter_mut().zip(num.column(j).iter()) {
-                    *wk = T::of(n / den[j]);
+                for (k, v) in col.iter_mut().enumerate() {
+                    let w = T::of(*v / den[j]);
+                    if !w.is_finite_value() {
+                        return Err(Error::NonFiniteUpdate {
+                            unit: j,
+                            index: k,
+                            value: w.as_f64(),
+                        });
+                    }
+                    *v = w.as_f64();
                 }
             }
         }
+        for (j, w) in self.weights.rows_mut().enumerate() {
+            if den[j] > 0.0 {
+                for (wk, n) in w.iter_mut().zip(num.column(j).iter()) {
+                    *wk = T::of(*n);
+                }
+            }
+        }
+        self.refresh_weight_bound();
         Ok(())
     }
 
@@ -572,6 +678,11 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
     }
 
     /// One batch epoch over `data` at step `step`: accumulate, then [`apply_batch`](Self::apply_batch).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::DimensionMismatch`] if `data`'s dimension is not the map's, and those of
+    /// [`apply_batch`](Self::apply_batch).
     pub fn batch_epoch(&mut self, data: &Dataset<'_, T>, step: u64) -> Result<()> {
         self.check_data(data)?;
         let mut acc = BatchAccumulator::new(self, FixedPointScale::from_data(data))?;
@@ -580,6 +691,10 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
     }
 
     /// Kohonen's batch map for `epochs` epochs; epoch e uses the neighbourhood at step e.
+    ///
+    /// # Errors
+    ///
+    /// As [`batch_epoch`](Self::batch_epoch); the epochs before a failing one stay applied.
     pub fn train_batch(&mut self, data: &Dataset<'_, T>, epochs: u64) -> Result<()> {
         self.check_data(data)?;
         let mut acc = BatchAccumulator::new(self, FixedPointScale::from_data(data))?;

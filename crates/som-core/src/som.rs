@@ -42,6 +42,10 @@ pub struct Som<T: Float, N = AnyNeighborhood> {
     pub(crate) weights: Codebook<T>,
     pub(crate) neighborhood: N,
     pub(crate) distance: Distance,
+    /// An upper bound on every |weight| (exact after any write of the whole codebook, then
+    /// grown by each step's bound), so that a step can show cheaply that its update cannot
+    /// overflow; see [`Som::step`].
+    weight_bound: f64,
     scratch: Scratch<T>,
 }
 
@@ -79,6 +83,47 @@ impl<T: Float> Scratch<T> {
     }
 }
 
+/// The largest |v| of `values`, as `f64` (0 for none; a NaN is passed over). Eight running
+/// maxima by compare-and-select, so that it vectorizes: a step calls it on every sample.
+fn max_abs<T: Float>(values: &[T]) -> f64 {
+    let mut m = [T::zero(); 8];
+    let chunks = values.chunks_exact(8);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for (mk, v) in m.iter_mut().zip(c) {
+            let a = v.abs();
+            *mk = if a > *mk { a } else { *mk };
+        }
+    }
+    for v in rest {
+        let a = v.abs();
+        m[0] = if a > m[0] { a } else { m[0] };
+    }
+    m.iter().fold(0.0f64, |acc, v| acc.max(v.as_f64()))
+}
+
+/// The smallest and largest of 0 and the values of `h` (a NaN is passed over), eight running
+/// extremes by compare-and-select, so that it vectorizes.
+fn h_range(h: &[f64]) -> (f64, f64) {
+    let (mut lo, mut hi) = ([0.0f64; 8], [0.0f64; 8]);
+    let chunks = h.chunks_exact(8);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for ((l, u), v) in lo.iter_mut().zip(hi.iter_mut()).zip(c) {
+            *l = if *v < *l { *v } else { *l };
+            *u = if *v > *u { *v } else { *u };
+        }
+    }
+    for v in rest {
+        lo[0] = if *v < lo[0] { *v } else { lo[0] };
+        hi[0] = if *v > hi[0] { *v } else { hi[0] };
+    }
+    (
+        lo.iter().fold(0.0f64, |a, v| a.min(*v)),
+        hi.iter().fold(0.0f64, |a, v| a.max(*v)),
+    )
+}
+
 impl<T: Float, N> PartialEq for Som<T, N>
 where
     N: PartialEq,
@@ -97,13 +142,18 @@ impl<T: Float, N> Som<T, N> {
     ///
     /// The neighbourhood may be any type implementing [`Neighborhood`]; pass `.into()` of one
     /// of this crate's to get the default [`AnyNeighborhood`] type.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::ZeroDimension`] for `dim` 0, [`Error::MapTooLarge`] when the codebook (units x
+    /// dim weights) cannot be allocated.
     pub fn new(lattice: Lattice, dim: usize, neighborhood: N) -> Result<Self> {
         if dim == 0 {
             return Err(Error::ZeroDimension);
         }
-        let too_large = Error::LatticeTooLarge {
-            rows: lattice.rows(),
-            cols: lattice.cols(),
+        let too_large = Error::MapTooLarge {
+            units: lattice.n_units(),
+            dim,
         };
         let weights = Codebook::zeros(lattice.n_units(), dim).ok_or(too_large.clone())?;
         Ok(Self {
@@ -112,11 +162,16 @@ impl<T: Float, N> Som<T, N> {
             weights,
             neighborhood,
             distance: Distance::Euclidean,
+            weight_bound: 0.0,
             scratch: Scratch::new(&lattice, dim).ok_or(too_large)?,
         })
     }
 
     /// A map with the given weights (unit by unit, `n_units * dim` values, all finite).
+    ///
+    /// # Errors
+    ///
+    /// As [`Som::new`] and [`Som::set_weights`].
     pub fn with_weights(
         lattice: Lattice,
         dim: usize,
@@ -204,6 +259,10 @@ impl<T: Float, N> Som<T, N> {
     }
 
     /// Unit `unit`'s weight vector.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::UnitOutOfRange`] if `unit >= n_units()`.
     pub fn unit_weights(&self, unit: usize) -> Result<&[T]> {
         if unit >= self.n_units() {
             return Err(Error::UnitOutOfRange {
@@ -215,6 +274,11 @@ impl<T: Float, N> Som<T, N> {
     }
 
     /// Replaces every weight (`n_units * dim` values, unit by unit, all finite).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::WeightShape`] for the wrong number of values, [`Error::NonFinite`] for a NaN
+    /// or infinite one (the map unchanged either way).
     pub fn set_weights(&mut self, weights: &[T]) -> Result<()> {
         let expected = self.n_units() * self.dim;
         if weights.len() != expected {
@@ -227,7 +291,14 @@ impl<T: Float, N> Som<T, N> {
         }
         check_finite("weights", weights)?;
         self.weights.copy_from_compact(weights);
+        self.refresh_weight_bound();
         Ok(())
+    }
+
+    /// Sets the bound on |weight| to the exact largest magnitude; called after every write of
+    /// the whole codebook.
+    pub(crate) fn refresh_weight_bound(&mut self) {
+        self.weight_bound = max_abs(self.weights.padded());
     }
 
     /// Checks that a sample has the map's dimension and finite values.
@@ -289,18 +360,31 @@ impl<T: Float, N> Som<T, N> {
 
     /// The best-matching unit c of eq. 1: the unit whose weights are nearest to `x` by the
     /// map's distance (ties: the lowest index).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::DimensionMismatch`] if `x` is not `dim` long, [`Error::NonFinite`] for a NaN or
+    /// infinite component.
     pub fn best_matching_unit(&self, x: &[T]) -> Result<usize> {
         self.check_sample(x)?;
         Ok(self.winner_unchecked(x))
     }
 
     /// The best and second-best matching units of `x`; the second is `None` on a one-unit map.
+    ///
+    /// # Errors
+    ///
+    /// As [`Som::best_matching_unit`].
     pub fn best_two_units(&self, x: &[T]) -> Result<(usize, Option<usize>)> {
         self.check_sample(x)?;
         Ok(self.best_two_unchecked(x))
     }
 
     /// The best-matching unit of every sample.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::DimensionMismatch`] if `data`'s dimension is not the map's.
     pub fn quantize_all(&self, data: &Dataset<'_, T>) -> Result<Vec<usize>> {
         self.check_data(data)?;
         Ok(data.samples().map(|x| self.winner_unchecked(x)).collect())
@@ -309,22 +393,38 @@ impl<T: Float, N> Som<T, N> {
 
 impl<T: Float, N: Neighborhood> Som<T, N> {
     /// One online step of eq. 2 at step `t`: finds the winner c of `x`, then moves every unit
-    /// i by m_i += h_ci(t) (x - m_i). Returns c. Allocates nothing.
+    /// i by m_i += h_ci(t) (x - m_i). Returns c. Allocates nothing, except on the rare checked
+    /// path below.
     ///
     /// To train on a data set, prefer [`train_ordered`](Self::train_ordered) or
     /// [`train_shuffled`](Self::train_shuffled): they give exactly the weights of `step` on each
     /// sample in turn, and on CPUs with AVX-512 they fuse each update with the next sample's
     /// winner search (one pass over an `f32` codebook instead of two; for the figures see
     /// `cargo bench -p somrl-benches --bench som` and docs/benchmarks.md).
+    ///
+    /// Finite in, finite out: a step whose update would make a weight infinite or NaN (samples
+    /// and weights near the float type's limits, or a neighbourhood returning a huge or
+    /// non-finite h) is refused and leaves the map unchanged. Most steps show their safety from
+    /// a running bound on |w| at the cost of a pass over h; the others run on a copy of the
+    /// codebook, checked before it replaces the map's (the same kernel, so the same bits).
+    ///
+    /// # Errors
+    ///
+    /// As [`Som::best_matching_unit`], and [`Error::NonFiniteUpdate`] (the map unchanged) for
+    /// an update that would leave a weight non-finite.
     pub fn step(&mut self, x: &[T], t: u64) -> Result<usize> {
         self.check_sample(x)?;
         self.scratch.samples.set_row(0, x);
         let c = self.winner_of_loaded(0);
-        self.update_loaded(0, c, t);
+        self.update_loaded(0, c, t)?;
         Ok(c)
     }
 
     /// The update of eq. 2 with a given winner, as MiniSom's `update` (and its fixed points).
+    ///
+    /// # Errors
+    ///
+    /// As [`Som::step`], and [`Error::UnitOutOfRange`] if `winner >= n_units()`.
     pub fn update(&mut self, x: &[T], winner: usize, t: u64) -> Result<()> {
         self.check_sample(x)?;
         if winner >= self.n_units() {
@@ -334,8 +434,7 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
             });
         }
         self.scratch.samples.set_row(0, x);
-        self.update_loaded(0, winner, t);
-        Ok(())
+        self.update_loaded(0, winner, t)
     }
 
     /// h_ci(t) for every unit i, given the winner c, into `h`.
@@ -383,30 +482,102 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
     }
 
     /// The update of eq. 2 toward the sample in scratch slot `slot`.
-    fn update_loaded(&mut self, slot: usize, winner: usize, t: u64) {
+    fn update_loaded(&mut self, slot: usize, winner: usize, t: u64) -> Result<()> {
         self.neighborhood_row(winner, t);
-        let stride = self.weights.stride();
+        if self.update_is_safe(slot) {
+            let stride = self.weights.stride();
+            let Scratch { h, samples, .. } = &self.scratch;
+            kernels::move_toward_all(
+                self.weights.padded_mut(),
+                stride,
+                samples.padded_row(slot),
+                h,
+            );
+            Ok(())
+        } else {
+            self.update_checked(slot)
+        }
+    }
+
+    /// Whether the update toward the sample in slot `slot` with the neighbourhood row in
+    /// scratch provably stays finite (then the bound on |weight| becomes that of the result).
+    ///
+    /// With |w| <= M and |x| <= X, every intermediate of w + h (x - w) is at most
+    /// (X + M)(1 + |h|) in magnitude and the result at most |1 - h| M + |h| X <= max(M, X) F
+    /// with F = max_j (|1 - h_j| + |h_j|) (1 for h in [0, 1]), plus a few roundings. When the
+    /// running bound is too loose to show it, the exact bound is computed and the test retried,
+    /// so the answer depends only on the weights, never on the history of the bound.
+    fn update_is_safe(&mut self, slot: usize) -> bool {
+        let x_max = max_abs(self.scratch.samples.row(slot));
+        // Over every unit, moving or not (a negligible h only loosens the bound by nothing
+        // measurable; `f64::max` passes over a NaN h, which the update skips too): the largest
+        // and smallest h, two reductions without branches.
+        let (lo, hi) = h_range(&self.scratch.h);
+        let h_max = hi.max(-lo);
+        let f = 1.0f64.max(2.0 * hi - 1.0).max(1.0 - 2.0 * lo);
+        let limit = T::MAX / 4.0;
+        let fits = |m: f64| {
+            let reach = (x_max + m) * (1.0 + h_max);
+            let next = x_max.max(m) * f * (1.0 + 8.0 * T::EPSILON);
+            (reach <= limit && next <= limit).then_some(next.max(m))
+        };
+        if let Some(next) = fits(self.weight_bound) {
+            self.weight_bound = next;
+            return true;
+        }
+        self.refresh_weight_bound();
+        match fits(self.weight_bound) {
+            Some(next) => {
+                self.weight_bound = next;
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// The update toward the sample in slot `slot` on a copy of the codebook, committed only
+    /// if every weight stays finite: the path of a step whose safety [`Self::update_is_safe`]
+    /// could not show. The same kernel, so the same bits as the fast path.
+    fn update_checked(&mut self, slot: usize) -> Result<()> {
+        let mut copy = self.weights.clone();
+        let stride = copy.stride();
         let Scratch { h, samples, .. } = &self.scratch;
-        kernels::move_toward_all(
-            self.weights.padded_mut(),
-            stride,
-            samples.padded_row(slot),
-            h,
-        );
+        kernels::move_toward_all(copy.padded_mut(), stride, samples.padded_row(slot), h);
+        for (unit, row) in copy.rows().enumerate() {
+            if let Some(index) = row.iter().position(|v| !v.is_finite_value()) {
+                return Err(Error::NonFiniteUpdate {
+                    unit,
+                    index,
+                    value: row[index].as_f64(),
+                });
+            }
+        }
+        self.weights = copy;
+        self.refresh_weight_bound();
+        Ok(())
     }
 
     /// Online training for `steps` steps, in order: at step t, sample t mod N (MiniSom's
     /// `train(data, steps, random_order=False)`).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::DimensionMismatch`] if `data`'s dimension is not the map's (nothing trained);
+    /// [`Error::NonFiniteUpdate`] at the first step that [`Som::step`] would refuse: the steps
+    /// before it stay applied, that one and the rest are not.
     pub fn train_ordered(&mut self, data: &Dataset<'_, T>, steps: u64) -> Result<()> {
         self.check_data(data)?;
         let n = data.n_samples() as u64;
-        self.train_sequence(data, (0..steps).map(|t| (t % n) as usize));
-        Ok(())
+        self.train_sequence(data, (0..steps).map(|t| (t % n) as usize))
     }
 
     /// Online training for `steps` steps in shuffled order: each pass over the data visits
     /// every sample once, in a fresh random order drawn from `rng` (Fisher-Yates) when the pass
     /// begins.
+    ///
+    /// # Errors
+    ///
+    /// As [`Som::train_ordered`].
     pub fn train_shuffled<R: rand::Rng + ?Sized>(
         &mut self,
         data: &Dataset<'_, T>,
@@ -425,8 +596,7 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
             next += 1;
             order[next - 1]
         });
-        self.train_sequence(data, sequence);
-        Ok(())
+        self.train_sequence(data, sequence)
     }
 
     /// Online steps t = 0, 1, ... on the samples whose indices `indices` gives (the data
@@ -434,9 +604,13 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
     /// Euclidean distance each update is handed the next sample, so that on AVX-512 it is fused
     /// with that sample's winner search (one pass over the codebook instead of two, the same
     /// weights and winners).
-    fn train_sequence(&mut self, data: &Dataset<'_, T>, mut indices: impl Iterator<Item = usize>) {
+    fn train_sequence(
+        &mut self,
+        data: &Dataset<'_, T>,
+        mut indices: impl Iterator<Item = usize>,
+    ) -> Result<()> {
         let Some(first) = indices.next() else {
-            return;
+            return Ok(());
         };
         // The current sample in scratch slot `x`, the next in the other.
         let mut x = 0;
@@ -444,22 +618,24 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
         let mut c = self.winner_of_loaded(x);
         for t in 0.. {
             let Some(next) = indices.next() else {
-                self.update_loaded(x, c, t);
-                return;
+                return self.update_loaded(x, c, t);
             };
             let y = 1 - x;
             self.scratch.samples.set_row(y, data.sample(next));
-            if self.distance == Distance::Euclidean {
+            if self.distance == Distance::Euclidean && {
                 self.neighborhood_row(c, t);
+                self.update_is_safe(x)
+            } {
                 let stride = self.weights.stride();
                 let Scratch { h, samples, .. } = &self.scratch;
                 let (xs, ys) = (samples.padded_row(x), samples.padded_row(y));
                 c = kernels::update_then_nearest(self.weights.padded_mut(), stride, xs, h, ys);
             } else {
-                self.update_loaded(x, c, t);
+                self.update_loaded(x, c, t)?;
                 c = self.winner_of_loaded(y);
             }
             x = y;
         }
+        Ok(())
     }
 }

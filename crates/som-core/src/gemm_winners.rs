@@ -1,0 +1,222 @@
+//! Exact Euclidean winners for many samples at once through one matrix product.
+//!
+//! ||x - w||^2 = ||x||^2 + ||w||^2 - 2 x.w, so the unit minimising S_j = ||w_j||^2 - 2 x.w_j is
+//! the nearest, and a block of samples gets every x.w_j from one GEMM. In floating point that
+//! ranking cancels: away from zero ||w||^2 and 2 x.w are huge and nearly equal, and the product's
+//! rounding (about n u ||x|| ||w||) swamps the differences between units (with `f32`, one sample
+//! in three gets a wrong winner at an offset of 1,000). So the product is only a filter:
+//!
+//! 1. Data and codebook are centred on the data's mean (distances do not change under a shift,
+//!    and the centred norms, hence the rounding, are as small as the data's spread allows).
+//! 2. Every error is bounded. With rho_x = ||x'||, rho_j = ||w'_j|| (centred), the computed
+//!    score S_j is within B_j = a rho_x rho_j + b rho_j^2 + c (rho_x + rho_j)^2 (+ a subnormal
+//!    term) of ||x - w_j||^2 - ||x'||^2 *as the direct kernel computes it*, where
+//!    a = 2 (n + 2) eps covers the product (2 gamma_n ||x'|| ||w'||, by Cauchy-Schwarz, for any
+//!    summation order or fused multiply-adds), b = (n + 2) eps the norm (gamma_n ||w'||^2) and
+//!    c = (L + 3) eps, L = ceil(n / 16) + 6, the direct kernel's own rounding (its sixteen lanes
+//!    each add ceil(n / 16) squares, then four levels of pairwise sums: gamma_L of the distance)
+//!    and the centring's (2 u (rho_x + rho_j)^2); each is twice the textbook bound (u = eps / 2,
+//!    gamma_k = k u / (1 - k u)). Beyond n eps = 0.05 the bounds would not be small, and every
+//!    winner comes from the direct scan.
+//! 3. The unit c that [`best_matching_unit`](crate::Som::best_matching_unit) returns satisfies
+//!    S_c - B_c <= S_m + B_m for the unit m of lowest score; every unit passing that test (the
+//!    candidates) gets its exact distance from the same kernel as `best_matching_unit`, and the
+//!    nearest candidate, ties to the lowest index, wins. That is the direct winner, bit for bit.
+//!
+//! Usually m is the only candidate and no distance is recomputed. When the bound cannot be
+//! evaluated in the float type (values so large that the centred norms overflow) the sample's
+//! winner comes from the direct scan.
+
+use crate::{Float, kernels};
+
+/// ||v||^2 in eight independent sums (any order of the n additions has the bound gamma_n the
+/// filter assumes), so that it is not one chain of dependent additions.
+fn squared_norm<T: Float>(v: &[T]) -> T {
+    let mut acc = [T::zero(); 8];
+    let chunks = v.chunks_exact(8);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for (a, x) in acc.iter_mut().zip(c) {
+            *a += *x * *x;
+        }
+    }
+    for (a, x) in acc.iter_mut().zip(rest) {
+        *a += *x * *x;
+    }
+    acc.iter().fold(T::zero(), |s, a| s + *a)
+}
+
+/// Samples per block of the product.
+pub(crate) const CHUNK: usize = 256;
+
+/// The centred codebook of a map, the norms of its rows and the error bound's constants, built
+/// once per accumulation.
+pub(crate) struct GemmWinners<'a, T: Float> {
+    /// The map's codebook rows, uncentred, for the exact recheck.
+    rows: Vec<&'a [T]>,
+    /// The padded codebook and its stride, for the direct scan.
+    padded: &'a [T],
+    stride: usize,
+    dim: usize,
+    /// The centre mu (the data's mean, rounded to `T`).
+    mu: Vec<T>,
+    /// units x dim: row j is fl(w_j - mu).
+    wt: nalgebra::DMatrix<T>,
+    /// fl(||w'_j||^2).
+    sq: Vec<T>,
+    /// fl(||w'_j||^2) - (b + c) fl(||w'_j||)^2: the low end of each unit's interval, less the
+    /// terms in x.
+    sq_low: Vec<T>,
+    /// (a + 2 c) ||w'_j||: the cross term of the bound.
+    cross: Vec<T>,
+    /// ||w'_j||.
+    rho: Vec<T>,
+    /// max_j ||w'_j||, and whether the bound is usable at all (every centred norm finite).
+    rho_max: T,
+    usable: bool,
+    /// The constants a, b, c of the bound, and its subnormal term.
+    a: T,
+    b: T,
+    c: T,
+    tiny: T,
+}
+
+/// Scratch for one block: the centred samples, the products, their norms, the candidates.
+#[derive(Default)]
+pub(crate) struct Block<T: Float> {
+    xc: Vec<T>,
+    g: Option<nalgebra::DMatrix<T>>,
+    rho_x: Vec<T>,
+    candidates: Vec<usize>,
+}
+
+impl<'a, T: Float> GemmWinners<'a, T> {
+    /// The filter for `rows` (the codebook's rows, uncentred), centred on `mean`.
+    pub(crate) fn new(
+        rows: Vec<&'a [T]>,
+        padded: &'a [T],
+        stride: usize,
+        dim: usize,
+        mean: &[f64],
+    ) -> Self {
+        let units = rows.len();
+        let mu: Vec<T> = mean.iter().map(|m| T::of(*m)).collect();
+        let centred = rows
+            .iter()
+            .flat_map(|w| w.iter().zip(&mu).map(|(a, m)| *a - *m));
+        let wt = nalgebra::DMatrix::from_row_iterator(units, dim, centred);
+        let (n, eps) = (dim as f64, T::EPSILON);
+        let lanes = (n / 16.0).ceil() + 6.0;
+        let (a, b, c) = (2.0 * (n + 2.0) * eps, (n + 2.0) * eps, (lanes + 3.0) * eps);
+        let tiny = T::of(8.0 * (n + 8.0) * T::MIN_POSITIVE);
+        let (mut sq, mut rho) = (Vec::with_capacity(units), Vec::with_capacity(units));
+        for w in wt.row_iter() {
+            let s = w.iter().fold(T::zero(), |a, v| a + *v * *v);
+            sq.push(s);
+            rho.push(s.sqrt());
+        }
+        let usable = n * eps <= 0.05 && rho.iter().all(|r| r.is_finite_value());
+        let rho_max = rho.iter().fold(T::zero(), |m, r| m.max(*r));
+        let (low, mid) = (T::of(b + c), T::of(a + 2.0 * c));
+        let sq_low = sq
+            .iter()
+            .zip(&rho)
+            .map(|(s, r)| *s - low * *r * *r)
+            .collect();
+        let cross = rho.iter().map(|r| mid * *r).collect();
+        let (a, b, c) = (T::of(a), T::of(b), T::of(c));
+        Self {
+            rows,
+            padded,
+            stride,
+            dim,
+            mu,
+            wt,
+            sq,
+            sq_low,
+            cross,
+            rho,
+            rho_max,
+            usable,
+            a,
+            b,
+            c,
+            tiny,
+        }
+    }
+
+    /// The winner of each sample of `chunk` (at most [`CHUNK`] samples, finite, `dim` values
+    /// each) into `out`: exactly the unit the direct scan finds.
+    pub(crate) fn winners(&self, chunk: &[T], block: &mut Block<T>, out: &mut Vec<usize>) {
+        out.clear();
+        let dim = self.dim;
+        let m = chunk.len() / dim;
+        block.xc.clear();
+        block.rho_x.clear();
+        for x in chunk.chunks_exact(dim) {
+            let start = block.xc.len();
+            block
+                .xc
+                .extend(x.iter().zip(&self.mu).map(|(a, m)| *a - *m));
+            block.rho_x.push(squared_norm(&block.xc[start..]).sqrt());
+        }
+        let units = self.wt.nrows();
+        let g = match &mut block.g {
+            Some(g) if g.ncols() == m => g,
+            slot => slot.insert(nalgebra::DMatrix::<T>::zeros(units, m)),
+        };
+        let xv = nalgebra::DMatrixView::from_slice(&block.xc, dim, m);
+        g.gemm(T::one(), &self.wt, &xv, T::zero());
+        let four = T::of(4.0);
+        for ((col, x), &rho_x) in g
+            .column_iter()
+            .zip(chunk.chunks_exact(dim))
+            .zip(&block.rho_x)
+        {
+            let g = col.as_slice();
+            let reach = rho_x + self.rho_max;
+            if !self.usable || !(reach * reach * four).is_finite_value() {
+                out.push(kernels::nearest(self.padded, self.stride, x));
+                continue;
+            }
+            let best = kernels::argmin_distance(g, &self.sq);
+            let s_best = self.sq[best] - (g[best] + g[best]);
+            let rho_m = self.rho[best];
+            let r = rho_x + rho_m;
+            let b_best = self.a * rho_x * rho_m + self.b * rho_m * rho_m + self.c * r * r;
+            // A unit is a candidate if S_j - B_j <= S_m + B_m, that is
+            // sq_low_j - 2 g_j - cross_j rho_x <= S_m + B_m + c rho_x^2 + 2 tiny.
+            let limit = s_best + b_best + self.c * rho_x * rho_x + self.tiny + self.tiny;
+            let n = self.count_candidates(g, rho_x, limit);
+            if n <= 1 {
+                out.push(best);
+                continue;
+            }
+            block.candidates.clear();
+            for (j, ((gj, low), c)) in g.iter().zip(&self.sq_low).zip(&self.cross).enumerate() {
+                if *low - (*gj + *gj) - *c * rho_x <= limit {
+                    block.candidates.push(j);
+                }
+            }
+            out.push(self.nearest_of(x, &block.candidates));
+        }
+    }
+
+    /// How many units pass the candidate test.
+    #[inline]
+    fn count_candidates(&self, g: &[T], rho_x: T, limit: T) -> usize {
+        kernels::count_at_most(&self.sq_low, g, &self.cross, rho_x, limit)
+    }
+
+    /// The candidate nearest to `x` by the direct kernel; ties to the lowest index.
+    fn nearest_of(&self, x: &[T], candidates: &[usize]) -> usize {
+        let mut best = (usize::MAX, T::zero());
+        for &j in candidates {
+            let d = kernels::squared_euclidean(x, self.rows[j]);
+            if best.0 == usize::MAX || d < best.1 {
+                best = (j, d);
+            }
+        }
+        best.0
+    }
+}
