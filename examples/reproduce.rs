@@ -117,6 +117,21 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
             w.t, w.df, w.p
         );
     }
+    // The other findings' pairs, each test uncorrected for the others.
+    let findings: Vec<_> = nxt_exp::FINDING_PAIRS
+        .iter()
+        .filter_map(|&(a, b)| nxt_exp::welch_between(&nxt, a, b).map(|w| (a, b, w)))
+        .collect();
+    for (a, b, w) in &findings {
+        println!(
+            "{} against {}, Welch's t-test: t = {:.2}, df = {:.1}, p = {:.4}",
+            a.name(),
+            b.name(),
+            w.t,
+            w.df,
+            w.p
+        );
+    }
     println!(
         "sonar: {} of {} readings at 230 cm or more ({} without echo)\n\nfinal codebooks (mean lowest - mean highest weight over the runs):\n\n{}",
         census.at_least_230,
@@ -182,6 +197,12 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
                     "seeds": [c.seed, c.seed.wrapping_add(runs as u64 - 1)],
                     "settings": nxt_settings,
                     "qa_vs_qb_welch": qa_qb,
+                    "findings_welch": findings
+                        .iter()
+                        .map(|(a, b, w)| serde_json::json!({
+                            "a": a.name(), "b": b.name(), "t": w.t, "df": w.df, "p": w.p,
+                        }))
+                        .collect::<Vec<_>>(),
                     "sonar_census": census,
                 },
                 "ko": ko_json,

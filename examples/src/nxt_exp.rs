@@ -558,12 +558,31 @@ pub fn diagnosis_table(d: &[(Controller, CodebookDiagnosis)]) -> String {
 /// Welch's t-test of Qa's total rewards against Qb's (`None` if either is missing or the test
 /// is undefined).
 pub fn qa_vs_qb(all: &[ControllerRuns]) -> Option<crate::stats::Welch> {
+    welch_between(all, Controller::Qa, Controller::Qb)
+}
+
+/// The pairs behind the paper's other findings, the first expected ahead: (b) beats (a) for
+/// QSOM and QT, and the tabular controllers beat the best SOM controller (QSOMb).
+pub const FINDING_PAIRS: [(Controller, Controller); 4] = [
+    (Controller::QSomB, Controller::QSomA),
+    (Controller::QTb, Controller::QTa),
+    (Controller::Qa, Controller::QSomB),
+    (Controller::Qb, Controller::QSomB),
+];
+
+/// Welch's t-test of `a`'s total rewards against `b`'s (`None` if either is missing or the test
+/// is undefined).
+pub fn welch_between(
+    all: &[ControllerRuns],
+    a: Controller,
+    b: Controller,
+) -> Option<crate::stats::Welch> {
     let totals = |k: Controller| -> Option<Vec<f64>> {
         all.iter()
             .find(|(c, _)| *c == k)
             .map(|(_, rs)| rs.iter().map(|r| r.total).collect())
     };
-    crate::stats::welch(&totals(Controller::Qa)?, &totals(Controller::Qb)?)
+    crate::stats::welch(&totals(a)?, &totals(b)?)
 }
 
 /// One line naming the simulation's choices, for the printed tables.
@@ -703,4 +722,42 @@ pub fn table(rows: &[(Controller, NxtRow)]) -> String {
         .collect();
     out.push_str(&format!("| Runs | {} |\n", n.join(" | ")));
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn runs(c: Controller, totals: &[f64]) -> ControllerRuns {
+        let run = |&total: &f64| NxtRun {
+            total,
+            rewards: Vec::new(),
+            codebook: None,
+            sonar: Vec::new(),
+        };
+        (c, totals.iter().map(run).collect())
+    }
+
+    #[test]
+    fn welch_between_tests_the_named_controllers_in_order() {
+        let all = [
+            runs(Controller::Qa, &[1.0, 2.0, 3.0, 4.0]),
+            runs(Controller::Qb, &[2.0, 4.0, 6.0, 8.0, 10.0]),
+            runs(Controller::QSomB, &[1e4, 1e4 + 1.0, 1e4 + 3.0]),
+        ];
+        let by_hand = crate::stats::welch(&[1.0, 2.0, 3.0, 4.0], &[2.0, 4.0, 6.0, 8.0, 10.0]);
+        assert_eq!(welch_between(&all, Controller::Qa, Controller::Qb), by_hand);
+        assert_eq!(qa_vs_qb(&all), by_hand);
+        let ab = welch_between(&all, Controller::Qa, Controller::Qb).unwrap();
+        let ba = welch_between(&all, Controller::Qb, Controller::Qa).unwrap();
+        assert_eq!((ba.t, ba.df, ba.p), (-ab.t, ab.df, ab.p));
+        assert!(
+            welch_between(&all, Controller::QSomB, Controller::Qa)
+                .unwrap()
+                .t
+                > 1e3
+        );
+        // A controller that did not run: no test.
+        assert_eq!(welch_between(&all, Controller::Qa, Controller::QTa), None);
+    }
 }
