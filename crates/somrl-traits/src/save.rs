@@ -164,6 +164,24 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), SaveError> {
     sync_directory(dir).map_err(|e| fail(SaveStep::SyncDirectory, None, e))
 }
 
+/// The part of the target's name that the temporary's name shows (for whoever lists the
+/// directory; the process id and the counter make it unique): at most [`SHOWN_NAME_BYTES`] bytes,
+/// so that the temporary's name stays within the 255 bytes file systems allow for any target
+/// they accept.
+fn shown_name(name: &std::ffi::OsStr) -> String {
+    let mut shown = String::new();
+    for c in name.to_string_lossy().chars() {
+        if shown.len() + c.len_utf8() > SHOWN_NAME_BYTES {
+            break;
+        }
+        shown.push(c);
+    }
+    shown
+}
+
+/// See [`shown_name`]: ".", the name, ".PID.N.tmp" (at most 1 + 100 + 1 + 10 + 1 + 20 + 4 bytes).
+const SHOWN_NAME_BYTES: usize = 100;
+
 /// A new temporary file beside the target, of a name no one else has.
 fn create_temporary(
     dir: &Path,
@@ -173,9 +191,7 @@ fn create_temporary(
     let mut attempt = 1;
     loop {
         let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-        let mut tmp_name = std::ffi::OsString::from(".");
-        tmp_name.push(name);
-        tmp_name.push(format!(".{pid}.{n}.tmp"));
+        let tmp_name = format!(".{}.{pid}.{n}.tmp", shown_name(name));
         let tmp = dir.join(tmp_name);
         match OpenOptions::new().write(true).create_new(true).open(&tmp) {
             Ok(f) => return Ok((tmp, f)),

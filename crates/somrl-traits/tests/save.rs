@@ -161,3 +161,17 @@ fn concurrent_saves_to_one_target_end_with_one_complete_file() {
 fn contents_ok(bytes: &[u8]) -> bool {
     bytes.len() == 1 << 16 && bytes.iter().all(|b| *b == bytes[0])
 }
+
+#[test]
+fn a_long_legal_name_is_saved() {
+    // The temporary's name once held the whole target name plus ".PID.N.tmp": a legal 250-byte
+    // name made it longer than the 255 bytes file systems allow, and the save failed.
+    let dir = scratch("long");
+    for name in ["n".repeat(250), "é".repeat(127)] {
+        let path = dir.join(&name);
+        write_atomic(&path, b"x").unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"x");
+    }
+    assert_eq!(names(&dir).len(), 2, "no temporary left: {:?}", names(&dir));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
