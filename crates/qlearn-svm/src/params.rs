@@ -35,17 +35,24 @@ pub struct SvmParams {
 }
 
 impl SvmParams {
-    /// C (finite, > 0) and a kernel (RBF gamma finite, > 0).
+    /// The largest soft-margin constant C, 1e6. On standardized features a larger C is a hard
+    /// margin in all but name, and it is what makes the solver slow: with C = 1e308 and a nearly
+    /// constant kernel, four samples took 1.6 s to fit (and a crafted four-row generalizer file
+    /// 4.4 s to load), against no measurable time at C <= 1e6.
+    pub const MAX_C: f64 = 1e6;
+
+    /// C (in (0, [`MAX_C`](Self::MAX_C)]) and a kernel (RBF gamma finite, > 0).
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidParameter`] for a C or gamma that is not finite and positive.
+    /// [`Error::InvalidParameter`] for a C outside (0, 1e6] or a gamma that is not finite and
+    /// positive.
     pub fn new(c: f64, kernel: Kernel) -> Result<Self> {
-        if !(c.is_finite() && c > 0.0) {
+        if !(c > 0.0 && c <= Self::MAX_C) {
             return Err(Error::InvalidParameter {
                 name: "c",
                 value: c,
-                expected: "a finite soft-margin constant > 0",
+                expected: "a soft-margin constant in (0, 1e6] (SvmParams::MAX_C)",
             });
         }
         if let Kernel::Rbf { gamma } = kernel
