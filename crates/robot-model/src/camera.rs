@@ -167,8 +167,10 @@ pub struct Camera {
 }
 
 impl Camera {
-    /// The most pixels a camera has (2^28, e.g. 16384 x 16384): its ray table then takes 2 GiB.
-    pub const MAX_PIXELS: usize = 1 << 28;
+    /// The most pixels a camera has (2^22, e.g. 2048 x 2048): building a camera and rendering
+    /// an image cost time in proportion to its pixels (a camera of 2^28 pixels, the limit before,
+    /// took 27 s to build on the project's 2-core VM).
+    pub const MAX_PIXELS: usize = 1 << 22;
 
     /// A camera of `width x height` pixels (>= 1), `hfov` rad (in (0, pi)), `height` cm (> 0),
     /// `forward` cm (>= 0; both lengths at most [`MAX_COORDINATE`](crate::MAX_COORDINATE)), `tilt` rad down (finite), at most [`MAX_PIXELS`](Self::MAX_PIXELS)
@@ -196,7 +198,7 @@ impl Camera {
         };
         let n = match width.checked_mul(height) {
             Some(n) if n > 0 && n <= Self::MAX_PIXELS => n,
-            _ => return Err(too_big("between 1 and 2^28 pixels (Camera::MAX_PIXELS)")),
+            _ => return Err(too_big("between 1 and 2^22 pixels (Camera::MAX_PIXELS)")),
         };
         let hfov = positive("hfov", hfov)?;
         if hfov >= std::f64::consts::PI {

@@ -105,6 +105,12 @@ impl Preprocessor {
     /// (2 x 64 - 1)^2 cell updates per set cell.
     pub const MAX_BLUR: usize = 64;
 
+    /// The most cell updates the blur of one image may take (2^28, under a second): cells x
+    /// (2 x blur weights - 1)^2, counted whole even where the grid cuts the reach short. The
+    /// paper's 12 x 9 cells and 3 weights take 2,700; 4096 x 4096 cells with 64 weights would
+    /// take 2.7e11 (an all-black image ran for more than a minute before this limit).
+    pub const MAX_BLUR_WORK: usize = 1 << 28;
+
     /// The paper's preprocessing of a 160 x 120 image: 12 x 9 cells, 20%, blur 1, 0.66, 0.33;
     /// black means a gray level of at most 64.
     pub fn vsam() -> Self {
@@ -175,6 +181,15 @@ impl Preprocessor {
                 name: "blur",
                 value: blur.len() as f64,
                 expected: "at most 64 blur weights (Preprocessor::MAX_BLUR)",
+            });
+        }
+        // The blur visits (2 len - 1)^2 cells around each set cell: bound the whole image's work.
+        let reach = (2 * blur.len()).saturating_sub(1).max(1);
+        if (cols as u128) * (rows as u128) * (reach as u128).pow(2) > Self::MAX_BLUR_WORK as u128 {
+            return Err(Error::InvalidParameter {
+                name: "cols x rows x (2 blur - 1)^2",
+                value: cols as f64 * rows as f64 * (reach as f64).powi(2),
+                expected: "at most 2^28 cell updates of the blur per image (Preprocessor::MAX_BLUR_WORK)",
             });
         }
         if let Some(w) = blur.iter().find(|w| !(0.0..=1.0).contains(*w)) {

@@ -111,7 +111,9 @@ fn worlds_step_in_bounded_time_for_any_dt() {
 fn a_huge_camera_is_a_typed_error() {
     // Before: an abort (80 GB of ray slopes).
     let e = Camera::new(100_000, 100_000, 1.0, 20.0, 0.0, 0.3).unwrap_err();
-    assert!(message(e).contains("2^28"));
+    assert!(message(e).contains("2^22"));
+    // Before: accepted, and 27 s to build (2^28 pixels).
+    assert!(Camera::new(1 << 28, 1, 1.0, 20.0, 0.0, 0.3).is_err());
     let e = Camera::new(usize::MAX, 2, 1.0, 20.0, 0.0, 0.3).unwrap_err();
     assert!(message(e).contains("width x height"));
     assert!(Camera::new(0, 5, 1.0, 20.0, 0.0, 0.3).is_err());
@@ -136,6 +138,11 @@ fn preprocessor_errors_never_overflow_and_blur_is_bounded() {
     cells[0] = 1;
     cells[107] = 1;
     assert_eq!(long.blur(&cells).unwrap(), short.blur(&cells).unwrap());
+    // Before: 4096 x 4096 cells with 64 weights were accepted, and an all-black image ran for
+    // more than a minute (2.7e11 cell updates).
+    let e = Preprocessor::new(4096, 4096, 4096, 4096, 0.2, 64, vec![0.5; 64]).unwrap_err();
+    assert!(message(e).contains("MAX_BLUR_WORK"));
+    assert!(Preprocessor::new(4096, 4096, 1024, 1024, 0.2, 64, vec![1.0, 0.66, 0.33]).is_ok());
 }
 
 #[test]
