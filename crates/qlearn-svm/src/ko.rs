@@ -121,6 +121,11 @@ impl KoExperiment {
     pub const MAX_STEPS: u64 = 1_000_000;
     /// The most checkpoints of [`run_ko_checkpoints`].
     pub const MAX_CHECKPOINTS: usize = 1_000;
+    /// The most grid cells of a world the experiment measures (2^16; the paper's has 100): the
+    /// measures build a model of every cell's moves, iterate values over it and run the SVM
+    /// policy from every free cell, so their cost grows with the cells (a world of
+    /// `KoWorld::MAX_CELLS` would have asked for about 96 GiB).
+    pub const MAX_MEASURED_CELLS: usize = 1 << 16;
 
     /// The paper's protocol ([`KoProtocol::Paper`]) with the settings described on the type.
     ///
@@ -385,8 +390,16 @@ impl Learning {
             exp.gamma,
             QTable::new(0, 4, 0.0)?,
         )?;
+        let world = KoWorld::new(exp.world.clone())?;
+        if world.n_cells() > KoExperiment::MAX_MEASURED_CELLS {
+            return Err(Error::InvalidParameter {
+                name: "world cells",
+                value: world.n_cells() as f64,
+                expected: "a world of at most 2^16 cells (KoExperiment::MAX_MEASURED_CELLS)",
+            });
+        }
         Ok(Self {
-            world: KoWorld::new(exp.world.clone())?,
+            world,
             agent,
             episodes: 0,
             first_goal: None,
@@ -504,7 +517,14 @@ type CellMoves = [(f64, Option<usize>); 4];
 fn cell_model(world: &mut KoWorld) -> Result<Vec<Option<CellMoves>>> {
     let mut quiet = rand::rngs::StdRng::seed_from_u64(0); // the world draws nothing
     let cfg = world.config().clone();
-    let mut model = Vec::with_capacity(world.n_cells());
+    let mut model = Vec::new();
+    model
+        .try_reserve_exact(world.n_cells())
+        .map_err(|_| Error::InvalidParameter {
+            name: "world cells",
+            value: world.n_cells() as f64,
+            expected: "a cell model that fits in memory",
+        })?;
     for cell in 0..world.n_cells() {
         let c = world.cell_centre(StateId::new(cell));
         if cfg.goal.contains(&c) || world.reset_at(Pose::new(c.x, c.y, 0.0)?).is_err() {

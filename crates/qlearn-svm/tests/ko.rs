@@ -113,6 +113,12 @@ fn absurd_counts_are_errors_not_panics_or_nan() {
     let mut exp = KoExperiment::paper().unwrap();
     exp.max_steps = u64::MAX;
     assert!(run_ko(&exp, &mut rng(1)).is_err());
+    // A world the robot-model accepts (up to 2^30 cells) but whose measures would not fit: the
+    // cell model once asked for about 96 GiB and aborted.
+    let mut exp = KoExperiment::paper().unwrap();
+    exp.world.cell /= 64.0;
+    let e = run_ko(&exp, &mut rng(1)).unwrap_err();
+    assert!(e.to_string().contains("MAX_MEASURED_CELLS"), "{e}");
     let exp = KoExperiment::paper().unwrap();
     assert!(run_ko_checkpoints(&exp, &[0, 5_000], &mut rng(1)).is_err());
     assert!(run_ko_checkpoints(&exp, &vec![0; 1_001], &mut rng(1)).is_err());

@@ -208,9 +208,11 @@ impl<E, P, U: UpdateRule, S: Schedule> Agent<E, P, U, S> {
     }
 
     /// The table, the rule's tables and the visit counts grown to `n_states` states: rare, so
-    /// kept out of the step's loop (which it would otherwise crowd). The counts are reserved
-    /// first and the table grown last, so that a failure leaves the table's size as it was and
-    /// the next attempt grows everything again.
+    /// kept out of the step's loop (which it would otherwise crowd). The counts' and the table's
+    /// memory are reserved first, then the rule's tables grown (the one step left that can
+    /// fail), then the table and the counts, which can no longer fail: so a failure leaves every
+    /// table's size as it was (a rule's second table one size ahead of the first would refuse
+    /// every later update) and the next attempt grows everything again.
     #[cold]
     #[inline(never)]
     fn grow_to(&mut self, n_states: usize) -> Result<()> {
@@ -222,6 +224,7 @@ impl<E, P, U: UpdateRule, S: Schedule> Agent<E, P, U, S> {
                 .try_reserve_exact(len.saturating_sub(self.visits.len()))
                 .map_err(|_| Error::TooManyStates)?;
         }
+        self.table.reserve_states(n_states)?;
         self.rule.ensure_states(n_states)?;
         self.table.ensure_states(n_states)?;
         if self.step_size.needs_counts() {

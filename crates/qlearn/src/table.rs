@@ -154,6 +154,17 @@ impl QTable {
         Ok(())
     }
 
+    /// Reserves the memory of `n_states` states without growing the table, so that
+    /// [`ensure_states`](Self::ensure_states) to at most `n_states` cannot fail afterwards.
+    pub(crate) fn reserve_states(&mut self, n_states: usize) -> Result<()> {
+        let len = n_states
+            .checked_mul(self.n_actions)
+            .ok_or(Error::TooManyStates)?;
+        self.values
+            .try_reserve_exact(len.saturating_sub(self.values.len()))
+            .map_err(|_| Error::TooManyStates)
+    }
+
     #[inline]
     pub(crate) fn check_state(&self, s: StateId) -> Result<()> {
         if s.index() < self.n_states() {

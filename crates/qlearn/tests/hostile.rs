@@ -371,9 +371,16 @@ mod loaders {
         let mut q = QTable::new(1, 1, 0.0).unwrap();
         let t = self_loop(f64::MAX);
         let mut r = rng();
-        for _ in 0..3 {
-            let _ = QLearning::default().update(&mut q, &t, None, 1.0, 1.0, 0, &mut r);
-        }
+        let refused: Vec<bool> = (0..3)
+            .map(|_| {
+                QLearning::default()
+                    .update(&mut q, &t, None, 1.0, 1.0, 0, &mut r)
+                    .is_err()
+            })
+            .collect();
+        // The first reaches f64::MAX; the next two would pass it and are refused.
+        assert_eq!(refused, [false, true, true]);
+        assert_eq!(q.values(), &[f64::MAX]);
         let json = serde_json::to_string(&q).unwrap();
         let back: QTable = serde_json::from_str(&json).unwrap();
         assert_eq!(back, q);

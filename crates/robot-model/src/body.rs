@@ -37,8 +37,8 @@ pub struct Body {
 
 impl Body {
     /// The most pieces of half the radius that one [`move_by`](Body::move_by) checks (2^20):
-    /// a move needing more (a body tiny for its arena, say a radius below 1/100,000 of the
-    /// arena's diagonal, on a long move) is refused rather than run for minutes.
+    /// a move needing more (a body tiny for its arena, say a radius below about 1/167,000 of the
+    /// arena's diagonal (2 pi d / r + 2 pieces > 2^20), on a long move) is refused rather than run for minutes.
     pub const MAX_PIECES: usize = 1 << 20;
 
     /// A body of `radius` cm (> 0) at `pose`, which must leave it clear of every wall.

@@ -40,8 +40,9 @@ pub fn direction(theta: f64) -> Vector {
     serde(try_from = "SegmentRaw")
 )]
 pub struct Segment {
-    // Private: every segment has two distinct ends within `MAX_COORDINATE`, so that its length
-    // is > 0 and `distance_to` never divides by zero.
+    // Private: every segment has ends within `MAX_COORDINATE` whose squared distance is a
+    // positive normal number, so that `distance_to` never divides by zero (ends 1e-200 apart are
+    // distinct, but their squared distance underflows to 0).
     pub(crate) a: Point,
     pub(crate) b: Point,
 }
@@ -68,12 +69,13 @@ impl Segment {
     /// # Errors
     ///
     /// [`Error::InvalidParameter`] if a coordinate is not finite or beyond
-    /// [`MAX_COORDINATE`] in magnitude; [`Error::DegenerateSegment`] if the ends coincide.
+    /// [`MAX_COORDINATE`] in magnitude; [`Error::DegenerateSegment`] if the ends coincide or
+    /// lie so close (under about 1e-154 cm apart) that the square of the length underflows.
     pub fn new(a: Point, b: Point) -> Result<Self> {
         for v in [a.x, a.y, b.x, b.y] {
             coordinate("segment end", v)?;
         }
-        if a == b {
+        if !((b - a).norm_squared() >= f64::MIN_POSITIVE) {
             return Err(Error::DegenerateSegment { x: a.x, y: a.y });
         }
         Ok(Self { a, b })
@@ -191,9 +193,11 @@ impl Polygon {
             coordinate("vertex y", v.y)?;
         }
         for i in 0..vertices.len() {
-            if vertices[i] == vertices[(i + 1) % vertices.len()] {
+            // The edges are segments: their ends must be as far apart as `Segment::new` asks.
+            let edge = vertices[(i + 1) % vertices.len()] - vertices[i];
+            if !(edge.norm_squared() >= f64::MIN_POSITIVE) {
                 return Err(Error::DegeneratePolygon(
-                    "two consecutive vertices coincide",
+                    "two consecutive vertices coincide (or lie under 1e-154 cm apart)",
                 ));
             }
         }

@@ -88,8 +88,9 @@ pub struct TopDown {
 }
 
 impl TopDown {
-    /// The most pixels a picture has (2^28, e.g. 16384 x 16384; 768 MiB).
-    pub const MAX_PIXELS: usize = 1 << 28;
+    /// The most pixels a picture has (2^24, e.g. 4096 x 4096; 48 MiB of RGB): drawing costs
+    /// time in proportion to the pixels of each shape's bounding box.
+    pub const MAX_PIXELS: usize = 1 << 24;
 
     /// The floor (white), walls and obstacles (dark gray), at most
     /// [`MAX_PIXELS`](Self::MAX_PIXELS) pixels.
@@ -114,7 +115,7 @@ impl TopDown {
         // the sides are then exact integers.
         if wf * hf > Self::MAX_PIXELS as f64 {
             return Err(too_big(
-                "a scale that draws the arena in at most 2^28 pixels (TopDown::MAX_PIXELS)",
+                "a scale that draws the arena in at most 2^24 pixels (TopDown::MAX_PIXELS)",
             ));
         }
         let (w, h) = (wf as usize, hf as usize);

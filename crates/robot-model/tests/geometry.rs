@@ -60,6 +60,20 @@ fn segments_measure_distances_to_their_ends_and_interior() {
 
 #[test]
 fn degenerate_shapes_and_bad_sizes_are_errors() {
+    // Before: ends 1e-200 apart were accepted, and distance_to gave NaN (the squared length
+    // underflowed to 0, then 0 / 0).
+    let (o, near) = (Point::new(0.0, 0.0), Point::new(1e-200, 0.0));
+    assert!(matches!(
+        Segment::new(o, near),
+        Err(Error::DegenerateSegment { .. })
+    ));
+    let s = Segment::new(o, Point::new(1e-150, 0.0)).unwrap();
+    assert!(s.distance_to(&Point::new(0.0, 5.0)).is_finite());
+    let sliver = vec![o, near, Point::new(1.0, 1.0), Point::new(0.0, 1.0)];
+    assert!(matches!(
+        Polygon::new(sliver),
+        Err(Error::DegeneratePolygon(_))
+    ));
     assert!(matches!(
         Polygon::new(vec![Point::new(0.0, 0.0), Point::new(1.0, 0.0)]),
         Err(Error::DegeneratePolygon(_))

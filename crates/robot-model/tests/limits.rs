@@ -217,7 +217,7 @@ fn images_and_pictures_check_sizes_before_allocating() {
     // Before: a cast overflow (a panic) or an abort for a scale this large.
     let arena = Arena::new(90.0, 180.0).unwrap();
     let e = TopDown::new(&arena, 1e300).unwrap_err();
-    assert!(message(e).contains("2^28"));
+    assert!(message(e).contains("2^24"));
     assert!(TopDown::new(&arena, 1e4).is_err());
     // A path far outside the picture costs what the picture holds (before: one dot per pixel
     // of the whole line, 1e9 of them here).

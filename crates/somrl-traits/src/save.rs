@@ -52,7 +52,9 @@ impl SaveStep {
             SaveStep::Write => "cannot write the temporary file",
             SaveStep::SyncFile => "cannot flush the temporary file to the disk",
             SaveStep::Rename => "cannot rename the temporary file over the target",
-            SaveStep::SyncDirectory => "cannot flush the directory after the rename",
+            SaveStep::SyncDirectory => {
+                "cannot flush the directory after the rename (the new content is in place, but a crash could still undo the rename)"
+            }
         }
     }
 }
@@ -118,7 +120,10 @@ const NAME_ATTEMPTS: u32 = 64;
 /// directory flush through `std`).
 ///
 /// A reader sees the old content or the new one, never a mix; concurrent saves to one target end
-/// with one of them whole. On failure the temporary file is removed and `path` is untouched.
+/// with one of them whole. On a failure before the rename the temporary file is removed and
+/// `path` is untouched; a failure to flush the directory after the rename
+/// ([`SaveStep::SyncDirectory`]) leaves the new content in place, though a crash before the
+/// system writes the directory could still lose the rename.
 /// The directory must exist (as with [`std::fs::write`]). A symbolic link at `path` is replaced
 /// by the file, not followed. The new file has the default permissions of a new file, not those
 /// of the file it replaces.
