@@ -75,7 +75,7 @@ impl Segment {
         for v in [a.x, a.y, b.x, b.y] {
             coordinate("segment end", v)?;
         }
-        if !((b - a).norm_squared() >= f64::MIN_POSITIVE) {
+        if (b - a).norm_squared() < f64::MIN_POSITIVE {
             return Err(Error::DegenerateSegment { x: a.x, y: a.y });
         }
         Ok(Self { a, b })
@@ -195,7 +195,7 @@ impl Polygon {
         for i in 0..vertices.len() {
             // The edges are segments: their ends must be as far apart as `Segment::new` asks.
             let edge = vertices[(i + 1) % vertices.len()] - vertices[i];
-            if !(edge.norm_squared() >= f64::MIN_POSITIVE) {
+            if edge.norm_squared() < f64::MIN_POSITIVE {
                 return Err(Error::DegeneratePolygon(
                     "two consecutive vertices coincide (or lie under 1e-154 cm apart)",
                 ));
