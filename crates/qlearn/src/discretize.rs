@@ -166,7 +166,7 @@ impl Product {
         for p in &parts {
             n = n
                 .checked_mul(p.n_states())
-                .filter(|n| *n <= 1 << 32)
+                .filter(|n| *n as u64 <= 1 << 32)
                 .ok_or(Error::TooManyStates)?;
         }
         Ok(Self { parts, n_states: n })

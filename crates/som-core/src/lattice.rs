@@ -72,7 +72,7 @@ impl Lattice {
         if rows == 0 || cols == 0 {
             return Err(Error::EmptyLattice { rows, cols });
         }
-        if rows.checked_mul(cols).is_none_or(|n| n > 1 << 32) {
+        if rows.checked_mul(cols).is_none_or(|n| n as u64 > 1 << 32) {
             return Err(Error::LatticeTooLarge { rows, cols });
         }
         if topology == Topology::Hexagonal

@@ -60,7 +60,7 @@ impl GridWorld {
     pub fn new(width: usize, height: usize) -> Result<Self> {
         let n = width
             .checked_mul(height)
-            .filter(|n| *n >= 1 && *n <= 1 << 32)
+            .filter(|n| *n >= 1 && *n as u64 <= 1 << 32)
             .ok_or(Error::InvalidParameter {
                 name: "width x height",
                 value: width as f64 * height as f64,
