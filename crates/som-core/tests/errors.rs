@@ -124,7 +124,7 @@ fn nan_and_infinite_values_are_refused() {
 fn bad_rates_radii_and_cutoffs() {
     assert!(matches!(
         Constant::new(-0.5).map(|c| Gaussian::new(c, c)),
-        Err(somrl_traits::Error::InvalidParameter { name: "value", .. })
+        Err(somrl_traits::Error::InvalidParameter(p)) if p.name == "value"
     ));
     assert!(LinearDecay::new(f64::NAN, 0.0, 10).is_err());
     assert!(som_core::Linear::vsam(0.5, -1.0, 200).is_err());

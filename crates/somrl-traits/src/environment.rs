@@ -86,7 +86,10 @@ pub trait Environment {
     /// What the agent observes: a state index, a sensor vector, an image.
     type Observation;
     /// What goes wrong: an action out of range, an environment used before `reset`.
-    type Error: std::error::Error;
+    ///
+    /// `Send + Sync + 'static` so that the episode runners (`qlearn::run_episode`,
+    /// `vsam::record_random`) can carry it inside their own error, boxed, across threads.
+    type Error: std::error::Error + Send + Sync + 'static;
 
     /// The number of discrete actions; valid actions are `0..n_actions()`.
     fn n_actions(&self) -> usize;

@@ -6,6 +6,7 @@ mod environment;
 mod error;
 mod ids;
 pub mod memory;
+pub mod param;
 mod policy;
 mod quantizer;
 pub mod save;
@@ -16,6 +17,7 @@ pub use action_values::ActionValues;
 pub use environment::{Environment, Step};
 pub use error::{Error, Result};
 pub use ids::{ActionId, StateId};
+pub use param::{InvalidParameter, NonFinite, ParamGuard};
 pub use policy::Policy;
 pub use quantizer::{AdaptiveQuantizer, Quantizer};
 pub use schedule::{
@@ -24,5 +26,19 @@ pub use schedule::{
 pub use transition::Transition;
 
 /// The random number generator traits every drawing function takes (`rng: &mut R` with
-/// `R: Rng + ?Sized`), re-exported so that implementers name the same `rand` version.
-pub use rand::Rng;
+/// `R: Rng + ?Sized`), and [`RngExt`] for its drawing methods (`random_range`, `random_bool`),
+/// re-exported so that users and implementers name the same `rand` version without adding it.
+///
+/// ```
+/// use somrl_traits::RngExt;
+/// use somrl_traits::rand::{SeedableRng, rngs::StdRng};
+///
+/// let mut rng = StdRng::seed_from_u64(7);
+/// let x: usize = rng.random_range(0..6);
+/// assert!(x < 6);
+/// ```
+pub use rand::{Rng, RngExt};
+
+/// The `rand` crate this family is built on (seedable generators: `rand::rngs::StdRng`,
+/// `rand::SeedableRng`), so that a user needs no `rand` dependency of a matching version.
+pub use rand;

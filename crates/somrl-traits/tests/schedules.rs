@@ -104,7 +104,7 @@ fn bad_parameters_are_typed_errors_that_name_the_parameter() {
     ];
     for (err, name) in cases {
         match &err {
-            Error::InvalidParameter { name: n, .. } => assert_eq!(*n, name),
+            Error::InvalidParameter(p) => assert_eq!(p.name, name),
             other => panic!("unexpected error {other:?}"),
         }
         assert!(err.to_string().contains(&format!("`{name}`")), "{err}");
@@ -144,6 +144,34 @@ mod props {
             ].into_iter().flatten() {
                 prop_assert!(s.value(t).is_finite());
             }
+        }
+    }
+}
+
+/// `bounds` holds every value the schedule takes, over a wide sweep of steps.
+#[test]
+fn bounds_hold_every_value() {
+    let schedules: Vec<AnySchedule> = vec![
+        Constant::new(0.3).unwrap().into(),
+        LinearDecay::new(0.9, 0.1, 50).unwrap().into(),
+        LinearDecay::new(0.1, 0.9, 50).unwrap().into(),
+        InverseTime::new(2.0, 10.0).unwrap().into(),
+        Exponential::new(1.5, 20.0).unwrap().into(),
+        AnySchedule::from(LinearDecay::new(0.2, 0.8, 7).unwrap())
+            .scaled(3.0)
+            .unwrap(),
+    ];
+    for s in &schedules {
+        let (low, high) = s
+            .bounds()
+            .expect("every schedule of the module knows its bounds");
+        assert!(low <= high, "{s:?}");
+        for step in (0..200).chain([1_000, 1 << 20, u64::MAX]) {
+            let v = s.value(step);
+            assert!(
+                (low..=high).contains(&v),
+                "{s:?} at {step}: {v} not in [{low}, {high}]"
+            );
         }
     }
 }

@@ -2,6 +2,7 @@
 
 use rand::SeedableRng;
 use rand::rngs::StdRng;
+use somrl_traits::param::NonFinite;
 use somrl_traits::{
     ActionId, ActionValues, AdaptiveQuantizer, Environment, Error, Policy, Quantizer, Rng, StateId,
     Step, Transition,
@@ -126,10 +127,7 @@ impl Policy for EpsilonGreedy {
         let mut best = 0;
         for (i, x) in v.iter().enumerate() {
             if !x.is_finite() {
-                return Err(Error::NonFiniteValue {
-                    index: i,
-                    value: *x,
-                });
+                return Err(NonFinite::at("action value", i, *x).into());
             }
             if *x > v[best] {
                 best = i;
@@ -256,7 +254,7 @@ fn policy_errors_are_typed() {
     assert_eq!(p.choose(&[], 0, &mut rng), Err(Error::NoActions));
     assert!(matches!(
         p.choose(&[0.0, f64::NAN], 0, &mut rng),
-        Err(Error::NonFiniteValue { index: 1, value }) if value.is_nan()
+        Err(Error::NonFinite(e)) if e.index == Some(1) && e.value.is_nan()
     ));
     let msg = Error::NoActions.to_string();
     assert!(msg.contains("zero actions"));

@@ -51,6 +51,15 @@ impl Schedule for AnySchedule {
             Self::Scaled(s) => s.value(step),
         }
     }
+    fn bounds(&self) -> Option<(f64, f64)> {
+        match self {
+            Self::Constant(s) => s.bounds(),
+            Self::LinearDecay(s) => s.bounds(),
+            Self::InverseTime(s) => s.bounds(),
+            Self::Exponential(s) => s.bounds(),
+            Self::Scaled(s) => s.bounds(),
+        }
+    }
 }
 
 macro_rules! from_schedule {

@@ -1,5 +1,6 @@
 use super::Schedule;
-use crate::error::{Result, non_negative};
+use crate::error::Result;
+use crate::param::non_negative;
 
 /// The same value at every step: QT's fixed learning rate 0.9 in the NXT study.
 ///
@@ -36,6 +37,9 @@ impl Schedule for Constant {
     #[inline]
     fn value(&self, _step: u64) -> f64 {
         self.value
+    }
+    fn bounds(&self) -> Option<(f64, f64)> {
+        Some((self.value, self.value))
     }
 }
 

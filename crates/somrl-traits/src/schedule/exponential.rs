@@ -1,6 +1,6 @@
 use super::Schedule;
-use crate::Error;
-use crate::error::{Result, non_negative, positive};
+use crate::error::Result;
+use crate::param::{non_negative, positive};
 
 /// Exponential decay: value(t) = a0 exp(-t / tau).
 ///
@@ -51,18 +51,17 @@ impl Exponential {
         let start = positive("start", start)?;
         let end = positive("end", end)?;
         if end >= start {
-            return Err(Error::InvalidParameter {
-                name: "end",
-                value: end,
-                expected: "a value below `start` (an exponential decays)",
-            });
+            return Err(crate::param::InvalidParameter::new(
+                "end",
+                end,
+                "a value below `start` (an exponential decays)",
+            )
+            .into());
         }
         if steps == 0 {
-            return Err(Error::InvalidParameter {
-                name: "steps",
-                value: 0.0,
-                expected: "at least 1 step",
-            });
+            return Err(
+                crate::param::InvalidParameter::new("steps", 0.0, "at least 1 step").into(),
+            );
         }
         Self::new(start, steps as f64 / (start / end).ln())
     }
@@ -72,6 +71,9 @@ impl Schedule for Exponential {
     #[inline]
     fn value(&self, step: u64) -> f64 {
         self.initial * (-(step as f64) / self.time_constant).exp()
+    }
+    fn bounds(&self) -> Option<(f64, f64)> {
+        Some((0.0, self.initial))
     }
 }
 

@@ -1,5 +1,6 @@
 use super::Schedule;
-use crate::error::{Result, non_negative, positive};
+use crate::error::Result;
+use crate::param::{non_negative, positive};
 
 /// Inverse-time decay: value(t) = a0 / (1 + t / k).
 ///
@@ -54,6 +55,9 @@ impl Schedule for InverseTime {
     #[inline]
     fn value(&self, step: u64) -> f64 {
         self.initial / (1.0 + step as f64 / self.k)
+    }
+    fn bounds(&self) -> Option<(f64, f64)> {
+        Some((0.0, self.initial))
     }
 }
 

@@ -1,6 +1,6 @@
 use super::Schedule;
-use crate::Error;
-use crate::error::{Result, non_negative};
+use crate::error::Result;
+use crate::param::non_negative;
 
 /// A straight line from `start` at step 0 to `end` at step `steps`, then `end` for ever:
 ///
@@ -45,11 +45,9 @@ impl LinearDecay {
         let start = non_negative("start", start)?;
         let end = non_negative("end", end)?;
         if steps == 0 {
-            return Err(Error::InvalidParameter {
-                name: "steps",
-                value: 0.0,
-                expected: "at least 1 step",
-            });
+            return Err(
+                crate::param::InvalidParameter::new("steps", 0.0, "at least 1 step").into(),
+            );
         }
         Ok(Self { start, end, steps })
     }
@@ -64,7 +62,13 @@ impl Schedule for LinearDecay {
     #[inline]
     fn value(&self, step: u64) -> f64 {
         let fraction = step.min(self.steps) as f64 / self.steps as f64;
-        self.start + (self.end - self.start) * fraction
+        let value = self.start + (self.end - self.start) * fraction;
+        // Rounding can take the interpolation an ulp past `end` (0.9 + (0.1 - 0.9) is
+        // 0.09999999999999998): clamped, so that the value stays within `bounds`.
+        value.clamp(self.start.min(self.end), self.start.max(self.end))
+    }
+    fn bounds(&self) -> Option<(f64, f64)> {
+        Some((self.start.min(self.end), self.start.max(self.end)))
     }
 }
 

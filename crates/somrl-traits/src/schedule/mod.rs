@@ -61,17 +61,41 @@ pub use scaled::Scaled;
 pub trait Schedule {
     /// The value at step `step`.
     fn value(&self, step: u64) -> f64;
+
+    /// An interval `[low, high]` that holds the value at every step, when the schedule knows
+    /// one; `None` (the default) when it cannot say.
+    ///
+    /// Every schedule of this module knows its interval, so a learner checks a schedule's whole
+    /// range once, when it is built (an exploration rate that would leave [0, 1] at step 10,000
+    /// fails at `build()`), and checks at each use only a schedule that returns `None`.
+    ///
+    /// ```
+    /// use somrl_traits::{InverseTime, LinearDecay, Schedule};
+    /// assert_eq!(LinearDecay::new(0.9, 0.1, 100)?.bounds(), Some((0.1, 0.9)));
+    /// // a0 / (1 + t / k) falls towards 0 without reaching it.
+    /// assert_eq!(InverseTime::new(1.0, 100.0)?.bounds(), Some((0.0, 1.0)));
+    /// # Ok::<(), somrl_traits::Error>(())
+    /// ```
+    fn bounds(&self) -> Option<(f64, f64)> {
+        None
+    }
 }
 
 impl<S: Schedule + ?Sized> Schedule for &S {
     fn value(&self, step: u64) -> f64 {
         (**self).value(step)
     }
+    fn bounds(&self) -> Option<(f64, f64)> {
+        (**self).bounds()
+    }
 }
 
 impl<S: Schedule + ?Sized> Schedule for Box<S> {
     fn value(&self, step: u64) -> f64 {
         (**self).value(step)
+    }
+    fn bounds(&self) -> Option<(f64, f64)> {
+        (**self).bounds()
     }
 }
 

@@ -1,5 +1,6 @@
 use super::Schedule;
-use crate::error::{Result, non_negative};
+use crate::error::Result;
+use crate::param::non_negative;
 
 /// Another schedule times a constant: the NXT study's SOM radius = 3 x learning rate and
 /// epsilon = learning rate / 4, which follow the learning rate step for step.
@@ -55,6 +56,12 @@ impl<S: Schedule> Schedule for Scaled<S> {
     #[inline]
     fn value(&self, step: u64) -> f64 {
         self.factor * self.inner.value(step)
+    }
+    fn bounds(&self) -> Option<(f64, f64)> {
+        // The factor is >= 0, so the order of the ends is kept.
+        self.inner
+            .bounds()
+            .map(|(low, high)| (self.factor * low, self.factor * high))
     }
 }
 
