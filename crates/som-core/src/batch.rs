@@ -100,11 +100,11 @@ impl TryFrom<RawScale> for FixedPointScale {
             .iter()
             .find(|s| !(MIN_SHIFT..=MAX_SHIFT).contains(*s))
         {
-            return Err(Error::InvalidParameter {
-                name: "shifts",
-                value: f64::from(*s),
-                expected: "shifts between -1000 and 1000, as FixedPointScale::from_max_abs makes",
-            });
+            return Err(Error::InvalidParameter(somrl_traits::InvalidParameter::new(
+                "shifts",
+                f64::from(*s),
+                "shifts between -1000 and 1000, as FixedPointScale::from_max_abs makes",
+            )));
         }
         Ok(Self { shifts: raw.shifts })
     }
@@ -128,20 +128,19 @@ impl FixedPointScale {
     ///
     /// # Errors
     ///
-    /// [`Error::ZeroDimension`] for an empty slice, [`Error::NonFinite`] for a negative, NaN
-    /// or infinite magnitude.
+    /// [`Error::ZeroDimension`] for an empty slice, [`Error::NonFinite`] for a NaN or infinite
+    /// magnitude, [`Error::InvalidParameter`] for a negative one.
     pub fn from_max_abs(max_abs: &[f64]) -> Result<Self> {
         if max_abs.is_empty() {
             return Err(Error::ZeroDimension);
         }
-        for (i, m) in max_abs.iter().enumerate() {
-            if !m.is_finite() || *m < 0.0 {
-                return Err(Error::NonFinite {
-                    what: "max_abs",
-                    index: i,
-                    value: *m,
-                });
-            }
+        somrl_traits::param::all_finite("max_abs", max_abs)?;
+        if let Some(m) = max_abs.iter().find(|m| **m < 0.0) {
+            return Err(Error::InvalidParameter(somrl_traits::InvalidParameter::new(
+                "max_abs",
+                *m,
+                "magnitudes >= 0",
+            )));
         }
         Ok(Self {
             shifts: max_abs.iter().map(|m| shift_for(*m)).collect(),

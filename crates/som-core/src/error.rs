@@ -80,28 +80,13 @@ pub enum Error {
         /// The dimension.
         dim: usize,
     },
-    /// A NaN or infinite value in an input vector, data set or set of weights.
-    #[error(
-        "{what} holds a non-finite value ({value}) at position {index}: expected finite numbers"
-    )]
-    NonFinite {
-        /// Which input it was: "sample", "data", "weights".
-        what: &'static str,
-        /// The flat index of the value.
-        index: usize,
-        /// The value, NaN or infinite.
-        value: f64,
-    },
     /// A parameter out of its range.
-    #[error("invalid parameter `{name}` = {value}: expected {expected}")]
-    InvalidParameter {
-        /// The parameter's name.
-        name: &'static str,
-        /// The value given.
-        value: f64,
-        /// What it must be.
-        expected: &'static str,
-    },
+    #[error(transparent)]
+    InvalidParameter(#[from] somrl_traits::InvalidParameter),
+    /// A NaN or infinite value in an input vector, data set or set of weights (`what` is
+    /// "sample", "data" or "weights", `index` the flat position of the value).
+    #[error(transparent)]
+    NonFinite(#[from] somrl_traits::NonFinite),
     /// Given weights whose shape does not match the lattice and dimension.
     #[error("weights hold {found} values: expected {expected} ({units} units x dimension {dim})")]
     WeightShape {
@@ -163,35 +148,43 @@ pub enum Error {
         /// The value it would have got.
         value: f64,
     },
-    /// A parameter error from a schedule.
+    /// Any other error of a schedule or of somrl-traits (a schedule's parameter errors become
+    /// [`Error::InvalidParameter`], see the `From` impl).
     #[error(transparent)]
-    Schedule(#[from] somrl_traits::Error),
+    Schedule(somrl_traits::Error),
+}
+
+/// A schedule's error: its parameter and non-finite errors become this crate's
+/// [`Error::InvalidParameter`] and [`Error::NonFinite`] (so that a parameter error reads and
+/// matches the same whichever constructor found it), anything else [`Error::Schedule`].
+///
+/// ```
+/// use som_core::Error;
+/// let e: Error = somrl_traits::Constant::new(-1.0).unwrap_err().into();
+/// assert!(matches!(e, Error::InvalidParameter(p) if p.name == "value"));
+/// ```
+impl From<somrl_traits::Error> for Error {
+    fn from(e: somrl_traits::Error) -> Self {
+        match e {
+            somrl_traits::Error::InvalidParameter(p) => Self::InvalidParameter(p),
+            somrl_traits::Error::NonFinite(v) => Self::NonFinite(v),
+            other => Self::Schedule(other),
+        }
+    }
 }
 
 /// `Result` with this crate's [`Error`].
 pub type Result<T> = std::result::Result<T, Error>;
 
-/// Checks that every value is finite; `what` names the input in the error.
+/// Checks that every value is finite; `what` names the input in the error. The generic-float
+/// form of [`somrl_traits::param::all_finite`]: `f64` slices go to it directly, `f32` slices
+/// are searched here and the value converted.
 pub(crate) fn check_finite<T: crate::Float>(what: &'static str, values: &[T]) -> Result<()> {
+    if let Some(v) = T::as_f64_slice(values) {
+        return Ok(somrl_traits::param::all_finite(what, v)?);
+    }
     match values.iter().position(|v| !v.is_finite_value()) {
         None => Ok(()),
-        Some(index) => Err(Error::NonFinite {
-            what,
-            index,
-            value: values[index].as_f64(),
-        }),
-    }
-}
-
-/// Checks a parameter that must be finite and at least 0.
-pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<f64> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(Error::InvalidParameter {
-            name,
-            value,
-            expected: "a finite number >= 0",
-        })
+        Some(index) => Err(somrl_traits::NonFinite::at(what, index, values[index].as_f64()).into()),
     }
 }

@@ -88,29 +88,17 @@ fn nan_and_infinite_values_are_refused() {
     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
         assert!(matches!(
             m.best_matching_unit(&[0.0, bad]),
-            Err(Error::NonFinite {
-                what: "sample",
-                index: 1,
-                ..
-            })
+            Err(Error::NonFinite(e)) if e.what == "sample" && e.index == Some(1)
         ));
         assert!(matches!(
             Dataset::new(&[0.0, 1.0, bad, 2.0], 2),
-            Err(Error::NonFinite {
-                what: "data",
-                index: 2,
-                ..
-            })
+            Err(Error::NonFinite(e)) if e.what == "data" && e.index == Some(2)
         ));
         let mut w = vec![0.0; 12];
         w[7] = bad;
         assert!(matches!(
             m.clone().set_weights(&w),
-            Err(Error::NonFinite {
-                what: "weights",
-                index: 7,
-                ..
-            })
+            Err(Error::NonFinite(e)) if e.what == "weights" && e.index == Some(7)
         ));
         assert!(m.clone().step(&[bad, 0.0], 0).is_err());
     }

@@ -1,5 +1,6 @@
 use super::Neighborhood;
-use crate::error::{Result, non_negative};
+use crate::error::Result;
+use somrl_traits::param::non_negative;
 
 /// Any neighbourhood, set to 0 beyond a fixed lattice distance: a Gaussian that only moves
 /// units within 3 sigma, say, which also makes training faster on large maps.

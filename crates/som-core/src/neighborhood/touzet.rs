@@ -1,5 +1,6 @@
 use super::Neighborhood;
-use crate::error::{Result, non_negative};
+use crate::error::Result;
+use somrl_traits::param::non_negative;
 
 /// Touzet's neighbourhood as the NXT study describes it: the winner moves with a constant rate
 /// of 0.9, each of its Manhattan neighbours (lattice distance 1: 4 in a rectangular lattice, 6
