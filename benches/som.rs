@@ -15,7 +15,7 @@ fn map(data: &Dataset<'_, f32>) -> Som<f32> {
     let mut som = Som::<f32>::new(
         Lattice::rectangular(ROWS, COLS).unwrap(),
         DIM,
-        Gaussian::minisom(0.5, 3.0, 10_000).unwrap().into(),
+        Gaussian::minisom(3.0, 0.5, 10_000).unwrap().into(),
     )
     .unwrap();
     som.init_pca(data).unwrap();

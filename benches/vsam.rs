@@ -40,7 +40,7 @@ fn benches(c: &mut Criterion) {
     let mut som = Som::<f32>::new(
         Lattice::rectangular(10, 10).unwrap(),
         108,
-        Gaussian::minisom(0.5, 2.0, 200).unwrap().into(),
+        Gaussian::minisom(2.0, 0.5, 200).unwrap().into(),
     )
     .unwrap();
     let flat = somrl_benches::som_data(201, 108, 5);

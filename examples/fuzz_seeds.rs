@@ -100,7 +100,7 @@ fn valid_models() -> Result<Vec<(&'static str, Value)>> {
     let mut som = Som::<f64>::new(
         Lattice::hexagonal(3, 4)?,
         3,
-        Gaussian::minisom(0.5, 1.0, 50)?.into(),
+        Gaussian::minisom(1.0, 0.5, 50)?.into(),
     )?;
     som.init_random_samples(&data, &mut rng)?;
     som.train_ordered(&data, 50)?;

@@ -36,7 +36,7 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     let mut som = Som::<f32>::new(
         Lattice::hexagonal(10, 10)?,
         16,
-        Gaussian::minisom(0.5, 3.0, steps)?.into(),
+        Gaussian::minisom(3.0, 0.5, steps)?.into(),
     )?;
     let bar = c.progress(2 * steps / chunk, "long runs");
     let start = Instant::now();

@@ -40,7 +40,7 @@ fn map(weights: &[f32], steps: u64) -> Som<f32> {
     Som::<f32>::with_weights(
         Lattice::rectangular(20, 20).expect("valid"),
         DIM,
-        Gaussian::minisom(0.5, 3.0, steps).expect("valid").into(),
+        Gaussian::minisom(3.0, 0.5, steps).expect("valid").into(),
         weights,
     )
     .expect("400 x 100 weights")
@@ -214,7 +214,7 @@ fn epoch_times(pools: &[rayon::ThreadPool; 2], data: &Dataset<'_, f32>, side: us
     let mut som = Som::<f32>::new(
         Lattice::rectangular(side, side).expect("valid"),
         DIM,
-        Gaussian::minisom(0.5, 3.0, 10).expect("valid").into(),
+        Gaussian::minisom(3.0, 0.5, 10).expect("valid").into(),
     )
     .expect("valid");
     som.init_pca(data).expect("PCA");

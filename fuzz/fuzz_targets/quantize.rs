@@ -12,12 +12,12 @@ fn map() -> &'static (Som<f32>, Som<f64>) {
     MAP.get_or_init(|| {
         let flat: Vec<f32> = (0..200 * 8).map(|i| ((i * 37 % 101) as f32) / 10.0).collect();
         let data = Dataset::new(&flat, 8).unwrap();
-        let mut a = Som::<f32>::new(Lattice::hexagonal(6, 6).unwrap(), 8, Gaussian::minisom(0.5, 2.0, 500).unwrap().into()).unwrap();
+        let mut a = Som::<f32>::new(Lattice::hexagonal(6, 6).unwrap(), 8, Gaussian::minisom(2.0, 0.5, 500).unwrap().into()).unwrap();
         let mut rng = rand::rngs::StdRng::seed_from_u64(1);
         a.init_random_samples(&data, &mut rng).unwrap();
         a.train_ordered(&data, 500).unwrap();
         let w: Vec<f64> = a.weights_flat().iter().map(|v| f64::from(*v)).collect();
-        let b = Som::<f64>::with_weights(*a.lattice(), 8, Gaussian::minisom(0.5, 2.0, 500).unwrap().into(), &w).unwrap();
+        let b = Som::<f64>::with_weights(*a.lattice(), 8, Gaussian::minisom(2.0, 0.5, 500).unwrap().into(), &w).unwrap();
         (a, b)
     })
 }

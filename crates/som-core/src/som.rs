@@ -26,7 +26,7 @@ use crate::{AnyNeighborhood, Dataset, Distance, Float, Lattice, Neighborhood, ke
 ///
 /// let data: Vec<[f64; 2]> = (0..100).map(|i| [(i % 10) as f64, (i / 10) as f64]).collect();
 /// let data = Dataset::from_rows(&data)?;
-/// let g = Gaussian::minisom(0.5, 2.0, 1000)?;
+/// let g = Gaussian::minisom(2.0, 0.5, 1000)?;
 /// let mut som = Som::<f64>::new(Lattice::rectangular(5, 5)?, 2, g.into())?;
 /// som.train_ordered(&data, 1000)?;
 /// assert!(som.quantization_error(&data)? < 1.5);
@@ -230,7 +230,7 @@ impl<T: Float, N> Som<T, N> {
     /// ```
     /// use som_core::{Gaussian, Lattice, Som};
     ///
-    /// let g = Gaussian::minisom(0.5, 1.0, 10)?;
+    /// let g = Gaussian::minisom(1.0, 0.5, 10)?;
     /// let weights: Vec<f32> = (0..4 * 20).map(|i| i as f32).collect();
     /// let som = Som::<f32>::with_weights(Lattice::rectangular(2, 2)?, 20, g.into(), &weights)?;
     /// assert_eq!(som.weights_flat()[..], weights[..]);

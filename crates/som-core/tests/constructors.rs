@@ -118,7 +118,7 @@ proptest! {
         if let Err(e) = Cutoff::new(Touzet::default(), a) {
             prop_assert!(e.to_string().contains("`radius`"));
         }
-        if let Err(e) = Gaussian::minisom(a, b, steps) {
+        if let Err(e) = Gaussian::minisom(b, a, steps) {
             let m = e.to_string();
             prop_assert!(m.contains("`initial`") || m.contains("`k`"), "{}", m);
         }

@@ -34,7 +34,7 @@ fn ordered_online_training_matches_minisom_to_1e_9() {
     assert_eq!(cases.len(), 3);
     for case in cases {
         let lattice = Lattice::rectangular(case.rows, case.cols).unwrap();
-        let g = Gaussian::minisom(case.learning_rate, case.sigma, case.steps).unwrap();
+        let g = Gaussian::minisom(case.sigma, case.learning_rate, case.steps).unwrap();
         let mut som =
             Som::<f64>::with_weights(lattice, case.dim, g.into(), &case.initial_weights).unwrap();
         let data = Dataset::new(&case.data, case.dim).unwrap();

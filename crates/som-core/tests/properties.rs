@@ -78,7 +78,7 @@ proptest! {
         let w32: Vec<f32> = w.iter().map(|v| *v as f32).collect();
         let x32: Vec<f32> = x.iter().map(|v| *v as f32).collect();
         let y32: Vec<f32> = x32.iter().rev().map(|v| v * 0.5).collect();
-        let g = Gaussian::minisom(0.5, 1.0, 6).unwrap();
+        let g = Gaussian::minisom(1.0, 0.5, 6).unwrap();
         let som = Som::<f32>::with_weights(lattice, dim, g.into(), &w32).unwrap();
         let c = som.best_matching_unit(&x32).unwrap();
         let d = |j: usize| -> f64 {

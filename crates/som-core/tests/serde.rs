@@ -68,7 +68,7 @@ proptest! {
         let n: AnyNeighborhood = if dim % 2 == 0 {
             Touzet::default().into()
         } else {
-            Gaussian::minisom(0.5, 1.0, 100).unwrap().into()
+            Gaussian::minisom(1.0, 0.5, 100).unwrap().into()
         };
         let som = Som::<f64>::with_weights(Lattice::rectangular(rows, cols).unwrap(), dim, n, &w)
             .unwrap();

@@ -18,7 +18,7 @@ fn batch_training_is_bit_identical_for_1_2_and_4_threads() {
             let mut som = Som::<f32>::new(
                 Lattice::hexagonal(6, 5).unwrap(),
                 7,
-                Gaussian::minisom(1.0, 2.0, 5).unwrap().into(),
+                Gaussian::minisom(2.0, 1.0, 5).unwrap().into(),
             )
             .unwrap();
             som.init_pca(&data).unwrap();

@@ -31,7 +31,7 @@ fn shuffled_training_is_reproducible_with_a_seed_and_differs_across_seeds() {
         let mut som = Som::<f64>::new(
             Lattice::hexagonal(4, 4).unwrap(),
             2,
-            Gaussian::minisom(0.5, 1.5, 500).unwrap().into(),
+            Gaussian::minisom(1.5, 0.5, 500).unwrap().into(),
         )
         .unwrap();
         som.init_uniform(&data, &mut rng).unwrap();
@@ -51,7 +51,7 @@ fn value_stability_of_a_seeded_run() {
     let mut som = Som::<f64>::new(
         Lattice::rectangular(3, 3).unwrap(),
         2,
-        Gaussian::minisom(0.5, 1.0, 300).unwrap().into(),
+        Gaussian::minisom(1.0, 0.5, 300).unwrap().into(),
     )
     .unwrap();
     som.init_random_samples(&data, &mut rng).unwrap();
@@ -76,7 +76,7 @@ fn a_trained_map_separates_two_clusters() {
     let mut som = Som::<f64>::new(
         Lattice::rectangular(4, 4).unwrap(),
         2,
-        Gaussian::minisom(0.5, 1.5, 2000).unwrap().into(),
+        Gaussian::minisom(1.5, 0.5, 2000).unwrap().into(),
     )
     .unwrap();
     som.init_pca(&data).unwrap();
@@ -270,7 +270,7 @@ fn pca_initialization_spans_one_standard_deviation() {
 fn f32_and_f64_maps_agree_closely() {
     let flat = clusters();
     let flat32: Vec<f32> = flat.iter().map(|v| *v as f32).collect();
-    let g = Gaussian::minisom(0.5, 1.5, 400).unwrap();
+    let g = Gaussian::minisom(1.5, 0.5, 400).unwrap();
     let mut a = Som::<f64>::new(Lattice::rectangular(3, 3).unwrap(), 2, g.clone().into()).unwrap();
     let mut b = Som::<f32>::new(Lattice::rectangular(3, 3).unwrap(), 2, g.into()).unwrap();
     a.train_ordered(&Dataset::new(&flat, 2).unwrap(), 400)
@@ -295,7 +295,7 @@ fn value_stability_of_a_high_dimensional_f32_run() {
     let mut som = Som::<f32>::new(
         Lattice::hexagonal(5, 4).unwrap(),
         dim,
-        Gaussian::minisom(0.5, 1.5, 600).unwrap().into(),
+        Gaussian::minisom(1.5, 0.5, 600).unwrap().into(),
     )
     .unwrap();
     som.init_random_samples(&data, &mut rng).unwrap();

@@ -38,14 +38,22 @@ impl<L, S> Gaussian<L, S> {
 }
 
 impl Gaussian {
-    /// MiniSom's default Gaussian for a run of `steps` iterations: learning rate and sigma both
-    /// with `asymptotic_decay`, x / (1 + t / (steps / 2)).
+    /// MiniSom's default Gaussian for a run of `steps` iterations: sigma and learning rate both
+    /// with `asymptotic_decay`, x / (1 + t / (steps / 2)). The arguments come in MiniSom's order,
+    /// `MiniSom(x, y, input_len, sigma, learning_rate)`: sigma first.
+    ///
+    /// ```
+    /// use som_core::{Gaussian, Neighborhood};
+    /// let g = Gaussian::minisom(2.0, 0.5, 100)?; // sigma 2, learning rate 0.5
+    /// assert_eq!(g.separable_gaussian(0), Some((0.5, 2.0)));
+    /// # Ok::<(), somrl_traits::Error>(())
+    /// ```
     ///
     /// # Errors
     ///
-    /// The schedule's [`somrl_traits::Error`] if `learning_rate` or `sigma` is negative, NaN
+    /// The schedule's [`somrl_traits::Error`] if `sigma` or `learning_rate` is negative, NaN
     /// or infinite, or `steps` is 0.
-    pub fn minisom(learning_rate: f64, sigma: f64, steps: u64) -> somrl_traits::Result<Self> {
+    pub fn minisom(sigma: f64, learning_rate: f64, steps: u64) -> somrl_traits::Result<Self> {
         Ok(Self::new(
             somrl_traits::InverseTime::minisom(learning_rate, steps)?.into(),
             somrl_traits::InverseTime::minisom(sigma, steps)?.into(),
