@@ -1,11 +1,13 @@
-//! A map as a state encoder: somrl-traits' `Quantizer` and `AdaptiveQuantizer`.
+//! A map as a state encoder: somrl-traits' `Quantizer` and `AdaptiveQuantizer`, for slices,
+//! `Vec`s, nalgebra vectors and fixed-size arrays (`[T; K]`, quantized in place: a robot's
+//! `[f64; 3]` observation needs no `Vec` per step).
 
 use crate::{Error, Float, Neighborhood, Som};
 use somrl_traits::{AdaptiveQuantizer, Quantizer, StateId};
 
 macro_rules! quantizer_for {
-    ($x:ty, $v:ident => $slice:expr) => {
-        impl<T: Float, N> Quantizer<$x> for Som<T, N> {
+    ($x:ty, [$($generics:tt)*], $v:ident => $slice:expr) => {
+        impl<T: Float, N, $($generics)*> Quantizer<$x> for Som<T, N> {
             type Error = Error;
             fn n_states(&self) -> usize {
                 self.n_units()
@@ -16,7 +18,7 @@ macro_rules! quantizer_for {
             }
         }
 
-        impl<T: Float, N: Neighborhood> AdaptiveQuantizer<$x> for Som<T, N> {
+        impl<T: Float, N: Neighborhood, $($generics)*> AdaptiveQuantizer<$x> for Som<T, N> {
             /// One online step of eq. 2 on `x` at `step`; returns the winner that was moved
             /// toward `x`.
             fn adapt(&mut self, $v: &$x, step: u64) -> Result<StateId, Error> {
@@ -26,6 +28,7 @@ macro_rules! quantizer_for {
     };
 }
 
-quantizer_for!([T], x => x);
-quantizer_for!(Vec<T>, x => x.as_slice());
-quantizer_for!(nalgebra::DVector<T>, x => x.as_slice());
+quantizer_for!([T], [], x => x);
+quantizer_for!(Vec<T>, [], x => x.as_slice());
+quantizer_for!(nalgebra::DVector<T>, [], x => x.as_slice());
+quantizer_for!([T; K], [const K: usize], x => x.as_slice());

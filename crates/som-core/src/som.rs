@@ -204,6 +204,25 @@ impl<T: Float, N> Som<T, N> {
         self.lattice.n_units()
     }
 
+    /// The number of states the map encodes as a quantizer: one per unit, as
+    /// [`n_units`](Self::n_units). An inherent method, so that `som.n_states()` needs no type
+    /// annotation although `Som` implements `somrl_traits::Quantizer` for several input types
+    /// (slices, `Vec`s, nalgebra vectors, arrays).
+    ///
+    /// ```
+    /// use som_core::{Lattice, Som, Touzet};
+    /// use somrl_traits::Quantizer;
+    ///
+    /// let som = Som::<f64>::new(Lattice::rectangular(3, 4)?, 2, Touzet::default().into())?;
+    /// assert_eq!(som.n_states(), 12);
+    /// // Arrays quantize in place, without a Vec.
+    /// assert_eq!(som.quantize(&[0.0, 0.0])?.index(), 0);
+    /// # Ok::<(), som_core::Error>(())
+    /// ```
+    pub fn n_states(&self) -> usize {
+        self.n_units()
+    }
+
     /// The distance used to find the winner.
     pub fn distance(&self) -> Distance {
         self.distance

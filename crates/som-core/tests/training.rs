@@ -219,6 +219,15 @@ fn the_map_is_a_quantizer_and_an_adaptive_quantizer() {
     let s = som.adapt(&vec![0.0f32, 0.2], 0).unwrap();
     assert_eq!(s, StateId::new(0));
     assert!((som.unit_weights(0).unwrap()[1] - 0.18).abs() < 1e-6);
+    // No type annotation needed (the inherent n_states), and arrays quantize and adapt as
+    // slices do.
+    assert_eq!(som.n_states(), 4);
+    assert_eq!(som.quantize(&[0.9f32, 0.8]).unwrap(), StateId::new(3));
+    assert!(som.quantize(&[0.9f32, 0.8, 0.0]).is_err());
+    let mut copy = som.clone();
+    assert_eq!(copy.adapt(&[1.0f32, 0.1], 1).unwrap(), StateId::new(2));
+    som.step(&[1.0f32, 0.1], 1).unwrap();
+    assert_eq!(copy.weights_flat(), som.weights_flat());
 }
 
 #[test]
