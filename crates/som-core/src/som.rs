@@ -34,7 +34,11 @@ use crate::{AnyNeighborhood, Dataset, Distance, Float, Lattice, Neighborhood, ke
 /// assert!(unit < 25);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-#[derive(Debug, Clone)]
+///
+/// Its `Debug` shows the lattice, dimension, neighbourhood and distance, not the codebook (a
+/// 50 x 50 map of 100-dimensional vectors would print 250,000 numbers into a panic message):
+/// read the weights with [`weights`](Som::weights).
+#[derive(Clone)]
 pub struct Som<T: Float, N = AnyNeighborhood> {
     pub(crate) lattice: Lattice,
     pub(crate) dim: usize,
@@ -122,6 +126,36 @@ fn h_range(h: &[f64]) -> (f64, f64) {
         lo.iter().fold(0.0f64, |a, v| a.min(*v)),
         hi.iter().fold(0.0f64, |a, v| a.max(*v)),
     )
+}
+
+/// The map's shape and parameters; the codebook as its size only.
+impl<T: Float, N: std::fmt::Debug> std::fmt::Debug for Som<T, N> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Som")
+            .field(
+                "lattice",
+                &format_args!(
+                    "{} x {} {:?} {:?}",
+                    self.lattice.rows(),
+                    self.lattice.cols(),
+                    self.lattice.topology(),
+                    self.lattice.boundary()
+                ),
+            )
+            .field("dim", &self.dim)
+            .field("neighborhood", &self.neighborhood)
+            .field("distance", &self.distance)
+            .field(
+                "weights",
+                &format_args!(
+                    "{} units x {} {}",
+                    self.n_units(),
+                    self.dim,
+                    std::any::type_name::<T>()
+                ),
+            )
+            .finish()
+    }
 }
 
 impl<T: Float, N> PartialEq for Som<T, N>

@@ -327,3 +327,14 @@ fn value_stability_of_a_high_dimensional_f32_run() {
 const F32_CHECKSUM: u64 = 4233874444502656;
 const F32_WINNER_SUM: usize = 444609;
 const F32_QE_BITS: u64 = 0x4004981ef62b058e;
+
+#[test]
+fn debug_is_short_and_leaves_out_the_codebook() {
+    let g = Gaussian::minisom(3.0, 0.5, 1000).unwrap();
+    let som = Som::<f32>::new(Lattice::rectangular(50, 50).unwrap(), 100, g.into()).unwrap();
+    let text = format!("{som:?}");
+    assert!(text.len() < 300, "{} chars: {text}", text.len());
+    for part in ["50 x 50 Rectangular Planar", "dim: 100", "Gaussian", "Euclidean", "2500 units x 100 f32"] {
+        assert!(text.contains(part), "{part} missing from {text}");
+    }
+}
