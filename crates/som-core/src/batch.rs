@@ -100,11 +100,13 @@ impl TryFrom<RawScale> for FixedPointScale {
             .iter()
             .find(|s| !(MIN_SHIFT..=MAX_SHIFT).contains(*s))
         {
-            return Err(Error::InvalidParameter(somrl_traits::InvalidParameter::new(
-                "shifts",
-                f64::from(*s),
-                "shifts between -1000 and 1000, as FixedPointScale::from_max_abs makes",
-            )));
+            return Err(Error::InvalidParameter(
+                somrl_traits::InvalidParameter::new(
+                    "shifts",
+                    f64::from(*s),
+                    "shifts between -1000 and 1000, as FixedPointScale::from_max_abs makes",
+                ),
+            ));
         }
         Ok(Self { shifts: raw.shifts })
     }
@@ -136,11 +138,9 @@ impl FixedPointScale {
         }
         somrl_traits::param::all_finite("max_abs", max_abs)?;
         if let Some(m) = max_abs.iter().find(|m| **m < 0.0) {
-            return Err(Error::InvalidParameter(somrl_traits::InvalidParameter::new(
-                "max_abs",
-                *m,
-                "magnitudes >= 0",
-            )));
+            return Err(Error::InvalidParameter(
+                somrl_traits::InvalidParameter::new("max_abs", *m, "magnitudes >= 0"),
+            ));
         }
         Ok(Self {
             shifts: max_abs.iter().map(|m| shift_for(*m)).collect(),

@@ -162,11 +162,13 @@ impl<'a, T: Float> Dataset<'a, T> {
     pub fn split(&self, parts: usize) -> Result<Vec<Dataset<'_, T>>> {
         let n = self.n_samples();
         if parts == 0 || parts > n {
-            return Err(Error::InvalidParameter(somrl_traits::InvalidParameter::new(
-                "parts",
-                parts as f64,
-                "between 1 and the number of samples",
-            )));
+            return Err(Error::InvalidParameter(
+                somrl_traits::InvalidParameter::new(
+                    "parts",
+                    parts as f64,
+                    "between 1 and the number of samples",
+                ),
+            ));
         }
         Ok((0..parts)
             .map(|p| {

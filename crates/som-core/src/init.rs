@@ -94,11 +94,13 @@ impl<T: Float, N> Som<T, N> {
         let n = check_pca_samples(data)?;
         let dim = self.dim;
         if dim > Self::PCA_MAX_DIM {
-            return Err(Error::InvalidParameter(somrl_traits::InvalidParameter::new(
-                "dim",
-                dim as f64,
-                "at most Som::PCA_MAX_DIM = 2048 for the exact PCA: use init_pca_subspace",
-            )));
+            return Err(Error::InvalidParameter(
+                somrl_traits::InvalidParameter::new(
+                    "dim",
+                    dim as f64,
+                    "at most Som::PCA_MAX_DIM = 2048 for the exact PCA: use init_pca_subspace",
+                ),
+            ));
         }
         let (mean, scale) = mean_and_scale(data);
         let mut cov = nalgebra::DMatrix::<f64>::zeros(dim, dim);
@@ -161,11 +163,13 @@ impl<T: Float, N> Som<T, N> {
         self.check_data(data)?;
         let n = check_pca_samples(data)?;
         if iterations == 0 || iterations > Self::PCA_MAX_ITERATIONS {
-            return Err(Error::InvalidParameter(somrl_traits::InvalidParameter::new(
-                "iterations",
-                iterations as f64,
-                "between 1 and Som::PCA_MAX_ITERATIONS = 10000",
-            )));
+            return Err(Error::InvalidParameter(
+                somrl_traits::InvalidParameter::new(
+                    "iterations",
+                    iterations as f64,
+                    "between 1 and Som::PCA_MAX_ITERATIONS = 10000",
+                ),
+            ));
         }
         let dim = self.dim;
         let (mean, scale) = mean_and_scale(data);

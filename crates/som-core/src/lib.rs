@@ -27,4 +27,5 @@ pub use lattice::{Boundary, Lattice, Topology};
 pub use neighborhood::{
     AnyNeighborhood, Bubble, Cutoff, Gaussian, Linear, MexicanHat, Neighborhood, Touzet,
 };
+pub use quality::Adjacency;
 pub use som::Som;

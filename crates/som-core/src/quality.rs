@@ -1,7 +1,35 @@
 //! What a trained map is like: errors, U-matrix, hits, the samples each unit wins.
 
 use crate::error::Result;
-use crate::{Dataset, Float, Som, kernels};
+use crate::{Dataset, Float, Som, Topology, kernels};
+
+/// When the best and second-best units of a sample count as adjacent, for
+/// [`Som::topographic_error_with`].
+///
+/// Both agree on a hexagonal lattice (its 6 neighbours, all at distance 1); they differ on a
+/// rectangular one, where MiniSom 2.3.6 also counts the 4 diagonal units. On a torus both
+/// measure across the seam.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[non_exhaustive]
+pub enum Adjacency {
+    /// Lattice neighbours, units at distance 1: 4 in a rectangular lattice, 6 in a hexagonal
+    /// one (the default, and [`Som::topographic_error`]'s).
+    #[default]
+    Lattice,
+    /// MiniSom's `topographic_error`: the 8 surrounding units of a rectangular lattice
+    /// (diagonals included, distance up to sqrt 2), the 6 neighbours of a hexagonal one.
+    MiniSom,
+}
+
+impl Adjacency {
+    /// The largest squared lattice distance between adjacent units.
+    fn max_squared_distance(self, topology: Topology) -> f64 {
+        match (self, topology) {
+            (Adjacency::MiniSom, Topology::Rectangular) => 2.0,
+            _ => 1.0,
+        }
+    }
+}
 
 impl<T: Float, N> Som<T, N> {
     /// The mean Euclidean distance between each sample and its best-matching unit's weights.
@@ -25,18 +53,48 @@ impl<T: Float, N> Som<T, N> {
 
     /// The fraction of samples whose best and second-best units are not lattice neighbours
     /// (distance 1: the 4 Manhattan neighbours of a rectangular lattice, the 6 of a hexagonal
-    /// one; MiniSom's rectangular version also accepts the diagonals). 0 on a one-unit map.
+    /// one): [`topographic_error_with`](Self::topographic_error_with) and
+    /// [`Adjacency::Lattice`]. MiniSom's rectangular version also accepts the diagonals
+    /// ([`Adjacency::MiniSom`]). 0 on a one-unit map.
     ///
     /// # Errors
     ///
     /// [`Error::DimensionMismatch`](crate::Error::DimensionMismatch) if `data`'s dimension is
     /// not the map's.
     pub fn topographic_error(&self, data: &Dataset<'_, T>) -> Result<f64> {
+        self.topographic_error_with(data, Adjacency::Lattice)
+    }
+
+    /// The fraction of samples whose best and second-best units are not adjacent by
+    /// `adjacency` (Kohonen's topographic error). 0 on a one-unit map.
+    ///
+    /// ```
+    /// use som_core::{Adjacency, Dataset, Lattice, Som, Touzet};
+    ///
+    /// // A 2 x 2 map whose runner-up for (0.2, 0.2) is the winner's diagonal neighbour.
+    /// let weights = [0.0, 0.0, 10.0, 10.0, 10.0, 0.0, 1.0, 1.0];
+    /// let som = Som::<f64>::with_weights(Lattice::rectangular(2, 2)?, 2, Touzet::default().into(), &weights)?;
+    /// let data = Dataset::new(&[0.2, 0.2], 2)?;
+    /// assert_eq!(som.topographic_error_with(&data, Adjacency::Lattice)?, 1.0);
+    /// assert_eq!(som.topographic_error_with(&data, Adjacency::MiniSom)?, 0.0);
+    /// # Ok::<(), som_core::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// [`Error::DimensionMismatch`](crate::Error::DimensionMismatch) if `data`'s dimension is
+    /// not the map's.
+    pub fn topographic_error_with(
+        &self,
+        data: &Dataset<'_, T>,
+        adjacency: Adjacency,
+    ) -> Result<f64> {
         self.check_data(data)?;
+        let limit = adjacency.max_squared_distance(self.lattice.topology());
         let bad = data
             .samples()
             .filter(|x| match self.best_two_unchecked(x) {
-                (b1, Some(b2)) => self.lattice.squared_distance(b1, b2) > 1.0,
+                (b1, Some(b2)) => self.lattice.squared_distance(b1, b2) > limit,
                 (_, None) => false,
             })
             .count();

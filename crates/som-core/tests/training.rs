@@ -3,7 +3,7 @@
 use rand::SeedableRng;
 use rand::rngs::StdRng;
 use som_core::{
-    AnyNeighborhood, Bubble, Dataset, Gaussian, Lattice, Linear, MexicanHat, Som, Touzet,
+    Adjacency, AnyNeighborhood, Bubble, Dataset, Gaussian, Lattice, Linear, MexicanHat, Som, Touzet,
 };
 use somrl_traits::{AdaptiveQuantizer, Constant, Quantizer, StateId};
 
@@ -334,7 +334,60 @@ fn debug_is_short_and_leaves_out_the_codebook() {
     let som = Som::<f32>::new(Lattice::rectangular(50, 50).unwrap(), 100, g.into()).unwrap();
     let text = format!("{som:?}");
     assert!(text.len() < 300, "{} chars: {text}", text.len());
-    for part in ["50 x 50 Rectangular Planar", "dim: 100", "Gaussian", "Euclidean", "2500 units x 100 f32"] {
+    for part in [
+        "50 x 50 Rectangular Planar",
+        "dim: 100",
+        "Gaussian",
+        "Euclidean",
+        "2500 units x 100 f32",
+    ] {
         assert!(text.contains(part), "{part} missing from {text}");
+    }
+}
+
+#[test]
+fn topographic_error_with_lattice_and_minisom_adjacency() {
+    // A 3 x 3 map with weights on a line: unit k at (w_k, 0). By hand:
+    // (0.4, 0): winner 0 at (0, 0), runner-up 4 (w = 1) at (1, 1), a diagonal;
+    // (-0.9, 0): winner 0, runner-up 8 (w = -2) at (2, 2), two rows and columns away;
+    // (10.2, 0): winner 1 at (0, 1), runner-up 4 at (1, 1), directly below.
+    let w: Vec<f64> = [0.0, 10.0, 20.0, 30.0, 1.0, 50.0, 60.0, 70.0, -2.0]
+        .iter()
+        .flat_map(|v| [*v, 0.0])
+        .collect();
+    let data = Dataset::new(&[0.4, 0.0, -0.9, 0.0, 10.2, 0.0], 2).unwrap();
+    let rect = Som::<f64>::with_weights(
+        Lattice::rectangular(3, 3).unwrap(),
+        2,
+        Touzet::default().into(),
+        &w,
+    )
+    .unwrap();
+    assert_eq!(
+        rect.topographic_error_with(&data, Adjacency::Lattice)
+            .unwrap(),
+        2.0 / 3.0
+    );
+    assert_eq!(rect.topographic_error(&data).unwrap(), 2.0 / 3.0);
+    assert_eq!(
+        rect.topographic_error_with(&data, Adjacency::MiniSom)
+            .unwrap(),
+        1.0 / 3.0
+    );
+    // On a hexagonal lattice both are the 6 neighbours. Row 1 is shifted right by half a unit,
+    // so (1, 1) at x = 1.5 is a neighbour of (0, 1) but not of (0, 0) (squared distance 3),
+    // and (2, 2) is two rows away: 2 of 3 samples.
+    let hex = Som::<f64>::with_weights(
+        Lattice::hexagonal(3, 3).unwrap(),
+        2,
+        Touzet::default().into(),
+        &w,
+    )
+    .unwrap();
+    for adjacency in [Adjacency::Lattice, Adjacency::MiniSom] {
+        assert_eq!(
+            hex.topographic_error_with(&data, adjacency).unwrap(),
+            2.0 / 3.0
+        );
     }
 }
