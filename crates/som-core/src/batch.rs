@@ -583,6 +583,14 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
     /// Moves every unit to the neighbourhood-weighted mean of the accumulated sums, with the
     /// neighbourhood at step `step` (one batch epoch's update).
     ///
+    /// Batch training has no learning rate: unit j goes to sum_k h_kj S_k / sum_k h_kj n_k, so
+    /// a factor common to every h, such as the learning rate alpha(t) of a [`Gaussian`] or
+    /// [`Linear`](crate::Linear) neighbourhood, cancels (exactly when it is a power of two, to rounding otherwise) and only
+    /// the neighbourhood's shape and radius count. A unit whose weighted count is 0 (every h
+    /// 0, as with a learning rate of 0) keeps its weights.
+    ///
+    /// [`Gaussian`]: crate::Gaussian
+    ///
     /// # Errors
     ///
     /// [`Error::AccumulatorMismatch`] or [`Error::DimensionMismatch`] if the accumulator is
@@ -676,7 +684,8 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         }
     }
 
-    /// One batch epoch over `data` at step `step`: accumulate, then [`apply_batch`](Self::apply_batch).
+    /// One batch epoch over `data` at step `step`: accumulate, then [`apply_batch`](Self::apply_batch)
+    /// (which ignores the neighbourhood's learning rate).
     ///
     /// # Errors
     ///
@@ -689,21 +698,65 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         self.apply_batch(&acc, step)
     }
 
-    /// Kohonen's batch map for `epochs` epochs; epoch e uses the neighbourhood at step e.
+    /// Kohonen's batch map for `epochs` epochs; epoch e uses the neighbourhood at step e, for
+    /// e = 0 to `epochs - 1`. To continue training, use
+    /// [`train_batch_from`](Self::train_batch_from).
+    ///
+    /// The neighbourhood's learning rate plays no part (see [`apply_batch`](Self::apply_batch)):
+    /// every unit moves to the neighbourhood-weighted mean of the samples.
     ///
     /// # Errors
     ///
     /// As [`batch_epoch`](Self::batch_epoch); the epochs before a failing one stay applied.
     pub fn train_batch(&mut self, data: &Dataset<'_, T>, epochs: u64) -> Result<()> {
+        self.train_batch_from(data, 0, epochs).map(drop)
+    }
+
+    /// [`train_batch`](Self::train_batch) continued: epochs e = `start` to
+    /// `start + epochs - 1`, each with the neighbourhood at step e. Returns the next epoch,
+    /// `start + epochs`; training in chunks gives exactly the weights of one run.
+    ///
+    /// ```
+    /// use som_core::{Dataset, Gaussian, Lattice, Som};
+    /// use somrl_traits::{LinearDecay, Constant};
+    ///
+    /// let rows: Vec<[f64; 2]> = (0..60).map(|i| [(i % 6) as f64, (i / 6) as f64]).collect();
+    /// let data = Dataset::from_rows(&rows)?;
+    /// let g = Gaussian::new(Constant::new(1.0)?, LinearDecay::new(2.0, 0.5, 20)?);
+    /// let mut som = Som::<f64, _>::new(Lattice::rectangular(4, 4)?, 2, g)?;
+    /// som.init_pca(&data)?;
+    /// let mut e = 0;
+    /// let curve = (0..4)
+    ///     .map(|_| {
+    ///         e = som.train_batch_from(&data, e, 5)?;
+    ///         som.quantization_error(&data)
+    ///     })
+    ///     .collect::<Result<Vec<f64>, _>>()?;
+    /// assert_eq!(e, 20);
+    /// assert!(curve[3] < curve[0]);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// As [`train_batch`](Self::train_batch), and [`Error::InvalidParameter`] naming `epochs`
+    /// when `start + epochs` overflows `u64` (nothing trained).
+    pub fn train_batch_from(
+        &mut self,
+        data: &Dataset<'_, T>,
+        start: u64,
+        epochs: u64,
+    ) -> Result<u64> {
         self.check_data(data)?;
+        let end = crate::som::end_step("epochs", start, epochs)?;
         let mut acc = BatchAccumulator::new(self, FixedPointScale::from_data(data))?;
         // Once: the map's shape, the data and the scale are the same in every epoch.
         acc.check_range(data)?;
-        for e in 0..epochs {
+        for e in start..end {
             acc.clear();
             acc.accumulate_in_range(self, data)?;
             self.apply_batch(&acc, e)?;
         }
-        Ok(())
+        Ok(end)
     }
 }

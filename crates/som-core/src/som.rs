@@ -611,7 +611,8 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
     }
 
     /// Online training for `steps` steps, in order: at step t, sample t mod N (MiniSom's
-    /// `train(data, steps, random_order=False)`).
+    /// `train(data, steps, random_order=False)`). Steps t = 0 to `steps - 1`: to continue
+    /// training, use [`train_ordered_from`](Self::train_ordered_from).
     ///
     /// # Errors
     ///
@@ -619,14 +620,65 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
     /// [`Error::NonFiniteUpdate`] at the first step that [`Som::step`] would refuse: the steps
     /// before it stay applied, that one and the rest are not.
     pub fn train_ordered(&mut self, data: &Dataset<'_, T>, steps: u64) -> Result<()> {
+        self.train_ordered_from(data, 0, steps).map(drop)
+    }
+
+    /// [`train_ordered`](Self::train_ordered) continued: steps t = `start` to
+    /// `start + steps - 1`, sample t mod N at step t, the neighbourhood at step t. Returns the
+    /// next step, `start + steps`, to pass to the next call: training in chunks gives exactly
+    /// the weights of one run over all the steps, so a quality curve can be recorded between
+    /// chunks.
+    ///
+    /// ```
+    /// use som_core::{Dataset, Gaussian, Lattice, Som};
+    ///
+    /// let rows: Vec<[f64; 2]> = (0..100).map(|i| [(i % 10) as f64, (i / 10) as f64]).collect();
+    /// let data = Dataset::from_rows(&rows)?;
+    /// let steps = 1000;
+    /// let g = Gaussian::minisom(2.0, 0.5, steps)?;
+    /// let mut som = Som::<f64>::new(Lattice::rectangular(5, 5)?, 2, g.into())?;
+    /// som.init_pca(&data)?;
+    ///
+    /// // The quantization error after every 100 steps.
+    /// let mut t = 0;
+    /// let curve = (0..10)
+    ///     .map(|_| {
+    ///         t = som.train_ordered_from(&data, t, 100)?;
+    ///         som.quantization_error(&data)
+    ///     })
+    ///     .collect::<Result<Vec<f64>, _>>()?;
+    /// assert_eq!(t, steps);
+    /// assert!(curve[9] < curve[0]);
+    ///
+    /// // The same weights as one run of 1000 steps.
+    /// let mut once = Som::<f64>::new(Lattice::rectangular(5, 5)?, 2, som.neighborhood().clone())?;
+    /// once.init_pca(&data)?;
+    /// once.train_ordered(&data, steps)?;
+    /// assert_eq!(once.weights_flat(), som.weights_flat());
+    /// # Ok::<(), som_core::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// As [`Som::train_ordered`], and [`Error::InvalidParameter`] naming `steps` when
+    /// `start + steps` overflows `u64` (nothing trained).
+    pub fn train_ordered_from(
+        &mut self,
+        data: &Dataset<'_, T>,
+        start: u64,
+        steps: u64,
+    ) -> Result<u64> {
         self.check_data(data)?;
+        let end = end_step("steps", start, steps)?;
         let n = data.n_samples() as u64;
-        self.train_sequence(data, (0..steps).map(|t| (t % n) as usize))
+        self.train_sequence(data, start, (start..end).map(|t| (t % n) as usize))?;
+        Ok(end)
     }
 
     /// Online training for `steps` steps in shuffled order: each pass over the data visits
     /// every sample once, in a fresh random order drawn from `rng` (Fisher-Yates) when the pass
-    /// begins.
+    /// begins. Steps t = 0 to `steps - 1`: to continue training, use
+    /// [`train_shuffled_from`](Self::train_shuffled_from).
     ///
     /// # Errors
     ///
@@ -637,11 +689,48 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
         steps: u64,
         rng: &mut R,
     ) -> Result<()> {
+        self.train_shuffled_from(data, 0, steps, rng).map(drop)
+    }
+
+    /// [`train_shuffled`](Self::train_shuffled) continued: steps t = `start` to
+    /// `start + steps - 1` with the neighbourhood at step t; returns the next step,
+    /// `start + steps`.
+    ///
+    /// Each call begins a new pass over the data (the order of a pass is not kept between
+    /// calls), so chunks of whole passes (multiples of N steps) visit every sample equally
+    /// often; the weights differ from those of one long run, whose later passes shuffle the
+    /// previous pass's order.
+    ///
+    /// ```
+    /// use rand::SeedableRng;
+    /// use som_core::{Dataset, Gaussian, Lattice, Som};
+    ///
+    /// let rows: Vec<[f64; 2]> = (0..50).map(|i| [(i % 7) as f64, (i % 5) as f64]).collect();
+    /// let data = Dataset::from_rows(&rows)?;
+    /// let g = Gaussian::minisom(1.5, 0.5, 500)?;
+    /// let mut som = Som::<f64>::new(Lattice::rectangular(4, 4)?, 2, g.into())?;
+    /// let mut rng = rand::rngs::StdRng::seed_from_u64(7);
+    /// let t = som.train_shuffled_from(&data, 0, 250, &mut rng)?;
+    /// assert_eq!(som.train_shuffled_from(&data, t, 250, &mut rng)?, 500);
+    /// # Ok::<(), som_core::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// As [`Som::train_ordered_from`].
+    pub fn train_shuffled_from<R: rand::Rng + ?Sized>(
+        &mut self,
+        data: &Dataset<'_, T>,
+        start: u64,
+        steps: u64,
+        rng: &mut R,
+    ) -> Result<u64> {
         use rand::seq::SliceRandom;
         self.check_data(data)?;
+        let end = end_step("steps", start, steps)?;
         let mut order: Vec<usize> = (0..data.n_samples()).collect();
         let mut next = order.len();
-        let sequence = (0..steps).map(|_| {
+        let sequence = (start..end).map(|_| {
             if next == order.len() {
                 order.shuffle(rng);
                 next = 0;
@@ -649,17 +738,19 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
             next += 1;
             order[next - 1]
         });
-        self.train_sequence(data, sequence)
+        self.train_sequence(data, start, sequence)?;
+        Ok(end)
     }
 
-    /// Online steps t = 0, 1, ... on the samples whose indices `indices` gives (the data
-    /// checked, the indices in range): exactly [`Som::step`] on each in turn. With the
+    /// Online steps t = start, start + 1, ... on the samples whose indices `indices` gives (the
+    /// data checked, the indices in range, at most u64::MAX - start of them): exactly [`Som::step`] on each in turn. With the
     /// Euclidean distance each update is handed the next sample, so that on AVX-512 it is fused
     /// with that sample's winner search (one pass over the codebook instead of two, the same
     /// weights and winners).
     fn train_sequence(
         &mut self,
         data: &Dataset<'_, T>,
+        start: u64,
         mut indices: impl Iterator<Item = usize>,
     ) -> Result<()> {
         let Some(first) = indices.next() else {
@@ -669,7 +760,7 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
         let mut x = 0;
         self.scratch.samples.set_row(x, data.sample(first));
         let mut c = self.winner_of_loaded(x);
-        for t in 0.. {
+        for t in start.. {
             let Some(next) = indices.next() else {
                 return self.update_loaded(x, c, t);
             };
@@ -691,4 +782,14 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
         }
         Ok(())
     }
+}
+
+/// The step after a run of `steps` steps from `start`: `start + steps`, if it fits in `u64`
+/// (`name` is the caller's count parameter, for the error).
+pub(crate) fn end_step(name: &'static str, start: u64, steps: u64) -> Result<u64> {
+    start.checked_add(steps).ok_or_else(|| {
+        // The value is reported as f64: only its magnitude matters in the message.
+        somrl_traits::InvalidParameter::new(name, steps as f64, "start + steps at most u64::MAX")
+            .into()
+    })
 }

@@ -391,3 +391,99 @@ fn topographic_error_with_lattice_and_minisom_adjacency() {
         );
     }
 }
+
+#[test]
+fn training_continues_from_a_step_as_one_run() {
+    let flat = clusters();
+    let data = Dataset::new(&flat, 2).unwrap();
+    let g: AnyNeighborhood = Gaussian::minisom(1.5, 0.5, 1000).unwrap().into();
+    let fresh = || {
+        let mut som = Som::<f64>::new(Lattice::rectangular(4, 4).unwrap(), 2, g.clone()).unwrap();
+        som.init_pca(&data).unwrap();
+        som
+    };
+    // Online, in order: 300 + 450 + 250 steps are the 1000 steps of one run, bit for bit.
+    let mut once = fresh();
+    once.train_ordered(&data, 1000).unwrap();
+    let mut chunked = fresh();
+    let mut t = 0;
+    for steps in [300, 450, 250] {
+        t = chunked.train_ordered_from(&data, t, steps).unwrap();
+    }
+    assert_eq!(t, 1000);
+    assert_eq!(bits(&chunked), bits(&once));
+    // Restarting at step 0 instead (the old behaviour) gives other weights.
+    let mut restarted = fresh();
+    restarted.train_ordered(&data, 500).unwrap();
+    restarted.train_ordered(&data, 500).unwrap();
+    assert_ne!(bits(&restarted), bits(&once));
+
+    // Batch: 3 + 4 epochs are the 7 of one run.
+    let mut once = fresh();
+    once.train_batch(&data, 7).unwrap();
+    let mut chunked = fresh();
+    let e = chunked.train_batch_from(&data, 0, 3).unwrap();
+    assert_eq!(chunked.train_batch_from(&data, e, 4).unwrap(), 7);
+    assert_eq!(bits(&chunked), bits(&once));
+
+    // Shuffled: the step count goes on; each call begins a pass.
+    let mut rng = StdRng::seed_from_u64(3);
+    let mut som = fresh();
+    let t = som.train_shuffled_from(&data, 0, 200, &mut rng).unwrap();
+    assert_eq!(
+        som.train_shuffled_from(&data, t, 200, &mut rng).unwrap(),
+        400
+    );
+
+    // A step count past u64::MAX is refused before any step.
+    let mut som = fresh();
+    let before = bits(&som);
+    let e = som.train_ordered_from(&data, u64::MAX, 1).unwrap_err();
+    assert!(
+        matches!(e, som_core::Error::InvalidParameter(p) if p.name == "steps"),
+        "{e}"
+    );
+    let e = som.train_batch_from(&data, u64::MAX - 1, 2).unwrap_err();
+    assert!(
+        matches!(e, som_core::Error::InvalidParameter(p) if p.name == "epochs"),
+        "{e}"
+    );
+    assert!(
+        som.train_shuffled_from(&data, u64::MAX, 5, &mut rng)
+            .is_err()
+    );
+    assert_eq!(bits(&som), before);
+    // Zero steps from the last step are fine.
+    assert_eq!(
+        som.train_ordered_from(&data, u64::MAX, 0).unwrap(),
+        u64::MAX
+    );
+}
+
+#[test]
+fn batch_training_ignores_the_learning_rate() {
+    let flat = clusters();
+    let data = Dataset::new(&flat, 2).unwrap();
+    let batch = |alpha: f64| {
+        let g = Gaussian::new(
+            Constant::new(alpha).unwrap().into(),
+            Constant::new(1.2).unwrap().into(),
+        );
+        let mut som = Som::<f64>::new(Lattice::rectangular(3, 3).unwrap(), 2, g.into()).unwrap();
+        som.init_pca(&data).unwrap();
+        som.train_batch(&data, 5).unwrap();
+        bits(&som)
+    };
+    // The weighted mean divides the learning rate out: a power of two, exactly.
+    assert_eq!(batch(1.0), batch(0.25));
+    // A rate of 0 makes every h 0: no unit moves.
+    let g = Gaussian::new(
+        Constant::new(0.0).unwrap().into(),
+        Constant::new(1.2).unwrap().into(),
+    );
+    let mut som = Som::<f64>::new(Lattice::rectangular(3, 3).unwrap(), 2, g.into()).unwrap();
+    som.init_pca(&data).unwrap();
+    let before = bits(&som);
+    som.train_batch(&data, 5).unwrap();
+    assert_eq!(bits(&som), before);
+}

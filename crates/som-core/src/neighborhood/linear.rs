@@ -28,7 +28,8 @@ use somrl_traits::{AnySchedule, Schedule};
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Linear<L = AnySchedule, R = AnySchedule> {
-    /// alpha(t).
+    /// alpha(t). Online training only: batch training ignores it (it cancels in the
+    /// weighted mean; see the [module docs](super)).
     pub learning_rate: L,
     /// N_c(t), the radius of the neighbourhood set, in lattice units.
     pub radius: R,

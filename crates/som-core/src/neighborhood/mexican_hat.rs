@@ -20,7 +20,8 @@ use somrl_traits::{AnySchedule, Schedule};
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct MexicanHat<L = AnySchedule, S = AnySchedule> {
-    /// alpha(t).
+    /// alpha(t). Online training only: batch training ignores it (it cancels in the
+    /// weighted mean; see the [module docs](super)).
     pub learning_rate: L,
     /// sigma(t), in lattice units.
     pub sigma: S,

@@ -13,6 +13,13 @@
 //!
 //! The learning rate alpha(t) is part of the neighbourhood, as in eq. 3; each neighbourhood
 //! takes its rates from [`somrl_traits::Schedule`]s.
+//!
+//! Online training ([`Som::step`](crate::Som::step) and the `train_ordered` / `train_shuffled`
+//! family) uses h as it is. Batch training ([`Som::train_batch`](crate::Som::train_batch)) has
+//! no learning rate: each unit goes to the mean of the samples weighted by h, so a factor common
+//! to every h (alpha(t) of [`Linear`], [`Gaussian`], [`Bubble`], [`MexicanHat`]) cancels and
+//! only the shape and radius count (for [`Touzet`], the ratio of its two rates). A learning rate
+//! of 0 makes every h 0, and a batch epoch then leaves the map unchanged.
 
 mod any;
 mod bubble;
