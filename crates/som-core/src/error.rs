@@ -45,6 +45,12 @@ pub enum Error {
         /// Rows asked for.
         rows: usize,
     },
+    /// A required parameter of a [`SomBuilder`](crate::SomBuilder) that was not given.
+    #[error("parameter `{name}` was not given: expected a call to SomBuilder::{name} before build")]
+    MissingParameter {
+        /// The builder method that sets it.
+        name: &'static str,
+    },
     /// A map or data set with vectors of dimension zero.
     #[error("dimension 0: expected vectors of at least one component")]
     ZeroDimension,

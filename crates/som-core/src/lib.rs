@@ -2,6 +2,7 @@
 #![cfg_attr(docsrs, feature(doc_cfg))]
 
 mod batch;
+mod builder;
 mod codebook;
 mod dataset;
 mod distance;
@@ -19,6 +20,7 @@ mod serde_impl;
 mod som;
 
 pub use batch::{BatchAccumulator, FixedPointScale};
+pub use builder::SomBuilder;
 pub use dataset::Dataset;
 pub use distance::Distance;
 pub use error::{Error, Result};

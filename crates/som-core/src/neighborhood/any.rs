@@ -106,6 +106,17 @@ impl Neighborhood for AnyNeighborhood {
             _ => None,
         }
     }
+
+    fn check_parameters(&self) -> Result<(), somrl_traits::InvalidParameter> {
+        match self {
+            Self::Gaussian(n) => n.check_parameters(),
+            Self::Linear(n) => n.check_parameters(),
+            Self::Touzet(n) => n.check_parameters(),
+            Self::Bubble(n) => n.check_parameters(),
+            Self::MexicanHat(n) => n.check_parameters(),
+            Self::Cutoff(n) => n.check_parameters(),
+        }
+    }
 }
 
 macro_rules! from_neighborhood {

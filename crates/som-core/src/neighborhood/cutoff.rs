@@ -68,6 +68,10 @@ impl<N: Neighborhood> Neighborhood for Cutoff<N> {
             None => self.radius,
         })
     }
+
+    fn check_parameters(&self) -> std::result::Result<(), somrl_traits::InvalidParameter> {
+        self.inner.check_parameters()
+    }
 }
 
 #[cfg(feature = "serde")]

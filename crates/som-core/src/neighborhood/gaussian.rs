@@ -76,4 +76,9 @@ impl<L: Schedule, S: Schedule> Neighborhood for Gaussian<L, S> {
     fn separable_gaussian(&self, step: u64) -> Option<(f64, f64)> {
         Some((self.learning_rate.value(step), self.sigma.value(step)))
     }
+
+    fn check_parameters(&self) -> Result<(), somrl_traits::InvalidParameter> {
+        super::check_schedule("learning_rate", &self.learning_rate)?;
+        super::check_schedule("sigma", &self.sigma)
+    }
 }

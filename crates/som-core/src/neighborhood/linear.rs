@@ -96,4 +96,9 @@ impl<L: Schedule, R: Schedule> Neighborhood for Linear<L, R> {
     fn support(&self, step: u64) -> Option<f64> {
         Some(self.radius.value(step))
     }
+
+    fn check_parameters(&self) -> Result<(), somrl_traits::InvalidParameter> {
+        super::check_schedule("learning_rate", &self.learning_rate)?;
+        super::check_schedule("radius", &self.radius)
+    }
 }

@@ -63,4 +63,9 @@ impl<L: Schedule, S: Schedule> Neighborhood for MexicanHat<L, S> {
     fn support(&self, step: u64) -> Option<f64> {
         (self.sigma.value(step) == 0.0).then_some(0.0)
     }
+
+    fn check_parameters(&self) -> Result<(), somrl_traits::InvalidParameter> {
+        super::check_schedule("learning_rate", &self.learning_rate)?;
+        super::check_schedule("sigma", &self.sigma)
+    }
 }

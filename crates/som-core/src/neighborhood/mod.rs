@@ -77,6 +77,33 @@ pub trait Neighborhood {
     fn separable_gaussian(&self, _step: u64) -> Option<(f64, f64)> {
         None
     }
+
+    /// Checks the parameters once, before training: [`SomBuilder::build`](crate::SomBuilder::build)
+    /// calls it. This crate's neighbourhoods check that every rate and radius schedule whose
+    /// [`Schedule::bounds`](somrl_traits::Schedule::bounds) are known stays finite and >= 0
+    /// (their own constructors and schedules already do; a schedule of a user's own in their
+    /// public fields may not). The default accepts everything.
+    ///
+    /// # Errors
+    ///
+    /// [`InvalidParameter`](somrl_traits::InvalidParameter) naming the schedule
+    /// (`learning_rate`, `sigma`, `radius`) and the offending bound.
+    fn check_parameters(&self) -> Result<(), somrl_traits::InvalidParameter> {
+        Ok(())
+    }
+}
+
+/// Checks that a schedule's values, where its bounds are known, are finite and >= 0.
+pub(crate) fn check_schedule<S: somrl_traits::Schedule>(
+    name: &'static str,
+    schedule: &S,
+) -> Result<(), somrl_traits::InvalidParameter> {
+    const EXPECTED: &str = "a schedule whose values are finite and >= 0";
+    if let Some((lo, hi)) = schedule.bounds() {
+        somrl_traits::param::check(name, lo, lo.is_finite() && lo >= 0.0, EXPECTED)?;
+        somrl_traits::param::check(name, hi, hi.is_finite() && hi >= 0.0, EXPECTED)?;
+    }
+    Ok(())
 }
 
 impl<N: Neighborhood + ?Sized> Neighborhood for &N {
@@ -88,6 +115,9 @@ impl<N: Neighborhood + ?Sized> Neighborhood for &N {
     }
     fn separable_gaussian(&self, step: u64) -> Option<(f64, f64)> {
         (**self).separable_gaussian(step)
+    }
+    fn check_parameters(&self) -> Result<(), somrl_traits::InvalidParameter> {
+        (**self).check_parameters()
     }
 }
 
