@@ -19,7 +19,12 @@ use crate::{AnyNeighborhood, Dataset, Distance, Float, Lattice, Neighborhood, ke
 ///   (MiniSom's `train(data, T, random_order=False)`);
 /// - [`train_shuffled`](Som::train_shuffled): online, each epoch in a new random order;
 /// - [`train_batch`](Som::train_batch): Kohonen's batch map, deterministic for any split of
-///   the data (see [`BatchAccumulator`](crate::BatchAccumulator)).
+///   the data (see [`BatchAccumulator`](crate::BatchAccumulator)); it ignores the
+///   neighbourhood's learning rate (each unit goes to the neighbourhood-weighted mean).
+///
+/// Each `train_*` starts at step 0; `train_ordered_from`, `train_shuffled_from` and
+/// `train_batch_from` continue from a given step and return the next, for training in chunks.
+/// [`Som::builder`] builds a map from named, checked parameters.
 ///
 /// ```
 /// use som_core::{Dataset, Gaussian, Lattice, Som};
