@@ -199,3 +199,37 @@ fn raw_accumulator_parts_of_the_wrong_shape_or_overflowing_sums() {
     assert!(matches!(e, Error::AccumulatorMismatch(m) if m.contains("overflow")));
     assert_eq!(a, before, "a failed merge changes nothing");
 }
+
+#[test]
+fn the_shared_error_types_keep_their_wording_and_convert() {
+    // f32 input goes through the generic-float check, f64 through param::all_finite: the
+    // same error and text either way.
+    let m32 = Som::<f32>::new(
+        Lattice::rectangular(2, 2).unwrap(),
+        2,
+        Touzet::default().into(),
+    )
+    .unwrap();
+    let e32 = m32.best_matching_unit(&[0.0, f32::NAN]).unwrap_err();
+    let e64 = som(2).best_matching_unit(&[0.0, f64::NAN]).unwrap_err();
+    assert_eq!(e32.to_string(), e64.to_string());
+    assert_eq!(
+        e64.to_string(),
+        "sample holds a non-finite value (NaN) at position 1: expected finite numbers"
+    );
+    // A schedule's parameter error becomes this crate's InvalidParameter through `?`.
+    fn vsam(alpha0: f64) -> Result<som_core::Linear, Error> {
+        Ok(som_core::Linear::vsam(alpha0, 3.0, 100)?)
+    }
+    let e = vsam(-1.0).unwrap_err();
+    assert!(
+        matches!(&e, Error::InvalidParameter(p) if p.value == -1.0),
+        "{e:?}"
+    );
+    assert!(e.to_string().starts_with("invalid parameter `"), "{e}");
+    let e = Cutoff::new(Touzet::default(), f64::NAN).unwrap_err();
+    assert!(
+        matches!(&e, Error::InvalidParameter(p) if p.name == "radius"),
+        "{e:?}"
+    );
+}
