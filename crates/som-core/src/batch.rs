@@ -725,15 +725,12 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
     /// let g = Gaussian::new(Constant::new(1.0)?, LinearDecay::new(2.0, 0.5, 20)?);
     /// let mut som = Som::<f64, _>::new(Lattice::rectangular(4, 4)?, 2, g)?;
     /// som.init_pca(&data)?;
-    /// let mut e = 0;
-    /// let curve = (0..4)
-    ///     .map(|_| {
-    ///         e = som.train_batch_from(&data, e, 5)?;
-    ///         som.quantization_error(&data)
-    ///     })
-    ///     .collect::<Result<Vec<f64>, _>>()?;
-    /// assert_eq!(e, 20);
-    /// assert!(curve[3] < curve[0]);
+    /// let mut once = som.clone();
+    /// let e = som.train_batch_from(&data, 0, 10)?; // epochs 0 to 9
+    /// println!("quantization error after 10 epochs: {:.3}", som.quantization_error(&data)?);
+    /// assert_eq!(som.train_batch_from(&data, e, 10)?, 20); // epochs 10 to 19
+    /// once.train_batch(&data, 20)?;
+    /// assert_eq!(once.weights_flat(), som.weights_flat());
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     ///
