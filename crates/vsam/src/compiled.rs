@@ -1,7 +1,9 @@
 //! A transition model flattened into arrays, for the planners' inner loops.
 
-use crate::error::{Error, Result, finite};
-use crate::model::{TransitionModel, n_pairs};
+use crate::error::{Error, Result};
+use crate::model::{TransitionModel, n_pairs, probability};
+use somrl_traits::InvalidParameter;
+use somrl_traits::param::finite_value;
 use somrl_traits::{ActionId, StateId};
 
 /// Every known pair's outcomes in contiguous arrays: pair p = s * n_actions + a has outcomes
@@ -32,11 +34,12 @@ impl Compiled {
             n_actions: na,
         };
         if u32::try_from(ns - 1).is_err() {
-            return Err(Error::InvalidParameter {
-                name: "n_states",
-                value: ns as f64,
-                expected: "at most 2^32 states for the planners",
-            });
+            return Err(InvalidParameter::new(
+                "n_states",
+                ns as f64,
+                "at most 2^32 states for the planners",
+            )
+            .into());
         }
         let mut start = Vec::new();
         start
@@ -67,16 +70,9 @@ impl Compiled {
                             state: o.next.index(),
                             n_states: ns,
                         })?;
-                    if !(0.0..=1.0).contains(&o.probability) {
-                        return Err(Error::InvalidParameter {
-                            name: "probability",
-                            value: o.probability,
-                            expected: "a probability in [0, 1]",
-                        });
-                    }
                     c.next.push(next);
-                    c.prob.push(o.probability);
-                    c.reward.push(finite("reward", o.reward)?);
+                    c.prob.push(probability(o.probability)?);
+                    c.reward.push(finite_value("reward", o.reward)?);
                     c.cont.push(if o.terminal { 0.0 } else { 1.0 });
                 }
             }
@@ -93,6 +89,11 @@ impl Compiled {
             q += self.prob[k] * (self.reward[k] + gamma * self.cont[k] * v[self.next[k] as usize]);
         }
         q
+    }
+
+    /// The least reward of any outcome (+inf for a model without outcomes).
+    pub fn lowest_reward(&self) -> f64 {
+        self.reward.iter().copied().fold(f64::INFINITY, f64::min)
     }
 
     /// The number of known pairs.

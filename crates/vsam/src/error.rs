@@ -21,23 +21,11 @@ pub enum Error {
         n_actions: usize,
     },
     /// A parameter out of its range.
-    #[error("invalid parameter `{name}` = {value}: expected {expected}")]
-    InvalidParameter {
-        /// The parameter's name.
-        name: &'static str,
-        /// The value given.
-        value: f64,
-        /// What it must be.
-        expected: &'static str,
-    },
-    /// A NaN or infinite reward or probability.
-    #[error("{what} is {value}: expected a finite number")]
-    NonFinite {
-        /// What it was.
-        what: &'static str,
-        /// The value.
-        value: f64,
-    },
+    #[error(transparent)]
+    InvalidParameter(#[from] somrl_traits::InvalidParameter),
+    /// A NaN or infinite input value (a reward, a probability).
+    #[error(transparent)]
+    NonFinite(#[from] somrl_traits::NonFinite),
     /// Outcome probabilities of a pair that do not sum to one.
     #[error(
         "the probabilities of state {state}, action {action} sum to {sum}: expected 1 (within 1e-9)"
@@ -119,24 +107,3 @@ pub enum Error {
 
 /// `Result` with this crate's [`Error`].
 pub type Result<T> = std::result::Result<T, Error>;
-
-pub(crate) fn finite(what: &'static str, value: f64) -> Result<f64> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(Error::NonFinite { what, value })
-    }
-}
-
-/// The discount of an offline method: in [0, 1) so that values are bounded.
-pub(crate) fn discount(gamma: f64) -> Result<f64> {
-    if (0.0..1.0).contains(&gamma) {
-        Ok(gamma)
-    } else {
-        Err(Error::InvalidParameter {
-            name: "gamma",
-            value: gamma,
-            expected: "a discount in [0, 1)",
-        })
-    }
-}

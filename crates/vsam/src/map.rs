@@ -1,7 +1,8 @@
 //! The state-action map: what each action led to, from each state.
 
-use crate::error::{Error, Result, finite};
+use crate::error::{Error, Result};
 use crate::model::{Outcome, TransitionModel, check_pair, checked_pairs, pair_index};
+use somrl_traits::param::finite_value;
 use somrl_traits::{ActionId, StateId, Transition};
 
 /// One observed successor of a (state, action): how often, with what rewards.
@@ -108,7 +109,7 @@ impl StateActionMap {
                 n_states: self.n_states,
             });
         }
-        let reward = finite("reward", t.reward)?;
+        let reward = finite_value("reward", t.reward)?;
         // Every pair's total and every arrival count is at most `records` (the loader checks
         // that they add up to it), so this one check keeps all the counts exact.
         let records = self.records.checked_add(1).ok_or(Error::CountOverflow {
@@ -374,7 +375,7 @@ impl TryFrom<MapParams> for StateActionMap {
                         expected: "a successor seen at least once".into(),
                     });
                 }
-                finite("reward sum of a successor", s.reward_sum)?;
+                finite_value("reward sum of a successor", s.reward_sum)?;
                 total = total
                     .checked_add(s.count)
                     .ok_or_else(|| Error::Inconsistent {
@@ -404,7 +405,7 @@ impl TryFrom<MapParams> for StateActionMap {
             });
         }
         for (j, ((count, sum), expected)) in p.arrivals.iter().zip(&into).enumerate() {
-            finite("reward sum of an arrival slot", *sum)?;
+            finite_value("reward sum of an arrival slot", *sum)?;
             if count != expected || (*count == 0 && *sum != 0.0) {
                 return Err(Error::Inconsistent {
                     what: "arrival slot",

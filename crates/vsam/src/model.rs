@@ -1,7 +1,8 @@
 //! Transition models: what happens after an action, as probabilities.
 
-use crate::error::{Error, Result, finite};
+use crate::error::{Error, Result};
 use rand::{Rng, RngExt};
+use somrl_traits::param;
 use somrl_traits::{ActionId, StateId};
 
 /// One outcome of an action: the next state, its probability, the mean reward of reaching it,
@@ -187,6 +188,16 @@ impl ExplicitModel {
     }
 }
 
+/// Checks an outcome's probability: in [0, 1] (NaN excluded).
+pub(crate) fn probability(p: f64) -> Result<f64> {
+    Ok(param::check(
+        "probability",
+        p,
+        (0.0..=1.0).contains(&p),
+        "a probability in [0, 1]",
+    )?)
+}
+
 /// Checks the outcomes of one pair of a model of `n_states` states (see [`ExplicitModel::set`]).
 pub(crate) fn check_outcomes(
     n_states: usize,
@@ -202,15 +213,8 @@ pub(crate) fn check_outcomes(
                 n_states,
             });
         }
-        finite("reward", o.reward)?;
-        if !(0.0..=1.0).contains(&o.probability) {
-            return Err(Error::InvalidParameter {
-                name: "probability",
-                value: o.probability,
-                expected: "a probability in [0, 1]",
-            });
-        }
-        sum += o.probability;
+        param::finite_value("reward", o.reward)?;
+        sum += probability(o.probability)?;
     }
     if (sum - 1.0).abs() > 1e-9 {
         return Err(Error::ProbabilitiesDoNotSumToOne {

@@ -3,7 +3,7 @@
 use crate::StateActionMap;
 use crate::error::{Error, Result};
 use rand::{Rng, RngExt};
-use somrl_traits::{ActionId, Environment, Quantizer, Transition};
+use somrl_traits::{ActionId, Environment, InvalidParameter, Quantizer, Transition};
 
 /// The VSAM paper's exploration (its section 4.1): `steps` times, select an action uniformly at
 /// random, find the winner node of the new observation, and memorize it and the reward under the
@@ -59,7 +59,8 @@ where
 /// # Errors
 ///
 /// [`Error::InvalidParameter`] naming `n_actions` when the environment's action count differs
-/// from the map's; [`Error::Environment`] and [`Error::Encoder`] with the error of the
+/// from the map's, or `n_states` when the quantizer has more states than the map (both checked
+/// before the first step); [`Error::Environment`] and [`Error::Encoder`] with the error of the
 /// environment or the quantizer; the errors of [`StateActionMap::record`] for a transition it
 /// refuses (a state beyond the map, a non-finite reward, an overflowing count or reward sum).
 /// The steps recorded before the error stay in the map.
@@ -80,11 +81,22 @@ where
 {
     use crate::TransitionModel;
     if env.n_actions() != map.n_actions() {
-        return Err(Error::InvalidParameter {
-            name: "n_actions",
-            value: env.n_actions() as f64,
-            expected: "an environment with as many actions as the map",
-        });
+        return Err(InvalidParameter::new(
+            "n_actions",
+            env.n_actions() as f64,
+            "an environment with as many actions as the map",
+        )
+        .into());
+    }
+    // Checked before the first step: a quantizer with more states than the map would fail at
+    // the first state beyond it, half-way through a long exploration.
+    if quantizer.n_states() > map.n_states() {
+        return Err(InvalidParameter::new(
+            "n_states",
+            quantizer.n_states() as f64,
+            "a quantizer with at most as many states as the map",
+        )
+        .into());
     }
     let env_err = |e: E::Error| Error::Environment(Box::new(e));
     let enc_err = |e: Q::Error| Error::Encoder(Box::new(e));
