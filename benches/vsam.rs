@@ -8,7 +8,7 @@ use rand::SeedableRng;
 use robot_model::{VsamConfig, VsamWorld};
 use som_core::{Gaussian, Lattice, Som};
 use std::hint::black_box;
-use vsam::{StateActionMap, Unvisited, record_random, value_iteration};
+use vsam::{StateActionMap, Unvisited, ValueIteration, record_random};
 
 /// The SOM as a quantizer of the VSAM observation's image features.
 struct Features(Som<f32>);
@@ -31,10 +31,15 @@ impl somrl_traits::Quantizer<robot_model::VsamObservation> for Features {
 fn benches(c: &mut Criterion) {
     let mut g = c.benchmark_group("vsam");
     let model = somrl_benches::random_model(70, 6, 3, 7);
+    let planner = ValueIteration::builder()
+        .gamma(0.9)
+        .tolerance(1e-9)
+        .max_sweeps(100_000)
+        .unvisited(Unvisited::Ignore)
+        .build()
+        .unwrap();
     g.bench_function("value_iteration_70x6x3_gamma0.9_tol1e-9", |b| {
-        b.iter(|| {
-            black_box(value_iteration(&model, 0.9, 1e-9, 100_000, Unvisited::Ignore).unwrap())
-        })
+        b.iter(|| black_box(planner.run(&model).unwrap()))
     });
     let mut rng = rand::rngs::StdRng::seed_from_u64(3);
     let mut som = Som::<f32>::new(

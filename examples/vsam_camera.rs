@@ -33,7 +33,7 @@ enum Reward {
 /// The greedy policy's tie-break.
 #[derive(Debug, Clone, Copy, ValueEnum)]
 enum Ties {
-    /// Uniformly at random among the best recorded actions (`vsam::greedy_recorded`).
+    /// Uniformly at random among the best recorded actions (`vsam::RecordedGreedy`).
     Random,
     /// The lowest action index (before issue 16).
     Lowest,

@@ -10,8 +10,8 @@ use som_core::{Dataset, Lattice, Linear, Som};
 use somrl_traits::{ActionId, Environment, Quantizer, StateId};
 use std::collections::HashSet;
 use vsam::{
-    ReplayReward, StateActionMap, Table1, TransitionModel, Unvisited, greedy_recorded,
-    record_random_observed, replay_q_learning_rewarded,
+    RecordedGreedy, ReplayQLearning, ReplayReward, StateActionMap, Table1, TransitionModel,
+    Unvisited, record_random_observed,
 };
 
 /// How the SOM's training images are collected. The paper: "201 piece of image data set
@@ -33,7 +33,7 @@ pub enum ImageCollection {
 /// How the greedy policy breaks ties between equally valued recorded actions.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub enum TieBreak {
-    /// Uniformly at random ([`vsam::greedy_recorded`]): the reproduction's choice.
+    /// Uniformly at random ([`vsam::RecordedGreedy`]): the reproduction's choice.
     Random,
     /// The lowest action index (the old rule, kept for comparison): with most learned Q-values
     /// exactly 0, it alternates a1 and a4 in front of a wall.
@@ -417,16 +417,18 @@ pub fn run_vsam(
     let pairs_seen = seen_of(&map);
     // 4. Offline Q-learning (eq. 6) on the map.
     tick("offline Q-learning");
-    let (table, _) = replay_q_learning_rewarded(
-        &map,
-        settings.gamma,
-        &StepSize::visit_count(0.8)?,
-        settings.replay_updates,
-        0.0,
-        Unvisited::Ignore,
-        settings.reward,
-        &mut rng,
-    )?;
+    // Unvisited::Ignore as the paper: the greedy policy below only looks at recorded actions,
+    // so the unrecorded pairs' values are never read.
+    let (table, _) = ReplayQLearning::builder()
+        .gamma(settings.gamma)
+        .step_size(StepSize::visit_count(0.8)?)
+        .max_updates(settings.replay_updates)
+        .tolerance(0.0)
+        .unvisited(Unvisited::Ignore)
+        .reward(settings.reward)
+        .build()?
+        .run(&map, &mut rng)?;
+    let recorded_greedy = RecordedGreedy::new(&table, &map)?;
     // 5. The greedy policy against a random one, from the same starts.
     tick("evaluation");
     let (mut greedy, mut random) = (Tally::default(), Tally::default());
@@ -449,7 +451,7 @@ pub fn run_vsam(
             |obs, r: &mut rand::rngs::StdRng| {
                 let s = SomStates(&som).quantize(obs)?;
                 match settings.ties {
-                    TieBreak::Random => Ok(greedy_recorded(&table, &map, s, r)?),
+                    TieBreak::Random => Ok(recorded_greedy.action(s, r)?),
                     TieBreak::Lowest => greedy_lowest_index(&table, &map, s, r),
                 }
             },

@@ -139,8 +139,8 @@ impl<S: Schedule> ReplayQLearningBuilder<S> {
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidParameter`] naming `gamma` outside [0, 1), `tolerance` not finite and
-    /// >= 0, `unvisited` for a NaN or infinite [`Unvisited::Fixed`] value, `exponent` for a
+    /// [`Error::InvalidParameter`] naming `gamma` outside [0, 1), `tolerance` negative or
+    /// not finite, `unvisited` for a NaN or infinite [`Unvisited::Fixed`] value, `exponent` for a
     /// visit-count exponent outside (0, 1], or `step_size` for a schedule whose
     /// [`bounds`](Schedule::bounds) leave (0, 1].
     pub fn build(self) -> Result<ReplayQLearning<S>> {

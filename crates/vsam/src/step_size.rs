@@ -2,7 +2,7 @@
 
 use crate::error::Result;
 use qlearn::StepSize;
-use somrl_traits::{InvalidParameter, Schedule, param};
+use somrl_traits::{Schedule, param};
 
 /// Checks a step size once, at build time: a visit-count exponent in (0, 1], a global schedule
 /// whose bounds lie within (0, 1]. A schedule that declares no bounds is still checked at each
@@ -16,12 +16,8 @@ pub(crate) fn check<S: Schedule>(step_size: &StepSize<S>) -> Result<()> {
         StepSize::Global(schedule) => {
             if let Some((low, high)) = schedule.bounds() {
                 let expected = "a step-size schedule within (0, 1]";
-                if !(low > 0.0) {
-                    return Err(InvalidParameter::new("step_size", low, expected).into());
-                }
-                if !(high <= 1.0) {
-                    return Err(InvalidParameter::new("step_size", high, expected).into());
-                }
+                param::check("step_size", low, low > 0.0, expected)?;
+                param::check("step_size", high, high <= 1.0, expected)?;
             }
         }
     }

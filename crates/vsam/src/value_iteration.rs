@@ -161,8 +161,8 @@ impl ValueIterationBuilder {
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidParameter`] naming `gamma` outside [0, 1), `tolerance` not finite and
-    /// > 0, or `unvisited` for a NaN or infinite [`Unvisited::Fixed`] value.
+    /// [`Error::InvalidParameter`] naming `gamma` outside [0, 1), `tolerance` not finite or
+    /// not above 0, or `unvisited` for a NaN or infinite [`Unvisited::Fixed`] value.
     pub fn build(self) -> Result<ValueIteration> {
         self.check()
     }

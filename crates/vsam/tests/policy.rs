@@ -85,7 +85,7 @@ fn the_greedy_policy_rejects_mismatched_tables_and_states_out_of_range() {
     let small = QTable::new(2, 5, 0.0).unwrap();
     assert!(matches!(
         greedy_recorded(&small, &map, StateId::new(0), &mut rng),
-        Err(Error::InvalidParameter { .. })
+        Err(Error::InvalidParameter(p)) if p.name == "Q-table size"
     ));
     let q = table([0.0; 6]);
     for s in [2, usize::MAX] {
