@@ -1,12 +1,12 @@
 //! An online learner: a state encoder, a policy, an update rule, a step size and a table.
 
-use crate::error::{Error, Result, finite};
+use crate::error::{Error, Result};
 use crate::update::check_discount;
 use crate::{QLearning, QTable, StepSize, UpdateRule};
 use rand::Rng;
 use somrl_traits::{
     ActionId, AdaptiveQuantizer, AnySchedule, Policy, Quantizer, Schedule, StateId, Transition,
-    memory::try_filled,
+    memory::try_filled, param,
 };
 
 /// Turns an observation into a state at learning step `t`; implemented by [`Fixed`] (any
@@ -316,7 +316,7 @@ where
         E: Encoder<X>,
     {
         let (s, a) = self.current.ok_or(Error::NotStarted)?;
-        finite("reward", reward)?;
+        param::finite_value("reward", reward)?;
         let s2 = self.encode(x)?;
         let t = Transition::new(s, a, reward, s2, terminated);
         let (alpha, count) = if self.step_size.needs_counts() {

@@ -1,7 +1,7 @@
 //! Fixed discretizers: readings to states by bins, and products of them.
 
 use crate::error::{Error, Result};
-use somrl_traits::{Quantizer, StateId};
+use somrl_traits::{NonFinite, Quantizer, StateId, param};
 
 /// One reading into bins given by their edges: with edges e_0 < e_1 < ... < e_{k-1} the states
 /// are x < e_0 (state 0), e_0 <= x < e_1 (state 1), ..., x >= e_{k-1} (state k).
@@ -64,13 +64,8 @@ impl Bins {
     /// [`Error::BadEdges`] when the edges are not finite (they overflow) or not strictly
     /// increasing (a width below the spacing of `f64` at `first`).
     pub fn uniform(first: f64, width: f64, count: usize) -> Result<Self> {
-        if !(width > 0.0 && width.is_finite()) {
-            return Err(Error::InvalidParameter {
-                name: "width",
-                value: width,
-                expected: "a finite bin width > 0",
-            });
-        }
+        let ok = width > 0.0 && width.is_finite();
+        param::check("width", width, ok, "a finite bin width > 0")?;
         check_count(count)?;
         Self::new((0..count).map(|i| first + width * i as f64).collect())
     }
@@ -100,25 +95,19 @@ impl Quantizer<f64> for Bins {
     #[inline]
     fn quantize(&self, x: &f64) -> Result<StateId> {
         if !x.is_finite() {
-            return Err(Error::NonFinite {
-                what: "observation",
-                value: *x,
-            });
+            return Err(Error::NonFinite(NonFinite::new("observation", *x)));
         }
         Ok(StateId::new(self.edges.partition_point(|e| e <= x)))
     }
 }
 
-fn check_count(count: usize) -> Result<()> {
-    if count <= Bins::MAX_EDGES {
-        Ok(())
-    } else {
-        Err(Error::InvalidParameter {
-            name: "count",
-            value: count as f64,
-            expected: MAX_EDGES_TEXT,
-        })
-    }
+fn check_count(count: usize) -> Result<usize> {
+    Ok(param::at_most(
+        "count",
+        count,
+        Bins::MAX_EDGES,
+        MAX_EDGES_TEXT,
+    )?)
 }
 
 /// The product of one discretizer per component of an observation vector: the state is the

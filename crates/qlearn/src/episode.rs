@@ -4,7 +4,7 @@ use crate::UpdateRule;
 use crate::agent::{Agent, Encoder};
 use crate::error::{Error, Result};
 use rand::Rng;
-use somrl_traits::{Environment, Policy, Schedule};
+use somrl_traits::{Environment, InvalidParameter, Policy, Schedule};
 
 /// How an episode ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -60,11 +60,11 @@ where
     R: Rng + ?Sized,
 {
     if max_steps == 0 {
-        return Err(Error::InvalidParameter {
-            name: "max_steps",
-            value: 0.0,
-            expected: "at least 1 step",
-        });
+        return Err(Error::InvalidParameter(InvalidParameter::new(
+            "max_steps",
+            0.0,
+            "at least 1 step",
+        )));
     }
     if env.n_actions() != agent.table().n_actions() {
         return Err(Error::ShapeMismatch(

@@ -25,15 +25,8 @@ pub enum Error {
         n_actions: usize,
     },
     /// A parameter out of its range.
-    #[error("invalid parameter `{name}` = {value}: expected {expected}")]
-    InvalidParameter {
-        /// The parameter's name.
-        name: &'static str,
-        /// The value given.
-        value: f64,
-        /// What it must be.
-        expected: &'static str,
-    },
+    #[error(transparent)]
+    InvalidParameter(#[from] somrl_traits::InvalidParameter),
     /// A schedule gave a value out of range at some step.
     #[error("`{name}` at step {step} is {value}: expected {expected}")]
     ScheduleOutOfRange {
@@ -46,14 +39,9 @@ pub enum Error {
         /// What it must be.
         expected: &'static str,
     },
-    /// A NaN or infinite reward, observation or value.
-    #[error("{what} is {value}: expected a finite number")]
-    NonFinite {
-        /// What it was: "reward", "observation", "action value".
-        what: &'static str,
-        /// The value.
-        value: f64,
-    },
+    /// A NaN or infinite input value: a reward, an observation, an action value, a Q-value.
+    #[error(transparent)]
+    NonFinite(#[from] somrl_traits::NonFinite),
     /// An update whose target, TD error or new value is not finite although its inputs are: the
     /// rewards and Q-values are too large for `f64`. The table is left as it was.
     #[error(
@@ -93,37 +81,33 @@ pub enum Error {
         "the agent has no current state: call `start` with the first observation of an episode"
     )]
     NotStarted,
+    /// A required part of a builder was not given (`part` names the builder's method).
+    #[error("the builder has no `{part}`: call `.{part}(..)` before `build()`")]
+    MissingPart {
+        /// The missing part, as the name of the builder method that sets it.
+        part: &'static str,
+    },
     /// An error from the state encoder (a SOM, a discretizer).
     #[error("state encoder: {0}")]
     Encoder(Box<dyn std::error::Error + Send + Sync>),
     /// An error from the environment.
     #[error("environment: {0}")]
     Environment(Box<dyn std::error::Error + Send + Sync>),
-    /// A parameter error from somrl-traits (a schedule, a policy choice).
+    /// Any other error from somrl-traits. Its parameter and non-finite errors arrive as
+    /// [`Error::InvalidParameter`] and [`Error::NonFinite`] instead, so that one pattern matches them whichever crate found them.
     #[error(transparent)]
-    Traits(#[from] somrl_traits::Error),
+    Traits(somrl_traits::Error),
+}
+
+impl From<somrl_traits::Error> for Error {
+    fn from(e: somrl_traits::Error) -> Self {
+        match e {
+            somrl_traits::Error::InvalidParameter(p) => Self::InvalidParameter(p),
+            somrl_traits::Error::NonFinite(n) => Self::NonFinite(n),
+            other => Self::Traits(other),
+        }
+    }
 }
 
 /// `Result` with this crate's [`Error`].
 pub type Result<T> = std::result::Result<T, Error>;
-
-pub(crate) fn finite(what: &'static str, value: f64) -> Result<f64> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(Error::NonFinite { what, value })
-    }
-}
-
-/// Checks a probability-like parameter in [0, 1].
-pub(crate) fn unit_interval(name: &'static str, value: f64) -> Result<f64> {
-    if (0.0..=1.0).contains(&value) {
-        Ok(value)
-    } else {
-        Err(Error::InvalidParameter {
-            name,
-            value,
-            expected: "a number in [0, 1]",
-        })
-    }
-}

@@ -1,7 +1,7 @@
 //! The step size alpha of an update: from a schedule of the global step, or from visit counts.
 
 use crate::error::{Error, Result};
-use somrl_traits::{AnySchedule, Schedule};
+use somrl_traits::{AnySchedule, Schedule, param};
 
 /// Where the step size alpha of each update comes from.
 ///
@@ -108,15 +108,13 @@ where
 
 /// The exponent w of a visit-count step size, in (0, 1].
 fn check_exponent(exponent: f64) -> Result<f64> {
-    if exponent > 0.0 && exponent <= 1.0 {
-        Ok(exponent)
-    } else {
-        Err(Error::InvalidParameter {
-            name: "exponent",
-            value: exponent,
-            expected: "a number in (0, 1]",
-        })
-    }
+    let ok = exponent > 0.0 && exponent <= 1.0;
+    Ok(param::check(
+        "exponent",
+        exponent,
+        ok,
+        "a number in (0, 1]",
+    )?)
 }
 
 /// A step size as saved, checked by [`StepSize::visit_count`] on load.

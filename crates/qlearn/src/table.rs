@@ -1,7 +1,7 @@
 //! The Q-table: Q(s, a) for every state and action, dense, optionally growing.
 
-use crate::error::{Error, Result, finite};
-use somrl_traits::{ActionId, ActionValues, StateId};
+use crate::error::{Error, Result};
+use somrl_traits::{ActionId, ActionValues, StateId, param};
 
 /// Q(s, a) for `n_states x n_actions` pairs, stored state by state.
 ///
@@ -40,14 +40,12 @@ pub(crate) fn check_n_actions(n_actions: usize) -> Result<usize> {
     if n_actions == 0 {
         return Err(Error::NoActions);
     }
-    if n_actions > QTable::MAX_ACTIONS {
-        return Err(Error::InvalidParameter {
-            name: "n_actions",
-            value: n_actions as f64,
-            expected: "at most QTable::MAX_ACTIONS = 1048576 actions",
-        });
-    }
-    Ok(n_actions)
+    Ok(param::at_most(
+        "n_actions",
+        n_actions,
+        QTable::MAX_ACTIONS,
+        "at most QTable::MAX_ACTIONS = 1048576 actions",
+    )?)
 }
 
 impl QTable {
@@ -68,7 +66,7 @@ impl QTable {
     /// cannot be allocated.
     pub fn new(n_states: usize, n_actions: usize, initial: f64) -> Result<Self> {
         check_n_actions(n_actions)?;
-        let initial = finite("initial value", initial)?;
+        let initial = param::finite_value("initial value", initial)?;
         let len = n_states
             .checked_mul(n_actions)
             .ok_or(Error::TooManyStates)?;
@@ -95,7 +93,7 @@ impl QTable {
             ));
         }
         for v in &values {
-            finite("Q-value", *v)?;
+            param::finite_value("Q-value", *v)?;
         }
         t.n_states = values.len() / n_actions;
         t.values = values;
@@ -211,7 +209,8 @@ impl QTable {
     pub fn set(&mut self, s: StateId, a: ActionId, value: f64) -> Result<()> {
         self.check_state(s)?;
         self.check_action(a)?;
-        self.values[s.index() * self.n_actions + a.index()] = finite("Q-value", value)?;
+        self.values[s.index() * self.n_actions + a.index()] =
+            param::finite_value("Q-value", value)?;
         Ok(())
     }
 

@@ -19,7 +19,7 @@ fn tables_refuse_zero_actions_and_out_of_range_indices() {
     assert!(matches!(QTable::new(3, 0, 0.0), Err(Error::NoActions)));
     assert!(matches!(
         QTable::new(3, 2, f64::NAN),
-        Err(Error::NonFinite { .. })
+        Err(Error::NonFinite(_))
     ));
     let q = QTable::new(3, 2, 0.0).unwrap();
     let e = q.get(StateId::new(3), ActionId::new(0)).unwrap_err();
@@ -145,7 +145,7 @@ fn policies_refuse_zero_actions_nan_values_and_bad_rates() {
     ));
     assert!(matches!(
         Greedy.choose(&[0.0, f64::NAN], 0, &mut r),
-        Err(Error::NonFinite { .. })
+        Err(Error::NonFinite(_))
     ));
     // An epsilon schedule above 1 (a scaled schedule can get there) is refused.
     let big = somrl_traits::Scaled::new(Constant::new(1.0).unwrap(), 2.0).unwrap();

@@ -1,6 +1,6 @@
-use crate::error::{Error, Result, finite, unit_interval};
+use crate::error::{Error, Result};
 use rand::{Rng, RngExt};
-use somrl_traits::{ActionId, Environment, StateId, Step};
+use somrl_traits::{ActionId, Environment, StateId, Step, param};
 
 /// A chain of `n` states: the episode starts at state 0, action 0 moves left (not past 0),
 /// action 1 right; reaching state `n - 1` gives `goal_reward` and ends the episode; every other
@@ -35,16 +35,10 @@ impl Chain {
     /// [`Error::InvalidParameter`] for fewer than 2 states, [`Error::NonFinite`] for a NaN or
     /// infinite reward.
     pub fn new(n: usize, goal_reward: f64) -> Result<Self> {
-        if n < 2 {
-            return Err(Error::InvalidParameter {
-                name: "n",
-                value: n as f64,
-                expected: "at least 2 states",
-            });
-        }
+        param::check("n", n as f64, n >= 2, "at least 2 states")?;
         Ok(Self {
             n,
-            goal_reward: finite("goal_reward", goal_reward)?,
+            goal_reward: param::finite_value("goal_reward", goal_reward)?,
             slip: 0.0,
             pos: 0,
         })
@@ -56,7 +50,7 @@ impl Chain {
     ///
     /// [`Error::InvalidParameter`] for a slip outside [0, 1].
     pub fn with_slip(mut self, slip: f64) -> Result<Self> {
-        self.slip = unit_interval("slip", slip)?;
+        self.slip = param::probability("slip", slip)?;
         Ok(self)
     }
 

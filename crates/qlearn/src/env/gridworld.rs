@@ -1,8 +1,8 @@
 use crate::QTable;
-use crate::error::{Error, Result, finite};
+use crate::error::{Error, Result};
 use crate::table::argmax;
 use rand::Rng;
-use somrl_traits::{ActionId, Environment, StateId, Step};
+use somrl_traits::{ActionId, Environment, InvalidParameter, StateId, Step, param};
 
 /// (next state, reward, terminated), as [`GridWorld::model`] gives it.
 type Outcome = (StateId, f64, bool);
@@ -61,11 +61,11 @@ impl GridWorld {
         let n = width
             .checked_mul(height)
             .filter(|n| *n >= 1 && *n as u64 <= 1 << 32)
-            .ok_or(Error::InvalidParameter {
-                name: "width x height",
-                value: width as f64 * height as f64,
-                expected: "between 1 and 2^32 cells",
-            })?;
+            .ok_or(Error::InvalidParameter(InvalidParameter::new(
+                "width x height",
+                width as f64 * height as f64,
+                "between 1 and 2^32 cells",
+            )))?;
         Ok(Self {
             width,
             height,
@@ -119,16 +119,16 @@ impl GridWorld {
         let i = self.index(x, y)?;
         match cell {
             Cell::Goal(r) | Cell::Cliff(r) => {
-                finite("reward", r)?;
+                param::finite_value("reward", r)?;
             }
             Cell::Free | Cell::Wall => {}
         }
         if i == self.start && cell != Cell::Free {
-            return Err(Error::InvalidParameter {
-                name: "cell",
-                value: i as f64,
-                expected: "a cell other than the start",
-            });
+            return Err(Error::InvalidParameter(InvalidParameter::new(
+                "cell",
+                i as f64,
+                "a cell other than the start",
+            )));
         }
         self.cells[i] = cell;
         Ok(self)
@@ -161,11 +161,11 @@ impl GridWorld {
     pub fn with_start(mut self, x: usize, y: usize) -> Result<Self> {
         let i = self.index(x, y)?;
         if self.cells[i] != Cell::Free {
-            return Err(Error::InvalidParameter {
-                name: "start",
-                value: i as f64,
-                expected: "a free cell",
-            });
+            return Err(Error::InvalidParameter(InvalidParameter::new(
+                "start",
+                i as f64,
+                "a free cell",
+            )));
         }
         self.start = i;
         Ok(self)
@@ -177,7 +177,7 @@ impl GridWorld {
     ///
     /// [`Error::NonFinite`] for a NaN or infinite reward.
     pub fn with_step_reward(mut self, reward: f64) -> Result<Self> {
-        self.step_reward = finite("step_reward", reward)?;
+        self.step_reward = param::finite_value("step_reward", reward)?;
         Ok(self)
     }
 
@@ -188,11 +188,11 @@ impl GridWorld {
     /// [`Error::InvalidParameter`] for 0 steps.
     pub fn with_time_limit(mut self, steps: u64) -> Result<Self> {
         if steps == 0 {
-            return Err(Error::InvalidParameter {
-                name: "steps",
-                value: 0.0,
-                expected: "a time limit of at least 1 step",
-            });
+            return Err(Error::InvalidParameter(InvalidParameter::new(
+                "steps",
+                0.0,
+                "a time limit of at least 1 step",
+            )));
         }
         self.time_limit = Some(steps);
         Ok(self)

@@ -24,7 +24,7 @@ pub use proportional::EpsilonProportional;
 pub use softmax::Softmax;
 
 use crate::error::{Error, Result};
-use somrl_traits::Schedule;
+use somrl_traits::{NonFinite, Schedule};
 
 /// Checks a row of values: at least one, all finite.
 #[inline]
@@ -33,10 +33,7 @@ pub(crate) fn check_values(values: &[f64]) -> Result<()> {
         return Err(Error::NoActions);
     }
     match values.iter().find(|v| !v.is_finite()) {
-        Some(v) => Err(Error::NonFinite {
-            what: "action value",
-            value: *v,
-        }),
+        Some(v) => Err(Error::NonFinite(NonFinite::new("action value", *v))),
         None => Ok(()),
     }
 }

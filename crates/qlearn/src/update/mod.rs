@@ -23,9 +23,9 @@ pub use q_learning::{QLearning, QLearningForm};
 pub use sarsa::Sarsa;
 
 use crate::QTable;
-use crate::error::{Error, Result, finite};
+use crate::error::{Error, Result};
 use rand::Rng;
-use somrl_traits::{ActionId, Transition};
+use somrl_traits::{ActionId, Transition, param};
 
 /// A tabular update rule.
 ///
@@ -147,29 +147,23 @@ pub(crate) fn check(q: &QTable, t: &Transition, alpha: f64, gamma: f64) -> Resul
     q.check_state(t.state)?;
     q.check_action(t.action)?;
     q.check_state(t.next_state)?;
-    finite("reward", t.reward)?;
-    if !(alpha > 0.0 && alpha <= 1.0) {
-        return Err(Error::InvalidParameter {
-            name: "alpha",
-            value: alpha,
-            expected: "a step size in (0, 1]",
-        });
-    }
-    check_discount(gamma)
+    param::finite_value("reward", t.reward)?;
+    param::check(
+        "alpha",
+        alpha,
+        alpha > 0.0 && alpha <= 1.0,
+        "a step size in (0, 1]",
+    )?;
+    check_discount(gamma)?;
+    Ok(())
 }
 
-/// gamma must lie in [0, 1].
+/// gamma must lie in [0, 1]: unlike offline planning ([`param::discount`], [0, 1)), an online
+/// learner of episodic tasks may leave the future undiscounted.
 #[inline]
-pub(crate) fn check_discount(gamma: f64) -> Result<()> {
-    if (0.0..=1.0).contains(&gamma) {
-        Ok(())
-    } else {
-        Err(Error::InvalidParameter {
-            name: "gamma",
-            value: gamma,
-            expected: "a discount in [0, 1]",
-        })
-    }
+pub(crate) fn check_discount(gamma: f64) -> Result<f64> {
+    let ok = (0.0..=1.0).contains(&gamma);
+    Ok(param::check("gamma", gamma, ok, "a discount in [0, 1]")?)
 }
 
 /// Refuses an update whose TD error or new value is not finite: finite inputs can still
