@@ -1,7 +1,7 @@
 //! An online learner: a state encoder, a policy, an update rule, a step size and a table.
 
+use crate::AgentBuilder;
 use crate::error::{Error, Result};
-use crate::update::check_discount;
 use crate::{QLearning, QTable, StepSize, UpdateRule};
 use rand::Rng;
 use somrl_traits::{
@@ -21,6 +21,13 @@ pub trait Encoder<X: ?Sized> {
     ///
     /// The quantizer's error, as [`Error::Encoder`].
     fn encode(&mut self, x: &X, step: u64) -> Result<StateId>;
+    /// The state of `x` without learning (an adaptive quantizer does not adapt): what
+    /// [`evaluate`](crate::evaluate) uses.
+    ///
+    /// # Errors
+    ///
+    /// The quantizer's error, as [`Error::Encoder`].
+    fn quantize(&self, x: &X) -> Result<StateId>;
 }
 
 /// A [`Quantizer`] used as it is.
@@ -48,6 +55,9 @@ where
     fn encode(&mut self, x: &X, _step: u64) -> Result<StateId> {
         self.0.quantize(x).map_err(encoder_error)
     }
+    fn quantize(&self, x: &X) -> Result<StateId> {
+        self.0.quantize(x).map_err(encoder_error)
+    }
 }
 
 impl<X: ?Sized, Q: AdaptiveQuantizer<X>> Encoder<X> for Adaptive<Q>
@@ -61,6 +71,9 @@ where
     fn encode(&mut self, x: &X, step: u64) -> Result<StateId> {
         self.0.adapt(x, step).map_err(encoder_error)
     }
+    fn quantize(&self, x: &X) -> Result<StateId> {
+        self.0.quantize(x).map_err(encoder_error)
+    }
 }
 
 /// An online tabular learner.
@@ -72,28 +85,27 @@ where
 /// policy's, the step size's.
 ///
 /// ```
-/// use qlearn::{Agent, EpsilonGreedy, Fixed, GridWorld, QLearning, QTable, StepSize, Tabular};
+/// use qlearn::{Agent, EpsilonGreedy, GridWorld, QTable, Rewards, StepSize, Tabular};
 /// use somrl_traits::{Constant, Environment};
 /// use rand::SeedableRng;
 ///
 /// // -1 per step, so the initial Q of 0 is optimistic and drives exploration.
 /// let mut env = GridWorld::new(5, 5)?.with_goal(4, 4, 0.0)?;
-/// let mut agent = Agent::new(
-///     Fixed(Tabular::new(env.n_states())),
-///     EpsilonGreedy::new(Constant::new(0.2)?),
-///     QLearning::default(),
-///     StepSize::Global(Constant::new(0.5)?),
-///     0.9,
-///     QTable::new(env.n_states(), env.n_actions(), 0.0)?,
-/// )?;
+/// let mut agent = Agent::builder()
+///     .fixed(Tabular::new(env.n_states()))
+///     .policy(EpsilonGreedy::new(Constant::new(0.2)?)?)
+///     .step_size(StepSize::global(Constant::new(0.5)?)?)
+///     .gamma(0.9)
+///     .table(QTable::builder().n_states(env.n_states()).n_actions(env.n_actions()).build()?)
+///     .build()?;
 /// let mut rng = rand::rngs::StdRng::seed_from_u64(7);
 /// for _ in 0..200 {
-///     qlearn::run_episode(&mut env, &mut agent, 100, false, &mut rng)?;
+///     qlearn::run_episode(&mut env, &mut agent, 100, Rewards::Total, &mut rng)?;
 /// }
 /// // Greedy from the start: 8 steps to the far corner.
 /// let path = env.greedy_path(agent.table(), 100)?;
 /// assert_eq!(path.len(), 9);
-/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// # Ok::<(), qlearn::Error>(())
 /// ```
 #[derive(Debug, Clone)]
 pub struct Agent<E, P, U = QLearning, S = AnySchedule> {
@@ -113,17 +125,59 @@ pub struct Agent<E, P, U = QLearning, S = AnySchedule> {
     values: Vec<f64>,
 }
 
+impl Agent<(), ()> {
+    /// The builder of an agent, with one method per part (see [`AgentBuilder`]).
+    ///
+    /// ```
+    /// use qlearn::{Agent, Greedy, QTable, StepSize, Tabular};
+    /// let agent = Agent::builder()
+    ///     .fixed(Tabular::new(4))
+    ///     .policy(Greedy)
+    ///     .step_size(StepSize::visit_count(1.0)?)
+    ///     .gamma(1.0)
+    ///     .table(QTable::builder().n_actions(2).build()?)
+    ///     .build()?;
+    /// assert_eq!(agent.table().n_actions(), 2);
+    /// # Ok::<(), qlearn::Error>(())
+    /// ```
+    pub fn builder() -> AgentBuilder {
+        AgentBuilder::default()
+    }
+}
+
 impl<E, P, U: UpdateRule, S: Schedule> Agent<E, P, U, S> {
-    /// An agent learning into `table` with discount `gamma` in [0, 1]. The table grows to the
-    /// encoder's number of states when that is larger.
+    /// An agent learning into `table` with discount `gamma` in [0, 1]: a thin wrapper over
+    /// [`Agent::builder`], which names the parts. The table grows to the encoder's number of
+    /// states when that is larger.
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidParameter`] for gamma outside [0, 1]; [`Error::TooManyStates`] when the
+    /// The errors of [`AgentBuilder::build`]: [`Error::InvalidParameter`] for gamma outside
+    /// [0, 1] or a step size whose schedule can leave (0, 1]; [`Error::TooManyStates`] when the
     /// rule's own tables or the visit counts cannot be allocated; [`Error::ShapeMismatch`] when
     /// the rule's own tables have another number of actions than `table`, or more states (a
     /// loaded double Q-learning rule).
     pub fn new(
+        encoder: E,
+        policy: P,
+        rule: U,
+        step_size: StepSize<S>,
+        gamma: f64,
+        table: QTable,
+    ) -> Result<Self> {
+        AgentBuilder::default()
+            .encoder(encoder)
+            .policy(policy)
+            .update_rule(rule)
+            .step_size(step_size)
+            .gamma(gamma)
+            .table(table)
+            .build()
+    }
+
+    /// The agent of parts checked by [`AgentBuilder::build`] (all but the rule's shape, checked
+    /// here).
+    pub(crate) fn from_checked_parts(
         encoder: E,
         policy: P,
         mut rule: U,
@@ -131,7 +185,6 @@ impl<E, P, U: UpdateRule, S: Schedule> Agent<E, P, U, S> {
         gamma: f64,
         table: QTable,
     ) -> Result<Self> {
-        check_discount(gamma)?;
         rule.ensure_states(table.n_states())?;
         rule.check_shape(&table)?;
         let visits = if step_size.needs_counts() {
@@ -196,6 +249,18 @@ impl<E, P, U: UpdateRule, S: Schedule> Agent<E, P, U, S> {
         // In range: s < n_states and a < n_actions, so the index is below the table's length.
         let i = s.index() * self.table.n_actions() + a.index();
         Ok(self.visits.get(i).copied().unwrap_or(0))
+    }
+
+    /// The values the agent acts on in state `s`, read only: the rule's (for double Q-learning
+    /// the sum of both tables), or for a state beyond the table (not met while learning) the
+    /// table's initial value for every action. `scratch` holds one value per action.
+    pub(crate) fn acting_values<'a>(&'a self, s: StateId, scratch: &'a mut [f64]) -> &'a [f64] {
+        if s.index() < self.table.n_states() {
+            self.rule.action_values(&self.table, s.index(), scratch)
+        } else {
+            scratch.fill(self.table.initial());
+            scratch
+        }
     }
 
     #[inline(always)]

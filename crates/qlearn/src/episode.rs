@@ -1,10 +1,11 @@
-//! Running an agent for one episode of an environment.
+//! Running an agent for one episode of an environment: learning ([`run_episode`]) or not
+//! ([`evaluate`]).
 
 use crate::UpdateRule;
 use crate::agent::{Agent, Encoder};
 use crate::error::{Error, Result};
 use rand::Rng;
-use somrl_traits::{Environment, InvalidParameter, Policy, Schedule};
+use somrl_traits::{ActionId, Environment, InvalidParameter, Policy, Schedule, Step, param};
 
 /// How an episode ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -29,68 +30,189 @@ pub struct Episode {
     pub steps: u64,
     /// How it ended.
     pub end: EpisodeEnd,
-    /// The reward of every step, when asked for (for learning curves).
+    /// The reward of every step, with [`Rewards::EveryStep`] (for learning curves).
     pub rewards: Option<Vec<f64>>,
 }
 
-/// Runs `agent` in `env` for one episode of at most `max_steps` steps (at least 1), learning as
-/// it goes; `record` keeps every step's reward. At the step limit the last update bootstraps, as
-/// for a truncation.
+/// Which rewards an episode runner keeps: their total only, or every step's too.
 ///
-/// # Errors
-///
-/// [`Error::InvalidParameter`] for `max_steps` 0, [`Error::ShapeMismatch`] when the environment
-/// and the table have different numbers of actions, the environment's errors as
-/// [`Error::Environment`], and the agent's errors ([`Agent::start`], [`Agent::step`]).
-pub fn run_episode<Env, E, P, U, S, R>(
-    env: &mut Env,
-    agent: &mut Agent<E, P, U, S>,
-    max_steps: u64,
-    record: bool,
-    rng: &mut R,
-) -> Result<Episode>
+/// ```
+/// use qlearn::Rewards;
+/// assert_eq!(Rewards::default(), Rewards::Total);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Rewards {
+    /// The total reward only ([`Episode::rewards`] is `None`).
+    #[default]
+    Total,
+    /// Every step's reward as well, in [`Episode::rewards`].
+    EveryStep,
+}
+
+/// One step of an episode, as an episode runner saw it: what an
+/// [`Observer`](crate::Observer) is shown.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub struct StepRecord {
+    /// The step within the episode, from 0.
+    pub step: u64,
+    /// The action taken.
+    pub action: ActionId,
+    /// The reward it gave.
+    pub reward: f64,
+    /// Whether the environment reached a terminal state.
+    pub terminated: bool,
+    /// Whether the environment cut the episode off.
+    pub truncated: bool,
+}
+
+/// Who chooses the actions of an episode: a learning agent or a fixed policy.
+pub(crate) trait Actor<O> {
+    /// The first action, at the first observation.
+    fn first<R: Rng + ?Sized>(&mut self, obs: &O, rng: &mut R) -> Result<ActionId>;
+    /// The next action after `out`; `stop` when the episode ends after it in any case (the
+    /// runner's step limit). `None` when the actor has ended the episode.
+    fn next<R: Rng + ?Sized>(
+        &mut self,
+        out: &Step<O>,
+        stop: bool,
+        rng: &mut R,
+    ) -> Result<Option<ActionId>>;
+}
+
+/// An agent that learns from every step.
+struct Learner<'a, E, P, U, S>(&'a mut Agent<E, P, U, S>);
+
+impl<O, E, P, U, S> Actor<O> for Learner<'_, E, P, U, S>
 where
-    Env: Environment,
-    Env::Error: Send + Sync + 'static,
-    E: Encoder<Env::Observation>,
+    E: Encoder<O>,
     P: Policy,
     Error: From<P::Error>,
     U: UpdateRule,
     S: Schedule,
-    R: Rng + ?Sized,
 {
-    if max_steps == 0 {
-        return Err(Error::InvalidParameter(InvalidParameter::new(
-            "max_steps",
-            0.0,
-            "at least 1 step",
-        )));
+    fn first<R: Rng + ?Sized>(&mut self, obs: &O, rng: &mut R) -> Result<ActionId> {
+        self.0.start(obs, rng)
     }
-    if env.n_actions() != agent.table().n_actions() {
+    fn next<R: Rng + ?Sized>(
+        &mut self,
+        out: &Step<O>,
+        stop: bool,
+        rng: &mut R,
+    ) -> Result<Option<ActionId>> {
+        // At the step limit the last update bootstraps, as for a truncation.
+        self.0.step(
+            out.reward,
+            &out.observation,
+            out.terminated,
+            out.truncated || stop,
+            rng,
+        )
+    }
+}
+
+/// A policy over an agent's values through its encoder, learning nothing.
+struct Evaluator<'a, E, P, U, S, Pol> {
+    agent: &'a Agent<E, P, U, S>,
+    policy: &'a Pol,
+    scratch: Vec<f64>,
+}
+
+impl<E, P, U: UpdateRule, S: Schedule, Pol> Evaluator<'_, E, P, U, S, Pol> {
+    fn choose<O, R: Rng + ?Sized>(&mut self, obs: &O, rng: &mut R) -> Result<ActionId>
+    where
+        E: Encoder<O>,
+        Pol: Policy,
+        Error: From<Pol::Error>,
+    {
+        let s = self.agent.encoder.quantize(obs)?;
+        let values = self.agent.acting_values(s, &mut self.scratch);
+        let a = self.policy.choose(values, self.agent.steps(), rng)?;
+        // A policy of the user's own could answer out of range.
+        self.agent.table().check_action(a)?;
+        Ok(a)
+    }
+}
+
+impl<O, E, P, U, S, Pol> Actor<O> for Evaluator<'_, E, P, U, S, Pol>
+where
+    E: Encoder<O>,
+    U: UpdateRule,
+    S: Schedule,
+    Pol: Policy,
+    Error: From<Pol::Error>,
+{
+    fn first<R: Rng + ?Sized>(&mut self, obs: &O, rng: &mut R) -> Result<ActionId> {
+        self.choose(obs, rng)
+    }
+    fn next<R: Rng + ?Sized>(
+        &mut self,
+        out: &Step<O>,
+        stop: bool,
+        rng: &mut R,
+    ) -> Result<Option<ActionId>> {
+        if out.done() || stop {
+            Ok(None)
+        } else {
+            self.choose(&out.observation, rng).map(Some)
+        }
+    }
+}
+
+/// Checks what every runner needs: at least one step, as many actions in the environment as
+/// in the table.
+fn check_run<Env: Environment>(env: &Env, n_actions: usize, max_steps: u64) -> Result<()> {
+    check_max_steps(max_steps)?;
+    if env.n_actions() != n_actions {
         return Err(Error::ShapeMismatch(
             "the environment and the agent's table have different numbers of actions",
         ));
     }
+    Ok(())
+}
+
+/// A runner's most steps per episode: at least 1.
+pub(crate) fn check_max_steps(max_steps: u64) -> std::result::Result<u64, InvalidParameter> {
+    let ok = max_steps >= 1;
+    param::check("max_steps", max_steps as f64, ok, "at least 1 step").map(|_| max_steps)
+}
+
+/// One episode of at most `max_steps` steps with `actor` choosing, `on_step` shown each step.
+pub(crate) fn rollout<Env, A, F, R>(
+    env: &mut Env,
+    actor: &mut A,
+    max_steps: u64,
+    rewards: Rewards,
+    mut on_step: F,
+    rng: &mut R,
+) -> Result<Episode>
+where
+    Env: Environment,
+    A: Actor<Env::Observation>,
+    F: FnMut(&StepRecord),
+    R: Rng + ?Sized,
+{
     let env_error = |e: Env::Error| Error::Environment(Box::new(e));
     let obs = env.reset(rng).map_err(env_error)?;
-    let mut action = agent.start(&obs, rng)?;
-    let mut rewards = record.then(Vec::new);
+    let mut action = actor.first(&obs, rng)?;
+    let mut rewards = (rewards == Rewards::EveryStep).then(Vec::new);
     let (mut total, mut steps) = (0.0, 0);
     loop {
         let out = env.step(action, rng).map_err(env_error)?;
+        on_step(&StepRecord {
+            step: steps,
+            action,
+            reward: out.reward,
+            terminated: out.terminated,
+            truncated: out.truncated,
+        });
         steps += 1;
         total += out.reward;
         if let Some(r) = rewards.as_mut() {
             r.push(out.reward);
         }
         let limit = steps >= max_steps;
-        let next = agent.step(
-            out.reward,
-            &out.observation,
-            out.terminated,
-            out.truncated || limit,
-            rng,
-        )?;
+        let next = actor.next(&out, limit, rng)?;
         let end = if out.terminated {
             Some(EpisodeEnd::Terminated)
         } else if out.truncated {
@@ -113,4 +235,150 @@ where
             (None, None) => return Err(Error::NotStarted),
         }
     }
+}
+
+/// Runs `agent` in `env` for one episode of at most `max_steps` steps (at least 1), learning as
+/// it goes; `rewards` says whether every step's reward is kept. At the step limit the last
+/// update bootstraps, as for a truncation.
+///
+/// ```
+/// use qlearn::{Agent, Chain, EpisodeEnd, Greedy, QTable, Rewards, StepSize, Tabular};
+/// use rand::SeedableRng;
+///
+/// let mut env = Chain::new(3, 1.0)?; // action 1 moves right; the last state pays 1
+/// let mut agent = Agent::builder()
+///     .fixed(Tabular::new(3))
+///     .policy(Greedy)
+///     .step_size(StepSize::visit_count(1.0)?)
+///     .gamma(0.9)
+///     .table(QTable::builder().n_states(3).n_actions(2).initial_value(1.0).build()?)
+///     .build()?;
+/// let mut rng = rand::rngs::StdRng::seed_from_u64(0);
+/// let ep = qlearn::run_episode(&mut env, &mut agent, 50, Rewards::EveryStep, &mut rng)?;
+/// assert_eq!(ep.rewards.as_ref().map(Vec::len), Some(ep.steps as usize));
+/// assert_eq!(agent.steps(), ep.steps);
+/// # Ok::<(), qlearn::Error>(())
+/// ```
+///
+/// # Errors
+///
+/// [`Error::InvalidParameter`] for `max_steps` 0, [`Error::ShapeMismatch`] when the environment
+/// and the table have different numbers of actions, the environment's errors as
+/// [`Error::Environment`], and the agent's errors ([`Agent::start`], [`Agent::step`]).
+pub fn run_episode<Env, E, P, U, S, R>(
+    env: &mut Env,
+    agent: &mut Agent<E, P, U, S>,
+    max_steps: u64,
+    rewards: Rewards,
+    rng: &mut R,
+) -> Result<Episode>
+where
+    Env: Environment,
+    E: Encoder<Env::Observation>,
+    P: Policy,
+    Error: From<P::Error>,
+    U: UpdateRule,
+    S: Schedule,
+    R: Rng + ?Sized,
+{
+    run_learning(env, agent, max_steps, rewards, |_| {}, rng)
+}
+
+/// [`run_episode`] with `on_step` shown every step (the trainer's observers).
+pub(crate) fn run_learning<Env, E, P, U, S, F, R>(
+    env: &mut Env,
+    agent: &mut Agent<E, P, U, S>,
+    max_steps: u64,
+    rewards: Rewards,
+    on_step: F,
+    rng: &mut R,
+) -> Result<Episode>
+where
+    F: FnMut(&StepRecord),
+    Env: Environment,
+    E: Encoder<Env::Observation>,
+    P: Policy,
+    Error: From<P::Error>,
+    U: UpdateRule,
+    S: Schedule,
+    R: Rng + ?Sized,
+{
+    check_run(env, agent.table().n_actions(), max_steps)?;
+    rollout(env, &mut Learner(agent), max_steps, rewards, on_step, rng)
+}
+
+/// Runs `policy` in `env` for one episode of at most `max_steps` steps (at least 1) without
+/// learning: each observation goes through the agent's encoder without adapting it
+/// ([`Encoder::quantize`]), and `policy` chooses from the values the agent acts on (for double
+/// Q-learning the sum of both tables) at the agent's current step. The agent is not changed:
+/// not its table, nor its step count, nor its encoder. A state the table does not hold yet
+/// (never met while learning) has every value at the table's initial value.
+///
+/// With [`Greedy`](crate::Greedy) it is the greedy rollout of the learned table; with an
+/// [`EpsilonGreedy`](crate::EpsilonGreedy) of a small epsilon, the usual evaluation of noisy
+/// policies. Every step's reward is kept in [`Episode::rewards`].
+///
+/// ```
+/// use qlearn::{Agent, Chain, EpisodeEnd, Greedy, QTable, StepSize, Tabular};
+/// use somrl_traits::{ActionId, StateId};
+/// use rand::SeedableRng;
+///
+/// let mut env = Chain::new(4, 1.0)?; // action 1 moves right; the last state pays 1
+/// let mut q = QTable::builder().n_states(4).n_actions(2).build()?;
+/// for s in 0..4 {
+///     q.set(StateId::new(s), ActionId::new(1), 0.5)?;
+/// }
+/// let agent = Agent::builder()
+///     .fixed(Tabular::new(4))
+///     .policy(Greedy)
+///     .step_size(StepSize::visit_count(1.0)?)
+///     .gamma(0.9)
+///     .table(q.clone())
+///     .build()?;
+/// let mut rng = rand::rngs::StdRng::seed_from_u64(0);
+/// let ep = qlearn::evaluate(&mut env, &agent, &Greedy, 100, &mut rng)?;
+/// assert_eq!((ep.steps, ep.end, ep.total_reward), (3, EpisodeEnd::Terminated, 1.0));
+/// assert_eq!(agent.table(), &q); // nothing learned
+/// assert_eq!(agent.steps(), 0);
+/// # Ok::<(), qlearn::Error>(())
+/// ```
+///
+/// # Errors
+///
+/// [`Error::InvalidParameter`] for `max_steps` 0, [`Error::ShapeMismatch`] when the environment
+/// and the table have different numbers of actions, the environment's errors as
+/// [`Error::Environment`], the encoder's ([`Error::Encoder`]) and the policy's (an action
+/// out of range from a policy of the user's own: [`Error::ActionOutOfRange`]).
+pub fn evaluate<Env, E, P, U, S, Pol, R>(
+    env: &mut Env,
+    agent: &Agent<E, P, U, S>,
+    policy: &Pol,
+    max_steps: u64,
+    rng: &mut R,
+) -> Result<Episode>
+where
+    Env: Environment,
+    E: Encoder<Env::Observation>,
+    U: UpdateRule,
+    S: Schedule,
+    Pol: Policy,
+    Error: From<Pol::Error>,
+    R: Rng + ?Sized,
+{
+    let n_actions = agent.table().n_actions();
+    check_run(env, n_actions, max_steps)?;
+    let mut evaluator = Evaluator {
+        agent,
+        policy,
+        // At most QTable::MAX_ACTIONS values.
+        scratch: somrl_traits::memory::try_filled(n_actions, 0.0).ok_or(Error::TooManyStates)?,
+    };
+    rollout(
+        env,
+        &mut evaluator,
+        max_steps,
+        Rewards::EveryStep,
+        |_| {},
+        rng,
+    )
 }

@@ -2,6 +2,8 @@
 #![cfg_attr(docsrs, feature(doc_cfg))]
 
 mod agent;
+mod agent_builder;
+mod bounds;
 mod discretize;
 pub mod env;
 mod episode;
@@ -9,14 +11,19 @@ mod error;
 pub mod policy;
 mod step_size;
 mod table;
+mod table_builder;
+mod trainer;
 pub mod update;
 
 pub use agent::{Adaptive, Agent, Encoder, Fixed};
+pub use agent_builder::AgentBuilder;
 pub use discretize::{Bins, Product, Tabular};
 pub use env::{Cell, Chain, GridWorld};
-pub use episode::{Episode, EpisodeEnd, run_episode};
+pub use episode::{Episode, EpisodeEnd, Rewards, StepRecord, evaluate, run_episode};
 pub use error::{Error, Result};
 pub use policy::{EpsilonGreedy, EpsilonProportional, Greedy, Softmax};
 pub use step_size::StepSize;
 pub use table::QTable;
+pub use table_builder::QTableBuilder;
+pub use trainer::{Observer, OnEpisode, Trainer, TrainerBuilder, TrainingReport};
 pub use update::{DoubleQLearning, ExpectedSarsa, QLearning, QLearningForm, Sarsa, UpdateRule};

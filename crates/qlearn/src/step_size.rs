@@ -1,5 +1,6 @@
 //! The step size alpha of an update: from a schedule of the global step, or from visit counts.
 
+use crate::bounds::{STEP_SIZE, check_schedule};
 use crate::error::{Error, Result};
 use somrl_traits::{AnySchedule, Schedule, param};
 
@@ -54,6 +55,54 @@ impl StepSize {
         Ok(Self::VisitCount {
             exponent: check_exponent(exponent)?,
         })
+    }
+}
+
+impl<S: Schedule> StepSize<S> {
+    /// alpha = `schedule(t)`, whose every value must lie in (0, 1]: checked here with
+    /// [`Schedule::bounds`]. (The variant [`StepSize::Global`] itself takes any schedule; the
+    /// agent's builder checks it with [`check`](StepSize::check).)
+    ///
+    /// ```
+    /// use qlearn::StepSize;
+    /// use somrl_traits::{Constant, InverseTime};
+    /// assert!(StepSize::global(InverseTime::new(1.0, 100.0)?).is_ok());
+    /// assert!(StepSize::global(Constant::new(2.0)?).is_err()); // a step size of 2.0
+    /// # Ok::<(), qlearn::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `step_size` when the schedule's bounds leave (0, 1].
+    pub fn global(schedule: S) -> Result<Self> {
+        let s = Self::Global(schedule);
+        s.check()?;
+        Ok(s)
+    }
+
+    /// Checks that every alpha this step size can give lies in (0, 1]: the schedule's
+    /// [`bounds`](Schedule::bounds) for [`StepSize::Global`] (a schedule without bounds passes,
+    /// and is checked at every step), the exponent for [`StepSize::VisitCount`].
+    ///
+    /// ```
+    /// use qlearn::StepSize;
+    /// use somrl_traits::Constant;
+    /// assert!(StepSize::Global(Constant::new(2.0)?).check().is_err());
+    /// assert!(StepSize::<Constant>::VisitCount { exponent: 0.0 }.check().is_err());
+    /// # Ok::<(), qlearn::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `step_size` or `exponent`.
+    pub fn check(&self) -> Result<()> {
+        match self {
+            Self::Global(s) => check_schedule("step_size", s, STEP_SIZE)?,
+            Self::VisitCount { exponent } => {
+                check_exponent(*exponent)?;
+            }
+        }
+        Ok(())
     }
 }
 

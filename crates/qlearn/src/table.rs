@@ -1,5 +1,6 @@
 //! The Q-table: Q(s, a) for every state and action, dense, optionally growing.
 
+use crate::QTableBuilder;
 use crate::error::{Error, Result};
 use somrl_traits::{ActionId, ActionValues, StateId, param};
 
@@ -55,8 +56,22 @@ impl QTable {
     /// case.
     pub const MAX_ACTIONS: usize = 1 << 20;
 
+    /// A table built by named parts: the number of actions, the initial value, the number of
+    /// states or the values (see [`QTableBuilder`]).
+    ///
+    /// ```
+    /// use qlearn::QTable;
+    /// let q = QTable::builder().n_states(36).n_actions(3).initial_value(0.5).build()?;
+    /// assert_eq!(q.values().len(), 108);
+    /// # Ok::<(), qlearn::Error>(())
+    /// ```
+    pub fn builder() -> QTableBuilder {
+        QTableBuilder::default()
+    }
+
     /// A table of `n_states` states (0 for a table that grows) and `n_actions` actions (at
-    /// least 1), every entry `initial` (finite).
+    /// least 1), every entry `initial` (finite). A thin wrapper over [`QTable::builder`], which
+    /// names the parts.
     ///
     /// # Errors
     ///
@@ -65,8 +80,32 @@ impl QTable {
     /// `initial`, [`Error::TooManyStates`] when `n_states x n_actions` values overflow `usize` or
     /// cannot be allocated.
     pub fn new(n_states: usize, n_actions: usize, initial: f64) -> Result<Self> {
-        check_n_actions(n_actions)?;
-        let initial = param::finite_value("initial value", initial)?;
+        Self::builder()
+            .n_states(n_states)
+            .n_actions(n_actions)
+            .initial_value(initial)
+            .build()
+    }
+
+    /// A table with the given values (state by state; finite; a whole number of rows). A thin
+    /// wrapper over [`QTable::builder`]: `QTable::builder().n_actions(n).initial_value(initial)
+    /// .values(values).build()` says which argument is which.
+    ///
+    /// # Errors
+    ///
+    /// The errors of [`new`](QTable::new) for `n_actions` and `initial`,
+    /// [`Error::ShapeMismatch`] when the number of values is not a multiple of `n_actions`,
+    /// [`Error::NonFinite`] for a NaN or infinite value.
+    pub fn from_values(n_actions: usize, initial: f64, values: Vec<f64>) -> Result<Self> {
+        Self::builder()
+            .n_actions(n_actions)
+            .initial_value(initial)
+            .values(values)
+            .build()
+    }
+
+    /// A table of checked parts, every entry `initial`.
+    pub(crate) fn filled(n_states: usize, n_actions: usize, initial: f64) -> Result<Self> {
         let len = n_states
             .checked_mul(n_actions)
             .ok_or(Error::TooManyStates)?;
@@ -78,26 +117,15 @@ impl QTable {
         })
     }
 
-    /// A table with the given values (state by state; finite; a whole number of rows).
-    ///
-    /// # Errors
-    ///
-    /// The errors of [`new`](QTable::new) for `n_actions` and `initial`,
-    /// [`Error::ShapeMismatch`] when the number of values is not a multiple of `n_actions`,
-    /// [`Error::NonFinite`] for a NaN or infinite value.
-    pub fn from_values(n_actions: usize, initial: f64, values: Vec<f64>) -> Result<Self> {
-        let mut t = Self::new(0, n_actions, initial)?;
-        if !values.len().is_multiple_of(n_actions) {
-            return Err(Error::ShapeMismatch(
-                "the number of values is not a multiple of the number of actions",
-            ));
+    /// A table of checked parts: `n_actions` in range, `values` finite and a whole number of
+    /// rows.
+    pub(crate) fn from_checked_values(n_actions: usize, initial: f64, values: Vec<f64>) -> Self {
+        Self {
+            n_actions,
+            initial,
+            n_states: values.len() / n_actions,
+            values,
         }
-        for v in &values {
-            param::finite_value("Q-value", *v)?;
-        }
-        t.n_states = values.len() / n_actions;
-        t.values = values;
-        Ok(t)
     }
 
     /// The number of states.

@@ -2,8 +2,8 @@
 
 use qlearn::{
     Adaptive, Agent, Bins, DoubleQLearning, EpisodeEnd, EpsilonGreedy, EpsilonProportional, Fixed,
-    GridWorld, Product, QLearning, QLearningForm, QTable, Sarsa, Softmax, StepSize, Tabular,
-    run_episode,
+    GridWorld, Product, QLearning, QLearningForm, QTable, Rewards, Sarsa, Softmax, StepSize,
+    Tabular, run_episode,
 };
 use rand::SeedableRng;
 use rand::rngs::StdRng;
@@ -21,7 +21,7 @@ fn run(seed: u64) -> (QTable, Vec<f64>) {
     let lr = InverseTime::new(1.0, 100.0).unwrap();
     let mut agent = Agent::new(
         Fixed(Tabular::new(36)),
-        EpsilonProportional::new(Scaled::new(lr, 0.25).unwrap()),
+        EpsilonProportional::new(Scaled::new(lr, 0.25).unwrap()).unwrap(),
         DoubleQLearning::for_table(&QTable::new(36, 4, 0.5).unwrap()),
         StepSize::Global(lr),
         0.5,
@@ -31,7 +31,7 @@ fn run(seed: u64) -> (QTable, Vec<f64>) {
     let mut rng = StdRng::seed_from_u64(seed);
     let mut returns = Vec::new();
     for _ in 0..50 {
-        let ep = run_episode(&mut env, &mut agent, 300, true, &mut rng).unwrap();
+        let ep = run_episode(&mut env, &mut agent, 300, Rewards::EveryStep, &mut rng).unwrap();
         assert_eq!(ep.rewards.as_ref().unwrap().len() as u64, ep.steps);
         let sum: f64 = ep.rewards.unwrap().iter().sum();
         assert_eq!(sum, ep.total_reward);
@@ -56,7 +56,7 @@ fn value_stability_of_a_seeded_q_learning_run() {
     let mut env = GridWorld::cliff_walking();
     let mut agent = Agent::new(
         Fixed(Tabular::new(48)),
-        EpsilonGreedy::new(Constant::new(0.1).unwrap()),
+        EpsilonGreedy::new(Constant::new(0.1).unwrap()).unwrap(),
         QLearning::new(QLearningForm::Convex),
         StepSize::Global(Constant::new(0.5).unwrap()),
         0.9,
@@ -66,7 +66,7 @@ fn value_stability_of_a_seeded_q_learning_run() {
     let mut rng = StdRng::seed_from_u64(6);
     let mut total = 0.0;
     for _ in 0..50 {
-        total += run_episode(&mut env, &mut agent, 1000, false, &mut rng)
+        total += run_episode(&mut env, &mut agent, 1000, Rewards::Total, &mut rng)
             .unwrap()
             .total_reward;
     }
@@ -166,7 +166,7 @@ fn the_table_grows_with_a_state_space_discovered_on_the_way() {
     let mut env = GridWorld::new(4, 4).unwrap().with_goal(3, 3, 0.0).unwrap();
     let mut agent = Agent::new(
         Adaptive(Discover(Vec::new())),
-        Softmax::new(Constant::new(1.0).unwrap()),
+        Softmax::new(Constant::new(1.0).unwrap()).unwrap(),
         Sarsa,
         StepSize::visit_count(1.0).unwrap(),
         0.9,
@@ -175,7 +175,7 @@ fn the_table_grows_with_a_state_space_discovered_on_the_way() {
     .unwrap();
     let mut rng = StdRng::seed_from_u64(3);
     for _ in 0..30 {
-        run_episode(&mut env, &mut agent, 500, false, &mut rng).unwrap();
+        run_episode(&mut env, &mut agent, 500, Rewards::Total, &mut rng).unwrap();
     }
     assert_eq!(agent.table().n_states(), agent.encoder.0.n_states());
     assert!(agent.table().n_states() >= 15);
@@ -203,10 +203,10 @@ fn episodes_end_by_termination_truncation_or_the_step_limit() {
         .unwrap()
         .with_step_reward(0.0)
         .unwrap();
-    let ep = run_episode(&mut env, &mut new_agent(), 7, false, &mut rng).unwrap();
+    let ep = run_episode(&mut env, &mut new_agent(), 7, Rewards::Total, &mut rng).unwrap();
     assert_eq!((ep.steps, ep.end), (7, EpisodeEnd::StepLimit));
     let mut env = env.with_time_limit(3).unwrap();
-    let ep = run_episode(&mut env, &mut new_agent(), 7, false, &mut rng).unwrap();
+    let ep = run_episode(&mut env, &mut new_agent(), 7, Rewards::Total, &mut rng).unwrap();
     assert_eq!((ep.steps, ep.end), (3, EpisodeEnd::Truncated));
     let mut env = GridWorld::new(2, 1).unwrap().with_goal(1, 0, 5.0).unwrap();
     let mut agent = Agent::new(
@@ -218,7 +218,7 @@ fn episodes_end_by_termination_truncation_or_the_step_limit() {
         QTable::from_values(4, 0.0, vec![0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]).unwrap(),
     )
     .unwrap();
-    let ep = run_episode(&mut env, &mut agent, 7, false, &mut rng).unwrap();
+    let ep = run_episode(&mut env, &mut agent, 7, Rewards::Total, &mut rng).unwrap();
     assert_eq!(
         (ep.steps, ep.end, ep.total_reward),
         (1, EpisodeEnd::Terminated, 5.0)
@@ -262,7 +262,7 @@ fn a_nan_reward_is_an_error() {
     )
     .unwrap();
     let mut rng = StdRng::seed_from_u64(0);
-    let e = run_episode(&mut NanReward, &mut agent, 10, false, &mut rng).unwrap_err();
+    let e = run_episode(&mut NanReward, &mut agent, 10, Rewards::Total, &mut rng).unwrap_err();
     assert!(e.to_string().contains("reward is NaN"), "{e}");
     assert_eq!(agent.table().values(), &[0.0]);
 }

@@ -2,7 +2,7 @@
 
 use qlearn::{
     Agent, Chain, DoubleQLearning, EpsilonGreedy, ExpectedSarsa, Fixed, GridWorld, QLearning,
-    QLearningForm, QTable, Sarsa, StepSize, Tabular, UpdateRule, run_episode,
+    QLearningForm, QTable, Rewards, Sarsa, StepSize, Tabular, UpdateRule, run_episode,
 };
 use rand::SeedableRng;
 use rand::rngs::StdRng;
@@ -56,7 +56,7 @@ fn q_learning_converges_to_the_value_iteration_q_star() {
     // Off-policy: a uniformly random behaviour visits every pair; Q-learning still learns Q*.
     let mut agent = Agent::new(
         Fixed(Tabular::new(g.n_states())),
-        EpsilonGreedy::new(Constant::new(1.0).unwrap()),
+        EpsilonGreedy::new(Constant::new(1.0).unwrap()).unwrap(),
         QLearning::default(),
         StepSize::Global(Constant::new(0.5).unwrap()),
         gamma,
@@ -66,7 +66,7 @@ fn q_learning_converges_to_the_value_iteration_q_star() {
     let mut env = g.clone();
     let mut rng = StdRng::seed_from_u64(11);
     for _ in 0..4000 {
-        run_episode(&mut env, &mut agent, 200, false, &mut rng).unwrap();
+        run_episode(&mut env, &mut agent, 200, Rewards::Total, &mut rng).unwrap();
     }
     // Walls and the goal are never a state the agent is in: compare the reachable states.
     let mut worst: f64 = 0.0;
@@ -112,7 +112,7 @@ fn learn_cliff<U: UpdateRule>(rule: U, seed: u64) -> QTable {
     let mut env = GridWorld::cliff_walking();
     let mut agent = Agent::new(
         Fixed(Tabular::new(48)),
-        EpsilonGreedy::new(Constant::new(0.1).unwrap()),
+        EpsilonGreedy::new(Constant::new(0.1).unwrap()).unwrap(),
         rule,
         StepSize::Global(Constant::new(0.1).unwrap()),
         1.0,
@@ -121,7 +121,7 @@ fn learn_cliff<U: UpdateRule>(rule: U, seed: u64) -> QTable {
     .unwrap();
     let mut rng = StdRng::seed_from_u64(seed);
     for _ in 0..1000 {
-        run_episode(&mut env, &mut agent, 10_000, false, &mut rng).unwrap();
+        run_episode(&mut env, &mut agent, 10_000, Rewards::Total, &mut rng).unwrap();
     }
     agent.into_table()
 }
@@ -158,7 +158,7 @@ fn cliff_walking_sarsa_learns_the_safe_path_and_q_learning_the_optimal_one() {
 #[test]
 fn expected_sarsa_and_double_q_learning_solve_the_cliff_too() {
     let env = GridWorld::cliff_walking();
-    let e = learn_cliff(ExpectedSarsa::new(Constant::new(0.1).unwrap()), 5);
+    let e = learn_cliff(ExpectedSarsa::new(Constant::new(0.1).unwrap()).unwrap(), 5);
     let path = env.greedy_path(&e, 200).unwrap();
     assert_eq!(*path.last().unwrap(), StateId::new(47));
     let base = QTable::new(48, 4, 0.0).unwrap();
@@ -172,8 +172,8 @@ fn a_stochastic_chain_is_solved_by_expected_sarsa_with_visit_count_step_sizes() 
     let mut env = chain.clone();
     let mut agent = Agent::new(
         Fixed(Tabular::new(6)),
-        EpsilonGreedy::new(Constant::new(0.3).unwrap()),
-        ExpectedSarsa::new(Constant::new(0.0).unwrap()),
+        EpsilonGreedy::new(Constant::new(0.3).unwrap()).unwrap(),
+        ExpectedSarsa::new(Constant::new(0.0).unwrap()).unwrap(),
         StepSize::visit_count(0.8).unwrap(),
         0.9,
         QTable::new(6, 2, 0.0).unwrap(),
@@ -181,7 +181,7 @@ fn a_stochastic_chain_is_solved_by_expected_sarsa_with_visit_count_step_sizes() 
     .unwrap();
     let mut rng = StdRng::seed_from_u64(9);
     for _ in 0..3000 {
-        run_episode(&mut env, &mut agent, 500, false, &mut rng).unwrap();
+        run_episode(&mut env, &mut agent, 500, Rewards::Total, &mut rng).unwrap();
     }
     // Right is better everywhere.
     for s in 0..5 {
@@ -235,7 +235,7 @@ fn truncation_bootstraps_and_termination_does_not() {
         .unwrap(),
     )
     .unwrap();
-    let ep = run_episode(&mut env, &mut agent, 100, false, &mut rng).unwrap();
+    let ep = run_episode(&mut env, &mut agent, 100, Rewards::Total, &mut rng).unwrap();
     assert_eq!((ep.steps, ep.end), (1, qlearn::EpisodeEnd::Truncated));
     // Greedy picks action 0 (up): stays in state 0, so the bootstrap is from state 0 itself.
     assert_eq!(

@@ -2,7 +2,7 @@
 
 use qlearn::{
     Agent, Bins, Chain, EpsilonGreedy, Error, Fixed, Greedy, GridWorld, Product, QLearning, QTable,
-    Sarsa, Softmax, StepSize, Tabular, UpdateRule, run_episode,
+    Rewards, Sarsa, Softmax, StepSize, Tabular, UpdateRule, run_episode,
 };
 use rand::SeedableRng;
 use rand::rngs::StdRng;
@@ -116,7 +116,7 @@ fn agents_refuse_bad_discounts_and_schedules_leaving_their_range() {
     let decaying = StepSize::Global(LinearDecay::new(1.0, 0.0, 3).unwrap().into());
     let mut agent = make(0.9, decaying).unwrap();
     let mut env = Chain::new(50, 1.0).unwrap();
-    let e = run_episode(&mut env, &mut agent, 100, false, &mut rng()).unwrap_err();
+    let e = run_episode(&mut env, &mut agent, 100, Rewards::Total, &mut rng()).unwrap_err();
     assert!(
         matches!(
             e,
@@ -147,20 +147,43 @@ fn policies_refuse_zero_actions_nan_values_and_bad_rates() {
         Greedy.choose(&[0.0, f64::NAN], 0, &mut r),
         Err(Error::NonFinite(_))
     ));
-    // An epsilon schedule above 1 (a scaled schedule can get there) is refused.
+    // An epsilon schedule above 1 (a scaled schedule can get there) is refused where it is
+    // given, by its bounds, and so is a temperature of 0 (issue 17, item 8).
     let big = somrl_traits::Scaled::new(Constant::new(1.0).unwrap(), 2.0).unwrap();
-    let e = EpsilonGreedy::new(big)
-        .choose(&[0.0, 1.0], 0, &mut r)
-        .unwrap_err();
-    assert!(e.to_string().contains("epsilon"), "{e}");
-    let zero = Softmax::new(Constant::new(0.0).unwrap());
+    let e = EpsilonGreedy::new(big).unwrap_err();
+    assert!(
+        matches!(&e, Error::InvalidParameter(p) if p.name == "epsilon" && p.value == 2.0),
+        "{e}"
+    );
+    let e = Softmax::new(Constant::new(0.0).unwrap()).unwrap_err();
+    assert!(
+        matches!(&e, Error::InvalidParameter(p) if p.name == "temperature"),
+        "{e}"
+    );
+    let e = qlearn::ExpectedSarsa::new(Constant::new(1.5).unwrap()).unwrap_err();
+    assert!(
+        matches!(&e, Error::InvalidParameter(p) if p.name == "epsilon"),
+        "{e}"
+    );
+    // A schedule of the user's own, without bounds, is still checked at every step.
+    struct Doubling;
+    impl somrl_traits::Schedule for Doubling {
+        fn value(&self, step: u64) -> f64 {
+            0.25 * 2f64.powi(step as i32)
+        }
+    }
+    let p = EpsilonGreedy::new(Doubling).unwrap();
+    assert!(p.choose(&[0.0, 1.0], 2, &mut r).is_ok());
     assert!(matches!(
-        zero.choose(&[0.0, 1.0], 0, &mut r),
+        p.choose(&[0.0, 1.0], 3, &mut r),
         Err(Error::ScheduleOutOfRange {
-            name: "temperature",
+            name: "epsilon",
+            step: 3,
             ..
         })
     ));
+    let zero = Softmax::new(Doubling).unwrap();
+    assert!(zero.choose(&[0.0, 1.0], 0, &mut r).is_ok());
 }
 
 #[test]
@@ -218,8 +241,8 @@ fn discretizers_and_environments_refuse_bad_input() {
     )
     .unwrap();
     assert!(matches!(
-        run_episode(&mut g, &mut agent, 10, false, &mut rng()),
+        run_episode(&mut g, &mut agent, 10, Rewards::Total, &mut rng()),
         Err(Error::ShapeMismatch(_))
     ));
-    assert!(run_episode(&mut g, &mut agent, 0, false, &mut rng()).is_err());
+    assert!(run_episode(&mut g, &mut agent, 0, Rewards::Total, &mut rng()).is_err());
 }

@@ -56,7 +56,7 @@ fn every_rule_refuses_an_update_that_overflows_and_keeps_the_table() {
     overflow_is_refused(QLearning::new(QLearningForm::Incremental), &t);
     overflow_is_refused(QLearning::new(QLearningForm::Convex), &t);
     overflow_is_refused(Sarsa, &t);
-    overflow_is_refused(ExpectedSarsa::new(Constant::new(0.5).unwrap()), &t);
+    overflow_is_refused(ExpectedSarsa::new(Constant::new(0.5).unwrap()).unwrap(), &t);
     let q = QTable::new(1, 2, 0.0).unwrap();
     overflow_is_refused(DoubleQLearning::for_table(&q), &t);
     overflow_is_refused(QLearning::default(), &self_loop(1e308));
@@ -97,6 +97,7 @@ fn expected_sarsa_takes_the_mean_of_values_whose_sum_overflows() {
         false,
     );
     ExpectedSarsa::new(Constant::new(1.0).unwrap())
+        .unwrap()
         .update(&mut q, &t, None, 1.0, 0.5, 0, &mut rng())
         .unwrap();
     assert_eq!(
@@ -167,7 +168,7 @@ fn double_q_learning_acts_on_tables_whose_sum_overflows() {
 fn softmax_weighs_values_whose_difference_overflows() {
     // [MAX, -MAX] at tau = MAX: p(1) = exp(-2) / (1 + exp(-2)) = 0.119; the difference
     // -MAX - MAX overflowed to -inf and action 1 was never chosen.
-    let p = qlearn::Softmax::new(Constant::new(f64::MAX).unwrap());
+    let p = qlearn::Softmax::new(Constant::new(f64::MAX).unwrap()).unwrap();
     let mut r = rng();
     let ones = (0..10_000)
         .filter(|_| p.choose(&[f64::MAX, -f64::MAX], 0, &mut r).unwrap().index() == 1)
@@ -178,7 +179,7 @@ fn softmax_weighs_values_whose_difference_overflows() {
 #[test]
 fn epsilon_proportional_keeps_its_proportions_when_the_sum_overflows() {
     // Before the fix the sum was inf and the last action came up every time.
-    let p = EpsilonProportional::new(Constant::new(1.0).unwrap());
+    let p = EpsilonProportional::new(Constant::new(1.0).unwrap()).unwrap();
     let mut r = rng();
     let values = [f64::MAX, f64::MAX, 0.0, f64::MAX / 2.0];
     let mut counts = [0usize; 4];
@@ -258,6 +259,9 @@ fn an_encoder_with_more_states_than_a_table_can_hold_is_an_error() {
             1
         }
         fn encode(&mut self, _: &(), _: u64) -> qlearn::Result<StateId> {
+            Ok(StateId::new(usize::MAX))
+        }
+        fn quantize(&self, _: &()) -> qlearn::Result<StateId> {
             Ok(StateId::new(usize::MAX))
         }
     }

@@ -39,7 +39,7 @@ const CHI2_999_DF2: f64 = 13.82;
 fn the_nxt_rule_explores_in_proportion_to_the_q_values() {
     // The NXT study: lr = 1/(1 + t/100), epsilon = lr / 4. At t = 0 epsilon is 0.25.
     let lr = InverseTime::new(1.0, 100.0).unwrap();
-    let policy = EpsilonProportional::new(Scaled::new(lr, 0.25).unwrap());
+    let policy = EpsilonProportional::new(Scaled::new(lr, 0.25).unwrap()).unwrap();
     let values = [0.5, 1.5, 1.0, 1.0];
     // P(a) = (1 - eps) [a greedy] + eps Q(a) / sum Q; greedy is action 1.
     let eps = 0.25;
@@ -68,7 +68,7 @@ fn the_nxt_rule_explores_in_proportion_to_the_q_values() {
 
 #[test]
 fn the_nxt_rule_with_negative_or_zero_values() {
-    let always = EpsilonProportional::new(Constant::new(1.0).unwrap());
+    let always = EpsilonProportional::new(Constant::new(1.0).unwrap()).unwrap();
     // Negative values count as zero: action 0 is never drawn.
     let counts = frequencies(&always, &[-1.0, 1.0, 3.0], 0, 20_000, 1);
     assert_eq!(counts[0], 0);
@@ -80,11 +80,11 @@ fn the_nxt_rule_with_negative_or_zero_values() {
 
 #[test]
 fn epsilon_greedy_and_softmax_frequencies() {
-    let eg = EpsilonGreedy::new(Constant::new(0.3).unwrap());
+    let eg = EpsilonGreedy::new(Constant::new(0.3).unwrap()).unwrap();
     let counts = frequencies(&eg, &[0.0, 2.0, 1.0], 0, 30_000, 3);
     assert!(chi_square(&counts, &[0.1, 0.8, 0.1]) < CHI2_999_DF2);
 
-    let sm = Softmax::new(Constant::new(0.5).unwrap());
+    let sm = Softmax::new(Constant::new(0.5).unwrap()).unwrap();
     let values = [0.0, 0.5, 1.0];
     let z: f64 = values.iter().map(|v: &f64| (v / 0.5).exp()).sum();
     let probs: Vec<f64> = values.iter().map(|v| (v / 0.5).exp() / z).collect();
@@ -97,7 +97,7 @@ fn epsilon_greedy_and_softmax_frequencies() {
 
 #[test]
 fn a_policy_with_epsilon_zero_is_greedy_and_draws_nothing() {
-    let eg = EpsilonGreedy::new(Constant::new(0.0).unwrap());
+    let eg = EpsilonGreedy::new(Constant::new(0.0).unwrap()).unwrap();
     let mut a = StdRng::seed_from_u64(9);
     let mut b = StdRng::seed_from_u64(9);
     for _ in 0..10 {

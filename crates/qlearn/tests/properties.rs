@@ -26,7 +26,7 @@ proptest! {
             match rule {
                 0 => QLearning::new(QLearningForm::Incremental).update(&mut q, &t, None, alpha, gamma, i as u64, &mut rng),
                 1 => Sarsa.update(&mut q, &t, next, alpha, gamma, i as u64, &mut rng),
-                2 => ExpectedSarsa::new(Constant::new(0.3).unwrap()).update(&mut q, &t, None, alpha, gamma, i as u64, &mut rng),
+                2 => ExpectedSarsa::new(Constant::new(0.3).unwrap()).unwrap().update(&mut q, &t, None, alpha, gamma, i as u64, &mut rng),
                 _ => double.update(&mut q, &t, None, alpha, gamma, i as u64, &mut rng),
             }.unwrap();
             for v in q.values().iter().chain(double.second().values()) {

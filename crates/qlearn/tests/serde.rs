@@ -30,11 +30,11 @@ fn corrupted_tables_are_refused() {
 fn policies_and_step_sizes_keep_their_schedules_kind() {
     // mushroom-rl #76: a schedule's type was lost on load.
     let lr: AnySchedule = InverseTime::new(1.0, 100.0).unwrap().into();
-    let policy = EpsilonProportional::new(lr.clone().scaled(0.25).unwrap());
+    let policy = EpsilonProportional::new(lr.clone().scaled(0.25).unwrap()).unwrap();
     let json = serde_json::to_string(&policy).unwrap();
     let back: EpsilonProportional = serde_json::from_str(&json).unwrap();
     assert_eq!(back, policy);
-    assert_eq!(back.epsilon.value(100), 0.125);
+    assert_eq!(back.epsilon().value(100), 0.125);
     let step: StepSize = StepSize::Global(lr);
     let back: StepSize = serde_json::from_str(&serde_json::to_string(&step).unwrap()).unwrap();
     assert_eq!(back, step);

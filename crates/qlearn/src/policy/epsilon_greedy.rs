@@ -1,4 +1,5 @@
 use super::{check_values, probability};
+use crate::bounds::{PROBABILITY, check_schedule};
 use crate::error::{Error, Result};
 use crate::table::argmax;
 use rand::{Rng, RngExt};
@@ -11,7 +12,9 @@ use somrl_traits::{ActionId, AnySchedule, Policy, Schedule};
 /// ```
 /// use qlearn::EpsilonGreedy;
 /// use somrl_traits::{Constant, Policy};
-/// let p = EpsilonGreedy::new(Constant::new(0.1)?);
+/// let p = EpsilonGreedy::new(Constant::new(0.1)?)?;
+/// // An epsilon out of [0, 1] fails here, not at the first step.
+/// assert!(EpsilonGreedy::new(Constant::new(1.5)?).is_err());
 /// let mut rng = rand::rngs::StdRng::seed_from_u64(0);
 /// # use rand::SeedableRng;
 /// let greedy = (0..1000).filter(|_| p.choose(&[0.0, 1.0], 0, &mut rng).unwrap().index() == 1).count();
@@ -20,17 +23,39 @@ use somrl_traits::{ActionId, AnySchedule, Policy, Schedule};
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(
+        try_from = "EpsilonGreedyRaw<S>",
+        bound(deserialize = "S: Schedule + serde::Deserialize<'de>")
+    )
+)]
 pub struct EpsilonGreedy<S = AnySchedule> {
-    /// eps(t), a probability.
-    pub epsilon: S,
+    /// eps(t), a probability. Private, so that a checked schedule cannot be swapped for one out of range.
+    epsilon: S,
 }
 
-impl<S> EpsilonGreedy<S> {
-    /// Epsilon-greedy with `epsilon(t)`.
-    pub fn new(epsilon: S) -> Self {
-        Self { epsilon }
+impl<S: Schedule> EpsilonGreedy<S> {
+    /// Epsilon-greedy with `epsilon(t)`. Every value the schedule can take must be in [0, 1]: checked here
+    /// with [`Schedule::bounds`] (a schedule without bounds is checked at every step instead).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `epsilon` when the schedule's bounds leave that range
+    /// (a constant epsilon of 1.5).
+    pub fn new(epsilon: S) -> Result<Self> {
+        check_schedule("epsilon", &epsilon, PROBABILITY)?;
+        Ok(Self { epsilon })
+    }
+
+    /// The schedule epsilon(t).
+    pub fn epsilon(&self) -> &S {
+        &self.epsilon
     }
 }
+
+#[cfg(feature = "serde")]
+crate::bounds::checked_deserialize!(EpsilonGreedy, EpsilonGreedyRaw { epsilon });
 
 impl<S: Schedule> Policy for EpsilonGreedy<S> {
     type Error = Error;

@@ -1,4 +1,5 @@
 use super::{check_values, probability};
+use crate::bounds::{PROBABILITY, check_schedule};
 use crate::error::{Error, Result};
 use crate::table::argmax;
 use rand::{Rng, RngExt};
@@ -18,7 +19,7 @@ use somrl_traits::{ActionId, AnySchedule, Policy, Schedule};
 /// use qlearn::EpsilonProportional;
 /// use somrl_traits::{Constant, Policy};
 /// // Always explore: action 1 should come up about 3 times as often as action 0.
-/// let p = EpsilonProportional::new(Constant::new(1.0)?);
+/// let p = EpsilonProportional::new(Constant::new(1.0)?)?;
 /// let mut rng = rand::rngs::StdRng::seed_from_u64(1);
 /// # use rand::SeedableRng;
 /// let ones = (0..4000).filter(|_| p.choose(&[0.25, 0.75], 0, &mut rng).unwrap().index() == 1).count();
@@ -27,17 +28,39 @@ use somrl_traits::{ActionId, AnySchedule, Policy, Schedule};
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(
+        try_from = "EpsilonProportionalRaw<S>",
+        bound(deserialize = "S: Schedule + serde::Deserialize<'de>")
+    )
+)]
 pub struct EpsilonProportional<S = AnySchedule> {
-    /// eps(t), a probability.
-    pub epsilon: S,
+    /// eps(t), a probability. Private, so that a checked schedule cannot be swapped for one out of range.
+    epsilon: S,
 }
 
-impl<S> EpsilonProportional<S> {
-    /// The NXT rule with `epsilon(t)`.
-    pub fn new(epsilon: S) -> Self {
-        Self { epsilon }
+impl<S: Schedule> EpsilonProportional<S> {
+    /// The NXT rule with `epsilon(t)`. Every value the schedule can take must be in [0, 1]: checked here
+    /// with [`Schedule::bounds`] (a schedule without bounds is checked at every step instead).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `epsilon` when the schedule's bounds leave that range
+    /// (a constant epsilon of 1.5).
+    pub fn new(epsilon: S) -> Result<Self> {
+        check_schedule("epsilon", &epsilon, PROBABILITY)?;
+        Ok(Self { epsilon })
+    }
+
+    /// The schedule epsilon(t).
+    pub fn epsilon(&self) -> &S {
+        &self.epsilon
     }
 }
+
+#[cfg(feature = "serde")]
+crate::bounds::checked_deserialize!(EpsilonProportional, EpsilonProportionalRaw { epsilon });
 
 impl<S: Schedule> Policy for EpsilonProportional<S> {
     type Error = Error;

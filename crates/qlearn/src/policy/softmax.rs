@@ -1,4 +1,5 @@
 use super::check_values;
+use crate::bounds::{TEMPERATURE, check_schedule};
 use crate::error::{Error, Result};
 use rand::{Rng, RngExt};
 use somrl_traits::{ActionId, AnySchedule, Policy, Schedule};
@@ -10,7 +11,8 @@ use somrl_traits::{ActionId, AnySchedule, Policy, Schedule};
 /// ```
 /// use qlearn::Softmax;
 /// use somrl_traits::{Constant, Policy};
-/// let p = Softmax::new(Constant::new(1.0)?);
+/// let p = Softmax::new(Constant::new(1.0)?)?;
+/// assert!(Softmax::new(Constant::new(0.0)?).is_err()); // tau must be > 0
 /// let mut rng = rand::rngs::StdRng::seed_from_u64(2);
 /// # use rand::SeedableRng;
 /// let ones = (0..10_000).filter(|_| p.choose(&[0.0, 1.0], 0, &mut rng).unwrap().index() == 1).count();
@@ -20,17 +22,39 @@ use somrl_traits::{ActionId, AnySchedule, Policy, Schedule};
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(
+        try_from = "SoftmaxRaw<S>",
+        bound(deserialize = "S: Schedule + serde::Deserialize<'de>")
+    )
+)]
 pub struct Softmax<S = AnySchedule> {
-    /// tau(t) > 0.
-    pub temperature: S,
+    /// tau(t) > 0. Private, so that a checked schedule cannot be swapped for one out of range.
+    temperature: S,
 }
 
-impl<S> Softmax<S> {
-    /// Softmax with temperature `tau(t)`.
-    pub fn new(temperature: S) -> Self {
-        Self { temperature }
+impl<S: Schedule> Softmax<S> {
+    /// Softmax with temperature `tau(t)`. Every value the schedule can take must be finite and > 0: checked here
+    /// with [`Schedule::bounds`] (a schedule without bounds is checked at every step instead).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `temperature` when the schedule's bounds leave that range
+    /// (a constant of 0).
+    pub fn new(temperature: S) -> Result<Self> {
+        check_schedule("temperature", &temperature, TEMPERATURE)?;
+        Ok(Self { temperature })
+    }
+
+    /// The schedule temperature(t).
+    pub fn temperature(&self) -> &S {
+        &self.temperature
     }
 }
+
+#[cfg(feature = "serde")]
+crate::bounds::checked_deserialize!(Softmax, SoftmaxRaw { temperature });
 
 impl<S: Schedule> Policy for Softmax<S> {
     type Error = Error;

@@ -1,5 +1,6 @@
 use super::{UpdateRule, move_toward};
 use crate::QTable;
+use crate::bounds::{PROBABILITY, check_schedule};
 use crate::error::{Error, Result};
 use crate::table::argmax;
 use rand::Rng;
@@ -15,22 +16,45 @@ use somrl_traits::{ActionId, AnySchedule, Schedule, Transition};
 /// ```
 /// use qlearn::ExpectedSarsa;
 /// use somrl_traits::Constant;
-/// let rule = ExpectedSarsa::new(Constant::new(0.1)?);
-/// # Ok::<(), somrl_traits::Error>(())
+/// let rule = ExpectedSarsa::new(Constant::new(0.1)?)?;
+/// assert!(ExpectedSarsa::new(Constant::new(1.5)?).is_err());
+/// # Ok::<(), qlearn::Error>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(
+        try_from = "ExpectedSarsaRaw<S>",
+        bound(deserialize = "S: Schedule + serde::Deserialize<'de>")
+    )
+)]
 pub struct ExpectedSarsa<S = AnySchedule> {
-    /// epsilon(t) of the policy whose expectation is taken; values must lie in [0, 1].
-    pub epsilon: S,
+    /// epsilon(t) of the policy whose expectation is taken; values must lie in [0, 1]. Private, so that a checked schedule cannot be swapped for one out of range.
+    epsilon: S,
 }
 
-impl<S> ExpectedSarsa<S> {
-    /// Expected SARSA for an epsilon-greedy policy with `epsilon(t)`.
-    pub fn new(epsilon: S) -> Self {
-        Self { epsilon }
+impl<S: Schedule> ExpectedSarsa<S> {
+    /// Expected SARSA for an epsilon-greedy policy with `epsilon(t)`. Every value the schedule can take must be in [0, 1]: checked here
+    /// with [`Schedule::bounds`] (a schedule without bounds is checked at every step instead).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `epsilon` when the schedule's bounds leave that range
+    /// (a constant epsilon of 1.5).
+    pub fn new(epsilon: S) -> Result<Self> {
+        check_schedule("epsilon", &epsilon, PROBABILITY)?;
+        Ok(Self { epsilon })
+    }
+
+    /// The schedule epsilon(t).
+    pub fn epsilon(&self) -> &S {
+        &self.epsilon
     }
 }
+
+#[cfg(feature = "serde")]
+crate::bounds::checked_deserialize!(ExpectedSarsa, ExpectedSarsaRaw { epsilon });
 
 impl<S: Schedule> UpdateRule for ExpectedSarsa<S> {
     #[inline]
