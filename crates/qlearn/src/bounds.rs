@@ -52,7 +52,7 @@ pub(crate) fn check_schedule<S: Schedule + ?Sized>(
     );
     if !low_ok {
         Err(InvalidParameter::new(name, low, range.expected))
-    } else if !high_ok || !(low <= high) {
+    } else if !high_ok {
         Err(InvalidParameter::new(name, high, range.expected))
     } else {
         Ok(())

@@ -2,7 +2,7 @@
 #![cfg(feature = "serde")]
 
 use qlearn::{Bins, EpsilonProportional, Product, QTable, StepSize};
-use somrl_traits::{ActionId, AnySchedule, InverseTime, Schedule, StateId};
+use somrl_traits::{ActionId, AnySchedule, Constant, InverseTime, Schedule, StateId};
 
 #[test]
 fn a_table_round_trips_and_a_second_cycle_is_byte_identical() {
@@ -45,4 +45,21 @@ fn policies_and_step_sizes_keep_their_schedules_kind() {
     .unwrap();
     let back: Product = serde_json::from_str(&serde_json::to_string(&p).unwrap()).unwrap();
     assert_eq!(back, p);
+}
+
+#[test]
+fn policies_out_of_range_are_refused_on_load() {
+    // A saved file cannot hold what the constructors refuse: an epsilon of 1.5 (issue 17).
+    let eps: AnySchedule = Constant::new(0.5).unwrap().into();
+    let json = serde_json::to_string(&qlearn::EpsilonGreedy::new(eps.clone()).unwrap()).unwrap();
+    assert!(json.contains("0.5"), "{json}");
+    let bad = json.replace("0.5", "1.5");
+    let e = serde_json::from_str::<qlearn::EpsilonGreedy>(&bad).unwrap_err();
+    assert!(e.to_string().contains("epsilon"), "{e}");
+    assert!(serde_json::from_str::<EpsilonProportional>(&bad).is_err());
+    assert!(serde_json::from_str::<qlearn::ExpectedSarsa>(&bad).is_err());
+    let soft = serde_json::to_string(&qlearn::Softmax::new(eps).unwrap()).unwrap();
+    assert!(serde_json::from_str::<qlearn::Softmax>(&soft).is_ok());
+    let zero = soft.replace("0.5", "0.0");
+    assert!(serde_json::from_str::<qlearn::Softmax>(&zero).is_err());
 }
