@@ -19,7 +19,9 @@ pub fn som_data(n: usize, dim: usize, seed: u64) -> Vec<f32> {
 /// and a constant step size (0.1), gamma 0.99, on a 10 x 10 gridworld with the goal in the far
 /// corner and -1 per step, episodes cut at 1,000 steps.
 pub mod grid {
-    use qlearn::{Agent, EpsilonGreedy, Fixed, GridWorld, QLearning, QTable, StepSize, Tabular};
+    use qlearn::{
+        Agent, EpsilonGreedy, Fixed, GridWorld, QLearning, QTable, Rewards, StepSize, Tabular,
+    };
     use somrl_traits::Constant;
 
     /// The agent type of the workload.
@@ -35,15 +37,20 @@ pub mod grid {
 
     /// A fresh agent for [`world`].
     pub fn agent() -> GridAgent {
-        Agent::new(
-            Fixed(Tabular::new(100)),
-            EpsilonGreedy::new(Constant::new(0.1).expect("valid")),
-            QLearning::default(),
-            StepSize::Global(Constant::new(0.1).expect("valid")),
-            0.99,
-            QTable::new(100, 4, 0.0).expect("valid"),
-        )
-        .expect("valid agent")
+        Agent::builder()
+            .fixed(Tabular::new(100))
+            .policy(EpsilonGreedy::new(Constant::new(0.1).expect("valid")).expect("valid"))
+            .step_size(StepSize::global(Constant::new(0.1).expect("valid")).expect("valid"))
+            .gamma(0.99)
+            .table(
+                QTable::builder()
+                    .n_states(100)
+                    .n_actions(4)
+                    .build()
+                    .expect("valid"),
+            )
+            .build()
+            .expect("valid agent")
     }
 
     /// The agent type of the comparison's workload: uniformly random exploration, as rurel's
@@ -52,15 +59,20 @@ pub mod grid {
 
     /// A fresh agent exploring uniformly at random (epsilon 1), for the comparison with rurel.
     pub fn random_agent() -> RandomAgent {
-        Agent::new(
-            Fixed(Tabular::new(100)),
-            EpsilonGreedy::new(Constant::new(1.0).expect("valid")),
-            QLearning::default(),
-            StepSize::Global(Constant::new(0.1).expect("valid")),
-            0.99,
-            QTable::new(100, 4, 0.0).expect("valid"),
-        )
-        .expect("valid agent")
+        Agent::builder()
+            .fixed(Tabular::new(100))
+            .policy(EpsilonGreedy::new(Constant::new(1.0).expect("valid")).expect("valid"))
+            .step_size(StepSize::global(Constant::new(0.1).expect("valid")).expect("valid"))
+            .gamma(0.99)
+            .table(
+                QTable::builder()
+                    .n_states(100)
+                    .n_actions(4)
+                    .build()
+                    .expect("valid"),
+            )
+            .build()
+            .expect("valid agent")
     }
 
     /// Runs episodes until `updates` updates are done; returns the total reward.
@@ -74,7 +86,7 @@ pub mod grid {
         let mut total = 0.0;
         while agent.steps() - start < updates {
             let left = updates - (agent.steps() - start);
-            total += qlearn::run_episode(env, agent, left.min(1000), false, rng)
+            total += qlearn::run_episode(env, agent, left.min(1000), Rewards::Total, rng)
                 .expect("the workload is valid")
                 .total_reward;
         }

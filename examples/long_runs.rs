@@ -5,9 +5,7 @@
 //! `cargo run --release --example long_runs`
 
 use clap::Parser;
-use qlearn::{
-    Agent, EpsilonGreedy, Fixed, GridWorld, QLearning, QTable, StepSize, Tabular, run_episode,
-};
+use qlearn::{Agent, EpsilonGreedy, GridWorld, QTable, Rewards, StepSize, Tabular, run_episode};
 use rand::{RngExt, SeedableRng};
 use som_core::{Gaussian, Lattice, Som};
 use somrl_examples::cli;
@@ -59,20 +57,19 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     // Q-learning on cliff walking: rewards in [-100, -1], gamma 0.9, Q starting at 0, so
     // |Q| <= 100 / (1 - 0.9) = 1000.
     let mut env = GridWorld::cliff_walking();
-    let mut agent = Agent::new(
-        Fixed(Tabular::new(48)),
-        EpsilonGreedy::new(Constant::new(0.2)?),
-        QLearning::default(),
-        StepSize::Global(Constant::new(0.5)?),
-        0.9,
-        QTable::new(48, 4, 0.0)?,
-    )?;
+    let mut agent = Agent::builder()
+        .fixed(Tabular::new(48))
+        .policy(EpsilonGreedy::new(Constant::new(0.2)?)?)
+        .step_size(StepSize::global(Constant::new(0.5)?)?)
+        .gamma(0.9)
+        .table(QTable::builder().n_states(48).n_actions(4).build()?)
+        .build()?;
     let bound = 100.0 / (1.0 - 0.9);
     let start = Instant::now();
     let mut checked = 0;
     while agent.steps() < steps {
         let left = (steps - agent.steps()).min(10_000);
-        run_episode(&mut env, &mut agent, left, false, &mut rng)?;
+        run_episode(&mut env, &mut agent, left, Rewards::Total, &mut rng)?;
         if agent.steps() >= checked + chunk || agent.steps() >= steps {
             checked = agent.steps();
             if let Some(q) = agent

@@ -2,7 +2,7 @@
 
 use qlearn::{
     Adaptive, Agent, Bins, Encoder, EpsilonProportional, Fixed, Product, QLearning, QLearningForm,
-    QTable, StepSize, run_episode,
+    QTable, Rewards, StepSize, run_episode,
 };
 use rand::{Rng, SeedableRng};
 use robot_model::{
@@ -340,16 +340,28 @@ fn run_agent<E: Encoder<NxtObservation>>(
         world: NxtWorld::new(config)?,
         sonar: Vec::new(),
     };
-    let mut agent = Agent::new(
-        encoder,
-        EpsilonProportional::new(lr.clone().scaled(0.25)?),
-        QLearning::new(QLearningForm::Convex),
-        StepSize::Global(lr),
-        0.5,
-        QTable::new(36, 3, 0.5)?,
-    )?;
+    let mut agent = Agent::builder()
+        .encoder(encoder)
+        .policy(EpsilonProportional::new(lr.clone().scaled(0.25)?)?)
+        .update_rule(QLearning::new(QLearningForm::Convex))
+        .step_size(StepSize::global(lr)?)
+        .gamma(0.5)
+        .table(
+            QTable::builder()
+                .n_states(36)
+                .n_actions(3)
+                .initial_value(0.5)
+                .build()?,
+        )
+        .build()?;
     let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
-    let ep = run_episode(&mut world, &mut agent, iterations, true, &mut rng)?;
+    let ep = run_episode(
+        &mut world,
+        &mut agent,
+        iterations,
+        Rewards::EveryStep,
+        &mut rng,
+    )?;
     Ok(AgentRun {
         total: ep.total_reward,
         rewards: ep.rewards.unwrap_or_default(),

@@ -4,7 +4,7 @@
 use crate::error::{Error, Result};
 use crate::{Generalizer, LabelRule, SensorClassifier, SvmParams, cross_validate};
 use qlearn::{
-    Adaptive, Agent, EpisodeEnd, EpsilonGreedy, QLearning, QTable, StepSize, run_episode,
+    Adaptive, Agent, EpisodeEnd, EpsilonGreedy, QLearning, QTable, Rewards, StepSize, run_episode,
 };
 use rand::SeedableRng;
 use rand::{Rng, RngExt};
@@ -384,7 +384,7 @@ impl Learning {
         exp.validate()?;
         let agent = Agent::new(
             Adaptive(CellDiscovery::default()),
-            EpsilonGreedy::new(Constant::new(exp.epsilon).map_err(qlearn::Error::from)?),
+            EpsilonGreedy::new(Constant::new(exp.epsilon).map_err(qlearn::Error::from)?)?,
             QLearning::default(),
             StepSize::Global(Constant::new(exp.alpha).map_err(qlearn::Error::from)?),
             exp.gamma,
@@ -436,9 +436,21 @@ impl Learning {
                     world: &mut self.world,
                     start,
                 };
-                run_episode(&mut env, &mut self.agent, exp.max_steps, false, rng)?
+                run_episode(
+                    &mut env,
+                    &mut self.agent,
+                    exp.max_steps,
+                    Rewards::Total,
+                    rng,
+                )?
             } else {
-                run_episode(&mut self.world, &mut self.agent, exp.max_steps, false, rng)?
+                run_episode(
+                    &mut self.world,
+                    &mut self.agent,
+                    exp.max_steps,
+                    Rewards::Total,
+                    rng,
+                )?
             };
             self.episodes += 1;
             if ep.end == EpisodeEnd::Terminated && self.first_goal.is_none() {

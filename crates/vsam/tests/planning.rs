@@ -239,7 +239,7 @@ fn dyna_q_learns_the_maze_faster_with_more_planning() {
     let run = |planning: usize| {
         let mut env = g.clone();
         let mut rng = StdRng::seed_from_u64(9);
-        let policy = qlearn::EpsilonGreedy::new(Constant::new(0.1).unwrap());
+        let policy = qlearn::EpsilonGreedy::new(Constant::new(0.1).unwrap()).unwrap();
         let alpha = StepSize::Global(Constant::new(0.5).unwrap());
         dyna_q(
             &mut env,
