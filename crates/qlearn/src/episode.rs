@@ -50,7 +50,7 @@ pub enum Rewards {
 }
 
 /// One step of an episode, as an episode runner saw it: what an
-/// [`Observer`](crate::Observer) is shown.
+/// [`Observer`](crate::Observer) is shown (see there for an example).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub struct StepRecord {

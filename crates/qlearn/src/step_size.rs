@@ -32,7 +32,7 @@ use somrl_traits::{AnySchedule, Schedule, param};
     feature = "serde",
     serde(
         try_from = "StepSizeRaw<S>",
-        bound(deserialize = "S: serde::Deserialize<'de>")
+        bound(deserialize = "S: Schedule + serde::Deserialize<'de>")
     )
 )]
 pub enum StepSize<S = AnySchedule> {
@@ -166,7 +166,8 @@ fn check_exponent(exponent: f64) -> Result<f64> {
     )?)
 }
 
-/// A step size as saved, checked by [`StepSize::visit_count`] on load.
+/// A step size as saved, checked on load as [`StepSize::global`] and
+/// [`StepSize::visit_count`] check it.
 #[cfg(feature = "serde")]
 #[derive(serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -176,11 +177,11 @@ enum StepSizeRaw<S> {
 }
 
 #[cfg(feature = "serde")]
-impl<S> TryFrom<StepSizeRaw<S>> for StepSize<S> {
+impl<S: Schedule> TryFrom<StepSizeRaw<S>> for StepSize<S> {
     type Error = Error;
     fn try_from(raw: StepSizeRaw<S>) -> Result<Self> {
         match raw {
-            StepSizeRaw::Global(s) => Ok(Self::Global(s)),
+            StepSizeRaw::Global(s) => Self::global(s),
             StepSizeRaw::VisitCount { exponent } => Ok(Self::VisitCount {
                 exponent: check_exponent(exponent)?,
             }),

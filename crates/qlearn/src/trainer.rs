@@ -91,7 +91,13 @@ impl<F: FnMut(usize, &Episode) -> ControlFlow<()>> Observer for OnEpisode<F> {
     }
 }
 
-/// What a training run gave: one entry per episode run, in order.
+/// What a training run gave: one entry per episode run, in order (see [`Trainer`] for a run).
+///
+/// ```
+/// let report = qlearn::TrainingReport::default();
+/// assert_eq!(report.episodes(), 0);
+/// assert!(report.returns.is_empty() && report.lengths.is_empty() && !report.stopped_early);
+/// ```
 #[derive(Debug, Clone, PartialEq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
@@ -202,6 +208,12 @@ impl TrainerBuilder {
 
 impl Trainer {
     /// The builder of a trainer (see [`TrainerBuilder`]).
+    ///
+    /// ```
+    /// let t = qlearn::Trainer::builder().episodes(500).max_steps(1000).build()?;
+    /// assert_eq!((t.episodes(), t.max_steps()), (500, 1000));
+    /// # Ok::<(), qlearn::Error>(())
+    /// ```
     pub fn builder() -> TrainerBuilder {
         TrainerBuilder::default()
     }

@@ -62,4 +62,10 @@ fn policies_out_of_range_are_refused_on_load() {
     assert!(serde_json::from_str::<qlearn::Softmax>(&soft).is_ok());
     let zero = soft.replace("0.5", "0.0");
     assert!(serde_json::from_str::<qlearn::Softmax>(&zero).is_err());
+    // A step size of 2.0 neither.
+    let step: StepSize = StepSize::global(Constant::new(0.5).unwrap().into()).unwrap();
+    let json = serde_json::to_string(&step).unwrap();
+    assert!(serde_json::from_str::<StepSize>(&json).is_ok());
+    let e = serde_json::from_str::<StepSize>(&json.replace("0.5", "2.0")).unwrap_err();
+    assert!(e.to_string().contains("step_size"), "{e}");
 }

@@ -48,6 +48,13 @@ impl<S: Schedule> Softmax<S> {
     }
 
     /// The schedule temperature(t).
+    ///
+    /// ```
+    /// use somrl_traits::{Constant, Schedule};
+    /// let p = qlearn::Softmax::new(Constant::new(0.25)?)?;
+    /// assert_eq!(p.temperature().value(0), 0.25);
+    /// # Ok::<(), qlearn::Error>(())
+    /// ```
     pub fn temperature(&self) -> &S {
         &self.temperature
     }

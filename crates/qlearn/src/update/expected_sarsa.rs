@@ -48,6 +48,13 @@ impl<S: Schedule> ExpectedSarsa<S> {
     }
 
     /// The schedule epsilon(t).
+    ///
+    /// ```
+    /// use somrl_traits::{Constant, Schedule};
+    /// let p = qlearn::ExpectedSarsa::new(Constant::new(0.25)?)?;
+    /// assert_eq!(p.epsilon().value(0), 0.25);
+    /// # Ok::<(), qlearn::Error>(())
+    /// ```
     pub fn epsilon(&self) -> &S {
         &self.epsilon
     }
