@@ -74,7 +74,9 @@ impl NxtSettings {
         let base = NxtConfig::paper()?.with_motor_speed(self.motor_speed)?;
         let sonar = match self.specular_limit_deg {
             None => Ultrasonic::nxt(),
-            Some(deg) => Ultrasonic::nxt().with_specular_limit(deg.to_radians())?,
+            Some(deg) => Ultrasonic::builder()
+                .specular_limit(deg.to_radians())
+                .build()?,
         };
         let arena = if self.arena_scale == 1.0 {
             base.arena.clone()

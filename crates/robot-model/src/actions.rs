@@ -2,7 +2,7 @@
 
 use crate::drive::MotorCommand;
 use crate::error::{Error, Result};
-use somrl_traits::ActionId;
+use somrl_traits::{ActionId, InvalidParameter};
 
 /// A numbered set of motor commands; action i of an agent is command i.
 ///
@@ -43,11 +43,12 @@ impl TryFrom<ActionSetRaw> for ActionSet {
     type Error = Error;
     fn try_from(raw: ActionSetRaw) -> Result<Self> {
         if raw.names.len() != raw.commands.len() {
-            return Err(Error::InvalidParameter {
-                name: "names",
-                value: raw.names.len() as f64,
-                expected: "one name per command",
-            });
+            return Err(InvalidParameter::new(
+                "names",
+                raw.names.len() as f64,
+                "one name per command",
+            )
+            .into());
         }
         Self::custom(raw.commands.into_iter().zip(raw.names).collect())
     }
@@ -102,11 +103,7 @@ impl ActionSet {
     /// [`Error::InvalidParameter`] naming `commands` if there are none.
     pub fn custom(commands: Vec<(MotorCommand, String)>) -> Result<Self> {
         if commands.is_empty() {
-            return Err(Error::InvalidParameter {
-                name: "commands",
-                value: 0.0,
-                expected: "at least one action",
-            });
+            return Err(InvalidParameter::new("commands", 0.0, "at least one action").into());
         }
         let (commands, names) = commands.into_iter().unzip();
         Ok(Self { commands, names })

@@ -2,8 +2,9 @@
 
 use crate::arena::Arena;
 use crate::drive::DiffDrive;
-use crate::error::{Error, Result, finite, non_negative, positive};
+use crate::error::{Error, Result};
 use crate::pose::Pose;
+use somrl_traits::param::{self, InvalidParameter};
 
 /// A circular body of `radius` cm at a pose in an arena.
 ///
@@ -48,7 +49,7 @@ impl Body {
     /// [`Error::InvalidParameter`] naming `radius` if it is not finite and > 0;
     /// [`Error::RobotInObstacle`] if the body at `pose` overlaps a wall or an obstacle.
     pub fn place(arena: &Arena, pose: Pose, radius: f64) -> Result<Self> {
-        let radius = positive("radius", radius)?;
+        let radius = param::positive("radius", radius)?;
         if !arena.circle_fits(&pose.position(), radius) {
             return Err(Error::RobotInObstacle {
                 x: pose.x,
@@ -85,18 +86,17 @@ impl Body {
         right: f64,
         dt: f64,
     ) -> Result<bool> {
-        finite("left", left)?;
-        finite("right", right)?;
-        non_negative("dt", dt)?;
+        param::finite("left", left)?;
+        param::finite("right", right)?;
+        param::non_negative("dt", dt)?;
         let (v, w) = drive.velocities(left, right);
         for (name, value) in [("v", v), ("w", w), ("w dt", w * dt)] {
-            if !value.is_finite() {
-                return Err(Error::InvalidParameter {
-                    name,
-                    value,
-                    expected: "wheel speeds and a duration whose speed, turn rate and turn are finite",
-                });
-            }
+            param::check(
+                name,
+                value,
+                value.is_finite(),
+                "wheel speeds and a duration whose speed, turn rate and turn are finite",
+            )?;
         }
         let fits = |f: f64| {
             drive
@@ -125,11 +125,12 @@ impl Body {
         let pieces = (swept / (0.5 * self.radius)).ceil().max(1.0);
         // Finite: every input was checked finite, and the sweep is at most `reach`.
         if pieces > Self::MAX_PIECES as f64 {
-            return Err(Error::InvalidParameter {
-                name: "pieces",
-                value: pieces,
-                expected: "a move of at most 2^20 pieces of half the body's radius",
-            });
+            return Err(InvalidParameter::new(
+                "pieces",
+                pieces,
+                "a move of at most 2^20 pieces of half the body's radius",
+            )
+            .into());
         }
         let pieces = pieces as usize;
         let fraction = |k: usize| {

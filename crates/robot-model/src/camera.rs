@@ -2,10 +2,11 @@
 //! and the wall.
 
 use crate::arena::Arena;
-use crate::error::{Error, Result, extent, finite, non_negative, positive};
+use crate::error::{Error, Result, extent};
 use crate::geometry::direction;
 use crate::image::GrayImage;
 use crate::pose::Pose;
+use somrl_traits::param::{self, InvalidParameter, ParamGuard};
 
 /// What the camera sees, and in which gray levels.
 ///
@@ -76,14 +77,13 @@ impl Scene {
     /// [`Error::InvalidParameter`] naming `wall_height` or `band_height` if it is out of range.
     pub fn new(band_height: f64, wall_height: f64, levels: [u8; 4]) -> Result<Self> {
         let wall_height = extent("wall_height", wall_height)?;
-        let band_height = non_negative("band_height", band_height)?;
-        if band_height > wall_height {
-            return Err(Error::InvalidParameter {
-                name: "band_height",
-                value: band_height,
-                expected: "a band no higher than the wall",
-            });
-        }
+        let band_height = param::non_negative("band_height", band_height)?;
+        param::check(
+            "band_height",
+            band_height,
+            band_height <= wall_height,
+            "a band no higher than the wall",
+        )?;
         let [floor, band, wall, above] = levels;
         Ok(Self {
             band_height,
@@ -172,108 +172,28 @@ impl Camera {
     /// took 27 s to build on the project's 2-core VM).
     pub const MAX_PIXELS: usize = 1 << 22;
 
-    /// A camera of `width x height` pixels (>= 1), `hfov` rad (in (0, pi)), `height` cm (> 0),
-    /// `forward` cm (>= 0; both lengths at most [`MAX_COORDINATE`](crate::MAX_COORDINATE)), `tilt` rad down (finite), at most [`MAX_PIXELS`](Self::MAX_PIXELS)
-    /// pixels. Building it costs `width x height` steps
-    /// and 8 bytes per pixel (a table of the rays' slopes).
+    /// The parameters of a camera, each at the default camera's value until set (see
+    /// [`CameraBuilder`]).
     ///
-    /// # Errors
-    ///
-    /// [`Error::InvalidParameter`] naming the parameter out of range, `width x height` also when
-    /// there are more than `MAX_PIXELS` pixels or the tables cannot be allocated;
-    /// [`Error::CameraCannotSeeFloor`] if a row of pixels looks backward or no pixel sees the
-    /// floor.
-    pub fn new(
-        width: usize,
-        height: usize,
-        hfov: f64,
-        cam_height: f64,
-        forward: f64,
-        tilt: f64,
-    ) -> Result<Self> {
-        let too_big = |expected| Error::InvalidParameter {
-            name: "width x height",
-            value: width as f64 * height as f64,
-            expected,
-        };
-        let n = match width.checked_mul(height) {
-            Some(n) if n > 0 && n <= Self::MAX_PIXELS => n,
-            _ => return Err(too_big("between 1 and 2^22 pixels (Camera::MAX_PIXELS)")),
-        };
-        let hfov = positive("hfov", hfov)?;
-        if hfov >= std::f64::consts::PI {
-            return Err(Error::InvalidParameter {
-                name: "hfov",
-                value: hfov,
-                expected: "a field of view below pi rad",
-            });
-        }
-        // Lengths within the arena's scale, so that rays from the camera stay finite.
-        let cam_height = extent("height", cam_height)?;
-        let forward = non_negative("forward", forward)?;
-        if forward > crate::MAX_COORDINATE {
-            return Err(Error::InvalidParameter {
-                name: "forward",
-                value: forward,
-                expected: "a finite length in [0, 1e9] cm",
-            });
-        }
-        let tilt = finite("tilt", tilt)?;
-        let f = (width as f64 / 2.0) / (hfov / 2.0).tan();
-        let (st, ct) = tilt.sin_cos();
-        // Reserved fallibly: a camera too large for the machine is an error, not an abort.
-        let mut slope = Vec::new();
-        let mut azimuth = Vec::new();
-        slope
-            .try_reserve_exact(n)
-            .and_then(|()| azimuth.try_reserve_exact(width))
-            .map_err(|_| too_big("a camera whose tables (8 bytes per pixel) fit in memory"))?;
-        for u in 0..width {
-            let xc = (u as f64 + 0.5 - width as f64 / 2.0) / f;
-            if ct <= 0.0 {
-                return Err(Error::CameraCannotSeeFloor(
-                    "the tilt points the camera backward",
-                ));
-            }
-            azimuth.push((-xc).atan2(ct));
-            for v in 0..height {
-                let yc = (v as f64 + 0.5 - height as f64 / 2.0) / f;
-                let fwd = ct - yc * st;
-                if fwd <= 0.0 {
-                    return Err(Error::CameraCannotSeeFloor(
-                        "some rows of pixels look backward (tilt plus half the vertical field of view reaches pi/2)",
-                    ));
-                }
-                let up = -st - yc * ct;
-                slope.push(up / (fwd * fwd + xc * xc).sqrt());
-            }
-        }
-        // The bottom row of the centre column looks down the most.
-        if slope[(width / 2) * height + height - 1] >= 0.0 {
-            return Err(Error::CameraCannotSeeFloor(
-                "every pixel looks at or above the horizon",
-            ));
-        }
-        Ok(Self {
-            width,
-            height,
-            cam_height,
-            forward,
-            tilt,
-            hfov,
-            azimuth,
-            slope,
-        })
+    /// ```
+    /// use robot_model::Camera;
+    /// let wide = Camera::builder().resolution(320, 240).hfov(90f64.to_radians()).build()?;
+    /// assert_eq!((wide.width(), wide.height()), (320, 240));
+    /// assert_eq!(Camera::builder().build()?, Camera::vsam()?);
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
+    pub fn builder() -> CameraBuilder {
+        CameraBuilder::new()
     }
 
-    /// The default camera (see the type's docs).
+    /// The default camera (see the type's docs): `Camera::builder().build()`.
     ///
     /// # Errors
     ///
     /// None in practice: the default parameters are valid (the `Result` is that of
-    /// [`Camera::new`]).
+    /// [`CameraBuilder::build`]).
     pub fn vsam() -> Result<Self> {
-        Self::new(160, 120, 60f64.to_radians(), 20.0, 5.0, 20f64.to_radians())
+        Self::builder().build()
     }
 
     /// Width, pixels.
@@ -363,5 +283,174 @@ impl Camera {
             }
         }
         Ok(())
+    }
+}
+
+/// The parameters of a [`Camera`], checked together by [`build`](CameraBuilder::build); each
+/// starts at the default camera's value ([`Camera::vsam`]: 160 x 120 pixels, 60 degrees of
+/// horizontal field of view, 20 cm high, 5 cm ahead of the centre, 20 degrees down).
+///
+/// ```
+/// use robot_model::{Camera, CameraBuilder};
+/// let low = CameraBuilder::new().mounting_height(10.0).tilt(10f64.to_radians()).build()?;
+/// assert_eq!(low.mounting_height(), 10.0);
+/// assert!(Camera::builder().hfov(4.0).build().is_err()); // more than pi rad
+/// # Ok::<(), robot_model::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[must_use = "a builder does nothing until `build` is called"]
+pub struct CameraBuilder {
+    width: usize,
+    height: usize,
+    hfov: f64,
+    mounting_height: f64,
+    forward: f64,
+    tilt: f64,
+}
+
+impl Default for CameraBuilder {
+    fn default() -> Self {
+        Self {
+            width: 160,
+            height: 120,
+            hfov: 60f64.to_radians(),
+            mounting_height: 20.0,
+            forward: 5.0,
+            tilt: 20f64.to_radians(),
+        }
+    }
+}
+
+impl CameraBuilder {
+    /// The default camera's parameters (the same as [`Camera::builder`]).
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// `width x height` pixels (each >= 1, at most [`Camera::MAX_PIXELS`] in all).
+    pub fn resolution(mut self, width: usize, height: usize) -> Self {
+        self.width = width;
+        self.height = height;
+        self
+    }
+
+    /// The horizontal field of view, rad, in (0, pi).
+    pub fn hfov(mut self, hfov: f64) -> Self {
+        self.hfov = hfov;
+        self
+    }
+
+    /// The height of the lens above the floor, cm (> 0, at most
+    /// [`MAX_COORDINATE`](crate::MAX_COORDINATE)).
+    pub fn mounting_height(mut self, cm: f64) -> Self {
+        self.mounting_height = cm;
+        self
+    }
+
+    /// How far ahead of the body's centre the lens sits, cm (>= 0, at most
+    /// [`MAX_COORDINATE`](crate::MAX_COORDINATE)).
+    pub fn forward(mut self, cm: f64) -> Self {
+        self.forward = cm;
+        self
+    }
+
+    /// The pitch down from the horizontal, rad (finite; the camera must still see the floor).
+    pub fn tilt(mut self, tilt: f64) -> Self {
+        self.tilt = tilt;
+        self
+    }
+
+    /// The camera, once every parameter is checked. Building it costs `width x height` steps
+    /// and 8 bytes per pixel (a table of the rays' slopes).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming the parameter out of range (`width x height` also
+    /// when there are more than [`Camera::MAX_PIXELS`] pixels or the tables cannot be
+    /// allocated); [`Error::CameraCannotSeeFloor`] if a row of pixels looks backward or no pixel
+    /// sees the floor.
+    pub fn build(self) -> Result<Camera> {
+        self.check()
+    }
+}
+
+impl ParamGuard for CameraBuilder {
+    type Checked = Camera;
+    type Error = Error;
+
+    fn check(self) -> Result<Camera> {
+        let (width, height) = (self.width, self.height);
+        let too_big = |expected| {
+            Error::from(InvalidParameter::new(
+                "width x height",
+                width as f64 * height as f64,
+                expected,
+            ))
+        };
+        let n = match width.checked_mul(height) {
+            Some(n) if n > 0 && n <= Camera::MAX_PIXELS => n,
+            _ => return Err(too_big("between 1 and 2^22 pixels (Camera::MAX_PIXELS)")),
+        };
+        let hfov = param::positive("hfov", self.hfov)?;
+        param::check(
+            "hfov",
+            hfov,
+            hfov < std::f64::consts::PI,
+            "a field of view below pi rad",
+        )?;
+        // Lengths within the arena's scale, so that rays from the camera stay finite.
+        let cam_height = extent("mounting_height", self.mounting_height)?;
+        let forward = param::check(
+            "forward",
+            self.forward,
+            (0.0..=crate::MAX_COORDINATE).contains(&self.forward),
+            "a finite length in [0, 1e9] cm",
+        )?;
+        let tilt = param::finite("tilt", self.tilt)?;
+        let f = (width as f64 / 2.0) / (hfov / 2.0).tan();
+        let (st, ct) = tilt.sin_cos();
+        // Reserved fallibly: a camera too large for the machine is an error, not an abort.
+        let mut slope = Vec::new();
+        let mut azimuth = Vec::new();
+        slope
+            .try_reserve_exact(n)
+            .and_then(|()| azimuth.try_reserve_exact(width))
+            .map_err(|_| too_big("a camera whose tables (8 bytes per pixel) fit in memory"))?;
+        for u in 0..width {
+            let xc = (u as f64 + 0.5 - width as f64 / 2.0) / f;
+            if ct <= 0.0 {
+                return Err(Error::CameraCannotSeeFloor(
+                    "the tilt points the camera backward",
+                ));
+            }
+            azimuth.push((-xc).atan2(ct));
+            for v in 0..height {
+                let yc = (v as f64 + 0.5 - height as f64 / 2.0) / f;
+                let fwd = ct - yc * st;
+                if fwd <= 0.0 {
+                    return Err(Error::CameraCannotSeeFloor(
+                        "some rows of pixels look backward (tilt plus half the vertical field of view reaches pi/2)",
+                    ));
+                }
+                let up = -st - yc * ct;
+                slope.push(up / (fwd * fwd + xc * xc).sqrt());
+            }
+        }
+        // The bottom row of the centre column looks down the most.
+        if slope[(width / 2) * height + height - 1] >= 0.0 {
+            return Err(Error::CameraCannotSeeFloor(
+                "every pixel looks at or above the horizon",
+            ));
+        }
+        Ok(Camera {
+            width,
+            height,
+            cam_height,
+            forward,
+            tilt,
+            hfov,
+            azimuth,
+            slope,
+        })
     }
 }

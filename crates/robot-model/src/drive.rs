@@ -1,8 +1,9 @@
 //! Differential-drive kinematics: two wheels, the exact arc between them.
 
-use crate::error::{Error, Result, non_negative, positive};
+use crate::error::{Error, Result};
 use crate::pose::Pose;
 use rand::{Rng, RngExt};
+use somrl_traits::param;
 
 /// A motor command for the (left, right) wheels, each in [-1, 1] of the maximum speed, as the
 /// papers give them: VSAM's a1 = (1, 1) ... a6 = (0, 1).
@@ -52,13 +53,12 @@ impl MotorCommand {
     /// [`Error::InvalidParameter`] naming `left` or `right` if it is NaN or outside [-1, 1].
     pub fn new(left: f64, right: f64) -> Result<Self> {
         for (name, v) in [("left", left), ("right", right)] {
-            if !(-1.0..=1.0).contains(&v) {
-                return Err(Error::InvalidParameter {
-                    name,
-                    value: v,
-                    expected: "a motor command in [-1, 1]",
-                });
-            }
+            param::check(
+                name,
+                v,
+                (-1.0..=1.0).contains(&v),
+                "a motor command in [-1, 1]",
+            )?;
         }
         Ok(Self { left, right })
     }
@@ -136,8 +136,8 @@ impl DiffDrive {
     /// > 0.
     pub fn new(wheel_base: f64, max_speed: f64) -> Result<Self> {
         Ok(Self {
-            wheel_base: positive("wheel_base", wheel_base)?,
-            max_speed: positive("max_speed", max_speed)?,
+            wheel_base: param::positive("wheel_base", wheel_base)?,
+            max_speed: param::positive("max_speed", max_speed)?,
             noise: 0.0,
         })
     }
@@ -148,15 +148,8 @@ impl DiffDrive {
     ///
     /// [`Error::InvalidParameter`] naming `noise` if it is NaN or outside [0, 1).
     pub fn with_noise(mut self, noise: f64) -> Result<Self> {
-        let noise = non_negative("noise", noise)?;
-        if noise >= 1.0 {
-            return Err(Error::InvalidParameter {
-                name: "noise",
-                value: noise,
-                expected: "a noise factor in [0, 1)",
-            });
-        }
-        self.noise = noise;
+        let noise = param::non_negative("noise", noise)?;
+        self.noise = param::check("noise", noise, noise < 1.0, "a noise factor in [0, 1)")?;
         Ok(self)
     }
 

@@ -1,20 +1,18 @@
-//! The error type of this crate.
+//! The error type of this crate, and the checks of lengths and coordinates that are its own
+//! (the others are [`somrl_traits::param`]'s).
+
+use somrl_traits::param::{self, InvalidParameter};
 
 /// Everything that can go wrong in robot-model. Every variant says what was wrong and what was
 /// expected.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
-    /// A parameter out of its range (units in the message: cm, s, rad).
-    #[error("invalid parameter `{name}` = {value}: expected {expected}")]
-    InvalidParameter {
-        /// The parameter's name.
-        name: &'static str,
-        /// The value given.
-        value: f64,
-        /// What it must be.
-        expected: &'static str,
-    },
+    /// A parameter out of its range (units in the message: cm, s, rad): the family's one
+    /// parameter error, [`somrl_traits::InvalidParameter`], which names the parameter, the
+    /// value given and what was expected.
+    #[error(transparent)]
+    InvalidParameter(#[from] somrl_traits::InvalidParameter),
     /// A polygon with fewer than 3 vertices, a repeated vertex, or no area.
     #[error("degenerate polygon: {0}")]
     DegeneratePolygon(&'static str),
@@ -73,69 +71,27 @@ pub enum Error {
 /// `Result` with this crate's [`Error`].
 pub type Result<T> = std::result::Result<T, Error>;
 
-/// Checks a parameter that must be finite and > 0.
-pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(Error::InvalidParameter {
-            name,
-            value,
-            expected: "a finite number > 0",
-        })
-    }
-}
-
-/// Checks a parameter that must be finite and >= 0.
-pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<f64> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(Error::InvalidParameter {
-            name,
-            value,
-            expected: "a finite number >= 0",
-        })
-    }
-}
-
 /// Checks a coordinate or length (cm) that must be finite and at most
 /// [`MAX_COORDINATE`](crate::MAX_COORDINATE) in magnitude.
-pub(crate) fn coordinate(name: &'static str, value: f64) -> Result<f64> {
-    if value.is_finite() && value.abs() <= crate::geometry::MAX_COORDINATE {
-        Ok(value)
-    } else {
-        Err(Error::InvalidParameter {
-            name,
-            value,
-            expected: "a finite coordinate of magnitude at most 1e9 cm",
-        })
-    }
+pub(crate) fn coordinate(
+    name: &'static str,
+    value: f64,
+) -> std::result::Result<f64, InvalidParameter> {
+    param::check(
+        name,
+        value,
+        value.is_finite() && value.abs() <= crate::geometry::MAX_COORDINATE,
+        "a finite coordinate of magnitude at most 1e9 cm",
+    )
 }
 
 /// Checks a length (cm) that must be finite, > 0 and at most
 /// [`MAX_COORDINATE`](crate::MAX_COORDINATE).
-pub(crate) fn extent(name: &'static str, value: f64) -> Result<f64> {
-    if value.is_finite() && value > 0.0 && value <= crate::geometry::MAX_COORDINATE {
-        Ok(value)
-    } else {
-        Err(Error::InvalidParameter {
-            name,
-            value,
-            expected: "a finite length in (0, 1e9] cm",
-        })
-    }
-}
-
-/// Checks a parameter that must be finite.
-pub(crate) fn finite(name: &'static str, value: f64) -> Result<f64> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(Error::InvalidParameter {
-            name,
-            value,
-            expected: "a finite number",
-        })
-    }
+pub(crate) fn extent(name: &'static str, value: f64) -> std::result::Result<f64, InvalidParameter> {
+    param::check(
+        name,
+        value,
+        value > 0.0 && value <= crate::geometry::MAX_COORDINATE,
+        "a finite length in (0, 1e9] cm",
+    )
 }

@@ -114,7 +114,7 @@ impl Segment {
 
     /// The angle of incidence (rad, in [0, pi/2]) of a ray of unit direction `dir` on this
     /// segment: 0 when the ray meets it head-on (along its normal), pi/2 when the ray runs
-    /// along it. A sonar's echo depends on it (see [`crate::Ultrasonic::with_specular_limit`]).
+    /// along it. A sonar's echo depends on it (see [`crate::UltrasonicBuilder::specular_limit`]).
     #[inline]
     pub fn incidence(&self, dir: &Vector) -> f64 {
         self.incidence_cos(dir).acos()

@@ -1,6 +1,7 @@
 //! Grayscale images, as the camera renders them.
 
 use crate::error::{Error, Result};
+use somrl_traits::InvalidParameter;
 
 /// A grayscale image, row by row from the top, one byte per pixel (0 black, 255 white).
 ///
@@ -46,14 +47,15 @@ impl TryFrom<GrayImageRaw> for GrayImage {
 }
 
 /// `width x height` if both are >= 1 and the product fits in `usize`.
-fn pixel_count(width: usize, height: usize) -> Result<usize> {
+pub(crate) fn pixel_count(width: usize, height: usize) -> Result<usize> {
     match width.checked_mul(height) {
         Some(n) if n > 0 => Ok(n),
-        _ => Err(Error::InvalidParameter {
-            name: "width x height",
-            value: width as f64 * height as f64,
-            expected: "an image of at least 1 x 1 pixels whose pixel count fits in usize",
-        }),
+        _ => Err(InvalidParameter::new(
+            "width x height",
+            width as f64 * height as f64,
+            "an image of at least 1 x 1 pixels whose pixel count fits in usize",
+        )
+        .into()),
     }
 }
 
@@ -66,11 +68,11 @@ impl GrayImage {
     /// overflows `usize`, or the memory for the pixels cannot be reserved.
     pub fn new(width: usize, height: usize, value: u8) -> Result<Self> {
         let n = pixel_count(width, height)?;
-        let pixels = somrl_traits::memory::try_filled(n, value).ok_or(Error::InvalidParameter {
-            name: "width x height",
-            value: width as f64 * height as f64,
-            expected: "an image that fits in memory",
-        })?;
+        let pixels = somrl_traits::memory::try_filled(n, value).ok_or(InvalidParameter::new(
+            "width x height",
+            width as f64 * height as f64,
+            "an image that fits in memory",
+        ))?;
         Ok(Self {
             width,
             height,

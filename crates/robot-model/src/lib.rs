@@ -18,15 +18,15 @@ pub mod worlds;
 pub use actions::ActionSet;
 pub use arena::Arena;
 pub use body::Body;
-pub use camera::{Camera, Scene};
+pub use camera::{Camera, CameraBuilder, Scene};
 pub use drive::{DiffDrive, MotorCommand};
 pub use error::{Error, Result};
 pub use geometry::{MAX_COORDINATE, Point, Polygon, Segment, Vector, direction};
 pub use image::GrayImage;
 pub use pose::{Pose, wrap_angle};
-pub use preprocess::{BlurCombine, CellDistance, Preprocessor};
+pub use preprocess::{BlurCombine, CellDistance, Preprocessor, PreprocessorBuilder};
 pub use render::{RgbImage, TopDown};
-pub use sensors::{Infrared, ScalarField, Tactile, Ultrasonic};
+pub use sensors::{Infrared, ScalarField, Tactile, Ultrasonic, UltrasonicBuilder};
 pub use worlds::{
     KoConfig, KoObservation, KoWorld, MotorEncoding, NXT_FULL_SPEED, NXT_SPECULAR_LIMIT_DEG,
     NxtConfig, NxtObservation, NxtWorld, VsamConfig, VsamObservation, VsamWorld,

@@ -1,7 +1,8 @@
 //! Where a robot is: position (cm) and heading (rad).
 
-use crate::error::{Result, coordinate, finite};
+use crate::error::{Result, coordinate};
 use crate::geometry::{Point, Vector, direction};
+use somrl_traits::param;
 
 /// A robot's position (cm) and heading (rad, counter-clockwise from +x, kept in (-pi, pi]).
 ///
@@ -45,13 +46,12 @@ impl TryFrom<PoseRaw> for Pose {
         use std::f64::consts::PI;
         // The heading is taken as written (not wrapped again) so that a saved pose loads with
         // the same bits.
-        if !(raw.theta > -PI && raw.theta <= PI) {
-            return Err(crate::Error::InvalidParameter {
-                name: "theta",
-                value: raw.theta,
-                expected: "a heading in (-pi, pi] rad",
-            });
-        }
+        param::check(
+            "theta",
+            raw.theta,
+            raw.theta > -PI && raw.theta <= PI,
+            "a heading in (-pi, pi] rad",
+        )?;
         Ok(Self {
             x: coordinate("x", raw.x)?,
             y: coordinate("y", raw.y)?,
@@ -72,7 +72,7 @@ impl Pose {
         Ok(Self {
             x: coordinate("x", x)?,
             y: coordinate("y", y)?,
-            theta: wrap_angle(finite("theta", theta)?),
+            theta: wrap_angle(param::finite("theta", theta)?),
         })
     }
 

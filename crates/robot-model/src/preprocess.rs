@@ -1,7 +1,8 @@
 //! The VSAM paper's image preprocessing: downsampling to binary cells, then the blur C(d).
 
 use crate::error::{Error, Result};
-use crate::image::GrayImage;
+use crate::image::{GrayImage, pixel_count};
+use somrl_traits::param::{self, InvalidParameter, ParamGuard};
 
 /// How the distance d between two cells is measured for the blur.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -49,7 +50,7 @@ pub enum BlurCombine {
 /// # Ok::<(), robot_model::Error>(())
 /// ```
 ///
-/// A file holds every field; loading refuses what [`Preprocessor::new`] refuses.
+/// A file holds every field; loading refuses what [`PreprocessorBuilder::build`] refuses.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(
     feature = "serde",
@@ -68,7 +69,7 @@ pub struct Preprocessor {
     combine: BlurCombine,
 }
 
-/// A preprocessing as a file holds it, before the checks of [`Preprocessor::new`].
+/// A preprocessing as a file holds it, before the checks of [`PreprocessorBuilder::build`].
 #[cfg(feature = "serde")]
 #[derive(serde::Deserialize)]
 struct PreprocessorRaw {
@@ -87,16 +88,15 @@ struct PreprocessorRaw {
 impl TryFrom<PreprocessorRaw> for Preprocessor {
     type Error = Error;
     fn try_from(r: PreprocessorRaw) -> Result<Self> {
-        Ok(Self::new(
-            r.width,
-            r.height,
-            r.cols,
-            r.rows,
-            r.threshold,
-            r.black_level,
-            r.blur,
-        )?
-        .with_blur_rule(r.distance, r.combine))
+        Preprocessor::builder()
+            .image(r.width, r.height)
+            .cells(r.cols, r.rows)
+            .threshold(r.threshold)
+            .black_level(r.black_level)
+            .blur(r.blur)
+            .cell_distance(r.distance)
+            .combine(r.combine)
+            .build()
     }
 }
 
@@ -127,96 +127,40 @@ impl Preprocessor {
         }
     }
 
-    /// A preprocessing of `width x height` images into `cols x rows` cells (at least one pixel
-    /// per cell), black at gray level <= `black_level`, a cell set at `threshold` in (0, 1], blur
-    /// weights C(0), C(1), ... (each in [0, 1], at most [`MAX_BLUR`](Self::MAX_BLUR) of
-    /// them; empty: no blur).
+    /// The parameters of a preprocessing, each at the paper's value until set (see
+    /// [`PreprocessorBuilder`]).
     ///
-    /// # Errors
-    ///
-    /// [`Error::InvalidParameter`] naming `width x height` if the image has no pixel or more
-    /// than `usize` holds; `cols x rows` if there is no cell, more cells than pixels across or
-    /// down, or a side whose product with the image's side overflows `usize`; `threshold` if it
-    /// is not in (0, 1]; `blur` for a weight outside [0, 1] or more than `MAX_BLUR` weights.
-    pub fn new(
-        width: usize,
-        height: usize,
-        cols: usize,
-        rows: usize,
-        threshold: f64,
-        black_level: u8,
-        blur: Vec<f32>,
-    ) -> Result<Self> {
-        if width.checked_mul(height).is_none_or(|n| n == 0) {
-            return Err(Error::InvalidParameter {
-                name: "width x height",
-                value: width as f64 * height as f64,
-                expected: "an image of at least 1 x 1 pixels whose pixel count fits in usize",
-            });
-        }
-        // The cell bounds are i * width / cols for i < cols, and likewise down: the products
-        // must fit.
-        if cols == 0
-            || rows == 0
-            || cols > width
-            || rows > height
-            || cols.checked_mul(width).is_none()
-            || rows.checked_mul(height).is_none()
-        {
-            return Err(Error::InvalidParameter {
-                name: "cols x rows",
-                value: cols as f64 * rows as f64,
-                expected: "between 1 cell and one cell per pixel, with cols x width and rows x height fitting in usize",
-            });
-        }
-        if !(threshold > 0.0 && threshold <= 1.0) {
-            return Err(Error::InvalidParameter {
-                name: "threshold",
-                value: threshold,
-                expected: "a fraction of black pixels in (0, 1]",
-            });
-        }
-        if blur.len() > Self::MAX_BLUR {
-            return Err(Error::InvalidParameter {
-                name: "blur",
-                value: blur.len() as f64,
-                expected: "at most 64 blur weights (Preprocessor::MAX_BLUR)",
-            });
-        }
-        // The blur visits (2 len - 1)^2 cells around each set cell: bound the whole image's work.
-        let reach = (2 * blur.len()).saturating_sub(1).max(1);
-        if (cols as u128) * (rows as u128) * (reach as u128).pow(2) > Self::MAX_BLUR_WORK as u128 {
-            return Err(Error::InvalidParameter {
-                name: "cols x rows x (2 blur - 1)^2",
-                value: cols as f64 * rows as f64 * (reach as f64).powi(2),
-                expected: "at most 2^28 cell updates of the blur per image (Preprocessor::MAX_BLUR_WORK)",
-            });
-        }
-        if let Some(w) = blur.iter().find(|w| !(0.0..=1.0).contains(*w)) {
-            return Err(Error::InvalidParameter {
-                name: "blur",
-                value: f64::from(*w),
-                expected: "blur weights in [0, 1]",
-            });
-        }
-        Ok(Self {
-            width,
-            height,
-            cols,
-            rows,
-            threshold,
-            black_level,
-            blur,
-            distance: CellDistance::Chebyshev,
-            combine: BlurCombine::Max,
-        })
+    /// ```
+    /// use robot_model::{CellDistance, Preprocessor};
+    /// let coarse = Preprocessor::builder().cells(8, 6).cell_distance(CellDistance::Manhattan).build()?;
+    /// assert_eq!(coarse.len(), 48);
+    /// assert_eq!(Preprocessor::builder().build()?, Preprocessor::vsam());
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
+    pub fn builder() -> PreprocessorBuilder {
+        Self::vsam().to_builder()
     }
 
-    /// The same preprocessing with another cell distance and combination rule.
-    pub fn with_blur_rule(mut self, distance: CellDistance, combine: BlurCombine) -> Self {
-        self.distance = distance;
-        self.combine = combine;
-        self
+    /// This preprocessing's parameters, to change some of them.
+    ///
+    /// ```
+    /// use robot_model::{BlurCombine, Preprocessor};
+    /// let summed = Preprocessor::vsam().to_builder().combine(BlurCombine::SumCapped).build()?;
+    /// assert_eq!(summed.cols(), 12);
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
+    pub fn to_builder(&self) -> PreprocessorBuilder {
+        PreprocessorBuilder {
+            width: self.width,
+            height: self.height,
+            cols: self.cols,
+            rows: self.rows,
+            threshold: self.threshold,
+            black_level: self.black_level,
+            blur: self.blur.clone(),
+            distance: self.distance,
+            combine: self.combine,
+        }
     }
 
     /// Cells across.
@@ -325,5 +269,183 @@ impl Preprocessor {
     /// [`Error::ImageSize`] if `img` is not of the preprocessing's image size.
     pub fn features(&self, img: &GrayImage) -> Result<Vec<f32>> {
         self.blur(&self.cells(img)?)
+    }
+}
+
+/// The parameters of a [`Preprocessor`], checked together by
+/// [`build`](PreprocessorBuilder::build); each starts at the paper's value
+/// ([`Preprocessor::vsam`]: 160 x 120 images, 12 x 9 cells, threshold 0.2, black at gray level
+/// 64 or less, blur 1, 0.66, 0.33, Chebyshev distance, maximum).
+///
+/// ```
+/// use robot_model::{Preprocessor, PreprocessorBuilder};
+/// let pre = PreprocessorBuilder::new().image(320, 240).threshold(0.1).blur(vec![]).build()?;
+/// assert_eq!(pre.len(), 108);
+/// let err = Preprocessor::builder().threshold(0.0).build().unwrap_err();
+/// assert_eq!(
+///     err.to_string(),
+///     "invalid parameter `threshold` = 0: expected a fraction of black pixels in (0, 1]"
+/// );
+/// # Ok::<(), robot_model::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[must_use = "a builder does nothing until `build` is called"]
+pub struct PreprocessorBuilder {
+    width: usize,
+    height: usize,
+    cols: usize,
+    rows: usize,
+    threshold: f64,
+    black_level: u8,
+    blur: Vec<f32>,
+    distance: CellDistance,
+    combine: BlurCombine,
+}
+
+impl Default for PreprocessorBuilder {
+    fn default() -> Self {
+        Preprocessor::builder()
+    }
+}
+
+impl PreprocessorBuilder {
+    /// The paper's parameters (the same as [`Preprocessor::builder`]).
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Images of `width x height` pixels (each >= 1, the count fitting in `usize`).
+    pub fn image(mut self, width: usize, height: usize) -> Self {
+        self.width = width;
+        self.height = height;
+        self
+    }
+
+    /// `cols x rows` cells (at least one, at most one per pixel across and down).
+    pub fn cells(mut self, cols: usize, rows: usize) -> Self {
+        self.cols = cols;
+        self.rows = rows;
+        self
+    }
+
+    /// The fraction of black pixels, in (0, 1], at which a cell is 1.
+    pub fn threshold(mut self, threshold: f64) -> Self {
+        self.threshold = threshold;
+        self
+    }
+
+    /// The gray level at or below which a pixel is black.
+    pub fn black_level(mut self, black_level: u8) -> Self {
+        self.black_level = black_level;
+        self
+    }
+
+    /// The blur weights C(0), C(1), ... (each in [0, 1], at most [`Preprocessor::MAX_BLUR`] of
+    /// them, within [`Preprocessor::MAX_BLUR_WORK`]; empty: no blur).
+    pub fn blur(mut self, weights: Vec<f32>) -> Self {
+        self.blur = weights;
+        self
+    }
+
+    /// How the distance between cells is measured for the blur.
+    pub fn cell_distance(mut self, distance: CellDistance) -> Self {
+        self.distance = distance;
+        self
+    }
+
+    /// How overlapping blur contributions combine.
+    pub fn combine(mut self, combine: BlurCombine) -> Self {
+        self.combine = combine;
+        self
+    }
+
+    /// The preprocessing, once every parameter is checked.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `width x height` if the image has no pixel or more
+    /// than `usize` holds; `cols x rows` if there is no cell, more cells than pixels across or
+    /// down, or a side whose product with the image's side overflows `usize`; `threshold` if it
+    /// is not in (0, 1]; `blur` for a weight outside [0, 1] or more than
+    /// [`Preprocessor::MAX_BLUR`] weights; `cols x rows x (2 blur - 1)^2` beyond
+    /// [`Preprocessor::MAX_BLUR_WORK`].
+    pub fn build(self) -> Result<Preprocessor> {
+        self.check()
+    }
+}
+
+impl ParamGuard for PreprocessorBuilder {
+    type Checked = Preprocessor;
+    type Error = Error;
+
+    fn check(self) -> Result<Preprocessor> {
+        let PreprocessorBuilder {
+            width,
+            height,
+            cols,
+            rows,
+            threshold,
+            black_level,
+            blur,
+            distance,
+            combine,
+        } = self;
+        pixel_count(width, height)?;
+        // The cell bounds are i * width / cols for i < cols, and likewise down: the products
+        // must fit.
+        if cols == 0
+            || rows == 0
+            || cols > width
+            || rows > height
+            || cols.checked_mul(width).is_none()
+            || rows.checked_mul(height).is_none()
+        {
+            return Err(InvalidParameter::new(
+                "cols x rows",
+                cols as f64 * rows as f64,
+                "between 1 cell and one cell per pixel, with cols x width and rows x height fitting in usize",
+            )
+            .into());
+        }
+        param::check(
+            "threshold",
+            threshold,
+            threshold > 0.0 && threshold <= 1.0,
+            "a fraction of black pixels in (0, 1]",
+        )?;
+        param::at_most(
+            "blur",
+            blur.len(),
+            Preprocessor::MAX_BLUR,
+            "at most 64 blur weights (Preprocessor::MAX_BLUR)",
+        )?;
+        // The blur visits (2 len - 1)^2 cells around each set cell: bound the whole image's work.
+        let reach = (2 * blur.len()).saturating_sub(1).max(1);
+        if (cols as u128) * (rows as u128) * (reach as u128).pow(2)
+            > Preprocessor::MAX_BLUR_WORK as u128
+        {
+            return Err(InvalidParameter::new(
+                "cols x rows x (2 blur - 1)^2",
+                cols as f64 * rows as f64 * (reach as f64).powi(2),
+                "at most 2^28 cell updates of the blur per image (Preprocessor::MAX_BLUR_WORK)",
+            )
+            .into());
+        }
+        if let Some(w) = blur.iter().find(|w| !(0.0..=1.0).contains(*w)) {
+            return Err(
+                InvalidParameter::new("blur", f64::from(*w), "blur weights in [0, 1]").into(),
+            );
+        }
+        Ok(Preprocessor {
+            width,
+            height,
+            cols,
+            rows,
+            threshold,
+            black_level,
+            blur,
+            distance,
+            combine,
+        })
     }
 }

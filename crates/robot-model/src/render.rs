@@ -1,9 +1,10 @@
 //! Top-down pictures of an arena with a trajectory, for figures.
 
 use crate::arena::Arena;
-use crate::error::{Result, positive};
+use crate::error::Result;
 use crate::geometry::{Point, Polygon};
 use crate::pose::Pose;
+use somrl_traits::param::{self, InvalidParameter};
 
 /// An RGB image, row by row from the top, three bytes per pixel.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -101,22 +102,19 @@ impl TopDown {
     /// finite and > 0, or if the picture would have more than `MAX_PIXELS` pixels or its memory
     /// cannot be reserved.
     pub fn new(arena: &Arena, scale: f64) -> Result<Self> {
-        let scale = positive("scale", scale)?;
+        let scale = param::positive("scale", scale)?;
         let (wf, hf) = (
             (arena.width() * scale).ceil() + 1.0,
             (arena.height() * scale).ceil() + 1.0,
         );
-        let too_big = |expected| crate::Error::InvalidParameter {
-            name: "scale",
-            value: scale,
-            expected,
-        };
+        let too_big = |expected| InvalidParameter::new("scale", scale, expected);
         // Checked in floating point before any cast (the sides are finite or +inf, never NaN):
         // the sides are then exact integers.
         if wf * hf > Self::MAX_PIXELS as f64 {
             return Err(too_big(
                 "a scale that draws the arena in at most 2^24 pixels (TopDown::MAX_PIXELS)",
-            ));
+            )
+            .into());
         }
         let (w, h) = (wf as usize, hf as usize);
         let pixels = somrl_traits::memory::try_filled(3 * w * h, 255u8)

@@ -64,16 +64,56 @@ fn the_band_sits_where_the_pinhole_formula_puts_it() {
 fn a_camera_that_cannot_see_the_floor_is_refused() {
     // Tilted up so far that no pixel looks down.
     assert!(matches!(
-        Camera::new(160, 120, 1.0, 20.0, 0.0, -1.0),
+        Camera::builder()
+            .resolution(160, 120)
+            .hfov(1.0)
+            .mounting_height(20.0)
+            .forward(0.0)
+            .tilt(-1.0)
+            .build(),
         Err(Error::CameraCannotSeeFloor(_))
     ));
     assert!(
-        Camera::new(160, 120, 1.0, 20.0, 0.0, 1.4).is_err(),
+        Camera::builder()
+            .resolution(160, 120)
+            .hfov(1.0)
+            .mounting_height(20.0)
+            .forward(0.0)
+            .tilt(1.4)
+            .build()
+            .is_err(),
         "rows looking backward"
     );
-    assert!(Camera::new(0, 120, 1.0, 20.0, 0.0, 0.1).is_err());
-    assert!(Camera::new(160, 120, 3.2, 20.0, 0.0, 0.1).is_err());
-    assert!(Camera::new(160, 120, 1.0, -20.0, 0.0, 0.1).is_err());
+    assert!(
+        Camera::builder()
+            .resolution(0, 120)
+            .hfov(1.0)
+            .mounting_height(20.0)
+            .forward(0.0)
+            .tilt(0.1)
+            .build()
+            .is_err()
+    );
+    assert!(
+        Camera::builder()
+            .resolution(160, 120)
+            .hfov(3.2)
+            .mounting_height(20.0)
+            .forward(0.0)
+            .tilt(0.1)
+            .build()
+            .is_err()
+    );
+    assert!(
+        Camera::builder()
+            .resolution(160, 120)
+            .hfov(1.0)
+            .mounting_height(-20.0)
+            .forward(0.0)
+            .tilt(0.1)
+            .build()
+            .is_err()
+    );
     let cam = Camera::vsam().unwrap();
     let mut wrong = GrayImage::new(80, 60, 0).unwrap();
     assert!(matches!(
@@ -146,17 +186,51 @@ fn blur_weights_by_hand_and_the_other_rules() {
     assert_eq!(v[4 * 12 + 7], 0.33);
     assert_eq!(v[6 * 12 + 7], 0.33);
     assert_eq!(v[4 * 12 + 8], 0.0);
-    let man = Preprocessor::vsam().with_blur_rule(CellDistance::Manhattan, BlurCombine::Max);
+    let man = Preprocessor::builder()
+        .cell_distance(CellDistance::Manhattan)
+        .combine(BlurCombine::Max)
+        .build()
+        .unwrap();
     let v = man.blur(&cells).unwrap();
     assert_eq!(v[5 * 12 + 6], 0.33); // diagonal: Manhattan 2
     assert_eq!(v[6 * 12 + 7], 0.0);
     // Overlaps: two 1-cells two apart, the middle gets 0.66 by max and 1 by capped sum.
     cells[4 * 12 + 7] = 1;
     assert_eq!(pre.blur(&cells).unwrap()[4 * 12 + 6], 0.66);
-    let sum = Preprocessor::vsam().with_blur_rule(CellDistance::Chebyshev, BlurCombine::SumCapped);
+    let sum = Preprocessor::builder()
+        .combine(BlurCombine::SumCapped)
+        .build()
+        .unwrap();
     assert_eq!(sum.blur(&cells).unwrap()[4 * 12 + 6], 1.0);
     assert!(pre.blur(&[0u8; 10]).is_err());
-    assert!(Preprocessor::new(160, 120, 12, 9, 0.0, 64, vec![1.0]).is_err());
-    assert!(Preprocessor::new(160, 120, 12, 9, 0.2, 64, vec![1.5]).is_err());
-    assert!(Preprocessor::new(160, 120, 200, 9, 0.2, 64, vec![1.0]).is_err());
+    assert!(
+        Preprocessor::builder()
+            .image(160, 120)
+            .cells(12, 9)
+            .threshold(0.0)
+            .black_level(64)
+            .blur(vec![1.0])
+            .build()
+            .is_err()
+    );
+    assert!(
+        Preprocessor::builder()
+            .image(160, 120)
+            .cells(12, 9)
+            .threshold(0.2)
+            .black_level(64)
+            .blur(vec![1.5])
+            .build()
+            .is_err()
+    );
+    assert!(
+        Preprocessor::builder()
+            .image(160, 120)
+            .cells(200, 9)
+            .threshold(0.2)
+            .black_level(64)
+            .blur(vec![1.0])
+            .build()
+            .is_err()
+    );
 }

@@ -49,7 +49,7 @@ proptest! {
         check(DiffDrive::new(a, b).and_then(|d2| d2.with_noise(c)).map(|_| ()))?;
         check(MotorCommand::new(a, b).map(|_| ()))?;
         check(Tactile::new(a, b, c).map(|_| ()))?;
-        check(Ultrasonic::nxt().with_cone(a, 3).and_then(|u| u.with_noise(b)).and_then(|u| u.with_min_range(c)).map(|_| ()))?;
+        check(Ultrasonic::builder().half_cone(a).rays(3).noise(b).min_range(c).build().map(|_| ()))?;
         check(Infrared::sharp(d).and_then(|i| i.with_noise(a)).map(|_| ()))?;
         check(ScalarField::new(a).map(|_| ()))?;
         check(Infrared::with_curve(a, vec![(0.0, b), (c.abs(), d)]).map(|_| ()))?;
@@ -82,13 +82,13 @@ proptest! {
         // beyond Camera::MAX_PIXELS (and on overflow) the error comes before any work.
         match pixels {
             Some(n) if n > 0 && n <= 1 << 16 => {
-                if let Ok(cam) = Camera::new(w, h, fov, height, 0.0, tilt) {
+                if let Ok(cam) = Camera::builder().resolution(w, h).hfov(fov).mounting_height(height).forward(0.0).tilt(tilt).build() {
                     prop_assert_eq!((cam.width(), cam.height()), (w, h));
                 }
             }
             Some(n) if n > 0 && n <= Camera::MAX_PIXELS => {}
             _ => {
-                let e = Camera::new(w, h, fov, height, 0.0, tilt).unwrap_err();
+                let e = Camera::builder().resolution(w, h).hfov(fov).mounting_height(height).forward(0.0).tilt(tilt).build().unwrap_err();
                 prop_assert!(e.to_string().contains("width x height"), "{}", e);
             }
         }
@@ -110,7 +110,7 @@ proptest! {
         // Preprocessing: any sizes, never a panic (the checks do not overflow); a blur of any
         // length up to 2^12 weights (beyond the limit: refused).
         let blur = vec![0.5f32; blur_len.min(1 << 12)];
-        match Preprocessor::new(w, h, cols, rows, thr, 64, blur.clone()) {
+        match Preprocessor::builder().image(w, h).cells(cols, rows).threshold(thr).black_level(64).blur(blur.clone()).build() {
             Ok(pre) => {
                 prop_assert!(cols <= w && rows <= h && blur.len() <= Preprocessor::MAX_BLUR);
                 prop_assert_eq!(pre.len(), cols * rows);
@@ -127,7 +127,7 @@ proptest! {
             }
         }
         // Sonar rays and Ko cells: any count.
-        match Ultrasonic::nxt().with_cone(0.2, blur_len) {
+        match Ultrasonic::builder().half_cone(0.2).rays(blur_len).build() {
             Ok(_) => prop_assert!((1..=Ultrasonic::MAX_RAYS).contains(&blur_len)),
             Err(e) => prop_assert!(e.to_string().contains("`rays`")),
         }

@@ -110,48 +110,167 @@ fn worlds_step_in_bounded_time_for_any_dt() {
 #[test]
 fn a_huge_camera_is_a_typed_error() {
     // Before: an abort (80 GB of ray slopes).
-    let e = Camera::new(100_000, 100_000, 1.0, 20.0, 0.0, 0.3).unwrap_err();
+    let e = Camera::builder()
+        .resolution(100_000, 100_000)
+        .hfov(1.0)
+        .mounting_height(20.0)
+        .forward(0.0)
+        .tilt(0.3)
+        .build()
+        .unwrap_err();
     assert!(message(e).contains("2^22"));
     // Before: accepted, and 27 s to build (2^28 pixels).
-    assert!(Camera::new(1 << 28, 1, 1.0, 20.0, 0.0, 0.3).is_err());
-    let e = Camera::new(usize::MAX, 2, 1.0, 20.0, 0.0, 0.3).unwrap_err();
+    assert!(
+        Camera::builder()
+            .resolution(1 << 28, 1)
+            .hfov(1.0)
+            .mounting_height(20.0)
+            .forward(0.0)
+            .tilt(0.3)
+            .build()
+            .is_err()
+    );
+    let e = Camera::builder()
+        .resolution(usize::MAX, 2)
+        .hfov(1.0)
+        .mounting_height(20.0)
+        .forward(0.0)
+        .tilt(0.3)
+        .build()
+        .unwrap_err();
     assert!(message(e).contains("width x height"));
-    assert!(Camera::new(0, 5, 1.0, 20.0, 0.0, 0.3).is_err());
+    assert!(
+        Camera::builder()
+            .resolution(0, 5)
+            .hfov(1.0)
+            .mounting_height(20.0)
+            .forward(0.0)
+            .tilt(0.3)
+            .build()
+            .is_err()
+    );
 }
 
 #[test]
 fn preprocessor_errors_never_overflow_and_blur_is_bounded() {
     // Before: a panic while building the error message (cols x rows overflowed).
-    let e = Preprocessor::new(10, 10, usize::MAX, 2, 0.2, 64, vec![1.0]).unwrap_err();
+    let e = Preprocessor::builder()
+        .image(10, 10)
+        .cells(usize::MAX, 2)
+        .threshold(0.2)
+        .black_level(64)
+        .blur(vec![1.0])
+        .build()
+        .unwrap_err();
     assert!(message(e).contains("`cols x rows`"));
-    assert!(Preprocessor::new(usize::MAX, usize::MAX, 2, 2, 0.2, 64, vec![]).is_err());
-    assert!(Preprocessor::new(1 << 40, 1 << 40, 2, 2, 0.2, 64, vec![]).is_err());
-    assert!(Preprocessor::new(0, 10, 1, 1, 0.2, 64, vec![]).is_err());
+    assert!(
+        Preprocessor::builder()
+            .image(usize::MAX, usize::MAX)
+            .cells(2, 2)
+            .threshold(0.2)
+            .black_level(64)
+            .blur(vec![])
+            .build()
+            .is_err()
+    );
+    assert!(
+        Preprocessor::builder()
+            .image(1 << 40, 1 << 40)
+            .cells(2, 2)
+            .threshold(0.2)
+            .black_level(64)
+            .blur(vec![])
+            .build()
+            .is_err()
+    );
+    assert!(
+        Preprocessor::builder()
+            .image(0, 10)
+            .cells(1, 1)
+            .threshold(0.2)
+            .black_level(64)
+            .blur(vec![])
+            .build()
+            .is_err()
+    );
     // Before: any blur length, quadratic per image.
-    let e = Preprocessor::new(160, 120, 12, 9, 0.2, 64, vec![0.5; 1 << 16]).unwrap_err();
+    let e = Preprocessor::builder()
+        .image(160, 120)
+        .cells(12, 9)
+        .threshold(0.2)
+        .black_level(64)
+        .blur(vec![0.5; 1 << 16])
+        .build()
+        .unwrap_err();
     assert!(message(e).contains("at most 64"));
     // The longest blur allowed costs what the grid holds, and matches a blur of the grid's
     // reach exactly.
-    let long = Preprocessor::new(160, 120, 12, 9, 0.2, 64, vec![0.5; 64]).unwrap();
-    let short = Preprocessor::new(160, 120, 12, 9, 0.2, 64, vec![0.5; 12]).unwrap();
+    let long = Preprocessor::builder()
+        .image(160, 120)
+        .cells(12, 9)
+        .threshold(0.2)
+        .black_level(64)
+        .blur(vec![0.5; 64])
+        .build()
+        .unwrap();
+    let short = Preprocessor::builder()
+        .image(160, 120)
+        .cells(12, 9)
+        .threshold(0.2)
+        .black_level(64)
+        .blur(vec![0.5; 12])
+        .build()
+        .unwrap();
     let mut cells = vec![0u8; 108];
     cells[0] = 1;
     cells[107] = 1;
     assert_eq!(long.blur(&cells).unwrap(), short.blur(&cells).unwrap());
     // Before: 4096 x 4096 cells with 64 weights were accepted, and an all-black image ran for
     // more than a minute (2.7e11 cell updates).
-    let e = Preprocessor::new(4096, 4096, 4096, 4096, 0.2, 64, vec![0.5; 64]).unwrap_err();
+    let e = Preprocessor::builder()
+        .image(4096, 4096)
+        .cells(4096, 4096)
+        .threshold(0.2)
+        .black_level(64)
+        .blur(vec![0.5; 64])
+        .build()
+        .unwrap_err();
     assert!(message(e).contains("MAX_BLUR_WORK"));
-    assert!(Preprocessor::new(4096, 4096, 1024, 1024, 0.2, 64, vec![1.0, 0.66, 0.33]).is_ok());
+    assert!(
+        Preprocessor::builder()
+            .image(4096, 4096)
+            .cells(1024, 1024)
+            .threshold(0.2)
+            .black_level(64)
+            .blur(vec![1.0, 0.66, 0.33])
+            .build()
+            .is_ok()
+    );
 }
 
 #[test]
 fn ultrasonic_ray_count_is_bounded() {
     // Before: accepted, one ray cast per ray for 2^40 rays on every reading.
-    let e = Ultrasonic::nxt().with_cone(0.2, 1 << 40).unwrap_err();
+    let e = Ultrasonic::builder()
+        .half_cone(0.2)
+        .rays(1 << 40)
+        .build()
+        .unwrap_err();
     assert!(message(e).contains("1024"));
-    assert!(Ultrasonic::nxt().with_cone(0.2, 1024).is_ok());
-    assert!(Ultrasonic::nxt().with_cone(0.2, usize::MAX).is_err());
+    assert!(
+        Ultrasonic::builder()
+            .half_cone(0.2)
+            .rays(1024)
+            .build()
+            .is_ok()
+    );
+    assert!(
+        Ultrasonic::builder()
+            .half_cone(0.2)
+            .rays(usize::MAX)
+            .build()
+            .is_err()
+    );
 }
 
 #[test]

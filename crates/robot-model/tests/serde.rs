@@ -151,8 +151,11 @@ fn preprocessor_files_are_checked() {
     let loaded: Preprocessor = serde_json::from_str(&with(12, "[1.0,0.66,0.33]")).unwrap();
     assert_eq!(loaded, Preprocessor::vsam());
     round_trip(
-        &Preprocessor::vsam()
-            .with_blur_rule(CellDistance::Manhattan, robot_model::BlurCombine::SumCapped),
+        &Preprocessor::builder()
+            .cell_distance(CellDistance::Manhattan)
+            .combine(robot_model::BlurCombine::SumCapped)
+            .build()
+            .unwrap(),
     );
 }
 
@@ -176,7 +179,7 @@ fn sensor_and_scene_files_are_checked() {
     };
     refused::<Ultrasonic>(&specular("-0.5"), "`max_incidence`");
     refused::<Ultrasonic>(&specular("1.6"), "`max_incidence`");
-    round_trip(&Ultrasonic::nxt().with_specular_limit(0.6).unwrap());
+    round_trip(&Ultrasonic::builder().specular_limit(0.6).build().unwrap());
     refused::<Infrared>(r#"{"angle":0,"curve":[[1,5],[2,3]],"noise":0}"#, "`curve`");
     refused::<Infrared>(r#"{"angle":0,"curve":[[0,5]],"noise":0}"#, "`curve`");
     refused::<Infrared>(

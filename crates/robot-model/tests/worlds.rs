@@ -3,10 +3,37 @@
 use rand::SeedableRng;
 use rand::rngs::StdRng;
 use robot_model::{
-    Arena, Infrared, KoConfig, KoWorld, NxtConfig, NxtObservation, NxtWorld, Point, Polygon, Pose,
-    ScalarField, Tactile, Ultrasonic, VsamConfig, VsamWorld,
+    Arena, Body, Error, Infrared, KoConfig, KoWorld, NxtConfig, NxtObservation, NxtWorld, Point,
+    Polygon, Pose, ScalarField, Tactile, Ultrasonic, VsamConfig, VsamWorld,
 };
 use somrl_traits::{ActionId, Environment, StateId};
+
+/// A body of `radius` cm at `pose`, which must fit in `arena`.
+fn body(arena: &Arena, pose: Pose, radius: f64) -> Body {
+    Body::place(arena, pose, radius).unwrap()
+}
+
+#[test]
+fn sensors_read_from_a_body_whose_radius_is_checked() {
+    // Before, the sensors took a raw radius and a NaN or negative one read as no contact
+    // (Tactile::pressed(.., f64::NAN) was false against a wall): they now take the body, and a
+    // body cannot hold such a radius.
+    let arena = Arena::new(100.0, 100.0).unwrap();
+    let at_wall = Pose::new(94.5, 50.0, 0.0).unwrap();
+    for bad in [f64::NAN, -5.0, 0.0, f64::INFINITY] {
+        match Body::place(&arena, at_wall, bad) {
+            Err(Error::InvalidParameter(p)) => assert_eq!(p.name, "radius", "{bad}"),
+            other => panic!("radius {bad}: {other:?}"),
+        }
+    }
+    let robot = body(&arena, at_wall, 5.0);
+    let mut rng = StdRng::seed_from_u64(0);
+    assert!(Tactile::front_left().pressed(&arena, &robot));
+    // The sonar sits on the rim, 0.5 cm from the wall: below its minimum range of 3.
+    assert_eq!(Ultrasonic::nxt().read(&arena, &robot, &mut rng), 3);
+    let ir = Infrared::sharp(0.0).unwrap();
+    assert_eq!(ir.value(&arena, &robot), ir.response(0.5));
+}
 
 #[test]
 fn the_nxt_reward_function() {
@@ -89,8 +116,7 @@ fn the_sonar_reads_255_without_echo_and_respects_noise_and_minimum() {
     assert_eq!(
         sonar.read(
             &arena,
-            &Pose::new(500.0, 500.0, 0.0).unwrap(),
-            8.0,
+            &body(&arena, Pose::new(500.0, 500.0, 0.0).unwrap(), 8.0),
             &mut rng
         ),
         255
@@ -98,30 +124,32 @@ fn the_sonar_reads_255_without_echo_and_respects_noise_and_minimum() {
     let small = Arena::new(100.0, 100.0).unwrap();
     let pose = Pose::new(40.0, 50.0, 0.0).unwrap(); // sensor at 48: 52 cm to the wall
     for _ in 0..200 {
-        let r = sonar.read(&small, &pose, 8.0, &mut rng);
+        let r = sonar.read(&small, &body(&small, pose, 8.0), &mut rng);
         assert!((49..=55).contains(&r), "{r}");
     }
     let near = Pose::new(90.0, 50.0, 0.0).unwrap(); // sensor at 98: 2 cm, below the minimum
     assert_eq!(
-        sonar
-            .with_noise(0.0)
-            .unwrap()
-            .read(&small, &near, 8.0, &mut rng),
+        sonar.to_builder().noise(0.0).build().unwrap().read(
+            &small,
+            &body(&small, near, 8.0),
+            &mut rng
+        ),
         3
     );
     // The cone sees a wall the centre ray misses: looking along a wall 10 cm to the side.
-    let cone = Ultrasonic::nxt().with_noise(0.0).unwrap();
-    let narrow = Ultrasonic::nxt()
-        .with_noise(0.0)
-        .unwrap()
-        .with_cone(0.0, 1)
+    let cone = Ultrasonic::builder().noise(0.0).build().unwrap();
+    let narrow = Ultrasonic::builder()
+        .noise(0.0)
+        .half_cone(0.0)
+        .rays(1)
+        .build()
         .unwrap();
     let corridor = Arena::new(1000.0, 20.0).unwrap();
-    let p = Pose::new(100.0, 10.0, 0.0).unwrap();
-    assert!(cone.range(&corridor, &p, 5.0).unwrap() < 50.0);
-    assert_eq!(narrow.range(&corridor, &p, 5.0), None);
-    assert!(Ultrasonic::nxt().with_cone(2.0, 3).is_err());
-    assert!(Ultrasonic::nxt().with_noise(-1.0).is_err());
+    let p = body(&corridor, Pose::new(100.0, 10.0, 0.0).unwrap(), 5.0);
+    assert!(cone.range(&corridor, &p).unwrap() < 50.0);
+    assert_eq!(narrow.range(&corridor, &p), None);
+    assert!(Ultrasonic::builder().half_cone(2.0).build().is_err());
+    assert!(Ultrasonic::builder().noise(-1.0).build().is_err());
 }
 
 #[test]
@@ -168,24 +196,30 @@ fn a_specular_sonar_hears_nothing_from_an_oblique_wall() {
     // A 300 x 1000 cm box: facing the x = 300 wall from (100, 500), the other walls out of range.
     let arena = Arena::new(300.0, 1000.0).unwrap();
     let mut rng = StdRng::seed_from_u64(2);
-    let ideal = Ultrasonic::nxt().with_noise(0.0).unwrap();
+    let ideal = Ultrasonic::builder().noise(0.0).build().unwrap();
     let limit = 35f64.to_radians();
-    let specular = ideal.with_specular_limit(limit).unwrap();
+    let specular = ideal.to_builder().specular_limit(limit).build().unwrap();
     assert_eq!(specular.specular_limit(), Some(limit));
     assert_eq!(ideal.specular_limit(), None);
-    let pose = |deg: f64| Pose::new(100.0, 500.0, deg.to_radians()).unwrap();
+    let pose = |deg: f64| {
+        body(
+            &arena,
+            Pose::new(100.0, 500.0, deg.to_radians()).unwrap(),
+            8.0,
+        )
+    };
     // Head-on, both hear the wall 192 cm away (the sensor sits 8 cm in front of the centre).
-    assert_eq!(ideal.read(&arena, &pose(0.0), 8.0, &mut rng), 192);
-    assert_eq!(specular.read(&arena, &pose(0.0), 8.0, &mut rng), 192);
+    assert_eq!(ideal.read(&arena, &pose(0.0), &mut rng), 192);
+    assert_eq!(specular.read(&arena, &pose(0.0), &mut rng), 192);
     // Within the limit plus the +-15 degree cone, the nearest returning ray still hears it.
-    assert!(specular.read(&arena, &pose(45.0), 8.0, &mut rng) < 255);
+    assert!(specular.read(&arena, &pose(45.0), &mut rng) < 255);
     // Beyond it (rays at 37 to 67 degrees), every ray glances off: the ideal cone reads the
     // 37-degree ray's 244 cm, the specular sonar its maximum.
-    assert!(ideal.read(&arena, &pose(25.0), 8.0, &mut rng) < 255);
+    assert!(ideal.read(&arena, &pose(25.0), &mut rng) < 255);
     let oblique = pose(52.0);
-    assert_eq!(ideal.read(&arena, &oblique, 8.0, &mut rng), 244);
-    assert_eq!(specular.range(&arena, &oblique, 8.0), None);
-    assert_eq!(specular.read(&arena, &oblique, 8.0, &mut rng), 255);
+    assert_eq!(ideal.read(&arena, &oblique, &mut rng), 244);
+    assert_eq!(specular.range(&arena, &oblique), None);
+    assert_eq!(specular.read(&arena, &oblique, &mut rng), 255);
     // without_specular restores the ideal cone.
     assert_eq!(specular.without_specular(), ideal);
     // Out-of-range limits are rejected with the range in the message.
@@ -198,7 +232,12 @@ fn a_specular_sonar_hears_nothing_from_an_oblique_wall() {
         f64::INFINITY,
         f64::MAX,
     ] {
-        let e = ideal.with_specular_limit(bad).unwrap_err().to_string();
+        let e = ideal
+            .to_builder()
+            .specular_limit(bad)
+            .build()
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("max_incidence"), "{bad}: {e}");
     }
 }
@@ -260,13 +299,21 @@ fn the_nxt_world_loses_the_echo_off_an_oblique_wall_and_runs_at_900_deg_s() {
 #[test]
 fn tactile_ir_and_fields() {
     let arena = Arena::new(100.0, 100.0).unwrap();
-    let touching = Pose::new(50.0, 94.5, std::f64::consts::FRAC_PI_2).unwrap();
+    let touching = body(
+        &arena,
+        Pose::new(50.0, 94.5, std::f64::consts::FRAC_PI_2).unwrap(),
+        5.0,
+    );
     for t in Tactile::vsam_pair() {
-        assert!(t.pressed(&arena, &touching, 5.0));
+        assert!(t.pressed(&arena, &touching));
     }
     // A wall at the back does not press a front switch.
-    let back = Pose::new(50.0, 94.5, -std::f64::consts::FRAC_PI_2).unwrap();
-    assert!(!Tactile::front_left().pressed(&arena, &back, 5.0));
+    let back = body(
+        &arena,
+        Pose::new(50.0, 94.5, -std::f64::consts::FRAC_PI_2).unwrap(),
+        5.0,
+    );
+    assert!(!Tactile::front_left().pressed(&arena, &back));
     let ir = Infrared::sharp(0.0).unwrap();
     assert_eq!(ir.response(0.0), 1000.0);
     assert_eq!(ir.response(2.5), 900.0);

@@ -1,5 +1,6 @@
-use crate::error::{Error, Result, finite, non_negative};
+use crate::error::{Error, Result};
 use crate::geometry::{Point, Polygon};
+use somrl_traits::param::{self, InvalidParameter};
 
 /// A scalar field over the arena, such as light or temperature: a base value, plus for each
 /// region its value inside it, fading linearly to nothing over `falloff` cm outside it.
@@ -50,16 +51,13 @@ impl TryFrom<ScalarFieldRaw> for ScalarField {
 }
 
 /// Checks a field value: finite and at most [`ScalarField::MAX_VALUE`] in magnitude.
-fn field_value(name: &'static str, value: f64) -> Result<f64> {
-    if finite(name, value)?.abs() <= ScalarField::MAX_VALUE {
-        Ok(value)
-    } else {
-        Err(Error::InvalidParameter {
-            name,
-            value,
-            expected: "a field value of magnitude at most 1e15 (ScalarField::MAX_VALUE)",
-        })
-    }
+fn field_value(name: &'static str, value: f64) -> std::result::Result<f64, InvalidParameter> {
+    param::check(
+        name,
+        param::finite(name, value)?,
+        value.abs() <= ScalarField::MAX_VALUE,
+        "a field value of magnitude at most 1e15 (ScalarField::MAX_VALUE)",
+    )
 }
 
 impl ScalarField {
@@ -90,7 +88,7 @@ impl ScalarField {
         self.regions.push((
             region,
             field_value("value", value)?,
-            non_negative("falloff", falloff)?,
+            param::non_negative("falloff", falloff)?,
         ));
         Ok(self)
     }

@@ -1,8 +1,9 @@
 use crate::arena::Arena;
-use crate::error::{Error, Result, coordinate, finite, non_negative};
+use crate::body::Body;
+use crate::error::{Error, Result, coordinate};
 use crate::geometry::direction;
-use crate::pose::Pose;
 use rand::{Rng, RngExt};
+use somrl_traits::param::{self, InvalidParameter};
 
 /// An infrared range sensor as Webots models one: a single ray, its distance turned into a
 /// reading by a response curve (a lookup table, linearly interpolated; beyond the last distance,
@@ -13,14 +14,16 @@ use rand::{Rng, RngExt};
 /// robot has three, here at -45, 0 and +45 degrees ([`Infrared::ko_triplet`]).
 ///
 /// ```
-/// use robot_model::{Arena, Infrared, Pose};
+/// use robot_model::{Arena, Body, Infrared, Pose};
 /// let arena = Arena::new(100.0, 100.0)?;
 /// let ir = Infrared::sharp(0.0)?.with_noise(0.0)?;
 /// let mut rng = rand::rngs::StdRng::seed_from_u64(0);
 /// # use rand::SeedableRng;
 /// // Body radius 5 at x = 80: the wall is 15 cm from the sensor; halfway between 500 and 250.
-/// assert_eq!(ir.read(&arena, &Pose::new(80.0, 50.0, 0.0)?, 5.0, &mut rng), 375.0);
-/// assert_eq!(ir.read(&arena, &Pose::new(20.0, 50.0, 0.0)?, 5.0, &mut rng), 0.0);
+/// let near = Body::place(&arena, Pose::new(80.0, 50.0, 0.0)?, 5.0)?;
+/// assert_eq!(ir.read(&arena, &near, &mut rng), 375.0);
+/// let far = Body::place(&arena, Pose::new(20.0, 50.0, 0.0)?, 5.0)?;
+/// assert_eq!(ir.read(&arena, &far, &mut rng), 0.0);
 /// # Ok::<(), robot_model::Error>(())
 /// ```
 ///
@@ -56,16 +59,13 @@ impl TryFrom<InfraredRaw> for Infrared {
 }
 
 /// Checks a reading or a noise: finite and at most [`Infrared::MAX_READING`] in magnitude.
-fn reading(name: &'static str, value: f64) -> Result<f64> {
-    if finite(name, value)?.abs() <= Infrared::MAX_READING {
-        Ok(value)
-    } else {
-        Err(Error::InvalidParameter {
-            name,
-            value,
-            expected: "a reading of magnitude at most 1e15 (Infrared::MAX_READING)",
-        })
-    }
+fn reading(name: &'static str, value: f64) -> std::result::Result<f64, InvalidParameter> {
+    param::check(
+        name,
+        param::finite(name, value)?,
+        value.abs() <= Infrared::MAX_READING,
+        "a reading of magnitude at most 1e15 (Infrared::MAX_READING)",
+    )
 }
 
 impl Infrared {
@@ -79,7 +79,7 @@ impl Infrared {
     ///
     /// [`Error::InvalidParameter`] naming `angle` if it is not finite.
     pub fn sharp(angle: f64) -> Result<Self> {
-        Ok(Self::sharp_facing(finite("angle", angle)?))
+        Ok(Self::sharp_facing(param::finite("angle", angle)?))
     }
 
     /// The Sharp-like sensor at a finite `angle`.
@@ -113,24 +113,22 @@ impl Infrared {
     /// [`Error::InvalidParameter`] naming `angle`, `curve`, `curve distance` or `curve reading`
     /// for the first value out of range.
     pub fn with_curve(angle: f64, curve: Vec<(f64, f64)>) -> Result<Self> {
-        finite("angle", angle)?;
-        if curve.len() < 2 || curve[0].0 != 0.0 {
-            return Err(Error::InvalidParameter {
-                name: "curve",
-                value: curve.len() as f64,
-                expected: "at least two points, the first at distance 0",
-            });
-        }
+        param::finite("angle", angle)?;
+        param::check(
+            "curve",
+            curve.len() as f64,
+            curve.len() >= 2 && curve[0].0 == 0.0,
+            "at least two points, the first at distance 0",
+        )?;
         for (i, (d, v)) in curve.iter().enumerate() {
             coordinate("curve distance", *d)?;
             reading("curve reading", *v)?;
-            if i > 0 && *d <= curve[i - 1].0 {
-                return Err(Error::InvalidParameter {
-                    name: "curve",
-                    value: *d,
-                    expected: "strictly increasing distances",
-                });
-            }
+            param::check(
+                "curve",
+                *d,
+                i == 0 || *d > curve[i - 1].0,
+                "strictly increasing distances",
+            )?;
         }
         Ok(Self {
             angle,
@@ -146,7 +144,7 @@ impl Infrared {
     ///
     /// [`Error::InvalidParameter`] naming `noise` if it is out of that range.
     pub fn with_noise(mut self, noise: f64) -> Result<Self> {
-        self.noise = reading("noise", non_negative("noise", noise)?)?;
+        self.noise = reading("noise", param::non_negative("noise", noise)?)?;
         Ok(self)
     }
 
@@ -161,8 +159,9 @@ impl Infrared {
         v0 + (v1 - v0) * (d - d0) / (d1 - d0)
     }
 
-    /// The reading without noise for a body of `radius` cm at `pose` (sensor on the rim).
-    pub fn value(&self, arena: &Arena, pose: &Pose, radius: f64) -> f64 {
+    /// The reading without noise of the sensor on the rim of `body`.
+    pub fn value(&self, arena: &Arena, body: &Body) -> f64 {
+        let (pose, radius) = (body.pose(), body.radius());
         let facing = pose.theta + self.angle;
         let origin = pose.position() + direction(facing) * radius;
         let max = self.curve[self.curve.len() - 1].0;
@@ -174,14 +173,8 @@ impl Infrared {
 
     /// A reading: [`value`](Self::value) plus noise. Draws one number from `rng` when the
     /// sensor has noise.
-    pub fn read<R: Rng + ?Sized>(
-        &self,
-        arena: &Arena,
-        pose: &Pose,
-        radius: f64,
-        rng: &mut R,
-    ) -> f64 {
-        let v = self.value(arena, pose, radius);
+    pub fn read<R: Rng + ?Sized>(&self, arena: &Arena, body: &Body, rng: &mut R) -> f64 {
+        let v = self.value(arena, body);
         if self.noise > 0.0 {
             v + self.noise * (2.0 * rng.random::<f64>() - 1.0)
         } else {

@@ -9,4 +9,4 @@ mod ultrasonic;
 pub use field::ScalarField;
 pub use infrared::Infrared;
 pub use tactile::Tactile;
-pub use ultrasonic::Ultrasonic;
+pub use ultrasonic::{Ultrasonic, UltrasonicBuilder};

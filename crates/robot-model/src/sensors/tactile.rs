@@ -1,7 +1,8 @@
 use crate::arena::Arena;
-use crate::error::{Result, finite, positive};
+use crate::body::Body;
+use crate::error::Result;
 use crate::geometry::direction;
-use crate::pose::Pose;
+use somrl_traits::param;
 
 /// A touch or bump switch on the rim of a circular body at `angle` rad from the heading: pressed
 /// when a wall or obstacle lies within `reach` cm of the rim anywhere over the switch's coverage
@@ -20,11 +21,13 @@ use crate::pose::Pose;
 /// an image every 10th action, and every blank image was taken touching.
 ///
 /// ```
-/// use robot_model::{Arena, Pose, Tactile};
+/// use robot_model::{Arena, Body, Pose, Tactile};
 /// let arena = Arena::new(100.0, 100.0)?;
-/// let near_wall = Pose::new(94.5, 50.0, 0.0)?; // radius 5: the rim is 0.5 cm from x = 100
-/// assert!(Tactile::front_left().pressed(&arena, &near_wall, 5.0));
-/// assert!(!Tactile::front_left().pressed(&arena, &Pose::new(50.0, 50.0, 0.0)?, 5.0));
+/// // Radius 5: the rim is 0.5 cm from x = 100.
+/// let near_wall = Body::place(&arena, Pose::new(94.5, 50.0, 0.0)?, 5.0)?;
+/// assert!(Tactile::front_left().pressed(&arena, &near_wall));
+/// let centre = Body::place(&arena, Pose::new(50.0, 50.0, 0.0)?, 5.0)?;
+/// assert!(!Tactile::front_left().pressed(&arena, &centre));
 /// # Ok::<(), robot_model::Error>(())
 /// ```
 ///
@@ -69,9 +72,9 @@ impl Tactile {
     /// `half_width` if it is out of range.
     pub fn new(angle: f64, reach: f64, half_width: f64) -> Result<Self> {
         Ok(Self {
-            angle: finite("angle", angle)?,
-            reach: positive("reach", reach)?,
-            half_width: positive("half_width", half_width)?,
+            angle: param::finite("angle", angle)?,
+            reach: param::positive("reach", reach)?,
+            half_width: param::positive("half_width", half_width)?,
         })
     }
 
@@ -108,12 +111,14 @@ impl Tactile {
         ]
     }
 
-    /// Whether the switch touches something, for a body of `radius` cm at `pose`: three rays
-    /// over its coverage (centre and both edges), each `radius + reach` long from the centre.
+    /// Whether the switch on the rim of `body` touches something: three rays over its
+    /// coverage (centre and both edges), each `radius + reach` long from the centre. The body
+    /// holds a checked radius ([`Body::place`]), so that no NaN or negative radius reads as no
+    /// contact.
     #[inline]
-    pub fn pressed(&self, arena: &Arena, pose: &Pose, radius: f64) -> bool {
-        let c = pose.position();
-        let range = radius + self.reach;
+    pub fn pressed(&self, arena: &Arena, body: &Body) -> bool {
+        let (pose, c) = (body.pose(), body.pose().position());
+        let range = body.radius() + self.reach;
         // Nothing within reach of the body at all: no ray can hit (the common case, and cheap).
         if arena.clearance(&c) > range {
             return false;

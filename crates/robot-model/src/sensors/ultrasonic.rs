@@ -1,14 +1,15 @@
 use crate::arena::Arena;
-use crate::error::{Error, Result, non_negative, positive};
+use crate::body::Body;
+use crate::error::{Error, Result};
 use crate::geometry::direction;
-use crate::pose::Pose;
 use rand::{Rng, RngExt};
+use somrl_traits::param::{self, InvalidParameter, ParamGuard};
 
 /// An ultrasonic range sensor as Webots models a sonar: the nearest echo among several rays
 /// spread evenly over a cone, in whole centimetres 0-255, 255 meaning no echo (the NXT sensor's
 /// range), with uniform noise, a minimum range, and optionally the specular loss of echo of a
 /// real ultrasonic sensor: a ray that meets a surface more obliquely than the specular limit is
-/// reflected away and returns no echo ([`Ultrasonic::with_specular_limit`]).
+/// reflected away and returns no echo ([`UltrasonicBuilder::specular_limit`]).
 ///
 /// Defaults ([`Ultrasonic::nxt`]): facing forward, a cone of +-15 degrees sampled by 5 rays,
 /// mounted at the front of the body, noise +-3 cm, minimum range 3 cm (nearer echoes read 3),
@@ -16,18 +17,19 @@ use rand::{Rng, RngExt};
 /// world turns the loss on, see `NxtConfig::paper`).
 ///
 /// ```
-/// use robot_model::{Arena, Pose, Ultrasonic};
+/// use robot_model::{Arena, Body, Pose, Ultrasonic};
 /// let arena = Arena::new(200.0, 100.0)?;
-/// let sonar = Ultrasonic::nxt().with_noise(0.0)?;
+/// let sonar = Ultrasonic::builder().noise(0.0).build()?;
 /// let mut rng = rand::rngs::StdRng::seed_from_u64(0);
 /// # use rand::SeedableRng;
 /// // 8 cm body radius: the sensor sits at x = 108, 92 cm from the wall at x = 200.
-/// let d = sonar.read(&arena, &Pose::new(100.0, 50.0, 0.0)?, 8.0, &mut rng);
+/// let robot = Body::place(&arena, Pose::new(100.0, 50.0, 0.0)?, 8.0)?;
+/// let d = sonar.read(&arena, &robot, &mut rng);
 /// assert_eq!(d, 92);
 /// # Ok::<(), robot_model::Error>(())
 /// ```
 ///
-/// A file holds every field; loading checks it as the builder methods do.
+/// A file holds every field; loading checks it as [`UltrasonicBuilder::build`] does.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(
     feature = "serde",
@@ -62,15 +64,17 @@ struct UltrasonicRaw {
 impl TryFrom<UltrasonicRaw> for Ultrasonic {
     type Error = Error;
     fn try_from(raw: UltrasonicRaw) -> Result<Self> {
-        let sensor = Self::nxt()
-            .with_cone(raw.half_cone, raw.rays)?
-            .with_noise(raw.noise)?
-            .with_min_range(raw.min_range)?
-            .facing(raw.angle)?;
+        let builder = Self::builder()
+            .half_cone(raw.half_cone)
+            .rays(raw.rays)
+            .noise(raw.noise)
+            .min_range(raw.min_range)
+            .angle(raw.angle);
         match raw.specular_limit {
-            Some(limit) => sensor.with_specular_limit(limit),
-            None => Ok(sensor),
+            Some(limit) => builder.specular_limit(limit),
+            None => builder,
         }
+        .build()
     }
 }
 
@@ -90,43 +94,37 @@ impl Ultrasonic {
         }
     }
 
-    /// The same sensor with specular reflection: a ray whose angle of incidence on the surface
-    /// it meets ([`crate::Segment::incidence`], 0 head-on) exceeds `max_incidence` rad returns no
-    /// echo, as the sound of a real sonar glances off a smooth oblique wall; the reading is the
-    /// nearest echo of the rays that return one, 255 when none does. The cone's half-angle adds
-    /// to it: with a +-15 degree cone and a 35 degree limit the sonar still hears a flat wall
-    /// faced up to 50 degrees off its normal.
+    /// The parameters of a sensor, each at the NXT sensor's value until set (see
+    /// [`UltrasonicBuilder`]).
     ///
     /// ```
-    /// use robot_model::{Arena, Pose, Ultrasonic};
-    /// let arena = Arena::new(200.0, 1000.0)?;
-    /// let sonar = Ultrasonic::nxt().with_noise(0.0)?.with_specular_limit(35f64.to_radians())?;
-    /// # use rand::SeedableRng;
-    /// let mut rng = rand::rngs::StdRng::seed_from_u64(0);
-    /// // Facing the wall at x = 200 head-on: an echo; 60 degrees off its normal (rays at 45 to
-    /// // 75 degrees): none, though the wall is within 255 cm.
-    /// let (head_on, oblique) = (Pose::new(100.0, 500.0, 0.0)?, Pose::new(100.0, 500.0, 60f64.to_radians())?);
-    /// assert_eq!(sonar.read(&arena, &head_on, 8.0, &mut rng), 92);
-    /// assert_eq!(sonar.read(&arena, &oblique, 8.0, &mut rng), 255);
-    /// assert!(sonar.without_specular().read(&arena, &oblique, 8.0, &mut rng) < 255);
+    /// use robot_model::Ultrasonic;
+    /// let narrow = Ultrasonic::builder().half_cone(0.1).rays(3).noise(0.0).build()?;
+    /// assert_eq!(narrow.rays(), 3);
+    /// assert_eq!(Ultrasonic::builder().build()?, Ultrasonic::nxt());
     /// # Ok::<(), robot_model::Error>(())
     /// ```
+    pub fn builder() -> UltrasonicBuilder {
+        Self::nxt().to_builder()
+    }
+
+    /// This sensor's parameters, to change some of them.
     ///
-    /// # Errors
-    ///
-    /// [`Error::InvalidParameter`] unless `max_incidence` is finite and in (0, pi/2) rad (at
-    /// pi/2 or more nothing is lost: use [`Ultrasonic::without_specular`]).
-    pub fn with_specular_limit(mut self, max_incidence: f64) -> Result<Self> {
-        let m = positive("max_incidence", max_incidence)?;
-        if m >= std::f64::consts::FRAC_PI_2 {
-            return Err(Error::InvalidParameter {
-                name: "max_incidence",
-                value: m,
-                expected: "a specular limit in (0, pi/2) rad",
-            });
+    /// ```
+    /// use robot_model::Ultrasonic;
+    /// let quiet = Ultrasonic::nxt().to_builder().noise(0.0).build()?;
+    /// assert_eq!(quiet.noise(), 0.0);
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
+    pub fn to_builder(&self) -> UltrasonicBuilder {
+        UltrasonicBuilder {
+            angle: self.angle,
+            half_cone: self.half_cone,
+            rays: self.rays,
+            noise: self.noise,
+            min_range: self.min_range,
+            specular_limit: self.specular_limit,
         }
-        self.specular_limit = Some(m);
-        Ok(self)
     }
 
     /// The same sensor as an ideal cone that hears every surface it meets, whatever the angle.
@@ -140,76 +138,37 @@ impl Ultrasonic {
         self.specular_limit
     }
 
-    /// The same sensor with `rays` rays (at least 1, at most [`MAX_RAYS`](Self::MAX_RAYS))
-    /// over a half-cone of `half_cone` rad (in [0, pi/2)).
-    ///
-    /// # Errors
-    ///
-    /// [`Error::InvalidParameter`] naming `half_cone` or `rays` if it is out of range.
-    pub fn with_cone(mut self, half_cone: f64, rays: usize) -> Result<Self> {
-        let half_cone = non_negative("half_cone", half_cone)?;
-        if half_cone >= std::f64::consts::FRAC_PI_2 {
-            return Err(Error::InvalidParameter {
-                name: "half_cone",
-                value: half_cone,
-                expected: "a half-cone angle in [0, pi/2) rad",
-            });
-        }
-        if rays == 0 || rays > Self::MAX_RAYS {
-            return Err(Error::InvalidParameter {
-                name: "rays",
-                value: rays as f64,
-                expected: "between 1 and 1024 rays (Ultrasonic::MAX_RAYS)",
-            });
-        }
-        self.half_cone = half_cone;
-        self.rays = rays;
-        Ok(self)
+    /// The direction the sensor faces, rad from the heading.
+    pub fn angle(&self) -> f64 {
+        self.angle
     }
 
-    /// The same sensor with uniform noise of +-`noise` cm (finite, >= 0).
-    ///
-    /// # Errors
-    ///
-    /// [`Error::InvalidParameter`] naming `noise` if it is out of range.
-    pub fn with_noise(mut self, noise: f64) -> Result<Self> {
-        self.noise = non_negative("noise", noise)?;
-        Ok(self)
+    /// The cone's half-angle, rad.
+    pub fn half_cone(&self) -> f64 {
+        self.half_cone
     }
 
-    /// The same sensor with a minimum range of `min_range` cm (in (0, 255)).
-    ///
-    /// # Errors
-    ///
-    /// [`Error::InvalidParameter`] naming `min_range` if it is out of range.
-    pub fn with_min_range(mut self, min_range: f64) -> Result<Self> {
-        let m = positive("min_range", min_range)?;
-        if m >= 255.0 {
-            return Err(Error::InvalidParameter {
-                name: "min_range",
-                value: m,
-                expected: "a minimum range below 255 cm",
-            });
-        }
-        self.min_range = m;
-        Ok(self)
+    /// The rays spread over the cone.
+    pub fn rays(&self) -> usize {
+        self.rays
     }
 
-    /// The same sensor facing `angle` rad from the heading.
-    ///
-    /// # Errors
-    ///
-    /// [`Error::InvalidParameter`] naming `angle` if it is not finite.
-    pub fn facing(mut self, angle: f64) -> Result<Self> {
-        self.angle = crate::error::finite("angle", angle)?;
-        Ok(self)
+    /// The noise, +- cm.
+    pub fn noise(&self) -> f64 {
+        self.noise
+    }
+
+    /// The minimum range, cm.
+    pub fn min_range(&self) -> f64 {
+        self.min_range
     }
 
     /// The distance in cm without noise (`None`: no echo within 255 cm, or, with a specular
-    /// limit, none from a surface met at a small enough angle), from a sensor at the edge of a
-    /// body of `radius` cm at `pose`.
+    /// limit, none from a surface met at a small enough angle), from a sensor on the rim of
+    /// `body`.
     #[inline]
-    pub fn range(&self, arena: &Arena, pose: &Pose, radius: f64) -> Option<f64> {
+    pub fn range(&self, arena: &Arena, body: &Body) -> Option<f64> {
+        let (pose, radius) = (body.pose(), body.radius());
         let facing = pose.theta + self.angle;
         let origin = pose.position() + direction(facing) * radius;
         let mut best: Option<f64> = None;
@@ -238,14 +197,8 @@ impl Ultrasonic {
     /// A reading: the range plus noise, rounded to whole cm, at least the minimum range, 255 for
     /// no echo (or an echo that noise pushes to 255 or beyond). Draws one number from `rng` when
     /// there is an echo and noise.
-    pub fn read<R: Rng + ?Sized>(
-        &self,
-        arena: &Arena,
-        pose: &Pose,
-        radius: f64,
-        rng: &mut R,
-    ) -> u8 {
-        match self.range(arena, pose, radius) {
+    pub fn read<R: Rng + ?Sized>(&self, arena: &Arena, body: &Body, rng: &mut R) -> u8 {
+        match self.range(arena, body) {
             None => 255,
             Some(d) => {
                 let noisy = if self.noise > 0.0 {
@@ -256,5 +209,173 @@ impl Ultrasonic {
                 noisy.round().clamp(self.min_range.round(), 255.0) as u8
             }
         }
+    }
+}
+
+/// The parameters of an [`Ultrasonic`] sensor, checked together by
+/// [`build`](UltrasonicBuilder::build); each starts at the NXT sensor's value
+/// ([`Ultrasonic::nxt`]: facing forward, +-15 degrees, 5 rays, noise +-3 cm, minimum range 3 cm,
+/// no specular loss).
+///
+/// ```
+/// use robot_model::{Ultrasonic, UltrasonicBuilder};
+/// let side = UltrasonicBuilder::new().angle(90f64.to_radians()).min_range(5.0).build()?;
+/// assert_eq!(side.min_range(), 5.0);
+/// let err = Ultrasonic::builder().rays(0).build().unwrap_err();
+/// assert_eq!(
+///     err.to_string(),
+///     "invalid parameter `rays` = 0: expected between 1 and 1024 rays (Ultrasonic::MAX_RAYS)"
+/// );
+/// # Ok::<(), robot_model::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[must_use = "a builder does nothing until `build` is called"]
+pub struct UltrasonicBuilder {
+    angle: f64,
+    half_cone: f64,
+    rays: usize,
+    noise: f64,
+    min_range: f64,
+    specular_limit: Option<f64>,
+}
+
+impl Default for UltrasonicBuilder {
+    fn default() -> Self {
+        Ultrasonic::builder()
+    }
+}
+
+impl UltrasonicBuilder {
+    /// The NXT sensor's parameters (the same as [`Ultrasonic::builder`]).
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The direction the sensor faces, rad from the heading (finite).
+    pub fn angle(mut self, angle: f64) -> Self {
+        self.angle = angle;
+        self
+    }
+
+    /// The cone's half-angle, rad, in [0, pi/2).
+    pub fn half_cone(mut self, half_cone: f64) -> Self {
+        self.half_cone = half_cone;
+        self
+    }
+
+    /// The rays spread evenly over the cone (at least 1, at most [`Ultrasonic::MAX_RAYS`]).
+    pub fn rays(mut self, rays: usize) -> Self {
+        self.rays = rays;
+        self
+    }
+
+    /// Uniform noise of +-`noise` cm (finite, >= 0).
+    pub fn noise(mut self, noise: f64) -> Self {
+        self.noise = noise;
+        self
+    }
+
+    /// The minimum range, cm, in (0, 255): nearer echoes read it.
+    pub fn min_range(mut self, min_range: f64) -> Self {
+        self.min_range = min_range;
+        self
+    }
+
+    /// Specular reflection: a ray whose angle of incidence on the surface
+    /// it meets ([`crate::Segment::incidence`], 0 head-on) exceeds `max_incidence` rad returns no
+    /// echo, as the sound of a real sonar glances off a smooth oblique wall; the reading is the
+    /// nearest echo of the rays that return one, 255 when none does. The cone's half-angle adds
+    /// to it: with a +-15 degree cone and a 35 degree limit the sonar still hears a flat wall
+    /// faced up to 50 degrees off its normal.
+    ///
+    /// ```
+    /// use robot_model::{Arena, Body, Pose, Ultrasonic};
+    /// let arena = Arena::new(200.0, 1000.0)?;
+    /// let sonar = Ultrasonic::builder().noise(0.0).specular_limit(35f64.to_radians()).build()?;
+    /// # use rand::SeedableRng;
+    /// let mut rng = rand::rngs::StdRng::seed_from_u64(0);
+    /// // Facing the wall at x = 200 head-on: an echo; 60 degrees off its normal (rays at 45 to
+    /// // 75 degrees): none, though the wall is within 255 cm.
+    /// let head_on = Body::place(&arena, Pose::new(100.0, 500.0, 0.0)?, 8.0)?;
+    /// let oblique = Body::place(&arena, Pose::new(100.0, 500.0, 60f64.to_radians())?, 8.0)?;
+    /// assert_eq!(sonar.read(&arena, &head_on, &mut rng), 92);
+    /// assert_eq!(sonar.read(&arena, &oblique, &mut rng), 255);
+    /// assert!(sonar.without_specular().read(&arena, &oblique, &mut rng) < 255);
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
+    ///
+    /// Checked by [`build`](Self::build): finite and in (0, pi/2) rad (at pi/2 or more nothing
+    /// is lost: use [`without_specular`](Self::without_specular)).
+    pub fn specular_limit(mut self, max_incidence: f64) -> Self {
+        self.specular_limit = Some(max_incidence);
+        self
+    }
+
+    /// No specular loss: an ideal cone that hears every surface it meets.
+    pub fn without_specular(mut self) -> Self {
+        self.specular_limit = None;
+        self
+    }
+
+    /// The sensor, once every parameter is checked.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `angle` if it is not finite, `half_cone` outside
+    /// [0, pi/2), `rays` outside 1..=[`Ultrasonic::MAX_RAYS`], `noise` negative or not finite,
+    /// `min_range` outside (0, 255), `max_incidence` (the specular limit) outside (0, pi/2).
+    pub fn build(self) -> Result<Ultrasonic> {
+        self.check()
+    }
+}
+
+impl ParamGuard for UltrasonicBuilder {
+    type Checked = Ultrasonic;
+    type Error = Error;
+
+    fn check(self) -> Result<Ultrasonic> {
+        use std::f64::consts::FRAC_PI_2;
+        let half_cone = param::non_negative("half_cone", self.half_cone)?;
+        param::check(
+            "half_cone",
+            half_cone,
+            half_cone < FRAC_PI_2,
+            "a half-cone angle in [0, pi/2) rad",
+        )?;
+        if self.rays == 0 || self.rays > Ultrasonic::MAX_RAYS {
+            return Err(InvalidParameter::new(
+                "rays",
+                self.rays as f64,
+                "between 1 and 1024 rays (Ultrasonic::MAX_RAYS)",
+            )
+            .into());
+        }
+        let min_range = param::positive("min_range", self.min_range)?;
+        param::check(
+            "min_range",
+            min_range,
+            min_range < 255.0,
+            "a minimum range below 255 cm",
+        )?;
+        let specular_limit = match self.specular_limit {
+            None => None,
+            Some(limit) => {
+                let m = param::positive("max_incidence", limit)?;
+                Some(param::check(
+                    "max_incidence",
+                    m,
+                    m < FRAC_PI_2,
+                    "a specular limit in (0, pi/2) rad",
+                )?)
+            }
+        };
+        Ok(Ultrasonic {
+            angle: param::finite("angle", self.angle)?,
+            half_cone,
+            rays: self.rays,
+            noise: param::non_negative("noise", self.noise)?,
+            min_range,
+            specular_limit,
+        })
     }
 }

@@ -1,10 +1,11 @@
 use crate::arena::Arena;
 use crate::body::Body;
-use crate::error::{Error, Result, finite, positive};
+use crate::error::{Error, Result};
 use crate::geometry::{Point, Polygon};
 use crate::pose::Pose;
 use crate::sensors::{Infrared, ScalarField, Tactile};
 use rand::Rng;
+use somrl_traits::param;
 use somrl_traits::{ActionId, Environment, StateId, Step};
 
 /// Ko et al.'s world, with every choice the paper leaves open written down.
@@ -137,30 +138,28 @@ impl KoWorld {
     /// is not finite; [`Error::RobotInObstacle`] (or the radius's error) if the body does not
     /// fit at the start.
     pub fn new(config: KoConfig) -> Result<Self> {
-        let cell = positive("cell", config.cell)?;
+        let cell = param::positive("cell", config.cell)?;
         let (cols, rows) = (config.arena.width() / cell, config.arena.height() / cell);
-        if cols.fract() != 0.0 || rows.fract() != 0.0 {
-            return Err(Error::InvalidParameter {
-                name: "cell",
-                value: cell,
-                expected: "a cell size that divides the arena's width and height",
-            });
-        }
+        param::check(
+            "cell",
+            cell,
+            cols.fract() == 0.0 && rows.fract() == 0.0,
+            "a cell size that divides the arena's width and height",
+        )?;
         // Checked before the casts: the grid's cell count must fit (and index a Q-table).
-        if !(cols >= 1.0 && rows >= 1.0 && cols * rows <= Self::MAX_CELLS as f64) {
-            return Err(Error::InvalidParameter {
-                name: "cell",
-                value: cell,
-                expected: "a cell size that makes at most 2^30 cells (KoWorld::MAX_CELLS)",
-            });
-        }
+        param::check(
+            "cell",
+            cell,
+            cols >= 1.0 && rows >= 1.0 && cols * rows <= Self::MAX_CELLS as f64,
+            "a cell size that makes at most 2^30 cells (KoWorld::MAX_CELLS)",
+        )?;
         for (name, r) in [
             ("step_reward", config.step_reward),
             ("light_reward", config.light_reward),
             ("bump_reward", config.bump_reward),
             ("goal_reward", config.goal_reward),
         ] {
-            finite(name, r)?;
+            param::finite(name, r)?;
         }
         Body::place(&config.arena, config.start, config.radius)?;
         Ok(Self {
@@ -228,9 +227,9 @@ impl KoWorld {
         Ok(KoObservation {
             cell: self.cell_of(&pose.position()),
             pose,
-            ir: std::array::from_fn(|i| c.ir[i].value(&c.arena, &pose, c.radius)),
+            ir: std::array::from_fn(|i| c.ir[i].value(&c.arena, &body)),
             temperature: c.temperature.value(&pose.position()),
-            touch: bumped || c.touch.pressed(&c.arena, &pose, c.radius),
+            touch: bumped || c.touch.pressed(&c.arena, &body),
         })
     }
 }

@@ -3,11 +3,12 @@ use crate::actions::ActionSet;
 use crate::arena::Arena;
 use crate::body::Body;
 use crate::drive::DiffDrive;
-use crate::error::{Error, Result, positive};
+use crate::error::{Error, Result};
 use crate::geometry::Polygon;
 use crate::pose::Pose;
 use crate::sensors::{Tactile, Ultrasonic};
 use rand::Rng;
+use somrl_traits::param::{self, InvalidParameter};
 use somrl_traits::{ActionId, Environment, Step};
 
 /// The NXT study's course and robot, with every choice the paper leaves open written down.
@@ -78,7 +79,9 @@ impl NxtConfig {
             motor_speed,
             drive: DiffDrive::new(11.5, wheel_speed)?.with_noise(0.05)?,
             dt: 0.3,
-            sonar: Ultrasonic::nxt().with_specular_limit(NXT_SPECULAR_LIMIT_DEG.to_radians())?,
+            sonar: Ultrasonic::builder()
+                .specular_limit(NXT_SPECULAR_LIMIT_DEG.to_radians())
+                .build()?,
             bumpers: [Tactile::front_left(), Tactile::front_right()],
             actions: ActionSet::three(),
             iterations: 800,
@@ -110,16 +113,14 @@ pub const NXT_FULL_SPEED: f64 = 900.0;
 /// no echo (chosen in docs/reproductions/nxt.md: the paper gives none).
 pub const NXT_SPECULAR_LIMIT_DEG: f64 = 35.0;
 
-fn check_motor_speed(motor_speed: f64) -> Result<f64> {
-    let speed = positive("motor_speed", motor_speed)?;
-    if speed > NXT_FULL_SPEED {
-        return Err(Error::InvalidParameter {
-            name: "motor_speed",
-            value: speed,
-            expected: "a motor speed of at most 900 deg/s",
-        });
-    }
-    Ok(speed)
+fn check_motor_speed(motor_speed: f64) -> std::result::Result<f64, InvalidParameter> {
+    let speed = param::positive("motor_speed", motor_speed)?;
+    param::check(
+        "motor_speed",
+        speed,
+        speed <= NXT_FULL_SPEED,
+        "a motor speed of at most 900 deg/s",
+    )
 }
 
 /// How the motor speeds enter the SOM input (the paper scales them by 100/1800 but does not say
@@ -204,26 +205,15 @@ impl NxtWorld {
     /// # Errors
     ///
     /// [`Error::InvalidParameter`] naming `dt`, `radius` or `wheel_radius` if it is not finite
-    /// and > 0, `motor_speed` if it is not in (0, 900], `iterations` if it is 0, `actions` if
-    /// the set is empty.
+    /// and > 0, `motor_speed` if it is not in (0, 900], `iterations` if it is 0 (an
+    /// [`ActionSet`] is never empty).
     pub fn new(config: NxtConfig) -> Result<Self> {
-        positive("dt", config.dt)?;
-        positive("radius", config.radius)?;
-        positive("wheel_radius", config.wheel_radius)?;
-        if config.actions.is_empty() {
-            return Err(Error::InvalidParameter {
-                name: "actions",
-                value: 0.0,
-                expected: "at least one action",
-            });
-        }
+        param::positive("dt", config.dt)?;
+        param::positive("radius", config.radius)?;
+        param::positive("wheel_radius", config.wheel_radius)?;
         check_motor_speed(config.motor_speed)?;
         if config.iterations == 0 {
-            return Err(Error::InvalidParameter {
-                name: "iterations",
-                value: 0.0,
-                expected: "at least one iteration",
-            });
+            return Err(InvalidParameter::new("iterations", 0.0, "at least one iteration").into());
         }
         Ok(Self {
             config,
@@ -284,10 +274,8 @@ impl NxtWorld {
         let body = self.body.ok_or(Error::NotReset)?;
         let c = &self.config;
         Ok(NxtObservation {
-            sonar: c.sonar.read(&c.arena, body.pose(), body.radius(), rng),
-            bumpers: c
-                .bumpers
-                .map(|b| b.pressed(&c.arena, body.pose(), body.radius())),
+            sonar: c.sonar.read(&c.arena, &body, rng),
+            bumpers: c.bumpers.map(|b| b.pressed(&c.arena, &body)),
             motor_speeds,
         })
     }

@@ -4,12 +4,13 @@ use crate::arena::Arena;
 use crate::body::Body;
 use crate::camera::{Camera, Scene};
 use crate::drive::DiffDrive;
-use crate::error::{Error, Result, positive};
+use crate::error::{Error, Result};
 use crate::image::GrayImage;
 use crate::pose::Pose;
 use crate::preprocess::Preprocessor;
 use crate::sensors::Tactile;
 use rand::Rng;
+use somrl_traits::param;
 use somrl_traits::{ActionId, Environment, Step};
 
 /// The VSAM paper's world, with every choice the paper leaves open written down.
@@ -108,19 +109,11 @@ impl VsamWorld {
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidParameter`] naming `dt` or `radius` if it is not finite and > 0,
-    /// `actions` if the set is empty, or the camera's image size if its memory cannot be
-    /// reserved; [`Error::ImageSize`] if the preprocessing does not take the camera's images.
+    /// [`Error::InvalidParameter`] naming `dt` or `radius` if it is not finite and > 0, or the
+    /// camera's image size if its memory cannot be reserved; [`Error::ImageSize`] if the preprocessing does not take the camera's images.
     pub fn new(config: VsamConfig) -> Result<Self> {
-        positive("dt", config.dt)?;
-        positive("radius", config.radius)?;
-        if config.actions.is_empty() {
-            return Err(Error::InvalidParameter {
-                name: "actions",
-                value: 0.0,
-                expected: "at least one action",
-            });
-        }
+        param::positive("dt", config.dt)?;
+        param::positive("radius", config.radius)?;
         let image = GrayImage::new(config.camera.width(), config.camera.height(), 0)?;
         // The preprocessing must accept the camera's images.
         config.preprocessor.cells(&image)?;
@@ -163,9 +156,7 @@ impl VsamWorld {
         let c = &self.config;
         c.camera
             .render_into(&c.arena, body.pose(), &c.scene, &mut self.image)?;
-        let touching = c
-            .tactile
-            .map(|t| t.pressed(&c.arena, body.pose(), body.radius()));
+        let touching = c.tactile.map(|t| t.pressed(&c.arena, &body));
         Ok(VsamObservation {
             features: c.preprocessor.features(&self.image)?,
             touching,
