@@ -66,34 +66,24 @@ impl ActionSet {
             (0.0, -1.0),
             (0.0, 1.0),
         ];
-        Self {
-            commands: c
-                .iter()
-                .map(|(l, r)| MotorCommand {
-                    left: *l,
-                    right: *r,
-                })
-                .collect(),
-            names: (1..=6).map(|i| format!("a{i}")).collect(),
-        }
+        Self::of_papers(&c, (1..=6).map(|i| format!("a{i}")).collect())
     }
 
     /// The NXT study's three actions: both motors forward (1, 1); left backward, right stopped
     /// (-1, 0); right backward, left stopped (0, -1).
     pub fn three() -> Self {
         let c = [(1.0, 1.0), (-1.0, 0.0), (0.0, -1.0)];
-        Self {
-            commands: c
-                .iter()
-                .map(|(l, r)| MotorCommand {
-                    left: *l,
-                    right: *r,
-                })
-                .collect(),
-            names: ["forward", "left back", "right back"]
-                .map(String::from)
-                .to_vec(),
-        }
+        let names = ["forward", "left back", "right back"];
+        Self::of_papers(&c, names.map(String::from).to_vec())
+    }
+
+    /// A paper's set: (left, right) pairs in [-1, 1], one name each (not checked: constants).
+    fn of_papers(commands: &[(f64, f64)], names: Vec<String>) -> Self {
+        let commands = commands
+            .iter()
+            .map(|&(left, right)| MotorCommand { left, right })
+            .collect();
+        Self { commands, names }
     }
 
     /// A set of your own (at least one command), with names.

@@ -1,9 +1,10 @@
 //! A circular robot body moving in an arena: collision and contact.
 
 use crate::arena::Arena;
-use crate::drive::DiffDrive;
+use crate::drive::{DiffDrive, MotorCommand};
 use crate::error::{Error, Result};
 use crate::pose::Pose;
+use rand::Rng;
 use somrl_traits::param::{self, InvalidParameter};
 
 /// A circular body of `radius` cm at a pose in an arena.
@@ -68,6 +69,38 @@ impl Body {
     /// The radius, cm.
     pub fn radius(&self) -> f64 {
         self.radius
+    }
+
+    /// Drives at motor command `cmd` for `dt` s: the drive's wheel speeds for it (with its
+    /// noise, drawn from `rng`, if it has any), then [`move_by`](Body::move_by). Returns whether
+    /// the move was cut short by a wall; on an error the body does not move.
+    ///
+    /// ```
+    /// use robot_model::{Arena, Body, DiffDrive, MotorCommand, Pose};
+    /// # use rand::SeedableRng;
+    /// let arena = Arena::new(100.0, 100.0)?;
+    /// let mut body = Body::place(&arena, Pose::new(50.0, 50.0, 0.0)?, 5.0)?;
+    /// let drive = DiffDrive::new(10.0, 20.0)?;
+    /// let mut rng = rand::rngs::StdRng::seed_from_u64(0);
+    /// let forward = MotorCommand::new(1.0, 1.0)?;
+    /// assert!(!body.drive(&arena, &drive, forward, 1.0, &mut rng)?); // 20 cm
+    /// assert_eq!(body.pose().x(), 70.0);
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// Those of [`move_by`](Body::move_by), for `dt` negative or not finite.
+    pub fn drive<R: Rng + ?Sized>(
+        &mut self,
+        arena: &Arena,
+        drive: &DiffDrive,
+        cmd: MotorCommand,
+        dt: f64,
+        rng: &mut R,
+    ) -> Result<bool> {
+        let (left, right) = drive.wheel_speeds(cmd, rng);
+        self.move_by(arena, drive, left, right, dt)
     }
 
     /// Drives at wheel speeds `left`, `right` cm/s for `dt` s; returns whether the move was cut

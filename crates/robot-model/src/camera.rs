@@ -2,6 +2,7 @@
 //! and the wall.
 
 use crate::arena::Arena;
+use crate::builder::setter;
 use crate::error::{Error, Result, extent};
 use crate::geometry::direction;
 use crate::image::GrayImage;
@@ -334,31 +335,27 @@ impl CameraBuilder {
         self
     }
 
-    /// The horizontal field of view, rad, in (0, pi).
-    pub fn hfov(mut self, hfov: f64) -> Self {
-        self.hfov = hfov;
-        self
-    }
+    setter!(
+        /// The horizontal field of view, rad, in (0, pi).
+        hfov: f64
+    );
 
-    /// The height of the lens above the floor, cm (> 0, at most
-    /// [`MAX_COORDINATE`](crate::MAX_COORDINATE)).
-    pub fn mounting_height(mut self, cm: f64) -> Self {
-        self.mounting_height = cm;
-        self
-    }
+    setter!(
+        /// The height of the lens above the floor, cm (> 0, at most
+        /// [`MAX_COORDINATE`](crate::MAX_COORDINATE)).
+        mounting_height: f64
+    );
 
-    /// How far ahead of the body's centre the lens sits, cm (>= 0, at most
-    /// [`MAX_COORDINATE`](crate::MAX_COORDINATE)).
-    pub fn forward(mut self, cm: f64) -> Self {
-        self.forward = cm;
-        self
-    }
+    setter!(
+        /// How far ahead of the body's centre the lens sits, cm (>= 0, at most
+        /// [`MAX_COORDINATE`](crate::MAX_COORDINATE)).
+        forward: f64
+    );
 
-    /// The pitch down from the horizontal, rad (finite; the camera must still see the floor).
-    pub fn tilt(mut self, tilt: f64) -> Self {
-        self.tilt = tilt;
-        self
-    }
+    setter!(
+        /// The pitch down from the horizontal, rad (finite; the camera must still see the floor).
+        tilt: f64
+    );
 
     /// The camera, once every parameter is checked. Building it costs `width x height` steps
     /// and 8 bytes per pixel (a table of the rays' slopes).

@@ -95,3 +95,19 @@ pub(crate) fn extent(name: &'static str, value: f64) -> std::result::Result<f64,
         "a finite length in (0, 1e9] cm",
     )
 }
+
+/// Checks a value that must be finite and at most `max` in magnitude (a field value, a sensor
+/// reading): `expected` names the limit.
+pub(crate) fn bounded(
+    name: &'static str,
+    value: f64,
+    max: f64,
+    expected: &'static str,
+) -> std::result::Result<f64, InvalidParameter> {
+    param::check(
+        name,
+        param::finite(name, value)?,
+        value.abs() <= max,
+        expected,
+    )
+}

@@ -4,6 +4,7 @@
 mod actions;
 mod arena;
 mod body;
+mod builder;
 mod camera;
 mod drive;
 mod error;

@@ -1,5 +1,6 @@
 //! The VSAM paper's image preprocessing: downsampling to binary cells, then the blur C(d).
 
+use crate::builder::setter;
 use crate::error::{Error, Result};
 use crate::image::{GrayImage, pixel_count};
 use somrl_traits::param::{self, InvalidParameter, ParamGuard};
@@ -55,7 +56,7 @@ pub enum BlurCombine {
 #[cfg_attr(
     feature = "serde",
     derive(serde::Serialize, serde::Deserialize),
-    serde(try_from = "PreprocessorRaw")
+    serde(try_from = "PreprocessorBuilder")
 )]
 pub struct Preprocessor {
     width: usize,
@@ -69,34 +70,12 @@ pub struct Preprocessor {
     combine: BlurCombine,
 }
 
-/// A preprocessing as a file holds it, before the checks of [`PreprocessorBuilder::build`].
+// A file is read as the parameters it holds, then built with their checks.
 #[cfg(feature = "serde")]
-#[derive(serde::Deserialize)]
-struct PreprocessorRaw {
-    width: usize,
-    height: usize,
-    cols: usize,
-    rows: usize,
-    threshold: f64,
-    black_level: u8,
-    blur: Vec<f32>,
-    distance: CellDistance,
-    combine: BlurCombine,
-}
-
-#[cfg(feature = "serde")]
-impl TryFrom<PreprocessorRaw> for Preprocessor {
+impl TryFrom<PreprocessorBuilder> for Preprocessor {
     type Error = Error;
-    fn try_from(r: PreprocessorRaw) -> Result<Self> {
-        Preprocessor::builder()
-            .image(r.width, r.height)
-            .cells(r.cols, r.rows)
-            .threshold(r.threshold)
-            .black_level(r.black_level)
-            .blur(r.blur)
-            .cell_distance(r.distance)
-            .combine(r.combine)
-            .build()
+    fn try_from(parameters: PreprocessorBuilder) -> Result<Self> {
+        parameters.build()
     }
 }
 
@@ -288,7 +267,11 @@ impl Preprocessor {
 /// );
 /// # Ok::<(), robot_model::Error>(())
 /// ```
+///
+/// With the `serde` feature it reads the fields of a [`Preprocessor`]'s file (unchecked: the
+/// checks are `build`'s).
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
 #[must_use = "a builder does nothing until `build` is called"]
 pub struct PreprocessorBuilder {
     width: usize,
@@ -328,24 +311,21 @@ impl PreprocessorBuilder {
         self
     }
 
-    /// The fraction of black pixels, in (0, 1], at which a cell is 1.
-    pub fn threshold(mut self, threshold: f64) -> Self {
-        self.threshold = threshold;
-        self
-    }
+    setter!(
+        /// The fraction of black pixels, in (0, 1], at which a cell is 1.
+        threshold: f64
+    );
 
-    /// The gray level at or below which a pixel is black.
-    pub fn black_level(mut self, black_level: u8) -> Self {
-        self.black_level = black_level;
-        self
-    }
+    setter!(
+        /// The gray level at or below which a pixel is black.
+        black_level: u8
+    );
 
-    /// The blur weights C(0), C(1), ... (each in [0, 1], at most [`Preprocessor::MAX_BLUR`] of
-    /// them, within [`Preprocessor::MAX_BLUR_WORK`]; empty: no blur).
-    pub fn blur(mut self, weights: Vec<f32>) -> Self {
-        self.blur = weights;
-        self
-    }
+    setter!(
+        /// The blur weights C(0), C(1), ... (each in [0, 1], at most [`Preprocessor::MAX_BLUR`] of
+        /// them, within [`Preprocessor::MAX_BLUR_WORK`]; empty: no blur).
+        blur: Vec<f32>
+    );
 
     /// How the distance between cells is measured for the blur.
     pub fn cell_distance(mut self, distance: CellDistance) -> Self {
@@ -353,11 +333,10 @@ impl PreprocessorBuilder {
         self
     }
 
-    /// How overlapping blur contributions combine.
-    pub fn combine(mut self, combine: BlurCombine) -> Self {
-        self.combine = combine;
-        self
-    }
+    setter!(
+        /// How overlapping blur contributions combine.
+        combine: BlurCombine
+    );
 
     /// The preprocessing, once every parameter is checked.
     ///

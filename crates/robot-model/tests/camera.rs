@@ -64,20 +64,12 @@ fn the_band_sits_where_the_pinhole_formula_puts_it() {
 fn a_camera_that_cannot_see_the_floor_is_refused() {
     // Tilted up so far that no pixel looks down.
     assert!(matches!(
-        Camera::builder()
-            .resolution(160, 120)
-            .hfov(1.0)
-            .mounting_height(20.0)
-            .forward(0.0)
-            .tilt(-1.0)
-            .build(),
+        Camera::builder().hfov(1.0).forward(0.0).tilt(-1.0).build(),
         Err(Error::CameraCannotSeeFloor(_))
     ));
     assert!(
         Camera::builder()
-            .resolution(160, 120)
             .hfov(1.0)
-            .mounting_height(20.0)
             .forward(0.0)
             .tilt(1.4)
             .build()
@@ -88,7 +80,6 @@ fn a_camera_that_cannot_see_the_floor_is_refused() {
         Camera::builder()
             .resolution(0, 120)
             .hfov(1.0)
-            .mounting_height(20.0)
             .forward(0.0)
             .tilt(0.1)
             .build()
@@ -96,9 +87,7 @@ fn a_camera_that_cannot_see_the_floor_is_refused() {
     );
     assert!(
         Camera::builder()
-            .resolution(160, 120)
             .hfov(3.2)
-            .mounting_height(20.0)
             .forward(0.0)
             .tilt(0.1)
             .build()
@@ -106,7 +95,6 @@ fn a_camera_that_cannot_see_the_floor_is_refused() {
     );
     assert!(
         Camera::builder()
-            .resolution(160, 120)
             .hfov(1.0)
             .mounting_height(-20.0)
             .forward(0.0)
@@ -205,30 +193,15 @@ fn blur_weights_by_hand_and_the_other_rules() {
     assert!(pre.blur(&[0u8; 10]).is_err());
     assert!(
         Preprocessor::builder()
-            .image(160, 120)
-            .cells(12, 9)
             .threshold(0.0)
-            .black_level(64)
             .blur(vec![1.0])
             .build()
             .is_err()
     );
+    assert!(Preprocessor::builder().blur(vec![1.5]).build().is_err());
     assert!(
         Preprocessor::builder()
-            .image(160, 120)
-            .cells(12, 9)
-            .threshold(0.2)
-            .black_level(64)
-            .blur(vec![1.5])
-            .build()
-            .is_err()
-    );
-    assert!(
-        Preprocessor::builder()
-            .image(160, 120)
             .cells(200, 9)
-            .threshold(0.2)
-            .black_level(64)
             .blur(vec![1.0])
             .build()
             .is_err()

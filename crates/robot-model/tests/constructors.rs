@@ -110,7 +110,7 @@ proptest! {
         // Preprocessing: any sizes, never a panic (the checks do not overflow); a blur of any
         // length up to 2^12 weights (beyond the limit: refused).
         let blur = vec![0.5f32; blur_len.min(1 << 12)];
-        match Preprocessor::builder().image(w, h).cells(cols, rows).threshold(thr).black_level(64).blur(blur.clone()).build() {
+        match Preprocessor::builder().image(w, h).cells(cols, rows).threshold(thr).blur(blur.clone()).build() {
             Ok(pre) => {
                 prop_assert!(cols <= w && rows <= h && blur.len() <= Preprocessor::MAX_BLUR);
                 prop_assert_eq!(pre.len(), cols * rows);
@@ -139,4 +139,61 @@ proptest! {
         }
         prop_assert!(GrayImage::new(usize::MAX / 2, 3, 0).is_err());
     }
+}
+
+#[test]
+fn a_parameter_error_is_the_family_s_shared_type_with_the_same_message() {
+    // robot-model's parameter errors are somrl_traits::InvalidParameter, wrapped: the fields
+    // can be read and the text is what it was before the shared type.
+    match Arena::new(-1.0, 1.0) {
+        Err(robot_model::Error::InvalidParameter(p)) => {
+            let shared: somrl_traits::InvalidParameter = p;
+            assert_eq!((shared.name, shared.value), ("width", -1.0));
+            assert_eq!(
+                robot_model::Error::from(shared).to_string(),
+                "invalid parameter `width` = -1: expected a finite length in (0, 1e9] cm"
+            );
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn builders_name_the_parameter_out_of_range() {
+    let name = |e: robot_model::Error| match e {
+        robot_model::Error::InvalidParameter(p) => p.name,
+        other => panic!("{other:?}"),
+    };
+    // The camera's height above the floor is `mounting_height` (it was `height`, the name of
+    // the image's height too).
+    let e = Camera::builder().mounting_height(-1.0).build().unwrap_err();
+    assert_eq!(name(e), "mounting_height");
+    assert_eq!(
+        name(Camera::builder().forward(f64::NAN).build().unwrap_err()),
+        "forward"
+    );
+    assert_eq!(
+        name(Camera::builder().tilt(f64::INFINITY).build().unwrap_err()),
+        "tilt"
+    );
+    let pre = Preprocessor::builder().black_level(0).threshold(1.5);
+    assert_eq!(name(pre.build().unwrap_err()), "threshold");
+    let sonar = Ultrasonic::builder().min_range(3.0);
+    assert_eq!(name(sonar.angle(f64::NAN).build().unwrap_err()), "angle");
+    assert_eq!(name(sonar.noise(-0.1).build().unwrap_err()), "noise");
+    assert_eq!(
+        name(sonar.min_range(255.0).build().unwrap_err()),
+        "min_range"
+    );
+    assert_eq!(
+        name(sonar.specular_limit(2.0).build().unwrap_err()),
+        "max_incidence"
+    );
+    // Parameters not set keep the paper's values, and a sensor's own parameters come back.
+    let specular = Ultrasonic::builder().specular_limit(0.5).build().unwrap();
+    assert_eq!(specular.to_builder().build().unwrap(), specular);
+    assert_eq!(
+        specular.to_builder().without_specular().build().unwrap(),
+        Ultrasonic::nxt()
+    );
 }

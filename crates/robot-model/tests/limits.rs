@@ -112,43 +112,17 @@ fn a_huge_camera_is_a_typed_error() {
     // Before: an abort (80 GB of ray slopes).
     let e = Camera::builder()
         .resolution(100_000, 100_000)
-        .hfov(1.0)
-        .mounting_height(20.0)
-        .forward(0.0)
-        .tilt(0.3)
         .build()
         .unwrap_err();
     assert!(message(e).contains("2^22"));
     // Before: accepted, and 27 s to build (2^28 pixels).
-    assert!(
-        Camera::builder()
-            .resolution(1 << 28, 1)
-            .hfov(1.0)
-            .mounting_height(20.0)
-            .forward(0.0)
-            .tilt(0.3)
-            .build()
-            .is_err()
-    );
+    assert!(Camera::builder().resolution(1 << 28, 1).build().is_err());
     let e = Camera::builder()
         .resolution(usize::MAX, 2)
-        .hfov(1.0)
-        .mounting_height(20.0)
-        .forward(0.0)
-        .tilt(0.3)
         .build()
         .unwrap_err();
     assert!(message(e).contains("width x height"));
-    assert!(
-        Camera::builder()
-            .resolution(0, 5)
-            .hfov(1.0)
-            .mounting_height(20.0)
-            .forward(0.0)
-            .tilt(0.3)
-            .build()
-            .is_err()
-    );
+    assert!(Camera::builder().resolution(0, 5).build().is_err());
 }
 
 #[test]
@@ -157,8 +131,6 @@ fn preprocessor_errors_never_overflow_and_blur_is_bounded() {
     let e = Preprocessor::builder()
         .image(10, 10)
         .cells(usize::MAX, 2)
-        .threshold(0.2)
-        .black_level(64)
         .blur(vec![1.0])
         .build()
         .unwrap_err();
@@ -167,8 +139,6 @@ fn preprocessor_errors_never_overflow_and_blur_is_bounded() {
         Preprocessor::builder()
             .image(usize::MAX, usize::MAX)
             .cells(2, 2)
-            .threshold(0.2)
-            .black_level(64)
             .blur(vec![])
             .build()
             .is_err()
@@ -177,8 +147,6 @@ fn preprocessor_errors_never_overflow_and_blur_is_bounded() {
         Preprocessor::builder()
             .image(1 << 40, 1 << 40)
             .cells(2, 2)
-            .threshold(0.2)
-            .black_level(64)
             .blur(vec![])
             .build()
             .is_err()
@@ -187,40 +155,20 @@ fn preprocessor_errors_never_overflow_and_blur_is_bounded() {
         Preprocessor::builder()
             .image(0, 10)
             .cells(1, 1)
-            .threshold(0.2)
-            .black_level(64)
             .blur(vec![])
             .build()
             .is_err()
     );
     // Before: any blur length, quadratic per image.
     let e = Preprocessor::builder()
-        .image(160, 120)
-        .cells(12, 9)
-        .threshold(0.2)
-        .black_level(64)
         .blur(vec![0.5; 1 << 16])
         .build()
         .unwrap_err();
     assert!(message(e).contains("at most 64"));
     // The longest blur allowed costs what the grid holds, and matches a blur of the grid's
     // reach exactly.
-    let long = Preprocessor::builder()
-        .image(160, 120)
-        .cells(12, 9)
-        .threshold(0.2)
-        .black_level(64)
-        .blur(vec![0.5; 64])
-        .build()
-        .unwrap();
-    let short = Preprocessor::builder()
-        .image(160, 120)
-        .cells(12, 9)
-        .threshold(0.2)
-        .black_level(64)
-        .blur(vec![0.5; 12])
-        .build()
-        .unwrap();
+    let long = Preprocessor::builder().blur(vec![0.5; 64]).build().unwrap();
+    let short = Preprocessor::builder().blur(vec![0.5; 12]).build().unwrap();
     let mut cells = vec![0u8; 108];
     cells[0] = 1;
     cells[107] = 1;
@@ -230,8 +178,6 @@ fn preprocessor_errors_never_overflow_and_blur_is_bounded() {
     let e = Preprocessor::builder()
         .image(4096, 4096)
         .cells(4096, 4096)
-        .threshold(0.2)
-        .black_level(64)
         .blur(vec![0.5; 64])
         .build()
         .unwrap_err();
@@ -240,8 +186,6 @@ fn preprocessor_errors_never_overflow_and_blur_is_bounded() {
         Preprocessor::builder()
             .image(4096, 4096)
             .cells(1024, 1024)
-            .threshold(0.2)
-            .black_level(64)
             .blur(vec![1.0, 0.66, 0.33])
             .build()
             .is_ok()

@@ -1,4 +1,4 @@
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, bounded};
 use crate::geometry::{Point, Polygon};
 use somrl_traits::param::{self, InvalidParameter};
 
@@ -52,12 +52,8 @@ impl TryFrom<ScalarFieldRaw> for ScalarField {
 
 /// Checks a field value: finite and at most [`ScalarField::MAX_VALUE`] in magnitude.
 fn field_value(name: &'static str, value: f64) -> std::result::Result<f64, InvalidParameter> {
-    param::check(
-        name,
-        param::finite(name, value)?,
-        value.abs() <= ScalarField::MAX_VALUE,
-        "a field value of magnitude at most 1e15 (ScalarField::MAX_VALUE)",
-    )
+    let expected = "a field value of magnitude at most 1e15 (ScalarField::MAX_VALUE)";
+    bounded(name, value, ScalarField::MAX_VALUE, expected)
 }
 
 impl ScalarField {

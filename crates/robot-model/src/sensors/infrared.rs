@@ -1,6 +1,6 @@
 use crate::arena::Arena;
 use crate::body::Body;
-use crate::error::{Error, Result, coordinate};
+use crate::error::{Error, Result, bounded, coordinate};
 use crate::geometry::direction;
 use rand::{Rng, RngExt};
 use somrl_traits::param::{self, InvalidParameter};
@@ -60,12 +60,8 @@ impl TryFrom<InfraredRaw> for Infrared {
 
 /// Checks a reading or a noise: finite and at most [`Infrared::MAX_READING`] in magnitude.
 fn reading(name: &'static str, value: f64) -> std::result::Result<f64, InvalidParameter> {
-    param::check(
-        name,
-        param::finite(name, value)?,
-        value.abs() <= Infrared::MAX_READING,
-        "a reading of magnitude at most 1e15 (Infrared::MAX_READING)",
-    )
+    let expected = "a reading of magnitude at most 1e15 (Infrared::MAX_READING)";
+    bounded(name, value, Infrared::MAX_READING, expected)
 }
 
 impl Infrared {

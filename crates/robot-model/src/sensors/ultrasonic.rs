@@ -1,5 +1,6 @@
 use crate::arena::Arena;
 use crate::body::Body;
+use crate::builder::setter;
 use crate::error::{Error, Result};
 use crate::geometry::direction;
 use rand::{Rng, RngExt};
@@ -34,7 +35,7 @@ use somrl_traits::param::{self, InvalidParameter, ParamGuard};
 #[cfg_attr(
     feature = "serde",
     derive(serde::Serialize, serde::Deserialize),
-    serde(try_from = "UltrasonicRaw")
+    serde(try_from = "UltrasonicBuilder")
 )]
 pub struct Ultrasonic {
     angle: f64,
@@ -47,34 +48,12 @@ pub struct Ultrasonic {
     specular_limit: Option<f64>,
 }
 
-/// A sensor as a file holds it, before the checks.
+// A file is read as the parameters it holds, then built with their checks.
 #[cfg(feature = "serde")]
-#[derive(serde::Deserialize)]
-struct UltrasonicRaw {
-    angle: f64,
-    half_cone: f64,
-    rays: usize,
-    noise: f64,
-    min_range: f64,
-    #[serde(default)]
-    specular_limit: Option<f64>,
-}
-
-#[cfg(feature = "serde")]
-impl TryFrom<UltrasonicRaw> for Ultrasonic {
+impl TryFrom<UltrasonicBuilder> for Ultrasonic {
     type Error = Error;
-    fn try_from(raw: UltrasonicRaw) -> Result<Self> {
-        let builder = Self::builder()
-            .half_cone(raw.half_cone)
-            .rays(raw.rays)
-            .noise(raw.noise)
-            .min_range(raw.min_range)
-            .angle(raw.angle);
-        match raw.specular_limit {
-            Some(limit) => builder.specular_limit(limit),
-            None => builder,
-        }
-        .build()
+    fn try_from(parameters: UltrasonicBuilder) -> Result<Self> {
+        parameters.build()
     }
 }
 
@@ -228,7 +207,11 @@ impl Ultrasonic {
 /// );
 /// # Ok::<(), robot_model::Error>(())
 /// ```
+///
+/// With the `serde` feature it reads the fields of an [`Ultrasonic`]'s file (unchecked: the
+/// checks are `build`'s; a file without `specular_limit` has none).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
 #[must_use = "a builder does nothing until `build` is called"]
 pub struct UltrasonicBuilder {
     angle: f64,
@@ -236,6 +219,7 @@ pub struct UltrasonicBuilder {
     rays: usize,
     noise: f64,
     min_range: f64,
+    #[cfg_attr(feature = "serde", serde(default))]
     specular_limit: Option<f64>,
 }
 
@@ -251,35 +235,30 @@ impl UltrasonicBuilder {
         Self::default()
     }
 
-    /// The direction the sensor faces, rad from the heading (finite).
-    pub fn angle(mut self, angle: f64) -> Self {
-        self.angle = angle;
-        self
-    }
+    setter!(
+        /// The direction the sensor faces, rad from the heading (finite).
+        angle: f64
+    );
 
-    /// The cone's half-angle, rad, in [0, pi/2).
-    pub fn half_cone(mut self, half_cone: f64) -> Self {
-        self.half_cone = half_cone;
-        self
-    }
+    setter!(
+        /// The cone's half-angle, rad, in [0, pi/2).
+        half_cone: f64
+    );
 
-    /// The rays spread evenly over the cone (at least 1, at most [`Ultrasonic::MAX_RAYS`]).
-    pub fn rays(mut self, rays: usize) -> Self {
-        self.rays = rays;
-        self
-    }
+    setter!(
+        /// The rays spread evenly over the cone (at least 1, at most [`Ultrasonic::MAX_RAYS`]).
+        rays: usize
+    );
 
-    /// Uniform noise of +-`noise` cm (finite, >= 0).
-    pub fn noise(mut self, noise: f64) -> Self {
-        self.noise = noise;
-        self
-    }
+    setter!(
+        /// Uniform noise of +-`noise` cm (finite, >= 0).
+        noise: f64
+    );
 
-    /// The minimum range, cm, in (0, 255): nearer echoes read it.
-    pub fn min_range(mut self, min_range: f64) -> Self {
-        self.min_range = min_range;
-        self
-    }
+    setter!(
+        /// The minimum range, cm, in (0, 255): nearer echoes read it.
+        min_range: f64
+    );
 
     /// Specular reflection: a ray whose angle of incidence on the surface
     /// it meets ([`crate::Segment::incidence`], 0 head-on) exceeds `max_incidence` rad returns no

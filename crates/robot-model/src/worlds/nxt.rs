@@ -301,8 +301,8 @@ impl Environment for NxtWorld {
     ) -> Result<Step<NxtObservation>> {
         let cmd = self.config.actions.command(action)?;
         let mut body = self.body.ok_or(Error::NotReset)?;
-        let (l, r) = self.config.drive.wheel_speeds(cmd, rng);
-        body.move_by(&self.config.arena, &self.config.drive, l, r, self.config.dt)?;
+        let c = &self.config;
+        body.drive(&c.arena, &c.drive, cmd, c.dt, rng)?;
         self.body = Some(body);
         self.steps += 1;
         let speeds = [
