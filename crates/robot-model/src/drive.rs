@@ -1,9 +1,10 @@
 //! Differential-drive kinematics: two wheels, the exact arc between them.
 
+use crate::builder::setter;
 use crate::error::{Error, Result};
 use crate::pose::Pose;
 use rand::{Rng, RngExt};
-use somrl_traits::param;
+use somrl_traits::param::{self, ParamGuard};
 
 /// A motor command for the (left, right) wheels, each in [-1, 1] of the maximum speed, as the
 /// papers give them: VSAM's a1 = (1, 1) ... a6 = (0, 1).
@@ -87,7 +88,7 @@ impl MotorCommand {
 ///
 /// ```
 /// use robot_model::{DiffDrive, Pose};
-/// let drive = DiffDrive::new(10.0, 20.0)?;
+/// let drive = DiffDrive::builder().wheel_base(10.0).max_speed(20.0).build()?;
 /// let start = Pose::new(0.0, 0.0, 0.0)?;
 /// let ahead = drive.advance(&start, 20.0, 20.0, 1.0)?;
 /// assert!((ahead.x() - 20.0).abs() < 1e-12 && ahead.y().abs() < 1e-12);
@@ -97,12 +98,12 @@ impl MotorCommand {
 /// ```
 ///
 /// A file holds `{"wheel_base": .., "max_speed": .., "noise": ..}`; loading checks it as
-/// [`DiffDrive::new`] and [`DiffDrive::with_noise`] do.
+/// [`DiffDriveBuilder::build`] does.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(
     feature = "serde",
     derive(serde::Serialize, serde::Deserialize),
-    serde(try_from = "DiffDriveRaw")
+    serde(try_from = "DiffDriveBuilder")
 )]
 pub struct DiffDrive {
     wheel_base: f64,
@@ -110,47 +111,68 @@ pub struct DiffDrive {
     noise: f64,
 }
 
-/// A drive as a file holds it, before the checks.
+// A file is read as the parameters it holds, then built with their checks.
 #[cfg(feature = "serde")]
-#[derive(serde::Deserialize)]
-struct DiffDriveRaw {
-    wheel_base: f64,
-    max_speed: f64,
-    noise: f64,
-}
-
-#[cfg(feature = "serde")]
-impl TryFrom<DiffDriveRaw> for DiffDrive {
+impl TryFrom<DiffDriveBuilder> for DiffDrive {
     type Error = Error;
-    fn try_from(raw: DiffDriveRaw) -> Result<Self> {
-        Self::new(raw.wheel_base, raw.max_speed)?.with_noise(raw.noise)
+    fn try_from(parameters: DiffDriveBuilder) -> Result<Self> {
+        parameters.build()
     }
 }
 
 impl DiffDrive {
-    /// Wheels `wheel_base` cm apart (> 0) with top speed `max_speed` cm/s (> 0), no noise.
+    /// The parameters of a drive, named (the wheel base and the top speed have no default).
+    ///
+    /// ```
+    /// use robot_model::DiffDrive;
+    /// let nxt = DiffDrive::builder().wheel_base(11.5).max_speed(44.0).noise(0.05).build()?;
+    /// assert_eq!((nxt.wheel_base(), nxt.max_speed(), nxt.noise()), (11.5, 44.0, 0.05));
+    /// assert!(DiffDrive::builder().wheel_base(11.5).build().is_err()); // no top speed
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
+    pub fn builder() -> DiffDriveBuilder {
+        DiffDriveBuilder::new()
+    }
+
+    /// This drive's parameters, to change some of them.
+    ///
+    /// ```
+    /// use robot_model::DiffDrive;
+    /// let quiet = DiffDrive::new(20.0, 10.0)?;
+    /// let noisy = quiet.to_builder().noise(0.1).build()?;
+    /// assert_eq!((noisy.wheel_base(), noisy.noise()), (20.0, 0.1));
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
+    pub fn to_builder(&self) -> DiffDriveBuilder {
+        DiffDriveBuilder {
+            wheel_base: Some(self.wheel_base),
+            max_speed: Some(self.max_speed),
+            noise: self.noise,
+        }
+    }
+
+    /// Wheels `wheel_base` cm apart (> 0) with top speed `max_speed` cm/s (> 0), no noise: a
+    /// shorthand for [`DiffDrive::builder`] with those two set.
     ///
     /// # Errors
     ///
     /// [`Error::InvalidParameter`] naming `wheel_base` or `max_speed` if it is not finite and
     /// > 0.
     pub fn new(wheel_base: f64, max_speed: f64) -> Result<Self> {
-        Ok(Self {
-            wheel_base: param::positive("wheel_base", wheel_base)?,
-            max_speed: param::positive("max_speed", max_speed)?,
-            noise: 0.0,
-        })
+        Self::builder()
+            .wheel_base(wheel_base)
+            .max_speed(max_speed)
+            .build()
     }
 
-    /// The same drive with wheel-speed noise `noise` in [0, 1).
+    /// The same drive with wheel-speed noise `noise` in [0, 1): a shorthand for
+    /// `self.to_builder().noise(noise).build()`.
     ///
     /// # Errors
     ///
     /// [`Error::InvalidParameter`] naming `noise` if it is NaN or outside [0, 1).
-    pub fn with_noise(mut self, noise: f64) -> Result<Self> {
-        let noise = param::non_negative("noise", noise)?;
-        self.noise = param::check("noise", noise, noise < 1.0, "a noise factor in [0, 1)")?;
-        Ok(self)
+    pub fn with_noise(self, noise: f64) -> Result<Self> {
+        self.to_builder().noise(noise).build()
     }
 
     /// The distance between the wheels, cm.
@@ -207,5 +229,81 @@ impl DiffDrive {
     #[inline]
     pub(crate) fn velocities(&self, left: f64, right: f64) -> (f64, f64) {
         (0.5 * (left + right), (right - left) / self.wheel_base)
+    }
+}
+
+/// The parameters of a [`DiffDrive`], checked together by [`build`](DiffDriveBuilder::build):
+/// the wheel base and the top speed must be set (two lengths per second and a length that
+/// would compile swapped as positional arguments), the noise is 0 unless set.
+///
+/// With the `serde` feature it reads the fields of a [`DiffDrive`]'s file (unchecked: the
+/// checks are `build`'s).
+///
+/// ```
+/// use robot_model::{DiffDrive, DiffDriveBuilder};
+/// let drive = DiffDriveBuilder::new().max_speed(10.0).wheel_base(20.0).build()?;
+/// assert_eq!(drive, DiffDrive::new(20.0, 10.0)?);
+/// let err = DiffDrive::builder().max_speed(10.0).build().unwrap_err();
+/// assert!(err.to_string().contains("`wheel_base`"), "{err}");
+/// # Ok::<(), robot_model::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
+#[must_use = "a builder does nothing until `build` is called"]
+pub struct DiffDriveBuilder {
+    wheel_base: Option<f64>,
+    max_speed: Option<f64>,
+    noise: f64,
+}
+
+impl DiffDriveBuilder {
+    /// No wheel base, no top speed, no noise.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The distance between the wheels, cm (finite, > 0).
+    pub fn wheel_base(mut self, cm: f64) -> Self {
+        self.wheel_base = Some(cm);
+        self
+    }
+
+    /// The speed of a wheel at command 1, cm/s (finite, > 0).
+    pub fn max_speed(mut self, cm_per_s: f64) -> Self {
+        self.max_speed = Some(cm_per_s);
+        self
+    }
+
+    setter!(
+        /// The wheel-speed noise factor, in [0, 1): each wheel's speed is multiplied by a
+        /// factor drawn uniformly from [1 - noise, 1 + noise].
+        noise: f64
+    );
+
+    /// The drive, once every parameter is checked.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `wheel_base` or `max_speed` if it is not set (given as
+    /// NaN in the message), not finite or not > 0, `noise` if it is NaN or outside [0, 1).
+    pub fn build(self) -> Result<DiffDrive> {
+        self.check()
+    }
+}
+
+impl ParamGuard for DiffDriveBuilder {
+    type Checked = DiffDrive;
+    type Error = Error;
+
+    fn check(self) -> Result<DiffDrive> {
+        // An unset length is checked as NaN, so that the message names it.
+        let wheel_base = param::positive("wheel_base", self.wheel_base.unwrap_or(f64::NAN))?;
+        let max_speed = param::positive("max_speed", self.max_speed.unwrap_or(f64::NAN))?;
+        let noise = param::non_negative("noise", self.noise)?;
+        Ok(DiffDrive {
+            wheel_base,
+            max_speed,
+            noise: param::check("noise", noise, noise < 1.0, "a noise factor in [0, 1)")?,
+        })
     }
 }

@@ -20,7 +20,7 @@ pub use actions::ActionSet;
 pub use arena::Arena;
 pub use body::Body;
 pub use camera::{Camera, CameraBuilder, Scene};
-pub use drive::{DiffDrive, MotorCommand};
+pub use drive::{DiffDrive, DiffDriveBuilder, MotorCommand};
 pub use error::{Error, Result};
 pub use geometry::{MAX_COORDINATE, Point, Polygon, Segment, Vector, direction};
 pub use image::GrayImage;

@@ -189,6 +189,25 @@ fn builders_name_the_parameter_out_of_range() {
         name(sonar.specular_limit(2.0).build().unwrap_err()),
         "max_incidence"
     );
+    // A drive's wheel base and top speed have no default: unset, they are named.
+    let drive = DiffDrive::builder().noise(0.1);
+    assert_eq!(
+        name(drive.max_speed(10.0).build().unwrap_err()),
+        "wheel_base"
+    );
+    assert_eq!(
+        name(drive.wheel_base(20.0).build().unwrap_err()),
+        "max_speed"
+    );
+    let built = drive.wheel_base(20.0).max_speed(10.0).build().unwrap();
+    assert_eq!(
+        built,
+        DiffDrive::new(20.0, 10.0).unwrap().with_noise(0.1).unwrap()
+    );
+    assert_eq!(
+        name(built.to_builder().noise(1.0).build().unwrap_err()),
+        "noise"
+    );
     // Parameters not set keep the paper's values, and a sensor's own parameters come back.
     let specular = Ultrasonic::builder().specular_limit(0.5).build().unwrap();
     assert_eq!(specular.to_builder().build().unwrap(), specular);

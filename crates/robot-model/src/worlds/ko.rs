@@ -269,7 +269,10 @@ impl Environment for KoWorld {
         // Turn in place, then drive one cell (the encoder-controlled move).
         let turned = Pose::new(body.pose().x, body.pose().y, heading)?;
         body = Body::place(&c.arena, turned, c.radius)?;
-        let drive = crate::drive::DiffDrive::new(2.0 * c.radius, c.cell)?;
+        let drive = crate::drive::DiffDrive::builder()
+            .wheel_base(2.0 * c.radius)
+            .max_speed(c.cell)
+            .build()?;
         let blocked = body.move_by(&c.arena, &drive, c.cell, c.cell, 1.0)?;
         self.body = Some(body);
         self.steps += 1;

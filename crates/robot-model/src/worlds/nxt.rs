@@ -77,7 +77,11 @@ impl NxtConfig {
             radius: 8.0,
             wheel_radius,
             motor_speed,
-            drive: DiffDrive::new(11.5, wheel_speed)?.with_noise(0.05)?,
+            drive: DiffDrive::builder()
+                .wheel_base(11.5)
+                .max_speed(wheel_speed)
+                .noise(0.05)
+                .build()?,
             dt: 0.3,
             sonar: Ultrasonic::builder()
                 .specular_limit(NXT_SPECULAR_LIMIT_DEG.to_radians())
@@ -96,11 +100,11 @@ impl NxtConfig {
     /// [`Error::InvalidParameter`] unless `motor_speed` is finite and in (0, 900].
     pub fn with_motor_speed(mut self, motor_speed: f64) -> Result<Self> {
         let speed = check_motor_speed(motor_speed)?;
-        self.drive = DiffDrive::new(
-            self.drive.wheel_base(),
-            speed.to_radians() * self.wheel_radius,
-        )?
-        .with_noise(self.drive.noise())?;
+        self.drive = self
+            .drive
+            .to_builder()
+            .max_speed(speed.to_radians() * self.wheel_radius)
+            .build()?;
         self.motor_speed = speed;
         Ok(self)
     }

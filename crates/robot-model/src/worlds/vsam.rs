@@ -58,7 +58,10 @@ impl VsamConfig {
         Ok(Self {
             arena: Arena::new(90.0, 180.0)?,
             radius: 10.0,
-            drive: DiffDrive::new(20.0, 10.0)?,
+            drive: DiffDrive::builder()
+                .wheel_base(20.0)
+                .max_speed(10.0)
+                .build()?,
             dt: 1.0,
             camera: Camera::vsam()?,
             scene: Scene::vsam(),
