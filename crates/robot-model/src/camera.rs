@@ -324,11 +324,28 @@ impl Default for CameraBuilder {
 
 impl CameraBuilder {
     /// The default camera's parameters (the same as [`Camera::builder`]).
+    ///
+    /// ```
+    /// assert_eq!(robot_model::CameraBuilder::new().build()?, robot_model::Camera::vsam()?);
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
     pub fn new() -> Self {
         Self::default()
     }
 
     /// `width x height` pixels (each >= 1, at most [`Camera::MAX_PIXELS`] in all).
+    ///
+    /// ```
+    /// let cam = robot_model::Camera::builder().resolution(80, 60).build()?;
+    /// assert_eq!((cam.width(), cam.height()), (80, 60));
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
+    ///
+    /// ```
+    /// let cam = robot_model::Camera::builder().resolution(80, 60).build()?;
+    /// assert_eq!((cam.width(), cam.height()), (80, 60));
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
     pub fn resolution(mut self, width: usize, height: usize) -> Self {
         self.width = width;
         self.height = height;
@@ -336,24 +353,54 @@ impl CameraBuilder {
     }
 
     setter!(
-        /// The horizontal field of view, rad, in (0, pi).
-        hfov: f64
-    );
+            /// The horizontal field of view, rad, in (0, pi).
+    ///
+    /// ```
+    /// let cam = robot_model::Camera::builder().hfov(1.0).build()?;
+    /// assert_eq!(cam.hfov(), 1.0);
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
+            ///
+            /// ```
+            /// let cam = robot_model::Camera::builder().hfov(1.0).build()?;
+            /// assert_eq!(cam.hfov(), 1.0);
+            /// # Ok::<(), robot_model::Error>(())
+            /// ```
+            hfov: f64
+        );
 
     setter!(
         /// The height of the lens above the floor, cm (> 0, at most
         /// [`MAX_COORDINATE`](crate::MAX_COORDINATE)).
+        ///
+        /// ```
+        /// let cam = robot_model::Camera::builder().mounting_height(30.0).build()?;
+        /// assert_eq!(cam.mounting_height(), 30.0);
+        /// # Ok::<(), robot_model::Error>(())
+        /// ```
         mounting_height: f64
     );
 
     setter!(
         /// How far ahead of the body's centre the lens sits, cm (>= 0, at most
         /// [`MAX_COORDINATE`](crate::MAX_COORDINATE)).
+        ///
+        /// ```
+        /// let cam = robot_model::Camera::builder().forward(0.0).build()?;
+        /// assert_ne!(cam, robot_model::Camera::vsam()?);
+        /// # Ok::<(), robot_model::Error>(())
+        /// ```
         forward: f64
     );
 
     setter!(
         /// The pitch down from the horizontal, rad (finite; the camera must still see the floor).
+        ///
+        /// ```
+        /// let cam = robot_model::Camera::builder().tilt(0.3).build()?;
+        /// assert_eq!(cam.tilt(), 0.3);
+        /// # Ok::<(), robot_model::Error>(())
+        /// ```
         tilt: f64
     );
 
@@ -366,6 +413,12 @@ impl CameraBuilder {
     /// when there are more than [`Camera::MAX_PIXELS`] pixels or the tables cannot be
     /// allocated); [`Error::CameraCannotSeeFloor`] if a row of pixels looks backward or no pixel
     /// sees the floor.
+    ///
+    /// ```
+    /// let err = robot_model::Camera::builder().tilt(-1.0).build().unwrap_err();
+    /// assert!(matches!(err, robot_model::Error::CameraCannotSeeFloor(_)));
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
     pub fn build(self) -> Result<Camera> {
         self.check()
     }

@@ -263,12 +263,24 @@ impl DiffDriveBuilder {
     }
 
     /// The distance between the wheels, cm (finite, > 0).
+    ///
+    /// ```
+    /// let d = robot_model::DiffDrive::builder().wheel_base(12.0).max_speed(30.0).build()?;
+    /// assert_eq!(d.wheel_base(), 12.0);
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
     pub fn wheel_base(mut self, cm: f64) -> Self {
         self.wheel_base = Some(cm);
         self
     }
 
     /// The speed of a wheel at command 1, cm/s (finite, > 0).
+    ///
+    /// ```
+    /// let d = robot_model::DiffDrive::builder().wheel_base(12.0).max_speed(30.0).build()?;
+    /// assert_eq!(d.max_speed(), 30.0);
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
     pub fn max_speed(mut self, cm_per_s: f64) -> Self {
         self.max_speed = Some(cm_per_s);
         self
@@ -277,6 +289,12 @@ impl DiffDriveBuilder {
     setter!(
         /// The wheel-speed noise factor, in [0, 1): each wheel's speed is multiplied by a
         /// factor drawn uniformly from [1 - noise, 1 + noise].
+        ///
+        /// ```
+        /// let d = robot_model::DiffDrive::builder().wheel_base(12.0).max_speed(30.0).noise(0.05).build()?;
+        /// assert_eq!(d.noise(), 0.05);
+        /// # Ok::<(), robot_model::Error>(())
+        /// ```
         noise: f64
     );
 
@@ -286,6 +304,12 @@ impl DiffDriveBuilder {
     ///
     /// [`Error::InvalidParameter`] naming `wheel_base` or `max_speed` if it is not set (given as
     /// NaN in the message), not finite or not > 0, `noise` if it is NaN or outside [0, 1).
+    ///
+    /// ```
+    /// let err = robot_model::DiffDrive::builder().wheel_base(0.0).max_speed(1.0).build().unwrap_err();
+    /// assert!(err.to_string().contains("`wheel_base`"));
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
     pub fn build(self) -> Result<DiffDrive> {
         self.check()
     }

@@ -298,6 +298,13 @@ impl PreprocessorBuilder {
     }
 
     /// Images of `width x height` pixels (each >= 1, the count fitting in `usize`).
+    ///
+    /// ```
+    /// let pre = robot_model::Preprocessor::builder().image(320, 240).build()?;
+    /// let frame = robot_model::GrayImage::new(320, 240, 255)?;
+    /// assert_eq!(pre.cells(&frame)?.len(), 108);
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
     pub fn image(mut self, width: usize, height: usize) -> Self {
         self.width = width;
         self.height = height;
@@ -305,6 +312,12 @@ impl PreprocessorBuilder {
     }
 
     /// `cols x rows` cells (at least one, at most one per pixel across and down).
+    ///
+    /// ```
+    /// let pre = robot_model::Preprocessor::builder().cells(16, 12).build()?;
+    /// assert_eq!((pre.cols(), pre.rows()), (16, 12));
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
     pub fn cells(mut self, cols: usize, rows: usize) -> Self {
         self.cols = cols;
         self.rows = rows;
@@ -313,21 +326,51 @@ impl PreprocessorBuilder {
 
     setter!(
         /// The fraction of black pixels, in (0, 1], at which a cell is 1.
+        ///
+        /// ```
+        /// assert!(robot_model::Preprocessor::builder().threshold(0.5).build().is_ok());
+        /// assert!(robot_model::Preprocessor::builder().threshold(1.5).build().is_err());
+        /// # Ok::<(), robot_model::Error>(())
+        /// ```
         threshold: f64
     );
 
     setter!(
         /// The gray level at or below which a pixel is black.
+        ///
+        /// ```
+        /// let pre = robot_model::Preprocessor::builder().black_level(0).build()?;
+        /// // A gray of 1 is no longer black.
+        /// assert_eq!(pre.cells(&robot_model::GrayImage::new(160, 120, 1)?)?, vec![0; 108]);
+        /// # Ok::<(), robot_model::Error>(())
+        /// ```
         black_level: u8
     );
 
     setter!(
         /// The blur weights C(0), C(1), ... (each in [0, 1], at most [`Preprocessor::MAX_BLUR`] of
         /// them, within [`Preprocessor::MAX_BLUR_WORK`]; empty: no blur).
+        ///
+        /// ```
+        /// let pre = robot_model::Preprocessor::builder().blur(vec![1.0, 0.5]).build()?;
+        /// let mut cells = vec![0u8; 108];
+        /// cells[0] = 1;
+        /// assert_eq!(&pre.blur(&cells)?[..3], &[1.0, 0.5, 0.0]);
+        /// # Ok::<(), robot_model::Error>(())
+        /// ```
         blur: Vec<f32>
     );
 
     /// How the distance between cells is measured for the blur.
+    ///
+    /// ```
+    /// use robot_model::{CellDistance, Preprocessor};
+    /// let pre = Preprocessor::builder().cell_distance(CellDistance::Manhattan).build()?;
+    /// let mut cells = vec![0u8; 108];
+    /// cells[0] = 1;
+    /// assert_eq!(pre.blur(&cells)?[13], 0.33); // the diagonal neighbour is 2 steps away
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
     pub fn cell_distance(mut self, distance: CellDistance) -> Self {
         self.distance = distance;
         self
@@ -335,6 +378,15 @@ impl PreprocessorBuilder {
 
     setter!(
         /// How overlapping blur contributions combine.
+        ///
+        /// ```
+        /// use robot_model::{BlurCombine, Preprocessor};
+        /// let pre = Preprocessor::builder().combine(BlurCombine::SumCapped).build()?;
+        /// let mut cells = vec![0u8; 108];
+        /// (cells[0], cells[2]) = (1, 1);
+        /// assert_eq!(pre.blur(&cells)?[1], 1.0); // 0.66 + 0.66, capped
+        /// # Ok::<(), robot_model::Error>(())
+        /// ```
         combine: BlurCombine
     );
 
@@ -348,6 +400,12 @@ impl PreprocessorBuilder {
     /// is not in (0, 1]; `blur` for a weight outside [0, 1] or more than
     /// [`Preprocessor::MAX_BLUR`] weights; `cols x rows x (2 blur - 1)^2` beyond
     /// [`Preprocessor::MAX_BLUR_WORK`].
+    ///
+    /// ```
+    /// let err = robot_model::Preprocessor::builder().cells(0, 9).build().unwrap_err();
+    /// assert!(err.to_string().contains("`cols x rows`"));
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
     pub fn build(self) -> Result<Preprocessor> {
         self.check()
     }

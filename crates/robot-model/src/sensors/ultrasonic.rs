@@ -237,26 +237,56 @@ impl UltrasonicBuilder {
 
     setter!(
         /// The direction the sensor faces, rad from the heading (finite).
+        ///
+        /// ```
+        /// let side = robot_model::Ultrasonic::builder().angle(1.0).build()?;
+        /// assert_eq!(side.angle(), 1.0);
+        /// # Ok::<(), robot_model::Error>(())
+        /// ```
         angle: f64
     );
 
     setter!(
         /// The cone's half-angle, rad, in [0, pi/2).
+        ///
+        /// ```
+        /// let s = robot_model::Ultrasonic::builder().half_cone(0.0).build()?;
+        /// assert_eq!(s.half_cone(), 0.0);
+        /// # Ok::<(), robot_model::Error>(())
+        /// ```
         half_cone: f64
     );
 
     setter!(
         /// The rays spread evenly over the cone (at least 1, at most [`Ultrasonic::MAX_RAYS`]).
+        ///
+        /// ```
+        /// let s = robot_model::Ultrasonic::builder().rays(9).build()?;
+        /// assert_eq!(s.rays(), 9);
+        /// # Ok::<(), robot_model::Error>(())
+        /// ```
         rays: usize
     );
 
     setter!(
         /// Uniform noise of +-`noise` cm (finite, >= 0).
+        ///
+        /// ```
+        /// let s = robot_model::Ultrasonic::builder().noise(1.0).build()?;
+        /// assert_eq!(s.noise(), 1.0);
+        /// # Ok::<(), robot_model::Error>(())
+        /// ```
         noise: f64
     );
 
     setter!(
         /// The minimum range, cm, in (0, 255): nearer echoes read it.
+        ///
+        /// ```
+        /// let s = robot_model::Ultrasonic::builder().min_range(6.0).build()?;
+        /// assert_eq!(s.min_range(), 6.0);
+        /// # Ok::<(), robot_model::Error>(())
+        /// ```
         min_range: f64
     );
 
@@ -291,6 +321,12 @@ impl UltrasonicBuilder {
     }
 
     /// No specular loss: an ideal cone that hears every surface it meets.
+    ///
+    /// ```
+    /// let s = robot_model::Ultrasonic::builder().specular_limit(0.5).without_specular().build()?;
+    /// assert_eq!(s.specular_limit(), None);
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
     pub fn without_specular(mut self) -> Self {
         self.specular_limit = None;
         self
@@ -303,6 +339,12 @@ impl UltrasonicBuilder {
     /// [`Error::InvalidParameter`] naming `angle` if it is not finite, `half_cone` outside
     /// [0, pi/2), `rays` outside 1..=[`Ultrasonic::MAX_RAYS`], `noise` negative or not finite,
     /// `min_range` outside (0, 255), `max_incidence` (the specular limit) outside (0, pi/2).
+    ///
+    /// ```
+    /// let err = robot_model::Ultrasonic::builder().half_cone(2.0).build().unwrap_err();
+    /// assert!(err.to_string().contains("`half_cone`"));
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
     pub fn build(self) -> Result<Ultrasonic> {
         self.check()
     }
