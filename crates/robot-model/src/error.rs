@@ -63,9 +63,28 @@ pub enum Error {
     /// A world stepped before `reset`.
     #[error("the world has not been reset: call `reset` before `step`")]
     NotReset,
-    /// A schedule or traits parameter error.
+    /// An error of somrl-traits that is not a parameter error (its parameter errors become
+    /// [`Error::InvalidParameter`], see the `From` impl).
     #[error(transparent)]
-    Traits(#[from] somrl_traits::Error),
+    Traits(somrl_traits::Error),
+}
+
+/// An error of somrl-traits (a schedule's, say): its parameter error becomes this crate's
+/// [`Error::InvalidParameter`], so that a parameter error reads and matches the same whichever
+/// call found it; anything else [`Error::Traits`].
+///
+/// ```
+/// use robot_model::Error;
+/// let e: Error = somrl_traits::Constant::new(-1.0).unwrap_err().into();
+/// assert!(matches!(e, Error::InvalidParameter(p) if p.name == "value"));
+/// ```
+impl From<somrl_traits::Error> for Error {
+    fn from(e: somrl_traits::Error) -> Self {
+        match e {
+            somrl_traits::Error::InvalidParameter(p) => Self::InvalidParameter(p),
+            other => Self::Traits(other),
+        }
+    }
 }
 
 /// `Result` with this crate's [`Error`].
