@@ -1,4 +1,4 @@
-use crate::error::{Error, Result, bounded};
+use crate::error::{Result, bounded};
 use crate::geometry::{Point, Polygon};
 use somrl_traits::param::{self, InvalidParameter};
 
@@ -40,7 +40,7 @@ struct ScalarFieldRaw {
 
 #[cfg(feature = "serde")]
 impl TryFrom<ScalarFieldRaw> for ScalarField {
-    type Error = Error;
+    type Error = crate::Error;
     fn try_from(raw: ScalarFieldRaw) -> Result<Self> {
         raw.regions
             .into_iter()
@@ -66,7 +66,7 @@ impl ScalarField {
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidParameter`] naming `base` if it is out of that range.
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming `base` if it is out of that range.
     pub fn new(base: f64) -> Result<Self> {
         Ok(Self {
             base: field_value("base", base)?,
@@ -79,7 +79,7 @@ impl ScalarField {
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidParameter`] naming `value` or `falloff` if it is out of range.
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming `value` or `falloff` if it is out of range.
     pub fn with_region(mut self, region: Polygon, value: f64, falloff: f64) -> Result<Self> {
         self.regions.push((
             region,

@@ -1,6 +1,6 @@
 use crate::arena::Arena;
 use crate::body::Body;
-use crate::error::{Error, Result, bounded, coordinate};
+use crate::error::{Result, bounded, coordinate};
 use crate::geometry::direction;
 use rand::{Rng, RngExt};
 use somrl_traits::param::{self, InvalidParameter};
@@ -52,7 +52,7 @@ struct InfraredRaw {
 
 #[cfg(feature = "serde")]
 impl TryFrom<InfraredRaw> for Infrared {
-    type Error = Error;
+    type Error = crate::Error;
     fn try_from(raw: InfraredRaw) -> Result<Self> {
         Self::with_curve(raw.angle, raw.curve)?.with_noise(raw.noise)
     }
@@ -73,7 +73,7 @@ impl Infrared {
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidParameter`] naming `angle` if it is not finite.
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming `angle` if it is not finite.
     pub fn sharp(angle: f64) -> Result<Self> {
         Ok(Self::sharp_facing(param::finite("angle", angle)?))
     }
@@ -106,7 +106,7 @@ impl Infrared {
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidParameter`] naming `angle`, `curve`, `curve distance` or `curve reading`
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming `angle`, `curve`, `curve distance` or `curve reading`
     /// for the first value out of range.
     pub fn with_curve(angle: f64, curve: Vec<(f64, f64)>) -> Result<Self> {
         param::finite("angle", angle)?;
@@ -138,7 +138,7 @@ impl Infrared {
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidParameter`] naming `noise` if it is out of that range.
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming `noise` if it is out of that range.
     pub fn with_noise(mut self, noise: f64) -> Result<Self> {
         self.noise = reading("noise", param::non_negative("noise", noise)?)?;
         Ok(self)
