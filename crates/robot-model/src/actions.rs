@@ -2,7 +2,7 @@
 
 use crate::drive::MotorCommand;
 use crate::error::{Error, Result};
-use somrl_traits::ActionId;
+use somrl_traits::{ActionId, InvalidParameter};
 
 /// A numbered set of motor commands; action i of an agent is command i.
 ///
@@ -43,11 +43,12 @@ impl TryFrom<ActionSetRaw> for ActionSet {
     type Error = Error;
     fn try_from(raw: ActionSetRaw) -> Result<Self> {
         if raw.names.len() != raw.commands.len() {
-            return Err(Error::InvalidParameter {
-                name: "names",
-                value: raw.names.len() as f64,
-                expected: "one name per command",
-            });
+            return Err(InvalidParameter::new(
+                "names",
+                raw.names.len() as f64,
+                "one name per command",
+            )
+            .into());
         }
         Self::custom(raw.commands.into_iter().zip(raw.names).collect())
     }
@@ -65,34 +66,24 @@ impl ActionSet {
             (0.0, -1.0),
             (0.0, 1.0),
         ];
-        Self {
-            commands: c
-                .iter()
-                .map(|(l, r)| MotorCommand {
-                    left: *l,
-                    right: *r,
-                })
-                .collect(),
-            names: (1..=6).map(|i| format!("a{i}")).collect(),
-        }
+        Self::of_papers(&c, (1..=6).map(|i| format!("a{i}")).collect())
     }
 
     /// The NXT study's three actions: both motors forward (1, 1); left backward, right stopped
     /// (-1, 0); right backward, left stopped (0, -1).
     pub fn three() -> Self {
         let c = [(1.0, 1.0), (-1.0, 0.0), (0.0, -1.0)];
-        Self {
-            commands: c
-                .iter()
-                .map(|(l, r)| MotorCommand {
-                    left: *l,
-                    right: *r,
-                })
-                .collect(),
-            names: ["forward", "left back", "right back"]
-                .map(String::from)
-                .to_vec(),
-        }
+        let names = ["forward", "left back", "right back"];
+        Self::of_papers(&c, names.map(String::from).to_vec())
+    }
+
+    /// A paper's set: (left, right) pairs in [-1, 1], one name each (not checked: constants).
+    fn of_papers(commands: &[(f64, f64)], names: Vec<String>) -> Self {
+        let commands = commands
+            .iter()
+            .map(|&(left, right)| MotorCommand { left, right })
+            .collect();
+        Self { commands, names }
     }
 
     /// A set of your own (at least one command), with names.
@@ -102,11 +93,7 @@ impl ActionSet {
     /// [`Error::InvalidParameter`] naming `commands` if there are none.
     pub fn custom(commands: Vec<(MotorCommand, String)>) -> Result<Self> {
         if commands.is_empty() {
-            return Err(Error::InvalidParameter {
-                name: "commands",
-                value: 0.0,
-                expected: "at least one action",
-            });
+            return Err(InvalidParameter::new("commands", 0.0, "at least one action").into());
         }
         let (commands, names) = commands.into_iter().unzip();
         Ok(Self { commands, names })

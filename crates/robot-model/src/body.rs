@@ -1,9 +1,11 @@
 //! A circular robot body moving in an arena: collision and contact.
 
 use crate::arena::Arena;
-use crate::drive::DiffDrive;
-use crate::error::{Error, Result, finite, non_negative, positive};
+use crate::drive::{DiffDrive, MotorCommand};
+use crate::error::{Error, Result};
 use crate::pose::Pose;
+use rand::Rng;
+use somrl_traits::param::{self, InvalidParameter};
 
 /// A circular body of `radius` cm at a pose in an arena.
 ///
@@ -48,7 +50,7 @@ impl Body {
     /// [`Error::InvalidParameter`] naming `radius` if it is not finite and > 0;
     /// [`Error::RobotInObstacle`] if the body at `pose` overlaps a wall or an obstacle.
     pub fn place(arena: &Arena, pose: Pose, radius: f64) -> Result<Self> {
-        let radius = positive("radius", radius)?;
+        let radius = param::positive("radius", radius)?;
         if !arena.circle_fits(&pose.position(), radius) {
             return Err(Error::RobotInObstacle {
                 x: pose.x,
@@ -69,6 +71,38 @@ impl Body {
         self.radius
     }
 
+    /// Drives at motor command `cmd` for `dt` s: the drive's wheel speeds for it (with its
+    /// noise, drawn from `rng`, if it has any), then [`move_by`](Body::move_by). Returns whether
+    /// the move was cut short by a wall; on an error the body does not move.
+    ///
+    /// ```
+    /// use robot_model::{Arena, Body, DiffDrive, MotorCommand, Pose};
+    /// # use rand::SeedableRng;
+    /// let arena = Arena::new(100.0, 100.0)?;
+    /// let mut body = Body::place(&arena, Pose::new(50.0, 50.0, 0.0)?, 5.0)?;
+    /// let drive = DiffDrive::new(10.0, 20.0)?;
+    /// let mut rng = rand::rngs::StdRng::seed_from_u64(0);
+    /// let forward = MotorCommand::new(1.0, 1.0)?;
+    /// assert!(!body.drive(&arena, &drive, forward, 1.0, &mut rng)?); // 20 cm
+    /// assert_eq!(body.pose().x(), 70.0);
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// Those of [`move_by`](Body::move_by), for `dt` negative or not finite.
+    pub fn drive<R: Rng + ?Sized>(
+        &mut self,
+        arena: &Arena,
+        drive: &DiffDrive,
+        cmd: MotorCommand,
+        dt: f64,
+        rng: &mut R,
+    ) -> Result<bool> {
+        let (left, right) = drive.wheel_speeds(cmd, rng);
+        self.move_by(arena, drive, left, right, dt)
+    }
+
     /// Drives at wheel speeds `left`, `right` cm/s for `dt` s; returns whether the move was cut
     /// short by a wall (stalled). On an error the body does not move.
     ///
@@ -85,18 +119,17 @@ impl Body {
         right: f64,
         dt: f64,
     ) -> Result<bool> {
-        finite("left", left)?;
-        finite("right", right)?;
-        non_negative("dt", dt)?;
+        param::finite("left", left)?;
+        param::finite("right", right)?;
+        param::non_negative("dt", dt)?;
         let (v, w) = drive.velocities(left, right);
         for (name, value) in [("v", v), ("w", w), ("w dt", w * dt)] {
-            if !value.is_finite() {
-                return Err(Error::InvalidParameter {
-                    name,
-                    value,
-                    expected: "wheel speeds and a duration whose speed, turn rate and turn are finite",
-                });
-            }
+            param::check(
+                name,
+                value,
+                value.is_finite(),
+                "wheel speeds and a duration whose speed, turn rate and turn are finite",
+            )?;
         }
         let fits = |f: f64| {
             drive
@@ -125,11 +158,12 @@ impl Body {
         let pieces = (swept / (0.5 * self.radius)).ceil().max(1.0);
         // Finite: every input was checked finite, and the sweep is at most `reach`.
         if pieces > Self::MAX_PIECES as f64 {
-            return Err(Error::InvalidParameter {
-                name: "pieces",
-                value: pieces,
-                expected: "a move of at most 2^20 pieces of half the body's radius",
-            });
+            return Err(InvalidParameter::new(
+                "pieces",
+                pieces,
+                "a move of at most 2^20 pieces of half the body's radius",
+            )
+            .into());
         }
         let pieces = pieces as usize;
         let fraction = |k: usize| {

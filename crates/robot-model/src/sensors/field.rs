@@ -1,5 +1,6 @@
-use crate::error::{Error, Result, finite, non_negative};
+use crate::error::{Result, bounded};
 use crate::geometry::{Point, Polygon};
+use somrl_traits::param::{self, InvalidParameter};
 
 /// A scalar field over the arena, such as light or temperature: a base value, plus for each
 /// region its value inside it, fading linearly to nothing over `falloff` cm outside it.
@@ -39,7 +40,7 @@ struct ScalarFieldRaw {
 
 #[cfg(feature = "serde")]
 impl TryFrom<ScalarFieldRaw> for ScalarField {
-    type Error = Error;
+    type Error = crate::Error;
     fn try_from(raw: ScalarFieldRaw) -> Result<Self> {
         raw.regions
             .into_iter()
@@ -50,16 +51,9 @@ impl TryFrom<ScalarFieldRaw> for ScalarField {
 }
 
 /// Checks a field value: finite and at most [`ScalarField::MAX_VALUE`] in magnitude.
-fn field_value(name: &'static str, value: f64) -> Result<f64> {
-    if finite(name, value)?.abs() <= ScalarField::MAX_VALUE {
-        Ok(value)
-    } else {
-        Err(Error::InvalidParameter {
-            name,
-            value,
-            expected: "a field value of magnitude at most 1e15 (ScalarField::MAX_VALUE)",
-        })
-    }
+fn field_value(name: &'static str, value: f64) -> std::result::Result<f64, InvalidParameter> {
+    let expected = "a field value of magnitude at most 1e15 (ScalarField::MAX_VALUE)";
+    bounded(name, value, ScalarField::MAX_VALUE, expected)
 }
 
 impl ScalarField {
@@ -72,7 +66,7 @@ impl ScalarField {
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidParameter`] naming `base` if it is out of that range.
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming `base` if it is out of that range.
     pub fn new(base: f64) -> Result<Self> {
         Ok(Self {
             base: field_value("base", base)?,
@@ -85,12 +79,12 @@ impl ScalarField {
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidParameter`] naming `value` or `falloff` if it is out of range.
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming `value` or `falloff` if it is out of range.
     pub fn with_region(mut self, region: Polygon, value: f64, falloff: f64) -> Result<Self> {
         self.regions.push((
             region,
             field_value("value", value)?,
-            non_negative("falloff", falloff)?,
+            param::non_negative("falloff", falloff)?,
         ));
         Ok(self)
     }
