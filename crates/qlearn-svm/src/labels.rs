@@ -25,9 +25,11 @@ pub enum LabelRule {
     #[default]
     Greedy,
     /// Within an absolute margin of the best.
-    Margin(f64),
+    Margin(#[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))] f64),
     /// Within a fraction of the state's value range of the best.
-    RelativeMargin(f64),
+    RelativeMargin(
+        #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))] f64,
+    ),
 }
 
 impl LabelRule {

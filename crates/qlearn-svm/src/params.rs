@@ -9,6 +9,7 @@ pub enum Kernel {
     /// k(x, x') = exp(-gamma ||x - x'||^2), gamma > 0 (the width: sigma = 1 / sqrt(2 gamma)).
     Rbf {
         /// The inverse width.
+        #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
         gamma: f64,
     },
     /// k(x, x') = x . x'.
@@ -30,6 +31,7 @@ pub enum Kernel {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(try_from = "SvmParamsRaw"))]
 pub struct SvmParams {
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     c: f64,
     kernel: Kernel,
 }
@@ -92,6 +94,7 @@ impl Default for SvmParams {
 #[derive(serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SvmParamsRaw {
+    #[serde(with = "somrl_traits::serde_float::value")]
     c: f64,
     kernel: Kernel,
 }

@@ -12,6 +12,7 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 struct Saved<'a> {
     rule: LabelRule,
     params: SvmParams,
+    #[serde(with = "somrl_traits::serde_float::rows")]
     features: &'a [Vec<f64>],
     labels: &'a [Vec<bool>],
 }
@@ -21,6 +22,7 @@ struct Saved<'a> {
 struct Loaded {
     rule: LabelRule,
     params: SvmParams,
+    #[serde(with = "somrl_traits::serde_float::rows")]
     features: Vec<Vec<f64>>,
     labels: Vec<Vec<bool>>,
 }

@@ -227,7 +227,8 @@ mod loaders {
         let e = serde_json::from_str::<Generalizer>(&big).unwrap_err();
         assert!(e.to_string().contains("MAX_SAMPLES"), "{e}");
         // A C of 1e308 made a four-row file take seconds to load (the solver refits on load).
-        let huge_c = json.replace(r#""c":10.0"#, r#""c":1e308"#);
+        // (floats are saved as exact decimal strings; a plain number is read too)
+        let huge_c = json.replace(r#""c":"10""#, r#""c":1e308"#);
         assert_ne!(huge_c, json, "{json}");
         let e = serde_json::from_str::<Generalizer>(&huge_c).unwrap_err();
         assert!(e.to_string().contains("MAX_C"), "{e}");

@@ -263,8 +263,11 @@ fn a_saved_generalizer_predicts_the_same_after_loading() {
         assert_eq!(g.decisions(&x).unwrap(), back.decisions(&x).unwrap());
     }
     assert_eq!(serde_json::to_string(&back).unwrap(), json);
-    let corrupted = json.replacen("[0.0]", "[0.0,1.0]", 1);
+    // Floats are saved as exact decimal strings (somrl_traits::serde_float).
+    let corrupted = json.replacen(r#"["0"]"#, r#"["0","1"]"#, 1);
+    assert_ne!(corrupted, json, "{json}");
     assert!(serde_json::from_str::<Generalizer>(&corrupted).is_err());
-    let bad_c = json.replacen("\"c\":10.0", "\"c\":-1.0", 1);
+    let bad_c = json.replacen(r#""c":"10""#, r#""c":-1.0"#, 1);
+    assert_ne!(bad_c, json, "{json}");
     assert!(serde_json::from_str::<Generalizer>(&bad_c).is_err());
 }

@@ -25,6 +25,7 @@ use somrl_traits::{Quantizer, StateId};
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(try_from = "BinsParams"))]
 pub struct Bins {
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::vec"))]
     edges: Vec<f64>,
 }
 
@@ -261,6 +262,7 @@ impl Quantizer<StateId> for Tabular {
 #[derive(serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 struct BinsParams {
+    #[serde(with = "somrl_traits::serde_float::vec")]
     edges: Vec<f64>,
 }
 

@@ -24,6 +24,7 @@ pub enum EpisodeEnd {
 pub struct Episode {
     /// The sum of the rewards (infinite if the rewards' sum overflows `f64`, though each is
     /// finite; the agent refuses updates that would overflow, with [`Error::Overflow`]).
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     pub total_reward: f64,
     /// Steps taken.
     pub steps: u64,

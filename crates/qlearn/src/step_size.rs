@@ -40,6 +40,7 @@ pub enum StepSize<S = AnySchedule> {
     /// alpha = 1 / n(s, a)^exponent.
     VisitCount {
         /// w, in (0, 1].
+        #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
         exponent: f64,
     },
 }
@@ -125,7 +126,10 @@ fn check_exponent(exponent: f64) -> Result<f64> {
 #[serde(rename_all = "snake_case")]
 enum StepSizeRaw<S> {
     Global(S),
-    VisitCount { exponent: f64 },
+    VisitCount {
+        #[serde(with = "somrl_traits::serde_float::value")]
+        exponent: f64,
+    },
 }
 
 #[cfg(feature = "serde")]

@@ -28,7 +28,9 @@ use somrl_traits::{ActionId, ActionValues, StateId};
 #[cfg_attr(feature = "serde", serde(try_from = "QTableParams"))]
 pub struct QTable {
     n_actions: usize,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     initial: f64,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::vec"))]
     values: Vec<f64>,
     /// `values.len() / n_actions`, kept so that the checks of every step need no division.
     #[cfg_attr(feature = "serde", serde(skip))]
@@ -328,7 +330,9 @@ impl ActionValues for QTable {
 #[serde(deny_unknown_fields)]
 struct QTableParams {
     n_actions: usize,
+    #[serde(with = "somrl_traits::serde_float::value")]
     initial: f64,
+    #[serde(with = "somrl_traits::serde_float::vec")]
     values: Vec<f64>,
 }
 

@@ -25,7 +25,9 @@ use crate::geometry::{Point, Polygon, Segment, Vector};
     serde(try_from = "ArenaRaw")
 )]
 pub struct Arena {
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     width: f64,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     height: f64,
     obstacles: Vec<Polygon>,
     // Derived from the rest: not written, rebuilt on loading.
@@ -38,7 +40,9 @@ pub struct Arena {
 #[cfg(feature = "serde")]
 #[derive(serde::Deserialize)]
 struct ArenaRaw {
+    #[serde(with = "somrl_traits::serde_float::value")]
     width: f64,
+    #[serde(with = "somrl_traits::serde_float::value")]
     height: f64,
     obstacles: Vec<Polygon>,
 }

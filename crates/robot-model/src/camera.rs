@@ -22,7 +22,9 @@ use crate::pose::Pose;
     serde(try_from = "SceneRaw")
 )]
 pub struct Scene {
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     band_height: f64,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     wall_height: f64,
     floor: u8,
     band: u8,
@@ -34,7 +36,9 @@ pub struct Scene {
 #[cfg(feature = "serde")]
 #[derive(serde::Deserialize)]
 struct SceneRaw {
+    #[serde(with = "somrl_traits::serde_float::value")]
     band_height: f64,
+    #[serde(with = "somrl_traits::serde_float::value")]
     wall_height: f64,
     floor: u8,
     band: u8,

@@ -24,7 +24,9 @@ use rand::{Rng, RngExt};
     serde(try_from = "MotorCommandRaw")
 )]
 pub struct MotorCommand {
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     pub(crate) left: f64,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     pub(crate) right: f64,
 }
 
@@ -32,7 +34,9 @@ pub struct MotorCommand {
 #[cfg(feature = "serde")]
 #[derive(serde::Deserialize)]
 struct MotorCommandRaw {
+    #[serde(with = "somrl_traits::serde_float::value")]
     left: f64,
+    #[serde(with = "somrl_traits::serde_float::value")]
     right: f64,
 }
 
@@ -105,8 +109,11 @@ impl MotorCommand {
     serde(try_from = "DiffDriveRaw")
 )]
 pub struct DiffDrive {
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     wheel_base: f64,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     max_speed: f64,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     noise: f64,
 }
 
@@ -114,8 +121,11 @@ pub struct DiffDrive {
 #[cfg(feature = "serde")]
 #[derive(serde::Deserialize)]
 struct DiffDriveRaw {
+    #[serde(with = "somrl_traits::serde_float::value")]
     wheel_base: f64,
+    #[serde(with = "somrl_traits::serde_float::value")]
     max_speed: f64,
+    #[serde(with = "somrl_traits::serde_float::value")]
     noise: f64,
 }
 

@@ -24,8 +24,11 @@ use crate::geometry::{Point, Vector, direction};
     serde(try_from = "PoseRaw")
 )]
 pub struct Pose {
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     pub(crate) x: f64,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     pub(crate) y: f64,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     pub(crate) theta: f64,
 }
 
@@ -33,8 +36,11 @@ pub struct Pose {
 #[cfg(feature = "serde")]
 #[derive(serde::Deserialize)]
 struct PoseRaw {
+    #[serde(with = "somrl_traits::serde_float::value")]
     x: f64,
+    #[serde(with = "somrl_traits::serde_float::value")]
     y: f64,
+    #[serde(with = "somrl_traits::serde_float::value")]
     theta: f64,
 }
 

@@ -61,8 +61,10 @@ pub struct Preprocessor {
     height: usize,
     cols: usize,
     rows: usize,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     threshold: f64,
     black_level: u8,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::vec"))]
     blur: Vec<f32>,
     distance: CellDistance,
     combine: BlurCombine,
@@ -76,8 +78,10 @@ struct PreprocessorRaw {
     height: usize,
     cols: usize,
     rows: usize,
+    #[serde(with = "somrl_traits::serde_float::value")]
     threshold: f64,
     black_level: u8,
+    #[serde(with = "somrl_traits::serde_float::vec")]
     blur: Vec<f32>,
     distance: CellDistance,
     combine: BlurCombine,

@@ -9,27 +9,32 @@
 
 use crate::{Distance, Error, Float, Lattice, Som};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use somrl_traits::serde_float::ExactFloat;
 
 #[derive(Serialize)]
+#[serde(bound(serialize = "T: ExactFloat, N: Serialize"))]
 struct SomRef<'a, T, N> {
     lattice: &'a Lattice,
     dim: usize,
     distance: Distance,
     neighborhood: &'a N,
+    #[serde(with = "somrl_traits::serde_float::vec")]
     weights: &'a [T],
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
+#[serde(bound(deserialize = "T: ExactFloat, N: Deserialize<'de>"))]
 struct SomOwned<T, N> {
     lattice: Lattice,
     dim: usize,
     distance: Distance,
     neighborhood: N,
+    #[serde(with = "somrl_traits::serde_float::vec")]
     weights: Vec<T>,
 }
 
-impl<T: Float + Serialize, N: Serialize> Serialize for Som<T, N> {
+impl<T: Float + ExactFloat, N: Serialize> Serialize for Som<T, N> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         SomRef {
             lattice: &self.lattice,
@@ -42,7 +47,7 @@ impl<T: Float + Serialize, N: Serialize> Serialize for Som<T, N> {
     }
 }
 
-impl<'de, T: Float + Deserialize<'de>, N: Deserialize<'de>> Deserialize<'de> for Som<T, N> {
+impl<'de, T: Float + ExactFloat, N: Deserialize<'de>> Deserialize<'de> for Som<T, N> {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let raw = SomOwned::<T, N>::deserialize(d)?;
         let units = raw.lattice.n_units();

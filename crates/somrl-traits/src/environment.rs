@@ -15,6 +15,7 @@ pub struct Step<O> {
     /// The observation after the action.
     pub observation: O,
     /// The reward for the action.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_float::value"))]
     pub reward: f64,
     /// The episode ended in a terminal state.
     pub terminated: bool,

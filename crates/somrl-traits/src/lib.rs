@@ -11,6 +11,9 @@ mod policy;
 mod quantizer;
 pub mod save;
 pub mod schedule;
+#[cfg(feature = "serde")]
+#[cfg_attr(docsrs, doc(cfg(feature = "serde")))]
+pub mod serde_float;
 mod transition;
 
 pub use action_values::ActionValues;

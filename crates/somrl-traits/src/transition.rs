@@ -22,6 +22,7 @@ pub struct Transition {
     /// The action taken.
     pub action: ActionId,
     /// The reward received for it.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_float::value"))]
     pub reward: f64,
     /// The state it led to.
     pub next_state: StateId,

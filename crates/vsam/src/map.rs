@@ -15,6 +15,7 @@ pub struct Successor {
     /// How many times it was seen.
     pub count: u64,
     /// The sum of its rewards (finite: a reward that would overflow it is refused).
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     pub reward_sum: f64,
 }
 

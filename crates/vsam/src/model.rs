@@ -12,8 +12,10 @@ pub struct Outcome {
     /// The next state.
     pub next: StateId,
     /// Its probability.
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     pub probability: f64,
     /// The mean reward of this outcome.
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     pub reward: f64,
     /// Whether the next state is terminal.
     pub terminal: bool,

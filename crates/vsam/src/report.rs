@@ -10,6 +10,7 @@ pub struct Report {
     pub updates: u64,
     /// The largest change of a Q-value in the last sweep (value iteration), the last update
     /// window (replay), or the largest remaining priority (prioritized sweeping).
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     pub last_max_change: f64,
     /// Whether the stopping tolerance was reached (rather than the work limit).
     pub converged: bool,

@@ -15,7 +15,7 @@ pub enum Unvisited {
     #[default]
     Ignore,
     /// Q fixed at this (finite) value.
-    Fixed(f64),
+    Fixed(#[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))] f64),
 }
 
 impl Unvisited {

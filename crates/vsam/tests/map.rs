@@ -203,7 +203,9 @@ fn explicit_models_round_trip_and_are_validated_on_load() {
     let json = serde_json::to_string(&m).unwrap();
     let back: ExplicitModel = serde_json::from_str(&json).unwrap();
     assert_eq!(back, m);
-    let bad = json.replace("\"probability\":1.0", "\"probability\":0.5");
+    // Floats are saved as exact decimal strings (somrl_traits::serde_float).
+    let bad = json.replace(r#""probability":"1""#, r#""probability":0.5"#);
+    assert_ne!(bad, json, "{json}");
     let e = serde_json::from_str::<ExplicitModel>(&bad)
         .unwrap_err()
         .to_string();

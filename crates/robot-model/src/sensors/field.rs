@@ -25,6 +25,7 @@ use crate::geometry::{Point, Polygon};
     serde(try_from = "ScalarFieldRaw")
 )]
 pub struct ScalarField {
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     base: f64,
     regions: Vec<(Polygon, f64, f64)>,
 }
@@ -33,6 +34,7 @@ pub struct ScalarField {
 #[cfg(feature = "serde")]
 #[derive(serde::Deserialize)]
 struct ScalarFieldRaw {
+    #[serde(with = "somrl_traits::serde_float::value")]
     base: f64,
     regions: Vec<(Polygon, f64, f64)>,
 }

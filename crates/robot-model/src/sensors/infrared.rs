@@ -33,8 +33,11 @@ use rand::{Rng, RngExt};
     serde(try_from = "InfraredRaw")
 )]
 pub struct Infrared {
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     angle: f64,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::pairs"))]
     curve: Vec<(f64, f64)>,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     noise: f64,
 }
 
@@ -42,8 +45,11 @@ pub struct Infrared {
 #[cfg(feature = "serde")]
 #[derive(serde::Deserialize)]
 struct InfraredRaw {
+    #[serde(with = "somrl_traits::serde_float::value")]
     angle: f64,
+    #[serde(with = "somrl_traits::serde_float::pairs")]
     curve: Vec<(f64, f64)>,
+    #[serde(with = "somrl_traits::serde_float::value")]
     noise: f64,
 }
 

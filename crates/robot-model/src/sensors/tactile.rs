@@ -37,8 +37,11 @@ use crate::pose::Pose;
     serde(try_from = "TactileRaw")
 )]
 pub struct Tactile {
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     angle: f64,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     reach: f64,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     half_width: f64,
 }
 
@@ -46,8 +49,11 @@ pub struct Tactile {
 #[cfg(feature = "serde")]
 #[derive(serde::Deserialize)]
 struct TactileRaw {
+    #[serde(with = "somrl_traits::serde_float::value")]
     angle: f64,
+    #[serde(with = "somrl_traits::serde_float::value")]
     reach: f64,
+    #[serde(with = "somrl_traits::serde_float::value")]
     half_width: f64,
 }
 

@@ -35,13 +35,18 @@ use rand::{Rng, RngExt};
     serde(try_from = "UltrasonicRaw")
 )]
 pub struct Ultrasonic {
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     angle: f64,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     half_cone: f64,
     rays: usize,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     noise: f64,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     min_range: f64,
     /// The largest angle of incidence (rad) that still returns an echo; `None`: every angle.
     #[cfg_attr(feature = "serde", serde(default))]
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::option"))]
     specular_limit: Option<f64>,
 }
 
@@ -49,12 +54,17 @@ pub struct Ultrasonic {
 #[cfg(feature = "serde")]
 #[derive(serde::Deserialize)]
 struct UltrasonicRaw {
+    #[serde(with = "somrl_traits::serde_float::value")]
     angle: f64,
+    #[serde(with = "somrl_traits::serde_float::value")]
     half_cone: f64,
     rays: usize,
+    #[serde(with = "somrl_traits::serde_float::value")]
     noise: f64,
+    #[serde(with = "somrl_traits::serde_float::value")]
     min_range: f64,
     #[serde(default)]
+    #[serde(with = "somrl_traits::serde_float::option")]
     specular_limit: Option<f64>,
 }
 

@@ -26,6 +26,7 @@ use crate::error::{Result, non_negative};
 )]
 pub struct Cutoff<N> {
     inner: N,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     radius: f64,
 }
 
@@ -74,6 +75,7 @@ impl<N: Neighborhood> Neighborhood for Cutoff<N> {
 #[serde(deny_unknown_fields)]
 struct CutoffParams<N> {
     inner: N,
+    #[serde(with = "somrl_traits::serde_float::value")]
     radius: f64,
 }
 

@@ -17,7 +17,9 @@ use crate::error::{Result, non_negative};
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(try_from = "TouzetParams"))]
 pub struct Touzet {
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     winner: f64,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     neighbor: f64,
 }
 
@@ -79,7 +81,9 @@ impl Neighborhood for Touzet {
 #[derive(serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 struct TouzetParams {
+    #[serde(with = "somrl_traits::serde_float::value")]
     winner: f64,
+    #[serde(with = "somrl_traits::serde_float::value")]
     neighbor: f64,
 }
 

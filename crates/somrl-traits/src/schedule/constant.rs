@@ -16,6 +16,7 @@ use crate::param::non_negative;
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(try_from = "ConstantParams"))]
 pub struct Constant {
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_float::value"))]
     value: f64,
 }
 
@@ -44,4 +45,11 @@ impl Schedule for Constant {
 }
 
 #[cfg(feature = "serde")]
-super::validated_deserialize!(Constant, ConstantParams { value: f64 }, Constant::new);
+super::validated_deserialize!(
+    Constant,
+    ConstantParams {
+        #[serde(with = "crate::serde_float::value")]
+        value: f64
+    },
+    Constant::new
+);

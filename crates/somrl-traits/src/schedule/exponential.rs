@@ -20,7 +20,9 @@ use crate::param::{non_negative, positive};
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(try_from = "ExponentialParams"))]
 pub struct Exponential {
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_float::value"))]
     initial: f64,
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_float::value"))]
     time_constant: f64,
 }
 
@@ -81,7 +83,9 @@ impl Schedule for Exponential {
 super::validated_deserialize!(
     Exponential,
     ExponentialParams {
+        #[serde(with = "crate::serde_float::value")]
         initial: f64,
+        #[serde(with = "crate::serde_float::value")]
         time_constant: f64
     },
     Exponential::new

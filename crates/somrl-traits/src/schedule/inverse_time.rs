@@ -22,7 +22,9 @@ use crate::param::{non_negative, positive};
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(try_from = "InverseTimeParams"))]
 pub struct InverseTime {
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_float::value"))]
     initial: f64,
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_float::value"))]
     k: f64,
 }
 
@@ -65,7 +67,9 @@ impl Schedule for InverseTime {
 super::validated_deserialize!(
     InverseTime,
     InverseTimeParams {
+        #[serde(with = "crate::serde_float::value")]
         initial: f64,
+        #[serde(with = "crate::serde_float::value")]
         k: f64
     },
     InverseTime::new

@@ -28,7 +28,9 @@ use crate::param::non_negative;
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(try_from = "LinearDecayParams"))]
 pub struct LinearDecay {
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_float::value"))]
     start: f64,
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_float::value"))]
     end: f64,
     steps: u64,
 }
@@ -76,7 +78,9 @@ impl Schedule for LinearDecay {
 super::validated_deserialize!(
     LinearDecay,
     LinearDecayParams {
+        #[serde(with = "crate::serde_float::value")]
         start: f64,
+        #[serde(with = "crate::serde_float::value")]
         end: f64,
         steps: u64
     },

@@ -103,10 +103,10 @@ impl<S: Schedule + ?Sized> Schedule for Box<S> {
 /// plain mirror of its fields, so that a saved file cannot smuggle in a NaN rate.
 #[cfg(feature = "serde")]
 macro_rules! validated_deserialize {
-    ($ty:ident, $raw:ident { $($field:ident : $fty:ty),* $(,)? }, $ctor:path) => {
+    ($ty:ident, $raw:ident { $($(#[$attr:meta])* $field:ident : $fty:ty),* $(,)? }, $ctor:path) => {
         #[derive(serde::Deserialize)]
         #[serde(deny_unknown_fields)]
-        pub(crate) struct $raw { $($field: $fty),* }
+        pub(crate) struct $raw { $($(#[$attr])* $field: $fty),* }
 
         impl TryFrom<$raw> for $ty {
             type Error = crate::Error;

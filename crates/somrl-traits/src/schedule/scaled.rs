@@ -25,6 +25,7 @@ use crate::param::non_negative;
 )]
 pub struct Scaled<S> {
     pub(super) inner: S,
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_float::value"))]
     pub(super) factor: f64,
 }
 
@@ -70,6 +71,7 @@ impl<S: Schedule> Schedule for Scaled<S> {
 #[serde(deny_unknown_fields)]
 pub(crate) struct ScaledParams<S> {
     inner: S,
+    #[serde(with = "crate::serde_float::value")]
     factor: f64,
 }
 
