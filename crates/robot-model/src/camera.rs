@@ -24,7 +24,9 @@ use somrl_traits::param::{self, InvalidParameter, ParamGuard};
     serde(try_from = "SceneRaw")
 )]
 pub struct Scene {
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     band_height: f64,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     wall_height: f64,
     floor: u8,
     band: u8,
@@ -36,7 +38,9 @@ pub struct Scene {
 #[cfg(feature = "serde")]
 #[derive(serde::Deserialize)]
 struct SceneRaw {
+    #[serde(with = "somrl_traits::serde_float::value")]
     band_height: f64,
+    #[serde(with = "somrl_traits::serde_float::value")]
     wall_height: f64,
     floor: u8,
     band: u8,

@@ -26,7 +26,9 @@ use somrl_traits::param::{self, ParamGuard};
     serde(try_from = "MotorCommandRaw")
 )]
 pub struct MotorCommand {
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     pub(crate) left: f64,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     pub(crate) right: f64,
 }
 
@@ -34,7 +36,9 @@ pub struct MotorCommand {
 #[cfg(feature = "serde")]
 #[derive(serde::Deserialize)]
 struct MotorCommandRaw {
+    #[serde(with = "somrl_traits::serde_float::value")]
     left: f64,
+    #[serde(with = "somrl_traits::serde_float::value")]
     right: f64,
 }
 
@@ -106,8 +110,11 @@ impl MotorCommand {
     serde(try_from = "DiffDriveBuilder")
 )]
 pub struct DiffDrive {
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     wheel_base: f64,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     max_speed: f64,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     noise: f64,
 }
 
@@ -251,8 +258,17 @@ impl DiffDrive {
 #[cfg_attr(feature = "serde", derive(serde::Deserialize))]
 #[must_use = "a builder does nothing until `build` is called"]
 pub struct DiffDriveBuilder {
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, with = "somrl_traits::serde_float::option")
+    )]
     wheel_base: Option<f64>,
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, with = "somrl_traits::serde_float::option")
+    )]
     max_speed: Option<f64>,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     noise: f64,
 }
 

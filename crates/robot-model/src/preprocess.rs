@@ -63,8 +63,10 @@ pub struct Preprocessor {
     height: usize,
     cols: usize,
     rows: usize,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     threshold: f64,
     black_level: u8,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::vec"))]
     blur: Vec<f32>,
     distance: CellDistance,
     combine: BlurCombine,
@@ -278,8 +280,10 @@ pub struct PreprocessorBuilder {
     height: usize,
     cols: usize,
     rows: usize,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     threshold: f64,
     black_level: u8,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::vec"))]
     blur: Vec<f32>,
     distance: CellDistance,
     combine: BlurCombine,

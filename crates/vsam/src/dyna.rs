@@ -35,7 +35,7 @@ pub struct DynaOutcome {
 /// use somrl_traits::Constant;
 /// use vsam::DynaQ;
 /// let mut env = GridWorld::new(4, 4)?.with_goal(3, 3, 1.0)?;
-/// let policy = EpsilonGreedy::new(Constant::new(0.1)?);
+/// let policy = EpsilonGreedy::new(Constant::new(0.1)?)?;
 /// let dyna = DynaQ::builder(StepSize::Global(Constant::new(0.5)?))
 ///     .gamma(0.95)
 ///     .planning(10)

@@ -50,7 +50,7 @@ pub enum Unvisited {
     /// Left out of the max; Q = 0 in the table.
     Ignore,
     /// Q fixed at this (finite) value.
-    Fixed(f64),
+    Fixed(#[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))] f64),
 }
 
 impl Unvisited {

@@ -255,7 +255,7 @@ fn builders_give_the_positional_forms_results_bit_for_bit() {
         assert_eq!(ra, rb);
     }
     let env = GridWorld::new(3, 3).unwrap().with_goal(2, 2, 1.0).unwrap();
-    let policy = qlearn::EpsilonGreedy::new(Constant::new(0.2).unwrap());
+    let policy = qlearn::EpsilonGreedy::new(Constant::new(0.2).unwrap()).unwrap();
     let step = StepSize::Global(Constant::new(0.5).unwrap());
     let a = dyna_q(
         &mut env.clone(),

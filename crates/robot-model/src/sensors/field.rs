@@ -26,6 +26,7 @@ use somrl_traits::param::{self, InvalidParameter};
     serde(try_from = "ScalarFieldRaw")
 )]
 pub struct ScalarField {
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     base: f64,
     regions: Vec<(Polygon, f64, f64)>,
 }
@@ -34,6 +35,7 @@ pub struct ScalarField {
 #[cfg(feature = "serde")]
 #[derive(serde::Deserialize)]
 struct ScalarFieldRaw {
+    #[serde(with = "somrl_traits::serde_float::value")]
     base: f64,
     regions: Vec<(Polygon, f64, f64)>,
 }

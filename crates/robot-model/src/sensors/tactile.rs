@@ -40,8 +40,11 @@ use somrl_traits::param;
     serde(try_from = "TactileRaw")
 )]
 pub struct Tactile {
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     angle: f64,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     reach: f64,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     half_width: f64,
 }
 
@@ -49,8 +52,11 @@ pub struct Tactile {
 #[cfg(feature = "serde")]
 #[derive(serde::Deserialize)]
 struct TactileRaw {
+    #[serde(with = "somrl_traits::serde_float::value")]
     angle: f64,
+    #[serde(with = "somrl_traits::serde_float::value")]
     reach: f64,
+    #[serde(with = "somrl_traits::serde_float::value")]
     half_width: f64,
 }
 

@@ -38,13 +38,18 @@ use somrl_traits::param::{self, InvalidParameter, ParamGuard};
     serde(try_from = "UltrasonicBuilder")
 )]
 pub struct Ultrasonic {
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     angle: f64,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     half_cone: f64,
     rays: usize,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     noise: f64,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     min_range: f64,
     /// The largest angle of incidence (rad) that still returns an echo; `None`: every angle.
     #[cfg_attr(feature = "serde", serde(default))]
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::option"))]
     specular_limit: Option<f64>,
 }
 
@@ -214,12 +219,19 @@ impl Ultrasonic {
 #[cfg_attr(feature = "serde", derive(serde::Deserialize))]
 #[must_use = "a builder does nothing until `build` is called"]
 pub struct UltrasonicBuilder {
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     angle: f64,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     half_cone: f64,
     rays: usize,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     noise: f64,
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     min_range: f64,
-    #[cfg_attr(feature = "serde", serde(default))]
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, with = "somrl_traits::serde_float::option")
+    )]
     specular_limit: Option<f64>,
 }
 
