@@ -11,7 +11,7 @@
 //! The files are committed; the command regenerates them bit for bit.
 
 use qlearn::QTable;
-use qlearn_svm::{Generalizer, LabelRule, SvmParams};
+use qlearn_svm::{Generalizer, TrainingSet};
 use rand::SeedableRng;
 use rand::rngs::StdRng;
 use robot_model::{
@@ -144,13 +144,9 @@ fn valid_models() -> Result<Vec<(&'static str, Value)>> {
     }
     let features: Vec<Vec<f64>> = (0..6).map(|s| vec![f64::from(s)]).collect();
     let states: Vec<StateId> = (0..6).map(StateId::new).collect();
-    let generalizer = Generalizer::fit(
-        &line,
-        &states,
-        &features,
-        LabelRule::Greedy,
-        SvmParams::default(),
-    )?;
+    let generalizer = Generalizer::builder()
+        .build()?
+        .fit(&TrainingSet::from_table(&line, &states, &features)?)?;
 
     let schedule = AnySchedule::from(InverseTime::new(1.0, 100.0)?);
     Ok(vec![

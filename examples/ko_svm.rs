@@ -32,6 +32,10 @@ struct Args {
     /// the figures come from --seed.
     #[arg(long)]
     study: bool,
+    /// Compare the model-selection criteria instead (label agreement, greedy agreement with and
+    /// without visit weights, a rollout score) over seeds 1-10 (1-3 with --quick) of --protocol.
+    #[arg(long)]
+    selection: bool,
 }
 
 fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
@@ -65,6 +69,23 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         Protocol::ExploringStarts => KoProtocol::ExploringStarts,
     };
     let exp = ko_exp::settings(protocol, c.quick)?;
+    if args.selection {
+        let seeds: Vec<u64> = (1..=if c.quick { 3 } else { 10 }).collect();
+        let bar = c.progress(seeds.len() as u64, "Ko et al., model selection");
+        let runs = ko_exp::selection(&exp, &seeds, || bar.inc(1))?;
+        bar.finish_and_clear();
+        println!(
+            "Ko et al., {} protocol, model selection over C {:?} x gamma {:?}:\n\n{}",
+            ko_exp::protocol_name(protocol),
+            ko_exp::SELECTION_CS,
+            ko_exp::SELECTION_GAMMAS,
+            ko_exp::selection_table(&runs)
+        );
+        if let Some(path) = &c.json {
+            cli::write_json(path, &serde_json::json!({ "ko_selection": runs }))?;
+        }
+        return Ok(());
+    }
     let bar = c.progress(1, "Ko et al.");
     let out = ko_exp::run(&exp, c.seed)?;
     bar.finish_and_clear();

@@ -596,3 +596,238 @@ pub fn run_table(n: &KoNumbers) -> String {
         100.0 * n.classifier_accuracy
     )
 }
+
+/// The C values of the model-selection comparison ([`selection`]).
+pub const SELECTION_CS: [f64; 4] = [1.0, 10.0, 100.0, 1_000.0];
+
+/// The RBF gammas (on standardized features) of the model-selection comparison.
+pub const SELECTION_GAMMAS: [f64; 5] = [0.5, 2.0, 5.0, 20.0, 50.0];
+
+/// The criteria compared by [`selection`], by name.
+pub const SELECTION_CRITERIA: [&str; 6] = [
+    "label agreement",
+    "greedy agreement",
+    "greedy agreement, visit-weighted",
+    "regret",
+    "regret, visit-weighted",
+    "rollout (30 training starts)",
+];
+
+/// One seed's model choices: per criterion of [`SELECTION_CRITERIA`], the chosen C and gamma
+/// and the SVM policy's success from the experiment's random starts with them; first the
+/// hand-picked parameters of the experiment.
+#[derive(Debug, Clone, Serialize)]
+pub struct SelectionRun {
+    /// The seed.
+    pub seed: u64,
+    /// Success of the SVM policy with the experiment's own parameters.
+    pub hand_picked_success: f64,
+    /// Per criterion: (C, gamma, score, success of the SVM policy with them).
+    pub chosen: Vec<(f64, f64, f64, f64)>,
+}
+
+/// Model selection in the Ko world: for each seed, the learning run of `exp`, then C and gamma
+/// chosen over [`SELECTION_CS`] x [`SELECTION_GAMMAS`] by each criterion of
+/// [`SELECTION_CRITERIA`] (5-fold cross-validation for the agreements; for the rollout, the
+/// success of the generalized policy from 30 random starts drawn apart from the measured ones),
+/// and the success of the chosen model's policy from the experiment's random starts (the same
+/// learning run again with the chosen parameters: the measures are those of [`run_ko`]).
+pub fn selection(
+    exp: &KoExperiment,
+    seeds: &[u64],
+    mut progress: impl FnMut(),
+) -> Result<Vec<SelectionRun>, Box<dyn std::error::Error>> {
+    use qlearn_svm::{Generalizer, Selection, TrainingSet};
+    let mut world = KoWorld::new(exp.world.clone())?;
+    let mut out = Vec::new();
+    for &seed in seeds {
+        let base = run_ko(exp, &mut rand::rngs::StdRng::seed_from_u64(seed))?;
+        let states: Vec<somrl_traits::StateId> = (0..base.cells.len())
+            .map(somrl_traits::StateId::new)
+            .collect();
+        let feats: Vec<Vec<f64>> = base
+            .cells
+            .iter()
+            .map(|c| {
+                let p = world.cell_centre(*c);
+                qlearn_svm::ko::features(&exp.world, p.x, p.y)
+            })
+            .collect();
+        let plain = TrainingSet::from_table(&base.table, &states, &feats)?;
+        let weighted = plain.clone().with_visits(&base.visits)?;
+        let params = |s| {
+            Generalizer::builder()
+                .svm(exp.params)
+                .rule(exp.rule)
+                .folds(exp.folds)
+                .selection(s)
+                .build()
+        };
+        // Each criterion draws its folds from the same generator state.
+        let fold_rng = || rand::rngs::StdRng::seed_from_u64(seed ^ 0x5e1e_c710);
+        let starts = training_starts(&exp.world, 30, seed)?;
+        let choices = [
+            params(Selection::LabelAgreement)?.choose(
+                &plain,
+                &SELECTION_CS,
+                &SELECTION_GAMMAS,
+                &mut fold_rng(),
+            )?,
+            params(Selection::GreedyAgreement)?.choose(
+                &plain,
+                &SELECTION_CS,
+                &SELECTION_GAMMAS,
+                &mut fold_rng(),
+            )?,
+            params(Selection::GreedyAgreement)?.choose(
+                &weighted,
+                &SELECTION_CS,
+                &SELECTION_GAMMAS,
+                &mut fold_rng(),
+            )?,
+            params(Selection::Regret)?.choose(
+                &plain,
+                &SELECTION_CS,
+                &SELECTION_GAMMAS,
+                &mut fold_rng(),
+            )?,
+            params(Selection::Regret)?.choose(
+                &weighted,
+                &SELECTION_CS,
+                &SELECTION_GAMMAS,
+                &mut fold_rng(),
+            )?,
+            params(Selection::GreedyAgreement)?.choose_by(
+                &plain,
+                &SELECTION_CS,
+                &SELECTION_GAMMAS,
+                |g| {
+                    Ok(rollout_success(
+                        &mut world,
+                        &exp.world,
+                        g,
+                        &starts,
+                        exp.max_steps,
+                    ))
+                },
+            )?,
+        ];
+        let mut chosen = Vec::new();
+        for choice in choices {
+            let mut e = exp.clone();
+            e.params = choice.params.svm();
+            let r = run_ko(&e, &mut rand::rngs::StdRng::seed_from_u64(seed))?;
+            let gamma = match choice.params.svm().kernel() {
+                qlearn_svm::Kernel::Rbf { gamma } => gamma,
+                _ => f64::NAN,
+            };
+            chosen.push((
+                choice.params.svm().c(),
+                gamma,
+                choice.score,
+                r.svm_success_rate,
+            ));
+        }
+        out.push(SelectionRun {
+            seed,
+            hand_picked_success: base.svm_success_rate,
+            chosen,
+        });
+        progress();
+    }
+    Ok(out)
+}
+
+/// `n` random free start poses (outside the goal) drawn from `seed` with a stream of their
+/// own, apart from the measured starts of [`run_ko`].
+fn training_starts(
+    cfg: &KoConfig,
+    n: usize,
+    seed: u64,
+) -> Result<Vec<Pose>, Box<dyn std::error::Error>> {
+    let mut rng = rand::rngs::StdRng::seed_from_u64(seed.wrapping_add(0x0007_a110_u64));
+    let mut world = KoWorld::new(cfg.clone())?;
+    let mut starts = Vec::new();
+    for _ in 0..100_000 {
+        if starts.len() == n {
+            break;
+        }
+        let p = Pose::new(
+            rng.random::<f64>() * cfg.arena.width(),
+            rng.random::<f64>() * cfg.arena.height(),
+            0.0,
+        )?;
+        if !cfg.goal.contains(&p.position()) && world.reset_at(p).is_ok() {
+            starts.push(p);
+        }
+    }
+    Ok(starts)
+}
+
+/// The fraction of `starts` from which the generalized policy reaches the goal in `max_steps`.
+fn rollout_success(
+    world: &mut KoWorld,
+    cfg: &KoConfig,
+    g: &qlearn_svm::Generalizer,
+    starts: &[Pose],
+    max_steps: u64,
+) -> f64 {
+    let mut quiet = rand::rngs::StdRng::seed_from_u64(0); // the world draws nothing
+    let mut ok = 0usize;
+    for start in starts {
+        let Ok(mut obs) = world.reset_at(*start) else {
+            continue;
+        };
+        for _ in 0..max_steps {
+            let f = qlearn_svm::ko::features(cfg, obs.pose.x(), obs.pose.y());
+            let Ok(a) = g.greedy(f.as_slice()) else { break };
+            let Ok(step) = world.step(a, &mut quiet) else {
+                break;
+            };
+            if step.terminated {
+                ok += 1;
+                break;
+            }
+            obs = step.observation;
+        }
+    }
+    ok as f64 / starts.len().max(1) as f64
+}
+
+/// The comparison of [`selection`] as a table: per criterion the mean success of the chosen
+/// models' policies over the seeds, how many seeds reached 100%, and the choices.
+pub fn selection_table(runs: &[SelectionRun]) -> String {
+    let n = runs.len();
+    let mut out = String::from(
+        "| criterion | SVM policy success, mean over seeds (%) | seeds at 100% | per seed (%) | chosen (C, gamma) |\n|---|---|---|---|---|\n",
+    );
+    let row = |name: &str, success: Vec<f64>, choice: String| {
+        let mean = 100.0 * success.iter().sum::<f64>() / n.max(1) as f64;
+        let full = success.iter().filter(|s| **s == 1.0).count();
+        let per: Vec<String> = success
+            .iter()
+            .map(|s| format!("{:.0}", 100.0 * s))
+            .collect();
+        format!(
+            "| {name} | {mean:.1} | {full} of {n} | {} | {choice} |\n",
+            per.join(" ")
+        )
+    };
+    out.push_str(&row(
+        "hand-picked (C 100, gamma 20)",
+        runs.iter().map(|r| r.hand_picked_success).collect(),
+        "-".into(),
+    ));
+    for (i, name) in SELECTION_CRITERIA.iter().enumerate() {
+        let choices: Vec<String> = runs
+            .iter()
+            .map(|r| format!("({}, {})", r.chosen[i].0, r.chosen[i].1))
+            .collect();
+        out.push_str(&row(
+            name,
+            runs.iter().map(|r| r.chosen[i].3).collect(),
+            choices.join(" "),
+        ));
+    }
+    out
+}

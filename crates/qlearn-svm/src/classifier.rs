@@ -2,6 +2,7 @@
 
 use crate::error::{Error, Result, check_features};
 use crate::{BinarySvm, SvmParams};
+use somrl_traits::param;
 
 /// A classifier of sensor readings into good and bad, trained from the rewards that followed
 /// them: a reading is good when its reward is at least `threshold`. Ko et al. use the collected
@@ -24,7 +25,7 @@ pub struct SensorClassifier {
 }
 
 impl SensorClassifier {
-    /// Trains on `readings` (equal lengths, finite) and the `rewards` that followed each
+    /// Trains on `readings` (equal lengths, finite; `Vec<f64>`, `[f64; N]` or `&[f64]`) and the `rewards` that followed each
     /// (finite); `threshold` (finite) splits good from bad. Both kinds must occur.
     ///
     /// # Errors
@@ -32,8 +33,8 @@ impl SensorClassifier {
     /// The errors of [`BinarySvm::fit`] for the readings and labels; [`Error::CountMismatch`]
     /// for another number of rewards than readings, [`Error::NonFinite`] for a NaN or infinite
     /// reward, [`Error::InvalidParameter`] for a threshold that is not finite.
-    pub fn fit(
-        readings: &[Vec<f64>],
+    pub fn fit<F: AsRef<[f64]>>(
+        readings: &[F],
         rewards: &[f64],
         threshold: f64,
         params: SvmParams,
@@ -46,20 +47,13 @@ impl SensorClassifier {
                 found: rewards.len(),
             });
         }
-        if let Some((i, r)) = rewards.iter().enumerate().find(|(_, r)| !r.is_finite()) {
-            return Err(Error::NonFinite {
-                what: "reward",
-                index: i,
-                value: *r,
-            });
-        }
-        if !threshold.is_finite() {
-            return Err(Error::InvalidParameter {
-                name: "threshold",
-                value: threshold,
-                expected: "a finite reward threshold",
-            });
-        }
+        param::all_finite("reward", rewards)?;
+        param::check(
+            "threshold",
+            threshold,
+            threshold.is_finite(),
+            "a finite reward threshold",
+        )?;
         let labels: Vec<bool> = rewards.iter().map(|r| *r >= threshold).collect();
         Ok(Self {
             svm: BinarySvm::fit(readings, &labels, params)?,

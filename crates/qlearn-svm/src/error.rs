@@ -1,5 +1,7 @@
 //! The error type of this crate.
 
+use somrl_traits::NonFinite;
+
 /// Everything that can go wrong in qlearn-svm. Every variant says what was wrong and what was
 /// expected.
 #[derive(Debug, thiserror::Error)]
@@ -50,26 +52,12 @@ pub enum Error {
         /// The limit.
         max: usize,
     },
-    /// A NaN or infinite feature, value or reward.
-    #[error("{what} {index} holds a non-finite value ({value}): expected finite numbers")]
-    NonFinite {
-        /// What it was: "feature vector", "reward", "Q-value".
-        what: &'static str,
-        /// Its index.
-        index: usize,
-        /// The value.
-        value: f64,
-    },
+    /// A NaN or infinite feature, Q-value or reward.
+    #[error(transparent)]
+    NonFinite(#[from] somrl_traits::NonFinite),
     /// A parameter out of its range.
-    #[error("invalid parameter `{name}` = {value}: expected {expected}")]
-    InvalidParameter {
-        /// The parameter's name.
-        name: &'static str,
-        /// The value given.
-        value: f64,
-        /// What it must be.
-        expected: &'static str,
-    },
+    #[error(transparent)]
+    InvalidParameter(#[from] somrl_traits::InvalidParameter),
     /// Labels or features that do not match in number.
     #[error("{what}: {found} given for {expected} samples")]
     CountMismatch {
@@ -110,7 +98,7 @@ pub type Result<T> = std::result::Result<T, Error>;
 
 /// Checks a set of feature vectors: at least `needed`, at most
 /// [`BinarySvm::MAX_SAMPLES`](crate::BinarySvm::MAX_SAMPLES), equal lengths (at least 1), finite.
-pub(crate) fn check_features(features: &[Vec<f64>], needed: usize) -> Result<usize> {
+pub(crate) fn check_features<F: AsRef<[f64]>>(features: &[F], needed: usize) -> Result<usize> {
     if features.len() < needed.max(1) {
         return Err(Error::EmptyTrainingSet {
             needed: needed.max(1),
@@ -123,8 +111,9 @@ pub(crate) fn check_features(features: &[Vec<f64>], needed: usize) -> Result<usi
             max,
         });
     }
-    let dim = features[0].len();
+    let dim = features[0].as_ref().len();
     for (i, f) in features.iter().enumerate() {
+        let f = f.as_ref();
         if f.len() != dim || dim == 0 {
             return Err(Error::FeatureLength {
                 index: i,
@@ -133,11 +122,7 @@ pub(crate) fn check_features(features: &[Vec<f64>], needed: usize) -> Result<usi
             });
         }
         if let Some(v) = f.iter().find(|v| !v.is_finite()) {
-            return Err(Error::NonFinite {
-                what: "feature vector",
-                index: i,
-                value: *v,
-            });
+            return Err(NonFinite::at("feature vector", i, *v).into());
         }
     }
     Ok(dim)
@@ -145,7 +130,7 @@ pub(crate) fn check_features(features: &[Vec<f64>], needed: usize) -> Result<usi
 
 /// Checks labels against `n_samples` samples: one row per sample, every row as long as the first
 /// (at least 1 label: one per action). Returns the number of actions.
-pub(crate) fn check_labels(labels: &[Vec<bool>], n_samples: usize) -> Result<usize> {
+pub(crate) fn check_labels<L: AsRef<[bool]>>(labels: &[L], n_samples: usize) -> Result<usize> {
     if labels.len() != n_samples {
         return Err(Error::CountMismatch {
             what: "label rows",
@@ -153,8 +138,9 @@ pub(crate) fn check_labels(labels: &[Vec<bool>], n_samples: usize) -> Result<usi
             found: labels.len(),
         });
     }
-    let n_actions = labels.first().map_or(0, Vec::len);
+    let n_actions = labels.first().map_or(0, |l| l.as_ref().len());
     for (index, row) in labels.iter().enumerate() {
+        let row = row.as_ref();
         if row.len() != n_actions || row.is_empty() {
             return Err(Error::LabelLength {
                 index,

@@ -1,9 +1,11 @@
 //! One SVM per action: a tabular policy made continuous.
 
 use crate::error::{Error, Result, check_features, check_labels};
-use crate::{BinarySvm, LabelRule, SvmParams};
-use qlearn::QTable;
-use somrl_traits::{ActionId, ActionValues, StateId};
+use crate::svm::finite_query;
+use crate::{BinarySvm, GeneralizerBuilder, LabelRule, SvmParams};
+#[cfg(doc)]
+use crate::{GeneralizerParams, TrainingSet};
+use somrl_traits::{ActionId, ActionValues};
 
 /// What decides an action's preference: an SVM, or, when every training state gave the action
 /// the same label, that label everywhere (an SVM needs both classes).
@@ -25,9 +27,12 @@ enum ActionModel {
 /// Implements [`ActionValues`] over `[f64]` feature vectors, so policies and evaluations work on it
 /// as on a table.
 ///
+/// Made by [`GeneralizerParams::fit`] from a [`TrainingSet`] ([`Generalizer::builder`] for the
+/// parameters).
+///
 /// ```
 /// use qlearn::QTable;
-/// use qlearn_svm::{Generalizer, LabelRule, SvmParams};
+/// use qlearn_svm::{Generalizer, TrainingSet};
 /// use somrl_traits::{ActionId, ActionValues, StateId};
 /// // A line of 6 states: action 1 (right) is best left of the middle, action 0 right of it.
 /// let mut q = QTable::new(6, 2, 0.0)?;
@@ -36,7 +41,8 @@ enum ActionModel {
 /// }
 /// let features: Vec<Vec<f64>> = (0..6).map(|s| vec![s as f64]).collect();
 /// let states: Vec<StateId> = (0..6).map(StateId::new).collect();
-/// let g = Generalizer::fit(&q, &states, &features, LabelRule::Greedy, SvmParams::default())?;
+/// let data = TrainingSet::from_table(&q, &states, &features)?;
+/// let g = Generalizer::builder().build()?.fit(&data)?;
 /// assert_eq!(g.greedy(&[0.7][..])?, ActionId::new(1)); // between states 0 and 1
 /// assert_eq!(g.greedy(&[4.4][..])?, ActionId::new(0));
 /// # Ok::<(), qlearn_svm::Error>(())
@@ -51,37 +57,22 @@ pub struct Generalizer {
 }
 
 impl Generalizer {
-    /// Trains on the `states` of `q` (each with its feature vector in `features`).
+    /// The parameters, to be set one by one and checked at
+    /// [`build`](GeneralizerBuilder::build); the checked [`GeneralizerParams`] then fit a
+    /// generalizer, cross-validate and choose C and gamma from a [`TrainingSet`].
     ///
-    /// # Errors
-    ///
-    /// [`Error::CountMismatch`] when `states` and `features` differ in number; for the features
-    /// [`Error::EmptyTrainingSet`], [`Error::TooManySamples`] (more than
-    /// [`BinarySvm::MAX_SAMPLES`]), [`Error::FeatureLength`] and [`Error::NonFinite`]; a state
-    /// beyond `q` ([`Error::Qlearn`]); the solver's failure ([`Error::Solver`]).
-    pub fn fit(
-        q: &QTable,
-        states: &[StateId],
-        features: &[Vec<f64>],
-        rule: LabelRule,
-        params: SvmParams,
-    ) -> Result<Self> {
-        if states.len() != features.len() {
-            return Err(Error::CountMismatch {
-                what: "feature vectors",
-                expected: states.len(),
-                found: features.len(),
-            });
-        }
-        check_features(features, 1)?;
-        let labels: Vec<Vec<bool>> = states
-            .iter()
-            .map(|s| rule.labels(q.row(*s)?))
-            .collect::<Result<_>>()?;
-        Self::fit_labels(features.to_vec(), labels, rule, params)
+    /// ```
+    /// use qlearn_svm::{Generalizer, Kernel};
+    /// let params = Generalizer::builder().c(100.0).kernel(Kernel::Linear).build()?;
+    /// assert_eq!(params.svm().kernel(), Kernel::Linear);
+    /// # Ok::<(), qlearn_svm::Error>(())
+    /// ```
+    pub fn builder() -> GeneralizerBuilder {
+        GeneralizerBuilder::default()
     }
 
-    /// Trains on features with per-state, per-action labels (as [`LabelRule::labels`] gives).
+    /// Trains on features with per-state, per-action labels (as [`LabelRule::labels`] gives);
+    /// `rule` is kept to be reported and saved.
     fn fit_labels(
         features: Vec<Vec<f64>>,
         labels: Vec<Vec<bool>>,
@@ -163,6 +154,7 @@ impl Generalizer {
         Ok(good as f64 / features.len() as f64)
     }
 
+    /// The features and labels it was trained on.
     #[cfg(feature = "serde")]
     pub(crate) fn training(&self) -> &(Vec<Vec<f64>>, Vec<Vec<bool>>) {
         &self.training
@@ -195,13 +187,7 @@ impl ActionValues<[f64]> for Generalizer {
             });
         }
         // The SVMs check this too; a constant action must not answer for a NaN either.
-        if let Some(v) = state.iter().find(|v| !v.is_finite()) {
-            return Err(Error::NonFinite {
-                what: "feature vector",
-                index: 0,
-                value: *v,
-            });
-        }
+        finite_query(state)?;
         match self.models.get(action.index()) {
             Some(ActionModel::Svm(m)) => m.decision(state),
             Some(ActionModel::Constant(l)) => Ok(if *l { 1.0 } else { -1.0 }),

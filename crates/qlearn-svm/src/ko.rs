@@ -2,7 +2,7 @@
 //! generalization and its measures.
 
 use crate::error::{Error, Result};
-use crate::{Generalizer, LabelRule, SensorClassifier, SvmParams, cross_validate};
+use crate::{Generalizer, LabelRule, Selection, SensorClassifier, SvmParams, TrainingSet};
 use qlearn::{
     Adaptive, Agent, EpisodeEnd, EpsilonGreedy, QLearning, QTable, StepSize, run_episode,
 };
@@ -10,7 +10,8 @@ use rand::SeedableRng;
 use rand::{Rng, RngExt};
 use robot_model::{KoConfig, KoObservation, KoWorld, Pose};
 use somrl_traits::{
-    ActionId, ActionValues, AdaptiveQuantizer, Constant, Environment, Quantizer, StateId,
+    ActionId, ActionValues, AdaptiveQuantizer, Constant, Environment, InvalidParameter, Quantizer,
+    StateId,
 };
 use std::collections::{HashMap, VecDeque};
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -21,12 +22,19 @@ use std::f64::consts::{FRAC_PI_2, PI};
 pub struct CellDiscovery {
     state_of: HashMap<usize, usize>,
     cells: Vec<StateId>,
+    visits: Vec<u64>,
 }
 
 impl CellDiscovery {
     /// The cell of each discovered state, in order of discovery.
     pub fn cells(&self) -> &[StateId] {
         &self.cells
+    }
+
+    /// How many observations fell in each discovered state while learning (the start of each
+    /// episode and the landing of each step), in order of discovery.
+    pub fn visits(&self) -> &[u64] {
+        &self.visits
     }
 
     /// The state of a cell, if it was discovered.
@@ -53,7 +61,9 @@ impl AdaptiveQuantizer<KoObservation> for CellDiscovery {
         let s = *self.state_of.entry(x.cell.index()).or_insert(next);
         if s == next {
             self.cells.push(x.cell);
+            self.visits.push(0);
         }
+        self.visits[s] = self.visits[s].saturating_add(1);
         Ok(StateId::new(s))
     }
 }
@@ -177,11 +187,7 @@ impl KoExperiment {
     /// learner, the SVM parameters by the SVMs).
     fn validate(&self) -> Result<()> {
         let bad = |name, value: f64, expected| {
-            Err(Error::InvalidParameter {
-                name,
-                value,
-                expected,
-            })
+            Err(Error::from(InvalidParameter::new(name, value, expected)))
         };
         if !(1..=Self::MAX_EPISODES).contains(&self.max_episodes) {
             return bad(
@@ -220,6 +226,8 @@ pub struct KoResult {
     pub table: QTable,
     /// The cell of each discovered state.
     pub cells: Vec<StateId>,
+    /// The observations of each discovered state while learning ([`CellDiscovery::visits`]).
+    pub visits: Vec<u64>,
     /// The SVM generalization.
     pub generalizer: Generalizer,
     /// The good/bad classifier of the sensor readings (IR x3, temperature, touch).
@@ -285,11 +293,11 @@ fn random_start<R: Rng + ?Sized>(config: &KoConfig, rng: &mut R) -> Result<Pose>
             return Ok(p);
         }
     }
-    Err(Error::InvalidParameter {
-        name: "world",
-        value: 0.0,
-        expected: "an arena with free room for the robot",
-    })
+    Err(Error::from(InvalidParameter::new(
+        "world",
+        0.0,
+        "an arena with free room for the robot",
+    )))
 }
 
 /// The centre of a random cell where the body fits (outside the goal): the learning episodes'
@@ -304,11 +312,11 @@ fn random_cell_centre<R: Rng + ?Sized>(world: &KoWorld, rng: &mut R) -> Result<P
             return Ok(Pose::new(c.x, c.y, 0.0)?);
         }
     }
-    Err(Error::InvalidParameter {
-        name: "world",
-        value: 0.0,
-        expected: "an arena with a free cell for the robot",
-    })
+    Err(Error::from(InvalidParameter::new(
+        "world",
+        0.0,
+        "an arena with a free cell for the robot",
+    )))
 }
 
 /// Runs a policy from `start` until the goal or `max_steps`; returns the steps if it succeeded.
@@ -392,11 +400,11 @@ impl Learning {
         )?;
         let world = KoWorld::new(exp.world.clone())?;
         if world.n_cells() > KoExperiment::MAX_MEASURED_CELLS {
-            return Err(Error::InvalidParameter {
-                name: "world cells",
-                value: world.n_cells() as f64,
-                expected: "a world of at most 2^16 cells (KoExperiment::MAX_MEASURED_CELLS)",
-            });
+            return Err(Error::from(InvalidParameter::new(
+                "world cells",
+                world.n_cells() as f64,
+                "a world of at most 2^16 cells (KoExperiment::MAX_MEASURED_CELLS)",
+            )));
         }
         Ok(Self {
             world,
@@ -419,11 +427,11 @@ impl Learning {
             .is_none_or(|g| self.episodes < g.saturating_add(after_goal))
         {
             if self.episodes >= exp.max_episodes {
-                return Err(Error::InvalidParameter {
-                    name: "max_episodes",
-                    value: exp.max_episodes as f64,
-                    expected: "enough episodes to reach the goal and run episodes_after_goal more",
-                });
+                return Err(Error::from(InvalidParameter::new(
+                    "max_episodes",
+                    exp.max_episodes as f64,
+                    "enough episodes to reach the goal and run episodes_after_goal more",
+                )));
             }
             let ep = if exp.random_starts {
                 let start = if exp.grid_starts {
@@ -484,11 +492,11 @@ pub fn run_ko_checkpoints<R: Rng + ?Sized>(
     rng: &mut R,
 ) -> Result<Vec<KoResult>> {
     if after_goal.len() > KoExperiment::MAX_CHECKPOINTS {
-        return Err(Error::InvalidParameter {
-            name: "after_goal",
-            value: after_goal.len() as f64,
-            expected: "at most 1,000 checkpoints",
-        });
+        return Err(Error::from(InvalidParameter::new(
+            "after_goal",
+            after_goal.len() as f64,
+            "at most 1,000 checkpoints",
+        )));
     }
     let measure_seed = rng.next_u64();
     let mut order: Vec<usize> = (0..after_goal.len()).collect();
@@ -518,13 +526,13 @@ fn cell_model(world: &mut KoWorld) -> Result<Vec<Option<CellMoves>>> {
     let mut quiet = rand::rngs::StdRng::seed_from_u64(0); // the world draws nothing
     let cfg = world.config().clone();
     let mut model = Vec::new();
-    model
-        .try_reserve_exact(world.n_cells())
-        .map_err(|_| Error::InvalidParameter {
-            name: "world cells",
-            value: world.n_cells() as f64,
-            expected: "a cell model that fits in memory",
-        })?;
+    model.try_reserve_exact(world.n_cells()).map_err(|_| {
+        Error::from(InvalidParameter::new(
+            "world cells",
+            world.n_cells() as f64,
+            "a cell model that fits in memory",
+        ))
+    })?;
     for cell in 0..world.n_cells() {
         let c = world.cell_centre(StateId::new(cell));
         if cfg.goal.contains(&c) || world.reset_at(Pose::new(c.x, c.y, 0.0)?).is_err() {
@@ -652,13 +660,17 @@ fn measure(
             features(&exp.world, p.x, p.y)
         })
         .collect();
-    let generalizer = Generalizer::fit(&table, &states, &feats, exp.rule, exp.params)?;
+    let data = TrainingSet::from_table(&table, &states, &feats)?;
+    // The held-out measure is the label agreement, as before the other criteria existed.
+    let params = Generalizer::builder()
+        .svm(exp.params)
+        .rule(exp.rule)
+        .folds(exp.folds)
+        .selection(Selection::LabelAgreement)
+        .build()?;
+    let generalizer = params.fit(&data)?;
     let visited_agreement = generalizer.training_agreement()?;
-    let labels: Vec<Vec<bool>> = states
-        .iter()
-        .map(|s| exp.rule.labels(table.row(*s)?))
-        .collect::<Result<_>>()?;
-    let heldout_agreement = cross_validate(&feats, &labels, exp.rule, exp.params, exp.folds, rng)?;
+    let heldout_agreement = params.cross_validate(&data, rng)?;
     let discovery = &agent.encoder.0;
     let shortest: &[Option<u64>] = match shortest {
         Some(s) => s,
@@ -736,6 +748,7 @@ fn measure(
     }
     Ok(KoResult {
         table,
+        visits: discovery.visits().to_vec(),
         cells,
         generalizer,
         classifier,

@@ -1,6 +1,7 @@
 //! Labels from a Q-table: which actions are good in which state.
 
-use crate::error::{Error, Result};
+use crate::error::Result;
+use somrl_traits::param;
 
 /// How a state's Q-values become +1 / -1 labels per action (the paper does not say).
 ///
@@ -35,16 +36,11 @@ impl LabelRule {
     ///
     /// # Errors
     ///
-    /// [`Error::NonFinite`] for a NaN or infinite value, [`Error::InvalidParameter`] for a margin
+    /// [`Error::NonFinite`](crate::Error::NonFinite) for a NaN or infinite value,
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) for a margin
     /// that is negative or not finite or a fraction outside [0, 1].
     pub fn labels(&self, q: &[f64]) -> Result<Vec<bool>> {
-        if let Some((i, v)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            return Err(Error::NonFinite {
-                what: "Q-value",
-                index: i,
-                value: *v,
-            });
-        }
+        param::all_finite("Q-value", q)?;
         self.check()?;
         let best = q.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let worst = q.iter().copied().fold(f64::INFINITY, f64::min);
@@ -69,19 +65,24 @@ impl LabelRule {
     /// Checks the rule's parameter (also on load, where the rule is kept with a generalizer).
     pub(crate) fn check(&self) -> Result<()> {
         match *self {
-            LabelRule::Margin(m) if !(m.is_finite() && m >= 0.0) => Err(Error::InvalidParameter {
-                name: "margin",
-                value: m,
-                expected: "a finite margin >= 0",
-            }),
-            LabelRule::RelativeMargin(f) if !(0.0..=1.0).contains(&f) => {
-                Err(Error::InvalidParameter {
-                    name: "fraction",
-                    value: f,
-                    expected: "a fraction in [0, 1]",
-                })
+            LabelRule::Margin(m) => {
+                param::check(
+                    "margin",
+                    m,
+                    m.is_finite() && m >= 0.0,
+                    "a finite margin >= 0",
+                )?;
             }
-            _ => Ok(()),
+            LabelRule::RelativeMargin(f) => {
+                param::check(
+                    "fraction",
+                    f,
+                    (0.0..=1.0).contains(&f),
+                    "a fraction in [0, 1]",
+                )?;
+            }
+            LabelRule::Greedy => {}
         }
+        Ok(())
     }
 }

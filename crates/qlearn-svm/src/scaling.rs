@@ -1,6 +1,36 @@
-//! Standardization of features from a training set.
+//! How features are scaled before the kernel sees them: standardized from the training set, or
+//! as given.
 
-use crate::error::{Error, Result};
+use crate::error::Result;
+use somrl_traits::NonFinite;
+
+/// How features are scaled before the kernel sees them (a part of [`SvmParams`](crate::SvmParams)).
+///
+/// The kernel's width ([`Kernel::Rbf`](crate::Kernel::Rbf)'s gamma) is measured in the scaled
+/// units: standardizing makes one gamma suit features of any scale, `None` keeps the user's
+/// own units (e.g. features already scaled to [0, 1], or a distance that matters as it is).
+///
+/// ```
+/// use qlearn_svm::{BinarySvm, Kernel, Scaling, SvmParams};
+/// let x = vec![vec![0.0], vec![1.0], vec![2.0], vec![3.0]];
+/// let y = [false, false, true, true];
+/// let p = SvmParams::new(10.0, Kernel::Rbf { gamma: 1.0 })?;
+/// let standardized = BinarySvm::fit(&x, &y, p)?;
+/// let raw = BinarySvm::fit(&x, &y, p.with_scaling(Scaling::None))?;
+/// assert!(standardized.predict(&[2.5])? && raw.predict(&[2.5])?);
+/// assert_ne!(standardized.decision(&[2.5])?, raw.decision(&[2.5])?);
+/// # Ok::<(), qlearn_svm::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Scaling {
+    /// Zero mean and unit variance per component, from the training set (components with no
+    /// spread keep a scale of 1). The default, and what every version before the option did.
+    #[default]
+    Standardize,
+    /// The features as given.
+    None,
+}
 
 /// Per-component mean and standard deviation of a training set; components with no spread keep
 /// a scale of 1.
@@ -15,24 +45,20 @@ impl Standardizer {
     /// the caller). Features spanning more than `f64` holds (values of both signs near
     /// f64::MAX) square to infinity in the plain variance: their spread is then computed on
     /// halved deviations scaled by the largest, so that finite features give a finite scale.
-    pub fn fit(features: &[Vec<f64>]) -> Result<Self> {
-        let (n, dim) = (features.len() as f64, features[0].len());
+    pub fn fit<F: AsRef<[f64]>>(features: &[F]) -> Result<Self> {
+        let (n, dim) = (features.len() as f64, features[0].as_ref().len());
         let mut mean = vec![0.0; dim];
         for f in features {
-            for (m, v) in mean.iter_mut().zip(f) {
+            for (m, v) in mean.iter_mut().zip(f.as_ref()) {
                 *m += v / n;
             }
         }
         if let Some((j, m)) = mean.iter().enumerate().find(|(_, m)| !m.is_finite()) {
-            return Err(Error::NonFinite {
-                what: "mean of feature component",
-                index: j,
-                value: *m,
-            });
+            return Err(NonFinite::at("mean of the feature components", j, *m).into());
         }
         let mut var = vec![0.0; dim];
         for f in features {
-            for ((s, v), m) in var.iter_mut().zip(f).zip(&mean) {
+            for ((s, v), m) in var.iter_mut().zip(f.as_ref()).zip(&mean) {
                 *s += (v - m) * (v - m) / n;
             }
         }
@@ -72,9 +98,9 @@ impl Standardizer {
 /// The standard deviation of component `j` about `mean` when the plain variance overflows:
 /// with d_i = x_i / 2 - mean / 2 (no overflow) and c = max |d_i|, it is
 /// 2 c sqrt(mean((d_i / c)^2)), at most 2 c, which is finite.
-fn wide_spread(features: &[Vec<f64>], j: usize, mean: f64) -> f64 {
+fn wide_spread<F: AsRef<[f64]>>(features: &[F], j: usize, mean: f64) -> f64 {
     let n = features.len() as f64;
-    let half = |f: &Vec<f64>| f[j] / 2.0 - mean / 2.0;
+    let half = |f: &F| f.as_ref()[j] / 2.0 - mean / 2.0;
     let c = features.iter().map(|f| half(f).abs()).fold(0.0, f64::max);
     let ms: f64 = features.iter().map(|f| (half(f) / c).powi(2) / n).sum();
     2.0 * c * ms.sqrt()

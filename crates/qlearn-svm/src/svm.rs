@@ -2,11 +2,11 @@
 
 use crate::error::{Error, Result, check_features};
 use crate::params::{Kernel, SvmParams};
-use crate::scaling::Standardizer;
+use crate::scaling::{Scaling, Standardizer};
 use linfa::prelude::*;
 
 /// A trained binary classifier: the soft-margin kernel SVM of Ko et al.'s eq. 6-7, solved by
-/// linfa-svm's SMO, on standardized features.
+/// linfa-svm's SMO, on standardized features (or as given: [`Scaling`]).
 ///
 /// The decision value f(x) = sum_i alpha_i d_i k(x_i, x) - rho is positive on the +1 side.
 ///
@@ -25,7 +25,8 @@ use linfa::prelude::*;
 pub struct BinarySvm {
     dim: usize,
     params: SvmParams,
-    scaler: Standardizer,
+    /// `None` for [`Scaling::None`].
+    scaler: Option<Standardizer>,
     model: linfa_svm::Svm<f64, bool>,
 }
 
@@ -35,7 +36,8 @@ impl BinarySvm {
     /// generalizer claiming one) is refused before anything is computed.
     pub const MAX_SAMPLES: usize = 8192;
 
-    /// Trains on `features` (equal lengths, finite) with `labels` (both classes present). It
+    /// Trains on `features` (equal lengths, finite: any slice of `Vec<f64>`, `[f64; N]` or
+    /// `&[f64]`) with `labels` (both classes present). It
     /// costs n^2 x 8 bytes for the kernel matrix of n samples, at most
     /// [`MAX_SAMPLES`](BinarySvm::MAX_SAMPLES).
     ///
@@ -47,7 +49,11 @@ impl BinarySvm {
     /// feature or features whose mean overflows `f64`, [`Error::CountMismatch`] for another
     /// number of labels than samples, [`Error::SingleClass`] when every label is the same, and
     /// [`Error::Solver`] when the solver fails.
-    pub fn fit(features: &[Vec<f64>], labels: &[bool], params: SvmParams) -> Result<Self> {
+    pub fn fit<F: AsRef<[f64]>>(
+        features: &[F],
+        labels: &[bool],
+        params: SvmParams,
+    ) -> Result<Self> {
         let dim = check_features(features, 2)?;
         if labels.len() != features.len() {
             return Err(Error::CountMismatch {
@@ -62,8 +68,14 @@ impl BinarySvm {
                 label: labels[0],
             });
         }
-        let scaler = Standardizer::fit(features)?;
-        let flat: Vec<f64> = features.iter().flat_map(|f| scaler.apply(f)).collect();
+        let scaler = match params.scaling() {
+            Scaling::Standardize => Some(Standardizer::fit(features)?),
+            Scaling::None => None,
+        };
+        let flat: Vec<f64> = features
+            .iter()
+            .flat_map(|f| scaled(scaler.as_ref(), f.as_ref()))
+            .collect();
         let records = ndarray::Array2::from_shape_vec((features.len(), dim), flat)
             .map_err(|e| Error::Solver(e.to_string()))?;
         let targets = ndarray::Array1::from_vec(labels.to_vec());
@@ -107,14 +119,7 @@ impl BinarySvm {
                 found: x.len(),
             });
         }
-        if let Some(v) = x.iter().find(|v| !v.is_finite()) {
-            return Err(Error::NonFinite {
-                what: "feature vector",
-                index: 0,
-                value: *v,
-            });
-        }
-        Ok(())
+        finite_query(x)
     }
 
     /// The decision value f(x): positive for the +1 class, its size the confidence.
@@ -126,17 +131,12 @@ impl BinarySvm {
     /// training data (near f64::MAX in standardized units) that f(x) is not finite.
     pub fn decision(&self, x: &[f64]) -> Result<f64> {
         self.check(x)?;
-        let z = ndarray::Array1::from_vec(self.scaler.apply(x));
+        let z = ndarray::Array1::from_vec(scaled(self.scaler.as_ref(), x));
         let f = self.model.weighted_sum(&z) - self.model.rho;
-        if f.is_finite() {
-            Ok(f)
-        } else {
-            Err(Error::NonFinite {
-                what: "decision value at feature vector",
-                index: 0,
-                value: f,
-            })
-        }
+        Ok(somrl_traits::param::finite_value(
+            "decision value at the feature vector",
+            f,
+        )?)
     }
 
     /// Whether x falls on the +1 side (f(x) >= 0).
@@ -147,4 +147,14 @@ impl BinarySvm {
     pub fn predict(&self, x: &[f64]) -> Result<bool> {
         Ok(self.decision(x)? >= 0.0)
     }
+}
+
+/// `x` scaled by `scaler`, or as it is without one.
+fn scaled(scaler: Option<&Standardizer>, x: &[f64]) -> Vec<f64> {
+    scaler.map_or_else(|| x.to_vec(), |s| s.apply(x))
+}
+
+/// A query vector's components are finite (the error names the component).
+pub(crate) fn finite_query(x: &[f64]) -> Result<()> {
+    Ok(somrl_traits::param::all_finite("feature vector", x)?)
 }

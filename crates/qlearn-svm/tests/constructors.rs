@@ -59,18 +59,24 @@ fn log_uniform(rng: &mut rand::rngs::StdRng) -> usize {
 
 #[test]
 fn sizes_log_uniform_over_the_whole_range() {
-    use qlearn_svm::{Error, cross_validate};
+    use qlearn_svm::{Error, Generalizer, TrainingSet};
     use rand::SeedableRng;
     let mut rng = rand::rngs::StdRng::seed_from_u64(15);
     let p = SvmParams::new(1.0, Kernel::Linear).unwrap();
     let features: Vec<Vec<f64>> = (0..6).map(|i| vec![f64::from(i)]).collect();
     let labels: Vec<Vec<bool>> = (0..6).map(|i| vec![i < 3, i >= 3]).collect();
+    let data = TrainingSet::from_labels(&features, &labels).unwrap();
     let (mut folds_tried, mut sets_refused) = (0, 0);
     for _ in 0..400 {
         // Folds: 2..=6 work, everything else is refused by name.
         let k = log_uniform(&mut rng);
         let mut fold_rng = rand::rngs::StdRng::seed_from_u64(k as u64);
-        match cross_validate(&features, &labels, LabelRule::Greedy, p, k, &mut fold_rng) {
+        let cv = Generalizer::builder()
+            .svm(p)
+            .folds(k)
+            .build()
+            .and_then(|params| params.cross_validate(&data, &mut fold_rng));
+        match cv {
             Ok(a) => {
                 assert!((2..=6).contains(&k), "k {k}");
                 assert!((0.0..=1.0).contains(&a));
@@ -78,7 +84,7 @@ fn sizes_log_uniform_over_the_whole_range() {
             }
             Err(e) => {
                 assert!(!(2..=6).contains(&k), "k {k}: {e}");
-                assert!(e.to_string().contains("`k`"), "{e}");
+                assert!(e.to_string().contains("`folds`"), "{e}");
             }
         }
         // Training sets: small ones train, those above the maximum are refused before the

@@ -1,8 +1,7 @@
 //! Issue 15's reproducers for qlearn-svm: each panicked, loaded a malformed file or gave a
 //! non-finite model before its fix, and gives a typed error (or a finite answer) now.
 
-use qlearn_svm::{BinarySvm, Error, Kernel, LabelRule, SvmParams, cross_validate};
-use rand::SeedableRng;
+use qlearn_svm::{BinarySvm, Error, Generalizer, Kernel, LabelRule, SvmParams, TrainingSet};
 
 fn line(n: usize) -> Vec<Vec<f64>> {
     (0..n).map(|i| vec![i as f64]).collect()
@@ -13,42 +12,29 @@ fn left_right(n: usize) -> Vec<Vec<bool>> {
 }
 
 #[test]
-fn a_ragged_label_row_is_an_error_for_every_seed() {
-    // Row 3 has one label: when it was held out, `labels[i][a]` indexed past it (a panic for
-    // some seeds); when it was trained on, the error was another.
+fn a_ragged_label_row_is_an_error() {
+    // Row 3 has one label: when it was held out in cross-validation, `labels[i][a]` indexed
+    // past it (a panic for some seeds). Labels are now checked once, when the set is made.
     let features = line(8);
     let mut labels = left_right(8);
     labels[3] = vec![true];
-    for seed in 0..40 {
-        let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
-        let e = cross_validate(
-            &features,
-            &labels,
-            LabelRule::Greedy,
-            SvmParams::default(),
-            4,
-            &mut rng,
-        )
-        .unwrap_err();
-        assert!(
-            matches!(
-                e,
-                Error::LabelLength {
-                    index: 3,
-                    expected: 2,
-                    found: 1
-                }
-            ),
-            "seed {seed}: {e}"
-        );
-    }
+    let e = TrainingSet::from_labels(&features, &labels).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            Error::LabelLength {
+                index: 3,
+                expected: 2,
+                found: 1
+            }
+        ),
+        "{e}"
+    );
     // A missing row, an empty row.
-    let mut rng = rand::rngs::StdRng::seed_from_u64(0);
-    let p = SvmParams::default();
-    let e = cross_validate(&features, &labels[..7], LabelRule::Greedy, p, 2, &mut rng);
+    let e = TrainingSet::from_labels(&features, &labels[..7]);
     assert!(matches!(e, Err(Error::CountMismatch { .. })), "{e:?}");
     let empty = vec![Vec::new(); 8];
-    let e = cross_validate(&features, &empty, LabelRule::Greedy, p, 2, &mut rng);
+    let e = TrainingSet::from_labels(&features, &empty);
     assert!(
         matches!(e, Err(Error::LabelLength { index: 0, .. })),
         "{e:?}"
@@ -63,16 +49,8 @@ fn training_sets_above_the_maximum_are_refused_before_the_solver_runs() {
     let y: Vec<bool> = (0..n).map(|i| i % 2 == 0).collect();
     let e = BinarySvm::fit(&x, &y, SvmParams::default()).unwrap_err();
     assert!(e.to_string().contains("MAX_SAMPLES = 8192"), "{e}");
-    let mut rng = rand::rngs::StdRng::seed_from_u64(0);
     let labels = left_right(n);
-    let e = cross_validate(
-        &x,
-        &labels,
-        LabelRule::Greedy,
-        SvmParams::default(),
-        2,
-        &mut rng,
-    );
+    let e = TrainingSet::from_labels(&x, &labels);
     assert!(matches!(e, Err(Error::TooManySamples { .. })), "{e:?}");
 }
 
@@ -138,26 +116,19 @@ fn a_relative_margin_over_values_of_both_signs_near_the_maximum() {
 fn a_constant_action_does_not_answer_for_a_nan_feature() {
     // Action 1 is bad in every state: a constant -1, which was given for NaN features too.
     use qlearn::QTable;
-    use qlearn_svm::Generalizer;
     use somrl_traits::{ActionId, ActionValues, StateId};
     let mut q = QTable::new(4, 2, 0.0).unwrap();
     for s in 0..4 {
         q.set(StateId::new(s), ActionId::new(0), 1.0).unwrap();
     }
     let states: Vec<StateId> = (0..4).map(StateId::new).collect();
-    let g = Generalizer::fit(
-        &q,
-        &states,
-        &line(4),
-        LabelRule::Greedy,
-        SvmParams::default(),
-    )
-    .unwrap();
+    let data = TrainingSet::from_table(&q, &states, &line(4)).unwrap();
+    let g = Generalizer::builder().build().unwrap().fit(&data).unwrap();
     assert_eq!(g.constant_actions().len(), 2);
     for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
         for a in 0..2 {
             let e = g.value(&[x][..], ActionId::new(a)).unwrap_err();
-            assert!(matches!(e, Error::NonFinite { .. }), "{e}");
+            assert!(matches!(e, Error::NonFinite(_)), "{e}");
         }
         assert!(g.greedy(&[x][..]).is_err());
     }
@@ -168,7 +139,6 @@ fn a_constant_action_does_not_answer_for_a_nan_feature() {
 mod loaders {
     use super::*;
     use qlearn::QTable;
-    use qlearn_svm::Generalizer;
     use somrl_traits::{ActionId, StateId};
 
     fn saved() -> String {
@@ -178,14 +148,8 @@ mod loaders {
                 .unwrap();
         }
         let states: Vec<StateId> = (0..4).map(StateId::new).collect();
-        let g = Generalizer::fit(
-            &q,
-            &states,
-            &line(4),
-            LabelRule::Greedy,
-            SvmParams::default(),
-        )
-        .unwrap();
+        let data = TrainingSet::from_table(&q, &states, &line(4)).unwrap();
+        let g = Generalizer::builder().build().unwrap().fit(&data).unwrap();
         serde_json::to_string(&g).unwrap()
     }
 

@@ -106,7 +106,7 @@ fn absurd_counts_are_errors_not_panics_or_nan() {
         exp.max_episodes = max_episodes;
         let e = run_ko(&exp, &mut rng(1)).unwrap_err();
         assert!(
-            matches!(e, qlearn_svm::Error::InvalidParameter { .. }),
+            matches!(e, qlearn_svm::Error::InvalidParameter(_)),
             "{after} {starts} {max_episodes}: {e}"
         );
     }

@@ -2,8 +2,8 @@
 
 use qlearn::QTable;
 use qlearn_svm::{
-    BinarySvm, Error, Generalizer, Kernel, LabelRule, SensorClassifier, SvmParams, choose_params,
-    cross_validate,
+    BinarySvm, Error, Generalizer, GeneralizerParams, Kernel, LabelRule, SensorClassifier,
+    SvmParams, TrainingSet,
 };
 use rand::SeedableRng;
 use somrl_traits::{ActionId, ActionValues, StateId};
@@ -54,7 +54,7 @@ fn a_linear_svm_separates_two_clusters() {
 fn bad_training_sets_are_typed_errors() {
     let p = SvmParams::default();
     assert!(matches!(
-        BinarySvm::fit(&[], &[], p),
+        BinarySvm::fit::<Vec<f64>>(&[], &[], p),
         Err(Error::EmptyTrainingSet { .. })
     ));
     let x = vec![vec![0.0], vec![1.0], vec![2.0]];
@@ -69,7 +69,7 @@ fn bad_training_sets_are_typed_errors() {
     let nan = vec![vec![0.0], vec![f64::NAN]];
     assert!(matches!(
         BinarySvm::fit(&nan, &[true, false], p),
-        Err(Error::NonFinite { index: 1, .. })
+        Err(Error::NonFinite(n)) if n.index == Some(1)
     ));
     assert!(matches!(
         BinarySvm::fit(&x, &[true, false], p),
@@ -102,7 +102,8 @@ fn line_table() -> (QTable, Vec<StateId>, Vec<Vec<f64>>) {
 #[test]
 fn the_generalizer_agrees_with_the_greedy_policy_and_interpolates() {
     let (q, states, feats) = line_table();
-    let g = Generalizer::fit(&q, &states, &feats, LabelRule::Greedy, SvmParams::default()).unwrap();
+    let data = TrainingSet::from_table(&q, &states, &feats).unwrap();
+    let g = GeneralizerParams::default().fit(&data).unwrap();
     assert_eq!(g.training_agreement().unwrap(), 1.0);
     for (s, f) in states.iter().zip(&feats) {
         assert_eq!(g.greedy(f.as_slice()).unwrap(), q.greedy(s).unwrap());
@@ -124,22 +125,17 @@ fn an_action_that_is_never_good_gets_a_constant_preference() {
     }
     let states: Vec<StateId> = (0..4).map(StateId::new).collect();
     let feats: Vec<Vec<f64>> = (0..4).map(|s| vec![s as f64]).collect();
-    let g = Generalizer::fit(&q, &states, &feats, LabelRule::Greedy, SvmParams::default()).unwrap();
+    let data = TrainingSet::from_table(&q, &states, &feats).unwrap();
+    let g = GeneralizerParams::default().fit(&data).unwrap();
     assert_eq!(
         g.constant_actions(),
         vec![ActionId::new(0), ActionId::new(1)]
     );
     assert_eq!(g.greedy(&[10.0][..]).unwrap(), ActionId::new(0));
-    assert!(
-        Generalizer::fit(
-            &q,
-            &states,
-            &feats[..2],
-            LabelRule::Greedy,
-            SvmParams::default()
-        )
-        .is_err()
-    );
+    assert!(matches!(
+        TrainingSet::from_table(&q, &states, &feats[..2]),
+        Err(Error::CountMismatch { .. })
+    ));
 }
 
 #[test]
@@ -163,52 +159,36 @@ fn cross_validation_and_the_parameter_search() {
         .iter()
         .map(|s| LabelRule::Greedy.labels(q.row(*s).unwrap()).unwrap())
         .collect();
-    let mut rng = rand::rngs::StdRng::seed_from_u64(1);
-    let a = cross_validate(
-        &feats,
-        &labels,
-        LabelRule::Greedy,
-        SvmParams::default(),
-        5,
-        &mut rng,
-    )
-    .unwrap();
-    assert!((0.0..=1.0).contains(&a));
+    let params = Generalizer::builder()
+        .selection(qlearn_svm::Selection::LabelAgreement)
+        .build()
+        .unwrap();
+    // From the table and from its labels: the same folds, the same score.
+    let from_q = TrainingSet::from_table(&q, &states, &feats).unwrap();
+    let from_labels = TrainingSet::from_labels(&feats, &labels).unwrap();
+    let a = params
+        .cross_validate(&from_q, &mut rand::rngs::StdRng::seed_from_u64(1))
+        .unwrap();
+    let b = params
+        .cross_validate(&from_labels, &mut rand::rngs::StdRng::seed_from_u64(1))
+        .unwrap();
+    assert_eq!(a.to_bits(), b.to_bits());
     assert!(a >= 0.7, "{a}");
-    let best = choose_params(
-        &feats,
-        &labels,
-        LabelRule::Greedy,
-        &[1.0, 100.0],
-        &[0.1, 1.0, 10.0],
-        5,
-        &mut rng,
-    )
-    .unwrap();
-    assert!(best.agreement >= a - 1e-12 || best.agreement >= 0.7);
-    assert!(
-        cross_validate(
-            &feats,
-            &labels,
-            LabelRule::Greedy,
-            SvmParams::default(),
-            1,
-            &mut rng
-        )
-        .is_err()
-    );
-    assert!(
-        cross_validate(
-            &feats,
-            &labels,
-            LabelRule::Greedy,
-            SvmParams::default(),
-            11,
-            &mut rng
-        )
-        .is_err()
-    );
-    assert!(choose_params(&feats, &labels, LabelRule::Greedy, &[], &[1.0], 5, &mut rng).is_err());
+    let mut rng = rand::rngs::StdRng::seed_from_u64(1);
+    let best = params
+        .choose(&from_q, &[1.0, 100.0], &[0.1, 1.0, 10.0], &mut rng)
+        .unwrap();
+    assert!(best.score >= 0.7, "{}", best.score);
+    assert!(matches!(best.params.svm().kernel(), Kernel::Rbf { .. }));
+    for k in [1, 11] {
+        let p = Generalizer::builder().folds(k).build();
+        let e = p
+            .and_then(|p| p.cross_validate(&from_q, &mut rng))
+            .unwrap_err();
+        assert!(e.to_string().contains("`folds`"), "{e}");
+    }
+    assert!(params.choose(&from_q, &[], &[1.0], &mut rng).is_err());
+    assert!(params.choose(&from_q, &[1.0], &[-1.0], &mut rng).is_err());
 }
 
 #[test]
@@ -248,14 +228,13 @@ fn the_sensor_classifier_tells_good_readings_from_bad() {
 #[test]
 fn a_saved_generalizer_predicts_the_same_after_loading() {
     let (q, states, feats) = line_table();
-    let g = Generalizer::fit(
-        &q,
-        &states,
-        &feats,
-        LabelRule::Margin(0.5),
-        SvmParams::default(),
-    )
-    .unwrap();
+    let data = TrainingSet::from_table(&q, &states, &feats).unwrap();
+    let g = Generalizer::builder()
+        .rule(LabelRule::Margin(0.5))
+        .build()
+        .unwrap()
+        .fit(&data)
+        .unwrap();
     let json = serde_json::to_string(&g).unwrap();
     let back: Generalizer = serde_json::from_str(&json).unwrap();
     for i in 0..50 {
