@@ -666,52 +666,33 @@ pub fn selection(
         // Each criterion draws its folds from the same generator state.
         let fold_rng = || rand::rngs::StdRng::seed_from_u64(seed ^ 0x5e1e_c710);
         let starts = training_starts(&exp.world, 30, seed)?;
-        let choices = [
-            params(Selection::LabelAgreement)?.choose(
-                &plain,
-                &SELECTION_CS,
-                &SELECTION_GAMMAS,
-                &mut fold_rng(),
-            )?,
-            params(Selection::GreedyAgreement)?.choose(
-                &plain,
-                &SELECTION_CS,
-                &SELECTION_GAMMAS,
-                &mut fold_rng(),
-            )?,
-            params(Selection::GreedyAgreement)?.choose(
-                &weighted,
-                &SELECTION_CS,
-                &SELECTION_GAMMAS,
-                &mut fold_rng(),
-            )?,
-            params(Selection::Regret)?.choose(
-                &plain,
-                &SELECTION_CS,
-                &SELECTION_GAMMAS,
-                &mut fold_rng(),
-            )?,
-            params(Selection::Regret)?.choose(
-                &weighted,
-                &SELECTION_CS,
-                &SELECTION_GAMMAS,
-                &mut fold_rng(),
-            )?,
-            params(Selection::GreedyAgreement)?.choose_by(
-                &plain,
-                &SELECTION_CS,
-                &SELECTION_GAMMAS,
-                |g| {
-                    Ok(rollout_success(
-                        &mut world,
-                        &exp.world,
-                        g,
-                        &starts,
-                        exp.max_steps,
-                    ))
-                },
-            )?,
+        let cross_validated = [
+            (Selection::LabelAgreement, &plain),
+            (Selection::GreedyAgreement, &plain),
+            (Selection::GreedyAgreement, &weighted),
+            (Selection::Regret, &plain),
+            (Selection::Regret, &weighted),
         ];
+        let mut choices = cross_validated
+            .into_iter()
+            .map(|(s, data)| {
+                params(s)?.choose(data, &SELECTION_CS, &SELECTION_GAMMAS, &mut fold_rng())
+            })
+            .collect::<Result<Vec<_>, qlearn_svm::Error>>()?;
+        choices.push(params(Selection::LabelAgreement)?.choose_by(
+            &plain,
+            &SELECTION_CS,
+            &SELECTION_GAMMAS,
+            |g| {
+                Ok(rollout_success(
+                    &mut world,
+                    &exp.world,
+                    g,
+                    &starts,
+                    exp.max_steps,
+                ))
+            },
+        )?);
         let mut chosen = Vec::new();
         for choice in choices {
             let mut e = exp.clone();

@@ -11,7 +11,7 @@ use rand::{Rng, RngExt};
 use robot_model::{KoConfig, KoObservation, KoWorld, Pose};
 use somrl_traits::{
     ActionId, ActionValues, AdaptiveQuantizer, Constant, Environment, InvalidParameter, Quantizer,
-    StateId,
+    StateId, param,
 };
 use std::collections::{HashMap, VecDeque};
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -186,29 +186,36 @@ impl KoExperiment {
     /// Checks the counts that bound a run's cost (the learning parameters are checked by the
     /// learner, the SVM parameters by the SVMs).
     fn validate(&self) -> Result<()> {
-        let bad = |name, value: f64, expected| {
-            Err(Error::from(InvalidParameter::new(name, value, expected)))
-        };
-        if !(1..=Self::MAX_EPISODES).contains(&self.max_episodes) {
-            return bad(
-                "max_episodes",
-                self.max_episodes as f64,
-                "1 to 10,000,000 episodes",
-            );
-        }
-        if self.episodes_after_goal >= self.max_episodes {
-            return bad(
-                "episodes_after_goal",
-                self.episodes_after_goal as f64,
-                "fewer episodes than max_episodes",
-            );
-        }
-        if !(1..=Self::MAX_STARTS).contains(&self.starts) {
-            return bad("starts", self.starts as f64, "1 to 1,000,000 start poses");
-        }
-        if !(1..=Self::MAX_STEPS).contains(&self.max_steps) {
-            return bad("max_steps", self.max_steps as f64, "1 to 1,000,000 steps");
-        }
+        let (episodes, after, starts, steps) = (
+            self.max_episodes,
+            self.episodes_after_goal,
+            self.starts,
+            self.max_steps,
+        );
+        param::check(
+            "max_episodes",
+            episodes as f64,
+            (1..=Self::MAX_EPISODES).contains(&episodes),
+            "1 to 10,000,000 episodes",
+        )?;
+        param::check(
+            "episodes_after_goal",
+            after as f64,
+            after < episodes,
+            "fewer episodes than max_episodes",
+        )?;
+        param::check(
+            "starts",
+            starts as f64,
+            (1..=Self::MAX_STARTS).contains(&starts),
+            "1 to 1,000,000 start poses",
+        )?;
+        param::check(
+            "max_steps",
+            steps as f64,
+            (1..=Self::MAX_STEPS).contains(&steps),
+            "1 to 1,000,000 steps",
+        )?;
         Ok(())
     }
 }
