@@ -48,6 +48,10 @@ fn the_papers_protocol_fits_after_the_first_success_from_the_worlds_start() {
     );
     let r = run_ko(&exp, &mut rng(1)).unwrap();
     assert_eq!(r.episodes, r.first_goal_episode);
+    // Every discovered state was visited at least once; each episode's start is a visit.
+    assert_eq!(r.visits.len(), r.cells.len());
+    assert!(r.visits.iter().all(|v| *v >= 1), "{:?}", r.visits);
+    assert!(r.visits.iter().sum::<u64>() > r.episodes, "{:?}", r.visits);
     // Every discovered state but the goal's is a free cell or a cell the body only crossed.
     assert!(r.cells.len() < 100 && r.unvisited_cells > 0, "{r:?}");
     assert!(r.free_cells <= 100 && r.unvisited_cells < r.free_cells);
