@@ -1,27 +1,18 @@
 //! The planners' step sizes, checked when a planner is built.
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use qlearn::StepSize;
-use somrl_traits::{Schedule, param};
+use somrl_traits::Schedule;
 
-/// Checks a step size once, at build time: a visit-count exponent in (0, 1], a global schedule
-/// whose bounds lie within (0, 1]. A schedule that declares no bounds is still checked at each
-/// update (by [`StepSize::alpha`]).
+/// Checks a step size once, at build time, with qlearn's own check ([`StepSize::check`]: a
+/// visit-count exponent in (0, 1], a global schedule whose bounds lie within (0, 1]; a schedule
+/// that declares no bounds is still checked at each update), its parameter error reported as
+/// this crate's [`Error::InvalidParameter`].
 pub(crate) fn check<S: Schedule>(step_size: &StepSize<S>) -> Result<()> {
-    match step_size {
-        StepSize::VisitCount { exponent } => {
-            let e = *exponent;
-            param::check("exponent", e, e > 0.0 && e <= 1.0, "an exponent in (0, 1]")?;
-        }
-        StepSize::Global(schedule) => {
-            if let Some((low, high)) = schedule.bounds() {
-                let expected = "a step-size schedule within (0, 1]";
-                param::check("step_size", low, low > 0.0, expected)?;
-                param::check("step_size", high, high <= 1.0, expected)?;
-            }
-        }
-    }
-    Ok(())
+    step_size.check().map_err(|e| match e {
+        qlearn::Error::InvalidParameter(p) => Error::InvalidParameter(p),
+        other => Error::Qlearn(other),
+    })
 }
 
 /// `step_size` borrowed, for the positional wrappers of the builders (no `Clone` needed).

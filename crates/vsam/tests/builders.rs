@@ -5,7 +5,7 @@
 use qlearn::{GridWorld, QTable, StepSize, Tabular};
 use rand::SeedableRng;
 use rand::rngs::StdRng;
-use somrl_traits::{ActionId, ActionValues, Constant, LinearDecay, StateId, Transition};
+use somrl_traits::{ActionId, ActionValues, Constant, StateId, Transition};
 use vsam::{
     DynaQ, Error, ExplicitModel, Outcome, PrioritizedSweeping, RecordedGreedy, ReplayQLearning,
     ReplayReward, StateActionMap, Unvisited, ValueIteration, dyna_q, greedy_recorded,
@@ -55,9 +55,11 @@ fn every_builder_checks_its_parameters_at_build_time() {
         ReplayQLearning::builder().step_size(two.clone()).build(),
         "step_size",
     );
-    let to_zero = StepSize::Global(LinearDecay::new(1.0, 0.0, 100).unwrap());
+    // A step size that is 0 everywhere; one that decays to 0 (LinearDecay 1 -> 0) passes the
+    // build, as qlearn's agent lets it, and is refused at the update where it reaches 0.
+    let zero = StepSize::Global(Constant::new(0.0).unwrap());
     named(
-        ReplayQLearning::builder().step_size(to_zero).build(),
+        ReplayQLearning::builder().step_size(zero).build(),
         "step_size",
     );
     named(
@@ -333,4 +335,15 @@ fn a_quantizer_larger_than_the_map_is_refused_before_the_first_step() {
     // A quantizer with fewer states than the map is fine.
     let mut big = StateActionMap::new(30, 4).unwrap();
     assert!(record_random(&mut env, &Tabular::new(25), &mut big, 100, &mut rng).is_ok());
+}
+
+/// A decaying step size (the NXT study's 1/(1 + t/100), whose bounds reach down to the limit 0)
+/// is a valid step size for the planners, as it is for qlearn's agent.
+#[test]
+fn a_decaying_step_size_is_accepted_by_the_planners() {
+    let lr = somrl_traits::InverseTime::new(1.0, 100.0).unwrap();
+    let replay = vsam::ReplayQLearning::builder()
+        .step_size(StepSize::Global(lr))
+        .build();
+    assert!(replay.is_ok(), "{replay:?}");
 }

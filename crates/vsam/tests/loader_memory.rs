@@ -8,35 +8,50 @@ mod common;
 use common::log_uniform;
 use proptest::prelude::*;
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::Mutex;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 use vsam::{ExplicitModel, StateActionMap};
 
 struct Counting;
-static CURRENT: AtomicUsize = AtomicUsize::new(0);
-static PEAK: AtomicUsize = AtomicUsize::new(0);
+
+// Counted per thread: the test harness runs the other tests on other threads at the same time,
+// and their frees would otherwise pull a measurement below what the measured thread allocated.
+thread_local! {
+    static CURRENT: Cell<usize> = const { Cell::new(0) };
+    static PEAK: Cell<usize> = const { Cell::new(0) };
+}
+
+fn grow(by: usize) {
+    // `try_with`: an allocation while the thread's locals are torn down is simply not counted.
+    let _ = CURRENT.try_with(|c| {
+        let now = c.get() + by;
+        c.set(now);
+        let _ = PEAK.try_with(|p| p.set(p.get().max(now)));
+    });
+}
+
+fn shrink(by: usize) {
+    let _ = CURRENT.try_with(|c| c.set(c.get().saturating_sub(by)));
+}
 
 // SAFETY: every call is forwarded to `System` unchanged; the counters only observe sizes.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         let p = unsafe { System.alloc(layout) };
         if !p.is_null() {
-            let now = CURRENT.fetch_add(layout.size(), Ordering::SeqCst) + layout.size();
-            PEAK.fetch_max(now, Ordering::SeqCst);
+            grow(layout.size());
         }
         p
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) };
-        CURRENT.fetch_sub(layout.size(), Ordering::SeqCst);
+        shrink(layout.size());
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
         let p = unsafe { System.realloc(ptr, layout, new_size) };
         if !p.is_null() {
             // Counted as the old and the new block both alive, the worst case of a move.
-            let now = CURRENT.fetch_add(new_size, Ordering::SeqCst) + new_size;
-            PEAK.fetch_max(now, Ordering::SeqCst);
-            CURRENT.fetch_sub(layout.size(), Ordering::SeqCst);
+            grow(new_size);
+            shrink(layout.size());
         }
         p
     }
@@ -45,16 +60,12 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static ALLOCATOR: Counting = Counting;
 
-/// Only one measurement at a time, so other tests' allocations do not count.
-static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
-
-/// The peak of bytes allocated above the start while `f` runs.
+/// The peak of bytes this thread allocated above the start while `f` runs.
 fn peak_during<T>(f: impl FnOnce() -> T) -> (T, usize) {
-    let _guard = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let base = CURRENT.load(Ordering::SeqCst);
-    PEAK.store(base, Ordering::SeqCst);
+    let base = CURRENT.with(Cell::get);
+    PEAK.with(|p| p.set(base));
     let out = f();
-    (out, PEAK.load(Ordering::SeqCst).saturating_sub(base))
+    (out, PEAK.with(Cell::get).saturating_sub(base))
 }
 
 /// What a loader may take: a small multiple of its input, plus a little for the parser.
