@@ -30,7 +30,7 @@ impl Exponential {
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidParameter`] naming `initial` when it is NaN, infinite or negative, or
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming `initial` when it is NaN, infinite or negative, or
     /// `time_constant` when it is NaN, infinite, 0 or negative.
     pub fn new(initial: f64, time_constant: f64) -> Result<Self> {
         Ok(Self {
@@ -44,7 +44,7 @@ impl Exponential {
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidParameter`] naming `start` or `end` when it is not finite and > 0,
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming `start` or `end` when it is not finite and > 0,
     /// `end` when it is not below `start`, `steps` when it is 0, or `time_constant` when
     /// `start / end` overflows (e.g. 1e300 to 1e-300), which would give a time constant of 0.
     pub fn between(start: f64, end: f64, steps: u64) -> Result<Self> {

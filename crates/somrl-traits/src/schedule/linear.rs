@@ -39,7 +39,7 @@ impl LinearDecay {
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidParameter`] naming `start` or `end` when it is NaN, infinite or
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming `start` or `end` when it is NaN, infinite or
     /// negative, or `steps` when it is 0.
     pub fn new(start: f64, end: f64, steps: u64) -> Result<Self> {
         let start = non_negative("start", start)?;
