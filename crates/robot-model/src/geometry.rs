@@ -43,7 +43,9 @@ pub struct Segment {
     // Private: every segment has ends within `MAX_COORDINATE` whose squared distance is a
     // positive normal number, so that `distance_to` never divides by zero (ends 1e-200 apart are
     // distinct, but their squared distance underflows to 0).
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_point"))]
     pub(crate) a: Point,
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_point"))]
     pub(crate) b: Point,
 }
 
@@ -51,7 +53,9 @@ pub struct Segment {
 #[cfg(feature = "serde")]
 #[derive(serde::Deserialize)]
 struct SegmentRaw {
+    #[serde(with = "crate::serde_point")]
     a: Point,
+    #[serde(with = "crate::serde_point")]
     b: Point,
 }
 
@@ -158,6 +162,7 @@ impl Segment {
     serde(try_from = "PolygonRaw")
 )]
 pub struct Polygon {
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_point::many"))]
     vertices: Vec<Point>,
 }
 
@@ -165,6 +170,7 @@ pub struct Polygon {
 #[cfg(feature = "serde")]
 #[derive(serde::Deserialize)]
 struct PolygonRaw {
+    #[serde(with = "crate::serde_point::many")]
     vertices: Vec<Point>,
 }
 

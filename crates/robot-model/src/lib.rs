@@ -14,6 +14,8 @@ mod pose;
 mod preprocess;
 mod render;
 pub mod sensors;
+#[cfg(feature = "serde")]
+mod serde_point;
 pub mod worlds;
 
 pub use actions::ActionSet;

@@ -357,3 +357,28 @@ impl<'de, T: ExactFloat> Visitor<'de> for PairsVisitor<T> {
         Ok(out)
     }
 }
+
+/// A pair of floats (a point's coordinates), written exactly as a two-element sequence;
+/// `#[serde(with = "somrl_traits::serde_float::pair")]` on an `(f64, f64)`.
+pub mod pair {
+    use super::*;
+
+    /// Writes `(a, b)` as a two-element sequence of [`value::serialize`]d floats.
+    ///
+    /// # Errors
+    ///
+    /// The serializer's own error.
+    pub fn serialize<T: ExactFloat, S: Serializer>(v: &(T, T), s: S) -> Result<S::Ok, S::Error> {
+        (Exact(v.0), Exact(v.1)).serialize(s)
+    }
+
+    /// Reads a pair written by [`serialize`] (or of plain numbers).
+    ///
+    /// # Errors
+    ///
+    /// The deserializer's error when the value is not a pair of floats.
+    pub fn deserialize<'de, T: ExactFloat, D: Deserializer<'de>>(d: D) -> Result<(T, T), D::Error> {
+        let (Exact(a), Exact(b)) = <(Exact<T>, Exact<T>)>::deserialize(d)?;
+        Ok((a, b))
+    }
+}
