@@ -101,11 +101,7 @@ pub enum Error {
 
 impl From<somrl_traits::Error> for Error {
     fn from(e: somrl_traits::Error) -> Self {
-        match e {
-            somrl_traits::Error::InvalidParameter(p) => Self::InvalidParameter(p),
-            somrl_traits::Error::NonFinite(n) => Self::NonFinite(n),
-            other => Self::Traits(other),
-        }
+        e.lift(Self::Traits)
     }
 }
 

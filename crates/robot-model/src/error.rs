@@ -80,10 +80,15 @@ pub enum Error {
 /// ```
 impl From<somrl_traits::Error> for Error {
     fn from(e: somrl_traits::Error) -> Self {
-        match e {
-            somrl_traits::Error::InvalidParameter(p) => Self::InvalidParameter(p),
-            other => Self::Traits(other),
-        }
+        e.lift(Self::Traits)
+    }
+}
+
+/// A NaN or infinite input value of somrl-traits' (robot-model reports its own NaN inputs as
+/// parameters, naming them): kept as the somrl-traits error it is.
+impl From<somrl_traits::NonFinite> for Error {
+    fn from(n: somrl_traits::NonFinite) -> Self {
+        Self::Traits(n.into())
     }
 }
 

@@ -171,11 +171,7 @@ pub enum Error {
 /// ```
 impl From<somrl_traits::Error> for Error {
     fn from(e: somrl_traits::Error) -> Self {
-        match e {
-            somrl_traits::Error::InvalidParameter(p) => Self::InvalidParameter(p),
-            somrl_traits::Error::NonFinite(v) => Self::NonFinite(v),
-            other => Self::Schedule(other),
-        }
+        e.lift(Self::Schedule)
     }
 }
 

@@ -100,9 +100,24 @@ pub enum Error {
     /// An error from qlearn (a table, a policy).
     #[error(transparent)]
     Qlearn(#[from] qlearn::Error),
-    /// A schedule error.
+    /// Any other error of somrl-traits (its parameter and non-finite errors become
+    /// [`Error::InvalidParameter`] and [`Error::NonFinite`], see the `From` impl).
     #[error(transparent)]
-    Traits(#[from] somrl_traits::Error),
+    Traits(somrl_traits::Error),
+}
+
+/// An error of somrl-traits (a schedule's, say): its parameter and non-finite errors become this
+/// crate's [`Error::InvalidParameter`] and [`Error::NonFinite`], anything else [`Error::Traits`].
+///
+/// ```
+/// use vsam::Error;
+/// let e: Error = somrl_traits::Constant::new(-1.0).unwrap_err().into();
+/// assert!(matches!(e, Error::InvalidParameter(p) if p.name == "value"));
+/// ```
+impl From<somrl_traits::Error> for Error {
+    fn from(e: somrl_traits::Error) -> Self {
+        e.lift(Self::Traits)
+    }
 }
 
 /// `Result` with this crate's [`Error`].
