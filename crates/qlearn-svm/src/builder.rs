@@ -108,6 +108,32 @@ impl GeneralizerBuilder {
     pub fn build(self) -> Result<GeneralizerParams> {
         self.check()
     }
+
+    /// Checks the parameters and fits a generalizer on `data` in one call:
+    /// `build()?.fit(data)` (linfa's `params.fit(&dataset)` on unchecked parameters).
+    ///
+    /// ```
+    /// use qlearn::QTable;
+    /// use qlearn_svm::{Generalizer, TrainingSet};
+    /// use somrl_traits::{ActionId, ActionValues, StateId};
+    /// let mut q = QTable::new(4, 2, 0.0)?;
+    /// for s in 0..4 {
+    ///     q.set(StateId::new(s), ActionId::new(usize::from(s < 2)), 1.0)?;
+    /// }
+    /// let states: Vec<StateId> = (0..4).map(StateId::new).collect();
+    /// let data = TrainingSet::from_table(&q, &states, &[[0.0], [1.0], [2.0], [3.0]])?;
+    /// let g = Generalizer::builder().c(100.0).gamma(1.0).fit(&data)?;
+    /// assert_eq!(g.greedy(&[0.4][..])?, ActionId::new(1));
+    /// assert!(Generalizer::builder().c(-1.0).fit(&data).is_err()); // checked first
+    /// # Ok::<(), qlearn_svm::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// Those of [`build`](Self::build), then of [`GeneralizerParams::fit`].
+    pub fn fit(self, data: &TrainingSet) -> Result<Generalizer> {
+        self.build()?.fit(data)
+    }
 }
 
 impl ParamGuard for GeneralizerBuilder {

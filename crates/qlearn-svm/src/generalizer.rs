@@ -1,10 +1,11 @@
 //! One SVM per action: a tabular policy made continuous.
 
+#[cfg(doc)]
+use crate::GeneralizerParams;
+use crate::TrainingSet;
 use crate::error::{Error, Result, check_features, check_labels};
 use crate::svm::finite_query;
 use crate::{BinarySvm, GeneralizerBuilder, LabelRule, SvmParams};
-#[cfg(doc)]
-use crate::{GeneralizerParams, TrainingSet};
 use somrl_traits::{ActionId, ActionValues};
 
 /// What decides an action's preference: an SVM, or, when every training state gave the action
@@ -145,13 +146,55 @@ impl Generalizer {
     /// [`Error::NonFinite`] when a decision value at a training state is not finite.
     pub fn training_agreement(&self) -> Result<f64> {
         let (features, labels) = &self.training;
+        self.agreement_of(features, labels)
+    }
+
+    /// The fraction of the states of `data` whose best action by the SVMs, at the state's
+    /// features, is good there by `rule` (or by `data`'s labels, if it has labels rather than
+    /// Q-rows): [`training_agreement`](Self::training_agreement) on other states or points,
+    /// e.g. held out, or off the training points ([`TrainingSet::with_features`]). A looser
+    /// `rule` than the training one (a margin) accepts any of several nearly best actions.
+    ///
+    /// ```
+    /// use qlearn::QTable;
+    /// use qlearn_svm::{Generalizer, LabelRule, TrainingSet};
+    /// use somrl_traits::{ActionId, StateId};
+    /// // A line of 6 states: action 1 is best left of the middle, action 0 right of it.
+    /// let mut q = QTable::new(6, 2, 0.0)?;
+    /// for s in 0..6 {
+    ///     q.set(StateId::new(s), ActionId::new(usize::from(s < 3)), 1.0)?;
+    /// }
+    /// let states: Vec<StateId> = (0..6).map(StateId::new).collect();
+    /// let centres: Vec<[f64; 1]> = (0..6).map(|s| [s as f64]).collect();
+    /// let data = TrainingSet::from_table(&q, &states, &centres)?;
+    /// let g = Generalizer::builder().fit(&data)?;
+    /// let off: Vec<[f64; 1]> = (0..6).map(|s| [s as f64 + 0.2]).collect();
+    /// assert_eq!(g.agreement(&data.with_features(&off)?, LabelRule::Greedy)?, 1.0);
+    /// // Every state's best action is also within 1.0 of the best.
+    /// assert_eq!(g.agreement(&data, LabelRule::Margin(1.0))?, 1.0);
+    /// # Ok::<(), qlearn_svm::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] for a rule's margin or fraction out of range;
+    /// [`Error::FeatureLength`] when `data`'s features are not of the generalizer's dimension;
+    /// [`Error::NonFinite`] when a decision value there is not finite.
+    pub fn agreement(&self, data: &TrainingSet, rule: LabelRule) -> Result<f64> {
+        rule.check()?;
+        self.agreement_of(data.features(), &data.labels(rule)?)
+    }
+
+    /// The fraction of `features` whose best action has the +1 label in `labels`.
+    fn agreement_of(&self, features: &[Vec<f64>], labels: &[Vec<bool>]) -> Result<f64> {
         let mut good = 0;
         for (f, l) in features.iter().zip(labels) {
-            if l[self.greedy(f.as_slice())?.index()] {
+            let a = self.greedy(f.as_slice())?.index();
+            if l.get(a).copied().unwrap_or(false) {
                 good += 1;
             }
         }
-        Ok(good as f64 / features.len() as f64)
+        Ok(good as f64 / features.len().max(1) as f64)
     }
 
     /// The features and labels it was trained on.

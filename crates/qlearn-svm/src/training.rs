@@ -107,6 +107,43 @@ impl TrainingSet {
         })
     }
 
+    /// The same states, with their Q-rows or labels (and visit counts), at other feature
+    /// vectors, `features[i]` for state `i`: points near the training ones (off the cells'
+    /// centres, a pose with noise), to measure how a generalizer does between them
+    /// ([`Generalizer::agreement`](crate::Generalizer::agreement)).
+    ///
+    /// ```
+    /// use qlearn::QTable;
+    /// use qlearn_svm::TrainingSet;
+    /// use somrl_traits::StateId;
+    /// let q = QTable::new(2, 2, 0.0)?;
+    /// let states = [StateId::new(0), StateId::new(1)];
+    /// let data = TrainingSet::from_table(&q, &states, &[[0.0], [1.0]])?;
+    /// let moved = data.with_features(&[[0.2], [0.8]])?;
+    /// assert_eq!(moved.features(), &[vec![0.2], vec![0.8]]);
+    /// assert!(data.with_features(&[[0.2]]).is_err()); // one per state
+    /// # Ok::<(), qlearn_svm::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// [`Error::CountMismatch`] for another number of feature vectors than states; for the
+    /// features as [`from_table`](TrainingSet::from_table).
+    pub fn with_features<F: AsRef<[f64]>>(&self, features: &[F]) -> Result<Self> {
+        if features.len() != self.len() {
+            return Err(Error::CountMismatch {
+                what: "feature vectors",
+                expected: self.len(),
+                found: features.len(),
+            });
+        }
+        check_features(features, 1)?;
+        Ok(Self {
+            features: rows(features),
+            ..self.clone()
+        })
+    }
+
     /// The same states, each weighted by how often it was visited (`visits[i]` for state `i`)
     /// in [`Selection::GreedyAgreement`](crate::Selection::GreedyAgreement) and
     /// [`Selection::Regret`](crate::Selection::Regret): a state seen once

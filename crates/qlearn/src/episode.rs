@@ -135,7 +135,7 @@ pub(crate) fn check_max_steps(max_steps: u64) -> std::result::Result<u64, Invali
 }
 
 /// One episode of at most `max_steps` steps with `actor` choosing, `on_step` shown each step.
-pub(crate) fn rollout<Env, A, F, R>(
+pub(crate) fn run_actor<Env, A, F, R>(
     env: &mut Env,
     actor: &mut A,
     max_steps: u64,
@@ -261,5 +261,5 @@ where
     R: Rng + ?Sized,
 {
     check_run(env, agent.table().n_actions(), max_steps)?;
-    rollout(env, &mut Learner(agent), max_steps, rewards, on_step, rng)
+    run_actor(env, &mut Learner(agent), max_steps, rewards, on_step, rng)
 }

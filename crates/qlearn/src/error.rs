@@ -93,6 +93,9 @@ pub enum Error {
     /// An error from the environment.
     #[error("environment: {0}")]
     Environment(Box<dyn std::error::Error + Send + Sync>),
+    /// An error from a chooser of actions of the user's own ([`rollout`](crate::rollout)).
+    #[error("policy: {0}")]
+    Policy(Box<dyn std::error::Error + Send + Sync>),
     /// Any other error from somrl-traits. Its parameter and non-finite errors arrive as
     /// [`Error::InvalidParameter`] and [`Error::NonFinite`] instead, so that one pattern matches them whichever crate found them.
     #[error(transparent)]

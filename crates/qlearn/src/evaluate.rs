@@ -1,8 +1,9 @@
-//! Running a policy over an agent's values for one episode without learning.
+//! Running a policy for one episode without learning: over an agent's values ([`evaluate`]),
+//! or any chooser of actions of the user's own ([`rollout`]).
 
 use crate::UpdateRule;
 use crate::agent::{Agent, Encoder};
-use crate::episode::{Actor, Episode, Rewards, check_run, rollout};
+use crate::episode::{Actor, Episode, Rewards, check_max_steps, check_run, run_actor};
 use crate::error::{Error, Result};
 use rand::Rng;
 use somrl_traits::{ActionId, Environment, Policy, Schedule, Step};
@@ -121,9 +122,111 @@ where
         // At most QTable::MAX_ACTIONS values.
         scratch: somrl_traits::memory::try_filled(n_actions, 0.0).ok_or(Error::TooManyStates)?,
     };
-    rollout(
+    run_actor(
         env,
         &mut evaluator,
+        max_steps,
+        Rewards::EveryStep,
+        |_| {},
+        rng,
+    )
+}
+
+/// A chooser of actions of the user's own, run by [`rollout`].
+struct Chooser<F> {
+    choose: F,
+    n_actions: usize,
+}
+
+impl<F> Chooser<F> {
+    fn choose<O, R: Rng + ?Sized>(&mut self, obs: &O, mut rng: &mut R) -> Result<ActionId>
+    where
+        F: FnMut(&O, &mut dyn Rng) -> BoxedResult<ActionId>,
+    {
+        let a = (self.choose)(obs, &mut rng).map_err(Error::Policy)?;
+        if a.index() >= self.n_actions {
+            return Err(Error::ActionOutOfRange {
+                action: a.index(),
+                n_actions: self.n_actions,
+            });
+        }
+        Ok(a)
+    }
+}
+
+impl<O, F> Actor<O> for Chooser<F>
+where
+    F: FnMut(&O, &mut dyn Rng) -> BoxedResult<ActionId>,
+{
+    fn first<R: Rng + ?Sized>(&mut self, obs: &O, rng: &mut R) -> Result<ActionId> {
+        self.choose(obs, rng)
+    }
+    fn next<R: Rng + ?Sized>(
+        &mut self,
+        out: &Step<O>,
+        stop: bool,
+        rng: &mut R,
+    ) -> Result<Option<ActionId>> {
+        if out.done() || stop {
+            Ok(None)
+        } else {
+            self.choose(&out.observation, rng).map(Some)
+        }
+    }
+}
+
+/// A result whose error is any error, boxed: what a chooser of [`rollout`] returns, so that
+/// `?` works in it on the errors of every crate at once.
+type BoxedResult<T> = std::result::Result<T, Box<dyn std::error::Error + Send + Sync>>;
+
+/// Runs `choose` in `env` for one episode of at most `max_steps` steps (at least 1), learning
+/// nothing: the environment is reset from `rng`, then `choose(observation, rng)` gives each
+/// action. For a policy that is not an agent's: the VSAM paper's greedy policy over recorded
+/// actions ([`vsam::RecordedGreedy`]), a random baseline, a hand-written controller. Every
+/// step's reward is kept in [`Episode::rewards`].
+///
+/// The chooser returns any error, boxed (`?` converts each), which comes back as
+/// [`Error::Policy`].
+///
+/// [`vsam::RecordedGreedy`]: https://docs.rs/vsam/latest/vsam/struct.RecordedGreedy.html
+///
+/// ```
+/// use qlearn::{Chain, EpisodeEnd};
+/// use rand::{RngExt, SeedableRng};
+/// use somrl_traits::{ActionId, StateId};
+///
+/// let mut env = Chain::new(4, 1.0)?; // action 1 moves right; the last state pays 1
+/// let mut rng = rand::rngs::StdRng::seed_from_u64(0);
+/// // Always right: three steps to the end.
+/// let right = qlearn::rollout(&mut env, 100, &mut rng, |_: &StateId, _| Ok(ActionId::new(1)))?;
+/// assert_eq!((right.steps, right.end, right.total_reward), (3, EpisodeEnd::Terminated, 1.0));
+/// // A random walk, cut off after 5 steps unless it gets there first.
+/// let random = qlearn::rollout(&mut env, 5, &mut rng, |_, r| Ok(ActionId::new(r.random_range(0..2))))?;
+/// assert!(random.steps <= 5);
+/// // A chooser's error comes back as Error::Policy; an action out of range is refused.
+/// let e = qlearn::rollout(&mut env, 5, &mut rng, |_, _| Err("no battery".into())).unwrap_err();
+/// assert_eq!(e.to_string(), "policy: no battery");
+/// assert!(qlearn::rollout(&mut env, 5, &mut rng, |_, _| Ok(ActionId::new(2))).is_err());
+/// # Ok::<(), qlearn::Error>(())
+/// ```
+///
+/// # Errors
+///
+/// [`Error::InvalidParameter`] for `max_steps` 0, the environment's errors as
+/// [`Error::Environment`], the chooser's as [`Error::Policy`], and [`Error::ActionOutOfRange`]
+/// for an action that is not one of the environment's.
+pub fn rollout<Env, R, F>(env: &mut Env, max_steps: u64, rng: &mut R, choose: F) -> Result<Episode>
+where
+    Env: Environment,
+    R: Rng + ?Sized,
+    F: FnMut(&Env::Observation, &mut dyn Rng) -> BoxedResult<ActionId>,
+{
+    check_max_steps(max_steps)?;
+    let n_actions = env.n_actions();
+    let mut chooser = Chooser { choose, n_actions };
+    run_actor(
+        env,
+        &mut chooser,
         max_steps,
         Rewards::EveryStep,
         |_| {},

@@ -22,7 +22,7 @@ pub use discretize::{Bins, Product, Tabular};
 pub use env::{Cell, Chain, GridWorld};
 pub use episode::{Episode, EpisodeEnd, Rewards, StepRecord, run_episode};
 pub use error::{Error, Result};
-pub use evaluate::evaluate;
+pub use evaluate::{evaluate, rollout};
 pub use policy::{EpsilonGreedy, EpsilonProportional, Greedy, Softmax};
 pub use step_size::StepSize;
 pub use table::QTable;

@@ -118,6 +118,30 @@ impl TrainingReport {
         self.returns.len()
     }
 
+    /// The number of episodes that reached a terminal state (a goal, in a task with one).
+    ///
+    /// ```
+    /// use qlearn::{Chain, Greedy, QTable, Tabular, Trainer, Agent, StepSize};
+    /// use rand::SeedableRng;
+    /// use somrl_traits::{ActionId, StateId};
+    /// let mut env = Chain::new(3, 1.0)?; // action 1 moves right, to the end
+    /// let mut q = QTable::builder().n_states(3).n_actions(2).build()?;
+    /// q.set(StateId::new(0), ActionId::new(1), 1.0)?;
+    /// q.set(StateId::new(1), ActionId::new(1), 1.0)?;
+    /// let agent = Agent::builder().fixed(Tabular::new(3)).policy(Greedy)
+    ///     .step_size(StepSize::visit_count(1.0)?).gamma(0.9).table(q).build()?;
+    /// let report = Trainer::builder().episodes(4).max_steps(10).build()?
+    ///     .evaluate(&mut env, &agent, &Greedy, &mut rand::rngs::StdRng::seed_from_u64(0))?;
+    /// assert_eq!(report.terminated(), 4);
+    /// # Ok::<(), qlearn::Error>(())
+    /// ```
+    pub fn terminated(&self) -> usize {
+        self.ends
+            .iter()
+            .filter(|e| **e == EpisodeEnd::Terminated)
+            .count()
+    }
+
     fn push(&mut self, ep: &Episode) {
         self.returns.push(ep.total_reward);
         self.lengths.push(ep.steps);
@@ -226,6 +250,57 @@ impl Trainer {
     /// The most steps of an episode.
     pub fn max_steps(&self) -> u64 {
         self.max_steps
+    }
+
+    /// Runs `policy` over `agent`'s values for the trainer's episodes without learning, each
+    /// as [`evaluate`](crate::evaluate) runs one (of at most the trainer's `max_steps`): how
+    /// the learned policy does from many starts. The agent is not changed.
+    ///
+    /// ```
+    /// use qlearn::{Agent, EpsilonGreedy, Greedy, GridWorld, QTable, StepSize, Tabular, Trainer};
+    /// use somrl_traits::{Constant, Environment};
+    /// use rand::SeedableRng;
+    ///
+    /// let mut env = GridWorld::new(4, 4)?.with_goal(3, 3, 0.0)?;
+    /// let mut agent = Agent::builder()
+    ///     .fixed(Tabular::new(env.n_states()))
+    ///     .policy(EpsilonGreedy::new(Constant::new(0.2)?)?)
+    ///     .step_size(StepSize::global(Constant::new(0.5)?)?)
+    ///     .gamma(0.9)
+    ///     .table(QTable::builder().n_actions(4).build()?)
+    ///     .build()?;
+    /// let mut rng = rand::rngs::StdRng::seed_from_u64(1);
+    /// Trainer::builder().episodes(200).max_steps(100).build()?.train(&mut env, &mut agent, &mut (), &mut rng)?;
+    /// let greedy = Trainer::builder().episodes(10).max_steps(50).build()?;
+    /// let report = greedy.evaluate(&mut env, &agent, &Greedy, &mut rng)?;
+    /// assert_eq!((report.episodes(), report.terminated()), (10, 10)); // the goal from every start
+    /// # Ok::<(), qlearn::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// The errors of [`evaluate`](crate::evaluate), at the first episode that fails.
+    pub fn evaluate<Env, E, P, U, S, Pol, R>(
+        &self,
+        env: &mut Env,
+        agent: &Agent<E, P, U, S>,
+        policy: &Pol,
+        rng: &mut R,
+    ) -> Result<TrainingReport>
+    where
+        Env: Environment,
+        E: Encoder<Env::Observation>,
+        U: UpdateRule,
+        S: Schedule,
+        Pol: Policy,
+        Error: From<Pol::Error>,
+        R: Rng + ?Sized,
+    {
+        let mut report = TrainingReport::default();
+        for _ in 0..self.episodes {
+            report.push(&crate::evaluate(env, agent, policy, self.max_steps, rng)?);
+        }
+        Ok(report)
     }
 
     /// Runs `agent` in `env` for the trainer's episodes, learning as

@@ -24,6 +24,25 @@ pub struct Step<O> {
 }
 
 impl<O> Step<O> {
+    /// What an environment's step usually returns: the observation, the reward and whether a
+    /// terminal state was reached; not truncated (a time limit is the runner's `max_steps`, or
+    /// set the field).
+    ///
+    /// ```
+    /// use somrl_traits::Step;
+    /// let goal = Step::new([0.9, 0.9], 1.0, true);
+    /// assert_eq!(goal, Step { observation: [0.9, 0.9], reward: 1.0, terminated: true, truncated: false });
+    /// assert!(goal.done() && !Step::new(0, -0.01, false).done());
+    /// ```
+    pub fn new(observation: O, reward: f64, terminated: bool) -> Self {
+        Self {
+            observation,
+            reward,
+            terminated,
+            truncated: false,
+        }
+    }
+
     /// Whether the episode is over, for either reason.
     pub fn done(&self) -> bool {
         self.terminated || self.truncated

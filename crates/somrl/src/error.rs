@@ -156,19 +156,27 @@ fn wrapped<'a>(e: &'a (dyn StdError + 'static)) -> Option<&'a (dyn StdError + 's
     }
     if let Some(e) = e.downcast_ref::<som_core::Error>() {
         return match e {
+            som_core::Error::InvalidParameter(p) => Some(p),
+            som_core::Error::NonFinite(n) => Some(n),
             som_core::Error::Schedule(e) => Some(e),
             _ => None,
         };
     }
     if let Some(e) = e.downcast_ref::<qlearn::Error>() {
         return match e {
+            qlearn::Error::InvalidParameter(p) => Some(p),
+            qlearn::Error::NonFinite(n) => Some(n),
             qlearn::Error::Traits(e) => Some(e),
-            qlearn::Error::Encoder(e) | qlearn::Error::Environment(e) => Some(e.as_ref()),
+            qlearn::Error::Encoder(e)
+            | qlearn::Error::Environment(e)
+            | qlearn::Error::Policy(e) => Some(e.as_ref()),
             _ => None,
         };
     }
     if let Some(e) = e.downcast_ref::<vsam::Error>() {
         return match e {
+            vsam::Error::InvalidParameter(p) => Some(p),
+            vsam::Error::NonFinite(n) => Some(n),
             vsam::Error::Qlearn(e) => Some(e),
             vsam::Error::Traits(e) => Some(e),
             vsam::Error::Encoder(e) | vsam::Error::Policy(e) | vsam::Error::Environment(e) => {
@@ -179,6 +187,7 @@ fn wrapped<'a>(e: &'a (dyn StdError + 'static)) -> Option<&'a (dyn StdError + 's
     }
     if let Some(e) = e.downcast_ref::<robot_model::Error>() {
         return match e {
+            robot_model::Error::InvalidParameter(p) => Some(p),
             robot_model::Error::Traits(e) => Some(e),
             _ => None,
         };
@@ -186,6 +195,8 @@ fn wrapped<'a>(e: &'a (dyn StdError + 'static)) -> Option<&'a (dyn StdError + 's
     #[cfg(feature = "svm")]
     if let Some(e) = e.downcast_ref::<qlearn_svm::Error>() {
         return match e {
+            qlearn_svm::Error::InvalidParameter(p) => Some(p),
+            qlearn_svm::Error::NonFinite(n) => Some(n),
             qlearn_svm::Error::Qlearn(e) => Some(e),
             qlearn_svm::Error::Robot(e) => Some(e),
             _ => None,

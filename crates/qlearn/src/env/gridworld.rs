@@ -218,6 +218,20 @@ impl GridWorld {
         (s.index() % self.width, s.index() / self.width)
     }
 
+    /// The center of state `s`'s cell in the plane, (x + 0.5, y + 0.5): a continuous position
+    /// of the state, for generalizing over the grid (qlearn-svm's features).
+    ///
+    /// ```
+    /// use somrl_traits::StateId;
+    /// let grid = qlearn::GridWorld::new(6, 6)?;
+    /// assert_eq!(grid.center(StateId::new(8)), [2.5, 1.5]); // x 2, y 1
+    /// # Ok::<(), qlearn::Error>(())
+    /// ```
+    pub fn center(&self, s: StateId) -> [f64; 2] {
+        let (x, y) = self.coords(s);
+        [x as f64 + 0.5, y as f64 + 0.5]
+    }
+
     /// The deterministic model: (next state, reward, terminated) of action `a` in state `s`.
     ///
     /// # Errors

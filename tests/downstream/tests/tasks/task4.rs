@@ -1,54 +1,30 @@
-//! Task 4: a Q-table generalized with qlearn-svm (somrl's feature `svm`).
+//! Task 4: a Q-table generalized with qlearn-svm (somrl's feature `svm`): Q-learning on a grid,
+//! then one SVM per action over the cells' centers gives an action at any point of the plane.
 
 use somrl::prelude::*;
 
 #[test]
 fn task4_svm_generalizes_a_q_table() -> somrl::Result<()> {
-    let mut rng = StdRng::seed_from_u64(5);
-    let mut env = somrl::qlearn::GridWorld::new(6, 6)?.with_goal(5, 5, 0.0)?;
-    let mut agent = Agent::new(
-        Fixed(Tabular::new(env.n_states())),
-        EpsilonGreedy::new(Constant::new(0.2)?),
-        QLearning::default(),
-        StepSize::Global(Constant::new(0.5)?),
-        0.9,
-        QTable::new(env.n_states(), env.n_actions(), 0.0)?,
-    )?;
-    for _ in 0..500 {
-        somrl::qlearn::run_episode(&mut env, &mut agent, 200, false, &mut rng)?;
+    let mut env = GridWorld::new(6, 6)?.with_goal(5, 5, 0.0)?;
+    let mut agent = Agent::builder()
+        .fixed(Tabular::new(env.n_states()))
+        .policy(EpsilonGreedy::new(Constant::new(0.2)?)?)
+        .step_size(StepSize::global(Constant::new(0.5)?)?)
+        .gamma(0.9)
+        .table(QTable::builder().n_actions(env.n_actions()).build()?)
+        .build()?;
+    let trainer = Trainer::builder().episodes(500).max_steps(200).build()?;
+    trainer.train(&mut env, &mut agent, &mut (), &mut StdRng::seed_from_u64(5))?;
+    // One SVM per action over the cells' centers (every cell but the goal, the last).
+    let states: Vec<StateId> = (0..35).map(StateId::new).collect();
+    let centers: Vec<[f64; 2]> = states.iter().map(|s| env.center(*s)).collect();
+    let data = TrainingSet::from_table(agent.table(), &states, &centers)?;
+    let g = Generalizer::builder().c(100.0).gamma(1.0).fit(&data)?;
+    assert!(g.training_agreement()? >= 0.9);
+    // Off the centers, the SVMs' action is one of the cell's best (within 0.5: many ties).
+    for (dx, dy) in [(-0.3, -0.3), (0.3, 0.3), (-0.3, 0.3), (0.3, -0.3)] {
+        let off: Vec<_> = centers.iter().map(|[x, y]| [x + dx, y + dy]).collect();
+        assert!(g.agreement(&data.with_features(&off)?, LabelRule::Margin(0.5))? >= 0.9);
     }
-    let table = agent.table();
-
-    // One SVM per action over the cells' centres (every cell but the goal's).
-    let goal = StateId::new(env.n_states() - 1);
-    let states: Vec<StateId> = (0..env.n_states())
-        .map(StateId::new)
-        .filter(|s| *s != goal)
-        .collect();
-    let centre = |s: StateId| {
-        let (x, y) = env.coords(s);
-        [x as f64 + 0.5, y as f64 + 0.5]
-    };
-    let features: Vec<Vec<f64>> = states.iter().map(|s| centre(*s).to_vec()).collect();
-    let params = SvmParams::new(100.0, Kernel::Rbf { gamma: 1.0 })?;
-    let g = Generalizer::fit(table, &states, &features, LabelRule::Greedy, params)?;
-    let agreement = g.training_agreement()?;
-    assert!(agreement >= 0.9, "agreement on the cells {agreement}");
-
-    // Off the centres, the SVMs' action is one of the cell's best (a grid has many ties).
-    let (mut good, mut n) = (0, 0);
-    for s in &states {
-        let [x, y] = centre(*s);
-        for (dx, dy) in [(-0.3, -0.3), (0.3, 0.3), (-0.3, 0.3), (0.3, -0.3)] {
-            let a = g.greedy(&[x + dx, y + dy][..])?;
-            good += usize::from(table.get(*s, a)? >= table.max_value(*s)? - 0.5);
-            n += 1;
-        }
-    }
-    let off_centre = good as f64 / n as f64;
-    assert!(
-        off_centre >= 0.9,
-        "best actions off the centres {off_centre}"
-    );
     Ok(())
 }
