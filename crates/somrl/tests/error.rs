@@ -85,6 +85,14 @@ fn invalid_parameter_is_found_through_every_wrapping() {
     let cases: Vec<somrl::Error> = vec![
         p.into(),
         traits().into(),
+        // Each crate's own parameter variant, the shared type inside.
+        somrl::som::Error::InvalidParameter(p).into(),
+        somrl::qlearn::Error::InvalidParameter(p).into(),
+        somrl::vsam::Error::InvalidParameter(p).into(),
+        somrl::robot::Error::InvalidParameter(p).into(),
+        somrl::vsam::Error::Qlearn(somrl::qlearn::Error::InvalidParameter(p)).into(),
+        // A chooser of the user's own failing with a family error, boxed by qlearn::rollout.
+        somrl::qlearn::Error::Policy(Box::new(somrl::som::Error::InvalidParameter(p))).into(),
         somrl::som::Error::Schedule(traits()).into(),
         somrl::qlearn::Error::Traits(traits()).into(),
         somrl::vsam::Error::Traits(traits()).into(),
@@ -95,6 +103,13 @@ fn invalid_parameter_is_found_through_every_wrapping() {
         // A user's own error whose source is a family error.
         somrl::Error::other(UserError(somrl::som::Error::Schedule(traits()))),
     ];
+    #[cfg(feature = "svm")]
+    let cases = {
+        let mut cases = cases;
+        cases.push(somrl::svm::Error::InvalidParameter(p).into());
+        cases.push(somrl::svm::Error::Qlearn(somrl::qlearn::Error::InvalidParameter(p)).into());
+        cases
+    };
     for e in &cases {
         assert_eq!(e.invalid_parameter(), Some(&p), "{e:?}");
         assert_eq!(e.non_finite(), None, "{e:?}");
@@ -102,12 +117,25 @@ fn invalid_parameter_is_found_through_every_wrapping() {
     // From real calls, too.
     let e: somrl::Error = InverseTime::new(1.0, -1.0).unwrap_err().into();
     assert_eq!(e.invalid_parameter().map(|p| p.name), Some("k"));
+    let e: somrl::Error = Trainer::builder()
+        .episodes(0)
+        .max_steps(1)
+        .build()
+        .unwrap_err()
+        .into();
+    assert_eq!(e.invalid_parameter().map(|p| p.name), Some("episodes"));
+    let e: somrl::Error = ReplayQLearning::builder()
+        .gamma(1.0)
+        .build()
+        .unwrap_err()
+        .into();
+    assert_eq!(e.invalid_parameter().map(|p| p.name), Some("gamma"));
     assert!(fail_in("user").unwrap_err().invalid_parameter().is_none());
     assert!(fail_in("save").unwrap_err().invalid_parameter().is_none());
 }
 
 #[test]
-fn non_finite_is_found_through_every_wrapping() {
+fn non_finite_is_found_through_every_wrapping() -> somrl::Result<()> {
     let n = NonFinite::at("action value", 2, f64::NAN);
     let found = |e: somrl::Error| e.non_finite().map(|m| (m.what, m.index));
     let want = Some(("action value", Some(2)));
@@ -117,7 +145,26 @@ fn non_finite_is_found_through_every_wrapping() {
         found(somrl::qlearn::Error::Traits(somrl::traits::Error::NonFinite(n)).into()),
         want
     );
+    for e in [
+        somrl::som::Error::NonFinite(n).into(),
+        somrl::qlearn::Error::NonFinite(n).into(),
+        somrl::vsam::Error::NonFinite(n).into(),
+        somrl::vsam::Error::Qlearn(somrl::qlearn::Error::NonFinite(n)).into(),
+        #[cfg(feature = "svm")]
+        somrl::svm::Error::NonFinite(n).into(),
+    ] {
+        assert_eq!(found(e), want);
+    }
+    // From a real call: a NaN sample given to a map.
+    let som: Som<f64> = Som::new(
+        Lattice::rectangular(2, 2)?,
+        2,
+        Gaussian::minisom(1.0, 0.5, 10)?.into(),
+    )?;
+    let e: somrl::Error = som.best_matching_unit(&[f64::NAN, 0.0]).unwrap_err().into();
+    assert_eq!(e.non_finite().map(|m| m.what), Some("sample"));
     assert_eq!(found(somrl::Error::other("no")), None);
+    Ok(())
 }
 
 fn somrl_traits_error(p: InvalidParameter) -> somrl::traits::Error {

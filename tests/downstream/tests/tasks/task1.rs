@@ -16,7 +16,7 @@ fn task1_som_online_and_batch_quality_save_and_reload_bit_for_bit() -> somrl::Re
     online.train_ordered(&data, 3_000)?;
     let mut batch: Som<f64> = builder().neighborhood(g(20)?).build()?;
     batch.train_batch(&data, 20)?;
-    // serde_json here has no `float_roundtrip`: the weights must come back bit for bit anyway.
+    // The weights reload bit for bit, whatever serde_json's features (no `float_roundtrip`).
     let bits =
         |s: &Som<f64>| -> Vec<u64> { s.weights_flat().iter().map(|w| w.to_bits()).collect() };
     for som in [&online, &batch] {
