@@ -62,14 +62,7 @@ impl TrainingSet {
         states: &[StateId],
         features: &[F],
     ) -> Result<Self> {
-        if states.len() != features.len() {
-            return Err(Error::CountMismatch {
-                what: "feature vectors",
-                expected: states.len(),
-                found: features.len(),
-            });
-        }
-        check_features(features, 1)?;
+        let features = features_for(states.len(), features)?;
         let values = states
             .iter()
             .map(|s| {
@@ -79,7 +72,7 @@ impl TrainingSet {
             })
             .collect::<Result<_>>()?;
         Ok(Self {
-            features: rows(features),
+            features,
             targets: Targets::Values(values),
             visits: None,
         })
@@ -130,16 +123,9 @@ impl TrainingSet {
     /// [`Error::CountMismatch`] for another number of feature vectors than states; for the
     /// features as [`from_table`](TrainingSet::from_table).
     pub fn with_features<F: AsRef<[f64]>>(&self, features: &[F]) -> Result<Self> {
-        if features.len() != self.len() {
-            return Err(Error::CountMismatch {
-                what: "feature vectors",
-                expected: self.len(),
-                found: features.len(),
-            });
-        }
-        check_features(features, 1)?;
+        let features = features_for(self.len(), features)?;
         Ok(Self {
-            features: rows(features),
+            features,
             ..self.clone()
         })
     }
@@ -237,4 +223,17 @@ impl TrainingSet {
 
 fn rows<F: AsRef<[f64]>>(features: &[F]) -> Vec<Vec<f64>> {
     features.iter().map(|f| f.as_ref().to_vec()).collect()
+}
+
+/// One feature vector per state, `n` states: checked ([`check_features`]) and copied.
+fn features_for<F: AsRef<[f64]>>(n: usize, features: &[F]) -> Result<Vec<Vec<f64>>> {
+    if features.len() != n {
+        return Err(Error::CountMismatch {
+            what: "feature vectors",
+            expected: n,
+            found: features.len(),
+        });
+    }
+    check_features(features, 1)?;
+    Ok(rows(features))
 }

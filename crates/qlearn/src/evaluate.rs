@@ -48,11 +48,7 @@ where
         stop: bool,
         rng: &mut R,
     ) -> Result<Option<ActionId>> {
-        if out.done() || stop {
-            Ok(None)
-        } else {
-            self.choose(&out.observation, rng).map(Some)
-        }
+        next_action(out, stop, |o| self.choose(o, rng))
     }
 }
 
@@ -132,6 +128,20 @@ where
     )
 }
 
+/// The next action of a runner that learns nothing: none once the episode is over or cut off,
+/// else the one `choose` gives for the new observation.
+fn next_action<O>(
+    out: &Step<O>,
+    stop: bool,
+    choose: impl FnOnce(&O) -> Result<ActionId>,
+) -> Result<Option<ActionId>> {
+    if out.done() || stop {
+        Ok(None)
+    } else {
+        choose(&out.observation).map(Some)
+    }
+}
+
 /// A chooser of actions of the user's own, run by [`rollout`].
 struct Chooser<F> {
     choose: F,
@@ -167,11 +177,7 @@ where
         stop: bool,
         rng: &mut R,
     ) -> Result<Option<ActionId>> {
-        if out.done() || stop {
-            Ok(None)
-        } else {
-            self.choose(&out.observation, rng).map(Some)
-        }
+        next_action(out, stop, |o| self.choose(o, rng))
     }
 }
 
