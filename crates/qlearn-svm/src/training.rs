@@ -62,14 +62,7 @@ impl TrainingSet {
         states: &[StateId],
         features: &[F],
     ) -> Result<Self> {
-        if states.len() != features.len() {
-            return Err(Error::CountMismatch {
-                what: "feature vectors",
-                expected: states.len(),
-                found: features.len(),
-            });
-        }
-        check_features(features, 1)?;
+        let features = features_for(states.len(), features)?;
         let values = states
             .iter()
             .map(|s| {
@@ -79,7 +72,7 @@ impl TrainingSet {
             })
             .collect::<Result<_>>()?;
         Ok(Self {
-            features: rows(features),
+            features,
             targets: Targets::Values(values),
             visits: None,
         })
@@ -104,6 +97,36 @@ impl TrainingSet {
             features: rows(features),
             targets: Targets::Labels(labels.iter().map(|l| l.as_ref().to_vec()).collect()),
             visits: None,
+        })
+    }
+
+    /// The same states, with their Q-rows or labels (and visit counts), at other feature
+    /// vectors, `features[i]` for state `i`: points near the training ones (off the cells'
+    /// centres, a pose with noise), to measure how a generalizer does between them
+    /// ([`Generalizer::agreement`](crate::Generalizer::agreement)).
+    ///
+    /// ```
+    /// use qlearn::QTable;
+    /// use qlearn_svm::TrainingSet;
+    /// use somrl_traits::StateId;
+    /// let q = QTable::new(2, 2, 0.0)?;
+    /// let states = [StateId::new(0), StateId::new(1)];
+    /// let data = TrainingSet::from_table(&q, &states, &[[0.0], [1.0]])?;
+    /// let moved = data.with_features(&[[0.2], [0.8]])?;
+    /// assert_eq!(moved.features(), &[vec![0.2], vec![0.8]]);
+    /// assert!(data.with_features(&[[0.2]]).is_err()); // one per state
+    /// # Ok::<(), qlearn_svm::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// [`Error::CountMismatch`] for another number of feature vectors than states; for the
+    /// features as [`from_table`](TrainingSet::from_table).
+    pub fn with_features<F: AsRef<[f64]>>(&self, features: &[F]) -> Result<Self> {
+        let features = features_for(self.len(), features)?;
+        Ok(Self {
+            features,
+            ..self.clone()
         })
     }
 
@@ -200,4 +223,17 @@ impl TrainingSet {
 
 fn rows<F: AsRef<[f64]>>(features: &[F]) -> Vec<Vec<f64>> {
     features.iter().map(|f| f.as_ref().to_vec()).collect()
+}
+
+/// One feature vector per state, `n` states: checked ([`check_features`]) and copied.
+fn features_for<F: AsRef<[f64]>>(n: usize, features: &[F]) -> Result<Vec<Vec<f64>>> {
+    if features.len() != n {
+        return Err(Error::CountMismatch {
+            what: "feature vectors",
+            expected: n,
+            found: features.len(),
+        });
+    }
+    check_features(features, 1)?;
+    Ok(rows(features))
 }
