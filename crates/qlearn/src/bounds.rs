@@ -5,8 +5,8 @@
 
 use somrl_traits::{InvalidParameter, Schedule};
 
-/// The range a schedule's values must lie in: [0, `max`], and above 0 if `positive` (tested on
-/// the upper end only, since a decaying schedule's lower bound is its limit 0, never reached).
+/// The range a schedule's values must lie in: [0, `max`], and above 0 if `positive` (the bounds
+/// are the values the schedule actually takes, so a decay that reaches 0 is refused).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Range {
     pub(crate) max: f64,
@@ -47,8 +47,8 @@ pub(crate) fn check_schedule<S: Schedule + ?Sized>(
     };
     // Written so that NaN ends fail.
     let (low_ok, high_ok) = (
-        low >= 0.0,
-        high <= range.max && (!range.positive || high > 0.0),
+        low >= 0.0 && (!range.positive || low > 0.0),
+        high <= range.max,
     );
     if !low_ok {
         Err(InvalidParameter::new(name, low, range.expected))

@@ -32,6 +32,10 @@ pub struct Episode {
     /// How it ended.
     pub end: EpisodeEnd,
     /// The reward of every step, with [`Rewards::EveryStep`] (for learning curves).
+    #[cfg_attr(
+        feature = "serde",
+        serde(with = "somrl_traits::serde_float::option_vec")
+    )]
     pub rewards: Option<Vec<f64>>,
 }
 

@@ -9,7 +9,9 @@ use somrl_traits::{Environment, Policy, Schedule, param};
 use std::ops::ControlFlow;
 
 /// Watches a training run: called after every step and after every episode; both do nothing
-/// unless overridden. [`on_episode`](Observer::on_episode) may stop the training early.
+/// unless overridden. [`on_episode`](Observer::on_episode) may stop the training early, between
+/// episodes; an episode itself runs to its end or to the trainer's `max_steps`, so a training
+/// costs at most `episodes x max_steps` steps.
 ///
 /// `()` is the observer that watches nothing; [`OnEpisode`] makes one of a closure.
 ///
@@ -103,6 +105,7 @@ impl<F: FnMut(usize, &Episode) -> ControlFlow<()>> Observer for OnEpisode<F> {
 #[non_exhaustive]
 pub struct TrainingReport {
     /// Each episode's return (the sum of its rewards).
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::vec"))]
     pub returns: Vec<f64>,
     /// Each episode's number of steps.
     pub lengths: Vec<u64>,

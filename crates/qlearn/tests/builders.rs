@@ -130,13 +130,18 @@ fn out_of_range_constants_fail_where_they_are_given_not_at_the_first_step() {
     .map(|_| ())
     .unwrap_err();
     assert!(is_param(&e, "step_size", 2.0), "{e}");
-    // Decaying schedules pass: their lower bound is the limit 0, never reached.
+    // Decaying schedules pass: their values stay above 0 at every step (1e-17 at u64::MAX).
     let lr = InverseTime::new(1.0, 100.0).unwrap();
     assert!(StepSize::global(lr).is_ok());
     assert!(EpsilonProportional::new(lr).is_ok());
     assert!(Softmax::new(lr).is_ok());
-    // One that does reach 0 passes its bounds and is refused at that step (tests/errors.rs).
-    assert!(StepSize::global(LinearDecay::new(1.0, 0.0, 3).unwrap()).is_ok());
+    // One that does reach 0 is refused here, not at step 3 (the reviewer's finding): a linear
+    // decay to 0, an exponential that underflows to 0 near step 745 time constants.
+    let e = StepSize::global(LinearDecay::new(1.0, 0.0, 3).unwrap()).unwrap_err();
+    assert!(is_param(&e, "step_size", 0.0), "{e}");
+    let e = StepSize::global(somrl_traits::Exponential::new(1.0, 1.0).unwrap()).unwrap_err();
+    assert!(is_param(&e, "step_size", 0.0), "{e}");
+    assert!(Softmax::new(LinearDecay::new(1.0, 0.0, 10).unwrap()).is_err());
 }
 
 #[test]

@@ -7,7 +7,8 @@ use qlearn::{
 use rand::SeedableRng;
 use rand::rngs::StdRng;
 use somrl_traits::{
-    ActionId, ActionValues, Constant, Environment, LinearDecay, Policy, StateId, Transition,
+    ActionId, ActionValues, Constant, Environment, LinearDecay, Policy, Schedule, StateId,
+    Transition,
 };
 
 fn rng() -> StdRng {
@@ -112,9 +113,25 @@ fn agents_refuse_bad_discounts_and_schedules_leaving_their_range() {
     let a = || StepSize::Global(Constant::new(0.5).unwrap().into());
     assert!(make(1.1, a()).is_err());
     assert!(make(-0.5, a()).is_err());
-    // A step size that decays to 0 is refused at the step where it reaches 0.
+    // A step size that decays to 0 is refused when the agent is made (its bounds reach 0).
     let decaying = StepSize::Global(LinearDecay::new(1.0, 0.0, 3).unwrap().into());
-    let mut agent = make(0.9, decaying).unwrap();
+    assert!(make(0.9, decaying).is_err());
+    // One whose bounds are not known is refused at the step where it reaches 0.
+    struct ZeroFromStep3;
+    impl Schedule for ZeroFromStep3 {
+        fn value(&self, step: u64) -> f64 {
+            if step >= 3 { 0.0 } else { 1.0 }
+        }
+    }
+    let mut agent = Agent::new(
+        Fixed(Tabular::new(2)),
+        Greedy,
+        QLearning::default(),
+        StepSize::Global(ZeroFromStep3),
+        0.9,
+        QTable::new(2, 2, 0.0).unwrap(),
+    )
+    .unwrap();
     let mut env = Chain::new(50, 1.0).unwrap();
     let e = run_episode(&mut env, &mut agent, 100, Rewards::Total, &mut rng()).unwrap_err();
     assert!(

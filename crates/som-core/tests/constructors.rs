@@ -120,7 +120,8 @@ proptest! {
         }
         if let Err(e) = Gaussian::minisom(b, a, steps) {
             let m = e.to_string();
-            prop_assert!(m.contains("`initial`") || m.contains("`k`"), "{}", m);
+            let named = ["`sigma`", "`learning_rate`", "`steps`"].iter().any(|n| m.contains(n));
+            prop_assert!(named, "{}", m);
         }
         if let (Ok(l), Ok(r)) = (Constant::new(a), Constant::new(b)) {
             let n = Bubble::new(l, r);

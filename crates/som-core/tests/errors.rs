@@ -233,3 +233,22 @@ fn the_shared_error_types_keep_their_wording_and_convert() {
         "{e:?}"
     );
 }
+
+/// `Gaussian::minisom`'s errors name the caller's parameters (they named the schedules' `initial`
+/// and `k`: the reviewer could not tell sigma from the learning rate).
+#[test]
+fn minisom_errors_name_sigma_learning_rate_and_steps() {
+    let name = |e: somrl_traits::Error| match e {
+        somrl_traits::Error::InvalidParameter(p) => p.name,
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(
+        name(Gaussian::minisom(f64::NAN, 0.5, 10).unwrap_err()),
+        "sigma"
+    );
+    assert_eq!(
+        name(Gaussian::minisom(1.0, -0.5, 10).unwrap_err()),
+        "learning_rate"
+    );
+    assert_eq!(name(Gaussian::minisom(1.0, 0.5, 0).unwrap_err()), "steps");
+}

@@ -11,8 +11,12 @@
 //! are exact already. Plain JSON numbers are still accepted on reading (a hand-written file), and
 //! those go through the reader's own number parser.
 //!
+//! A plain number read into an `f32` goes through the reader's `f64` first (two roundings);
+//! the strings this module writes are parsed as `f32` directly.
+//!
 //! Used through `#[serde(with = "...")]` on the fields of the family's saved types:
-//! [`value`] for one float, [`vec`] for a sequence, [`rows`] for a sequence of sequences.
+//! [`value`] for one float, [`vec`](mod@vec) for a sequence, [`rows`] for a sequence of
+//! sequences, [`option`], [`pair`] and [`pairs`].
 //!
 //! ```
 //! #[derive(serde::Serialize, serde::Deserialize, PartialEq, Debug)]
@@ -188,8 +192,19 @@ pub mod rows {
     }
 }
 
-/// A value written and read through [`value`].
-struct Exact<T>(T);
+/// A float written and read through [`value`]: for floats inside tuples and other shapes the
+/// modules do not cover (a `(u64, f64)` count and sum is `(u64, Exact<f64>)`).
+///
+/// ```
+/// use somrl_traits::serde_float::Exact;
+/// let json = serde_json::to_string(&(3u64, Exact(0.1f64)))?;
+/// assert_eq!(json, r#"[3,"0.1"]"#);
+/// let (n, Exact(sum)): (u64, Exact<f64>) = serde_json::from_str(&json)?;
+/// assert_eq!((n, sum), (3, 0.1));
+/// # Ok::<(), serde_json::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Exact<T>(pub T);
 
 impl<T: ExactFloat> Serialize for Exact<T> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
@@ -380,5 +395,37 @@ pub mod pair {
     pub fn deserialize<'de, T: ExactFloat, D: Deserializer<'de>>(d: D) -> Result<(T, T), D::Error> {
         let (Exact(a), Exact(b)) = <(Exact<T>, Exact<T>)>::deserialize(d)?;
         Ok((a, b))
+    }
+}
+
+/// An optional sequence of floats (a record kept on request), written exactly;
+/// `#[serde(with = "somrl_traits::serde_float::option_vec")]` on an `Option<Vec<f64>>`.
+pub mod option_vec {
+    use super::*;
+
+    /// Writes `None` as the format's none, `Some(v)` as [`vec::serialize`] does.
+    ///
+    /// # Errors
+    ///
+    /// The serializer's own error.
+    pub fn serialize<T: ExactFloat, S: Serializer>(
+        v: &Option<Vec<T>>,
+        s: S,
+    ) -> Result<S::Ok, S::Error> {
+        match v {
+            None => s.serialize_none(),
+            Some(v) => s.serialize_some(&ExactRow(v)),
+        }
+    }
+
+    /// Reads what [`serialize`] wrote (or plain numbers, or null), growing with the data present.
+    ///
+    /// # Errors
+    ///
+    /// The deserializer's error when the value is neither null nor a sequence of floats.
+    pub fn deserialize<'de, T: ExactFloat, D: Deserializer<'de>>(
+        d: D,
+    ) -> Result<Option<Vec<T>>, D::Error> {
+        Ok(Option::<ExactVec<T>>::deserialize(d)?.map(|ExactVec(v)| v))
     }
 }

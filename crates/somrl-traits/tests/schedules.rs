@@ -92,7 +92,7 @@ fn bad_parameters_are_typed_errors_that_name_the_parameter() {
         (LinearDecay::new(1.0, 0.0, 0).unwrap_err(), "steps"),
         (InverseTime::new(-1.0, 10.0).unwrap_err(), "initial"),
         (InverseTime::new(1.0, 0.0).unwrap_err(), "k"),
-        (InverseTime::minisom(1.0, 0).unwrap_err(), "k"),
+        (InverseTime::minisom(1.0, 0).unwrap_err(), "steps"),
         (Exponential::new(1.0, -5.0).unwrap_err(), "time_constant"),
         (Exponential::between(1.0, 2.0, 10).unwrap_err(), "end"),
         (Exponential::between(1.0, 0.0, 10).unwrap_err(), "end"),

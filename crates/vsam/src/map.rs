@@ -58,8 +58,20 @@ pub struct StateActionMap {
     outcomes: Vec<Vec<Outcome>>,
     visited: Vec<bool>,
     declared: Vec<bool>,
+    #[cfg_attr(feature = "serde", serde(serialize_with = "serialize_arrivals"))]
     arrivals: Vec<(u64, f64)>,
     records: u64,
+}
+
+/// The arrivals as `[count, "sum"]` pairs, the sum an exact float string
+/// (`somrl_traits::serde_float`).
+#[cfg(feature = "serde")]
+fn serialize_arrivals<S: serde::Serializer>(
+    a: &[(u64, f64)],
+    s: S,
+) -> std::result::Result<S::Ok, S::Error> {
+    use somrl_traits::serde_float::Exact;
+    s.collect_seq(a.iter().map(|&(n, sum)| (n, Exact(sum))))
 }
 
 impl StateActionMap {
@@ -329,7 +341,7 @@ struct MapParams {
     successors: Vec<Vec<Successor>>,
     visited: Vec<bool>,
     declared: Vec<bool>,
-    arrivals: Vec<(u64, f64)>,
+    arrivals: Vec<(u64, somrl_traits::serde_float::Exact<f64>)>,
     records: u64,
 }
 
@@ -405,7 +417,9 @@ impl TryFrom<MapParams> for StateActionMap {
                 expected: format!("the sum of the successors' counts, {total}"),
             });
         }
-        for (j, ((count, sum), expected)) in p.arrivals.iter().zip(&into).enumerate() {
+        for (j, ((count, somrl_traits::serde_float::Exact(sum)), expected)) in
+            p.arrivals.iter().zip(&into).enumerate()
+        {
             finite_value("reward sum of an arrival slot", *sum)?;
             if count != expected || (*count == 0 && *sum != 0.0) {
                 return Err(Error::Inconsistent {
@@ -434,7 +448,7 @@ impl TryFrom<MapParams> for StateActionMap {
             successors: p.successors,
             visited,
             declared: p.declared,
-            arrivals: p.arrivals,
+            arrivals: p.arrivals.into_iter().map(|(n, s)| (n, s.0)).collect(),
             records: p.records,
         };
         for i in 0..n {

@@ -245,7 +245,7 @@ mod files {
         let crafted = json
             .replacen("\"count\":2,", &format!("\"count\":{},", u64::MAX - 1), 1)
             .replacen("\"records\":3", &format!("\"records\":{}", u64::MAX), 1)
-            .replacen("[2,1.0]", &format!("[{},1.0]", u64::MAX - 1), 1);
+            .replacen(r#"[2,"1"]"#, &format!(r#"[{},"1"]"#, u64::MAX - 1), 1);
         let mut map: StateActionMap =
             serde_json::from_str(&crafted).unwrap_or_else(|e| panic!("{e}: {crafted}"));
         assert_eq!(map.n_records(), u64::MAX);
@@ -268,8 +268,8 @@ mod files {
         for (from, to, says) in [
             ("\"records\":3", "\"records\":4", "`records`"),
             ("\"next\":2", "\"next\":1", "listed twice"),
-            ("[2,1.0]", "[3,1.0]", "arrival slot"),
-            ("[0,0.0]", "[0,5.0]", "arrival slot"),
+            (r#"[2,"1"]"#, r#"[3,"1"]"#, "arrival slot"),
+            (r#"[0,"0"]"#, r#"[0,"5"]"#, "arrival slot"),
             (
                 "\"visited\":[true,true,true]",
                 "\"visited\":[true,false,true]",

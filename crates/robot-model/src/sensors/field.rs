@@ -28,7 +28,19 @@ use somrl_traits::param::{self, InvalidParameter};
 pub struct ScalarField {
     #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
     base: f64,
+    #[cfg_attr(feature = "serde", serde(serialize_with = "serialize_regions"))]
     regions: Vec<(Polygon, f64, f64)>,
+}
+
+/// The regions as `[polygon, "value", "falloff"]`, the floats exact strings
+/// (`somrl_traits::serde_float`).
+#[cfg(feature = "serde")]
+fn serialize_regions<S: serde::Serializer>(
+    regions: &[(Polygon, f64, f64)],
+    s: S,
+) -> std::result::Result<S::Ok, S::Error> {
+    use somrl_traits::serde_float::Exact;
+    s.collect_seq(regions.iter().map(|(p, v, f)| (p, Exact(*v), Exact(*f))))
 }
 
 /// A field as a file holds it, before the checks.
@@ -37,7 +49,11 @@ pub struct ScalarField {
 struct ScalarFieldRaw {
     #[serde(with = "somrl_traits::serde_float::value")]
     base: f64,
-    regions: Vec<(Polygon, f64, f64)>,
+    regions: Vec<(
+        Polygon,
+        somrl_traits::serde_float::Exact<f64>,
+        somrl_traits::serde_float::Exact<f64>,
+    )>,
 }
 
 #[cfg(feature = "serde")]
@@ -47,7 +63,7 @@ impl TryFrom<ScalarFieldRaw> for ScalarField {
         raw.regions
             .into_iter()
             .try_fold(Self::new(raw.base)?, |f, (r, v, fall)| {
-                f.with_region(r, v, fall)
+                f.with_region(r, v.0, fall.0)
             })
     }
 }

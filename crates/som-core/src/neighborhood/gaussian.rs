@@ -52,9 +52,14 @@ impl Gaussian {
     ///
     /// # Errors
     ///
-    /// The schedule's [`somrl_traits::Error`] if `sigma` or `learning_rate` is negative, NaN
-    /// or infinite, or `steps` is 0.
+    /// [`somrl_traits::Error::InvalidParameter`] naming `sigma` or `learning_rate` when it is
+    /// negative, NaN or infinite, or `steps` when it is 0.
     pub fn minisom(sigma: f64, learning_rate: f64, steps: u64) -> somrl_traits::Result<Self> {
+        // Checked here so that the error names the parameter the caller gave (the schedules'
+        // own checks would name `initial` and `k`).
+        use somrl_traits::param;
+        let sigma = param::non_negative("sigma", sigma)?;
+        let learning_rate = param::non_negative("learning_rate", learning_rate)?;
         Ok(Self::new(
             somrl_traits::InverseTime::minisom(learning_rate, steps)?.into(),
             somrl_traits::InverseTime::minisom(sigma, steps)?.into(),

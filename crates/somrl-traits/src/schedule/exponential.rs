@@ -75,7 +75,8 @@ impl Schedule for Exponential {
         self.initial * (-(step as f64) / self.time_constant).exp()
     }
     fn bounds(&self) -> Option<(f64, f64)> {
-        Some((0.0, self.initial))
+        // Non-increasing in the step (exp is monotone): the ends are the first and last values.
+        Some((self.value(u64::MAX), self.value(0)))
     }
 }
 

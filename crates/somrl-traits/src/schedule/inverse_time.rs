@@ -47,8 +47,15 @@ impl InverseTime {
     ///
     /// # Errors
     ///
-    /// As [`InverseTime::new`]: `initial` NaN, infinite or negative, or `steps` = 0 (k = 0).
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming `initial` when it is
+    /// NaN, infinite or negative, or `steps` when it is 0.
     pub fn minisom(initial: f64, steps: u64) -> Result<Self> {
+        if steps == 0 {
+            // Named as the caller gave it, not as the k = 0 it would make.
+            return Err(
+                crate::param::InvalidParameter::new("steps", 0.0, "at least 1 step").into(),
+            );
+        }
         Self::new(initial, steps as f64 / 2.0)
     }
 }
@@ -59,7 +66,8 @@ impl Schedule for InverseTime {
         self.initial / (1.0 + step as f64 / self.k)
     }
     fn bounds(&self) -> Option<(f64, f64)> {
-        Some((0.0, self.initial))
+        // Non-increasing in the step, also as computed: each operation is monotone.
+        Some((self.value(u64::MAX), self.value(0)))
     }
 }
 

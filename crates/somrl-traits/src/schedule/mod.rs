@@ -62,18 +62,24 @@ pub trait Schedule {
     /// The value at step `step`.
     fn value(&self, step: u64) -> f64;
 
-    /// An interval `[low, high]` that holds the value at every step, when the schedule knows
-    /// one; `None` (the default) when it cannot say.
+    /// The least and the greatest value the schedule takes, as computed, at any step from 0 to
+    /// `u64::MAX`, when the schedule knows them; `None` (the default) when it cannot say.
     ///
-    /// Every schedule of this module knows its interval, so a learner checks a schedule's whole
-    /// range once, when it is built (an exploration rate that would leave [0, 1] at step 10,000
-    /// fails at `build()`), and checks at each use only a schedule that returns `None`.
+    /// Every schedule of this module knows them (each is monotone in the step, so they are its
+    /// values at step 0 and at its last step, `u64::MAX` for those that never stop changing), so
+    /// a learner checks a schedule's whole range once, when it is built: an exploration rate that
+    /// would leave [0, 1] at step 10,000, or a step size that reaches 0 (a linear decay to 0, an
+    /// exponential that underflows to 0 near step 745 time constants), fails at `build()`. Only a
+    /// schedule that returns `None` is checked at each use.
     ///
     /// ```
-    /// use somrl_traits::{InverseTime, LinearDecay, Schedule};
+    /// use somrl_traits::{Exponential, InverseTime, LinearDecay, Schedule};
     /// assert_eq!(LinearDecay::new(0.9, 0.1, 100)?.bounds(), Some((0.1, 0.9)));
-    /// // a0 / (1 + t / k) falls towards 0 without reaching it.
-    /// assert_eq!(InverseTime::new(1.0, 100.0)?.bounds(), Some((0.0, 1.0)));
+    /// // a0 / (1 + t / k) falls towards 0 and is still above it at the last step.
+    /// let (low, high) = InverseTime::new(1.0, 100.0)?.bounds().unwrap();
+    /// assert!(low > 0.0 && low < 1e-16 && high == 1.0);
+    /// // exp(-t / tau) underflows to 0.
+    /// assert_eq!(Exponential::new(1.0, 10.0)?.bounds(), Some((0.0, 1.0)));
     /// # Ok::<(), somrl_traits::Error>(())
     /// ```
     fn bounds(&self) -> Option<(f64, f64)> {
