@@ -112,11 +112,13 @@ pub fn random_model(
             let total: f64 = w.iter().sum();
             let mut outs: Vec<vsam::Outcome> = w
                 .iter()
-                .map(|p| vsam::Outcome {
-                    next: StateId::new(rng.random_range(0..n_states)),
-                    probability: p / total,
-                    reward: if rng.random::<f64>() < 0.1 { -1.0 } else { 0.0 },
-                    terminal: false,
+                .map(|p| {
+                    vsam::Outcome::new(
+                        StateId::new(rng.random_range(0..n_states)),
+                        p / total,
+                        if rng.random::<f64>() < 0.1 { -1.0 } else { 0.0 },
+                        false,
+                    )
                 })
                 .collect();
             // Make the probabilities sum to exactly 1 despite rounding.

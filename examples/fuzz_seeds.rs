@@ -115,21 +115,18 @@ fn valid_models() -> Result<Vec<(&'static str, Value)>> {
         (1, 1, -1.0, 3),
         (3, 0, 0.5, 0),
     ] {
-        map.record(&Transition {
-            state: StateId::new(s),
-            action: ActionId::new(a),
-            reward: r,
-            next_state: StateId::new(next),
-            terminated: false,
-        })?;
+        map.record(&Transition::new(
+            StateId::new(s),
+            ActionId::new(a),
+            r,
+            StateId::new(next),
+            false,
+        ))?;
     }
 
     let mut model = ExplicitModel::new(3, 2)?;
-    let to = |next: usize, probability: f64, reward: f64| Outcome {
-        next: StateId::new(next),
-        probability,
-        reward,
-        terminal: next == 2,
+    let to = |next: usize, probability: f64, reward: f64| {
+        Outcome::new(StateId::new(next), probability, reward, next == 2)
     };
     model.set(
         StateId::new(0),

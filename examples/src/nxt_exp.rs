@@ -83,12 +83,11 @@ impl NxtSettings {
         } else {
             scaled_course(self.arena_scale)?
         };
-        Ok(NxtConfig {
-            iterations,
-            sonar,
-            arena,
-            ..base
-        })
+        let mut config = base;
+        config.iterations = iterations;
+        config.sonar = sonar;
+        config.arena = arena;
+        Ok(config)
     }
 }
 

@@ -51,6 +51,7 @@ pub enum Selection {
 
 /// The result of a search over C and gamma.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct CvChoice {
     /// The best parameters (the searched ones with the best C and gamma).
     pub params: GeneralizerParams,

@@ -91,6 +91,7 @@ pub enum KoProtocol {
 /// centres ([`features`]); 5-fold cross-validation; 100 random start poses for the
 /// policy measures, each allowed 200 steps.
 #[derive(Debug, Clone)]
+#[non_exhaustive]
 pub struct KoExperiment {
     /// The world.
     pub world: KoConfig,
@@ -228,6 +229,7 @@ impl KoExperiment {
 /// iteration with the experiment's gamma over the world's moves from each free cell's centre,
 /// the landing pose standing for its cell (ties within 1e-9 all count).
 #[derive(Debug, Clone)]
+#[non_exhaustive]
 pub struct KoResult {
     /// The learned table over the discovered states.
     pub table: QTable,

@@ -21,6 +21,7 @@ use somrl_traits::param;
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum LabelRule {
     /// The greedy action(s) only (the default).
     #[default]

@@ -23,6 +23,7 @@ use somrl_traits::param;
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum Kernel {
     /// k(x, x') = exp(-gamma ||x - x'||^2), gamma > 0 (the width: sigma = 1 / sqrt(2 gamma)),
     /// x and x' being the features after [`Scaling`] (standardized by default).

@@ -23,6 +23,7 @@ use somrl_traits::NonFinite;
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum Scaling {
     /// Zero mean and unit variance per component, from the training set (components with no
     /// spread keep a scale of 1). The default, and what every version before the option did.

@@ -5,8 +5,8 @@ use crate::error::{Error, Result};
 use crate::{QLearning, QTable, StepSize, UpdateRule};
 use rand::Rng;
 use somrl_traits::{
-    ActionId, AdaptiveQuantizer, AnySchedule, Policy, Quantizer, Schedule, StateId, Transition,
-    memory::try_filled, param,
+    __private::try_filled, ActionId, AdaptiveQuantizer, AnySchedule, Policy, Quantizer, Schedule,
+    StateId, Transition, param,
 };
 
 /// Turns an observation into a state at learning step `t`; implemented by [`Fixed`] (any

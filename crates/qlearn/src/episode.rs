@@ -22,6 +22,7 @@ pub enum EpisodeEnd {
 /// What one episode gave.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub struct Episode {
     /// The sum of the rewards (infinite if the rewards' sum overflows `f64`, though each is
     /// finite; the agent refuses updates that would overflow, with [`Error::Overflow`]).
@@ -42,6 +43,7 @@ pub struct Episode {
 /// assert_eq!(Rewards::default(), Rewards::Total);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
 pub enum Rewards {
     /// The total reward only ([`Episode::rewards`] is `None`).
     #[default]

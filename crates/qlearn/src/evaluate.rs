@@ -119,7 +119,7 @@ where
         agent,
         policy,
         // At most QTable::MAX_ACTIONS values.
-        scratch: somrl_traits::memory::try_filled(n_actions, 0.0).ok_or(Error::TooManyStates)?,
+        scratch: somrl_traits::__private::try_filled(n_actions, 0.0).ok_or(Error::TooManyStates)?,
     };
     rollout(
         env,

@@ -35,6 +35,7 @@ use somrl_traits::{AnySchedule, Schedule, param};
         bound(deserialize = "S: Schedule + serde::Deserialize<'de>")
     )
 )]
+#[non_exhaustive]
 pub enum StepSize<S = AnySchedule> {
     /// alpha = schedule(t).
     Global(S),
@@ -56,6 +57,28 @@ impl StepSize {
         Ok(Self::VisitCount {
             exponent: check_exponent(exponent)?,
         })
+    }
+}
+
+impl<S> StepSize<S> {
+    /// The same step size with its schedule borrowed (as `Option::as_ref`), for code that
+    /// needs a `StepSize` without giving up or cloning its own.
+    ///
+    /// ```
+    /// use qlearn::StepSize;
+    /// use somrl_traits::Constant;
+    /// let owned = StepSize::Global(Constant::new(0.5)?);
+    /// let borrowed: StepSize<&Constant> = owned.as_ref();
+    /// assert_eq!(borrowed, StepSize::Global(&Constant::new(0.5)?));
+    /// # Ok::<(), somrl_traits::Error>(())
+    /// ```
+    pub fn as_ref(&self) -> StepSize<&S> {
+        match self {
+            Self::Global(schedule) => StepSize::Global(schedule),
+            Self::VisitCount { exponent } => StepSize::VisitCount {
+                exponent: *exponent,
+            },
+        }
     }
 }
 

@@ -114,7 +114,8 @@ impl QTable {
         Ok(Self {
             n_actions,
             initial,
-            values: somrl_traits::memory::try_filled(len, initial).ok_or(Error::TooManyStates)?,
+            values: somrl_traits::__private::try_filled(len, initial)
+                .ok_or(Error::TooManyStates)?,
             n_states,
         })
     }

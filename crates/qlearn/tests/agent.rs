@@ -241,12 +241,7 @@ impl Environment for NanReward {
         _: ActionId,
         _: &mut R,
     ) -> qlearn::Result<Step<StateId>> {
-        Ok(Step {
-            observation: StateId::new(0),
-            reward: f64::NAN,
-            terminated: false,
-            truncated: false,
-        })
+        Ok(Step::new(StateId::new(0), f64::NAN, false, false))
     }
 }
 

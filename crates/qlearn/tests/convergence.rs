@@ -211,10 +211,8 @@ fn truncation_bootstraps_and_termination_does_not() {
     rule.update(&mut q, &t, None, 1.0, 0.5, 0, &mut rng)
         .unwrap();
     assert_eq!(q.get(StateId::new(0), ActionId::new(0)).unwrap(), 6.0);
-    let t = Transition {
-        terminated: true,
-        ..t
-    };
+    let mut t = t;
+    t.terminated = true;
     rule.update(&mut q, &t, None, 1.0, 0.5, 0, &mut rng)
         .unwrap();
     assert_eq!(q.get(StateId::new(0), ActionId::new(0)).unwrap(), 1.0);

@@ -65,19 +65,15 @@ fn updates_refuse_bad_discounts_step_sizes_rewards_and_indices() {
             .unwrap_err();
         assert!(e.to_string().contains("`alpha`"), "{e}");
     }
-    let nan = Transition {
-        reward: f64::NAN,
-        ..t
-    };
+    let mut nan = t;
+    nan.reward = f64::NAN;
     assert!(
         QLearning::default()
             .update(&mut q, &nan, None, 0.5, 0.9, 0, &mut r)
             .is_err()
     );
-    let far = Transition {
-        next_state: StateId::new(7),
-        ..t
-    };
+    let mut far = t;
+    far.next_state = StateId::new(7);
     assert!(
         QLearning::default()
             .update(&mut q, &far, None, 0.5, 0.9, 0, &mut r)

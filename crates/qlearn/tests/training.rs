@@ -43,7 +43,12 @@ fn grid() -> GridWorld {
 
 /// The greedy rollout as a user writes it by hand: reset, then the table's greedy action until
 /// the episode ends or `max_steps` steps.
-fn hand_greedy(env: &mut GridWorld, q: &QTable, max_steps: u64, rng: &mut StdRng) -> Episode {
+fn hand_greedy(
+    env: &mut GridWorld,
+    q: &QTable,
+    max_steps: u64,
+    rng: &mut StdRng,
+) -> (f64, u64, EpisodeEnd, Option<Vec<f64>>) {
     let mut s = env.reset(rng).unwrap();
     let (mut total, mut steps, mut rewards) = (0.0, 0, Vec::new());
     loop {
@@ -61,12 +66,7 @@ fn hand_greedy(env: &mut GridWorld, q: &QTable, max_steps: u64, rng: &mut StdRng
             None
         };
         if let Some(end) = end {
-            return Episode {
-                total_reward: total,
-                steps,
-                end,
-                rewards: Some(rewards),
-            };
+            return (total, steps, end, Some(rewards));
         }
         s = out.observation;
     }
@@ -84,7 +84,8 @@ fn evaluate_learns_nothing_and_is_the_hand_written_greedy_rollout() {
     for max_steps in [1, 5, 200] {
         let ep = qlearn::evaluate(&mut env, &agent, &Greedy, max_steps, &mut rng).unwrap();
         let hand = hand_greedy(&mut env, &table, max_steps, &mut rng);
-        assert_eq!(ep, hand, "max_steps {max_steps}");
+        let got = (ep.total_reward, ep.steps, ep.end, ep.rewards);
+        assert_eq!(got, hand, "max_steps {max_steps}");
         // Not a bit of the table changed, nor the step count.
         let bits = |q: &QTable| q.values().iter().map(|v| v.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(agent.table()), bits(&table));

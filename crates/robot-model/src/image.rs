@@ -68,7 +68,7 @@ impl GrayImage {
     /// overflows `usize`, or the memory for the pixels cannot be reserved.
     pub fn new(width: usize, height: usize, value: u8) -> Result<Self> {
         let n = pixel_count(width, height)?;
-        let pixels = somrl_traits::memory::try_filled(n, value).ok_or(InvalidParameter::new(
+        let pixels = somrl_traits::__private::try_filled(n, value).ok_or(InvalidParameter::new(
             "width x height",
             width as f64 * height as f64,
             "an image that fits in memory",

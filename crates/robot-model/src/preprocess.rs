@@ -8,6 +8,7 @@ use somrl_traits::param::{self, InvalidParameter, ParamGuard};
 /// How the distance d between two cells is measured for the blur.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum CellDistance {
     /// max(|dx|, |dy|): square rings (the default).
     #[default]
@@ -19,6 +20,7 @@ pub enum CellDistance {
 /// How overlapping blur contributions combine in a cell.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum BlurCombine {
     /// The largest contribution (the default): values stay in [0, 1], and a cell that is 1
     /// stays 1.

@@ -117,7 +117,7 @@ impl TopDown {
             .into());
         }
         let (w, h) = (wf as usize, hf as usize);
-        let pixels = somrl_traits::memory::try_filled(3 * w * h, 255u8)
+        let pixels = somrl_traits::__private::try_filled(3 * w * h, 255u8)
             .ok_or_else(|| too_big("a picture that fits in memory"))?;
         let mut t = Self {
             img: RgbImage {

@@ -37,11 +37,7 @@ fn sensors_read_from_a_body_whose_radius_is_checked() {
 
 #[test]
 fn the_nxt_reward_function() {
-    let obs = |sonar, bump, l: f64, r: f64| NxtObservation {
-        sonar,
-        bumpers: [bump, false],
-        motor_speeds: [l, r],
-    };
+    let obs = |sonar, bump, l: f64, r: f64| NxtObservation::new(sonar, [bump, false], [l, r]);
     assert_eq!(NxtWorld::reward(&obs(100, true, 540.0, 540.0)), 0.0);
     assert_eq!(NxtWorld::reward(&obs(100, false, 540.0, 540.0)), 1.0);
     assert_eq!(NxtWorld::reward(&obs(100, false, -540.0, 0.0)), 0.5);
@@ -261,10 +257,8 @@ fn the_nxt_world_loses_the_echo_off_an_oblique_wall_and_runs_at_900_deg_s() {
         )
         .unwrap();
     assert_eq!(obs.sonar, 255);
-    let ideal = NxtConfig {
-        sonar: Ultrasonic::nxt(),
-        ..cfg.clone()
-    };
+    let mut ideal = cfg.clone();
+    ideal.sonar = Ultrasonic::nxt();
     let obs = NxtWorld::new(ideal)
         .unwrap()
         .reset_at(
@@ -282,11 +276,7 @@ fn the_nxt_world_loses_the_echo_off_an_oblique_wall_and_runs_at_900_deg_s() {
         assert!(cfg.clone().with_motor_speed(bad).is_err(), "{bad}");
     }
     // Both motor encodings: signed in -50..50, magnitude in 0..50.
-    let o = NxtObservation {
-        sonar: 0,
-        bumpers: [false, false],
-        motor_speeds: [-900.0, 450.0],
-    };
+    let o = NxtObservation::new(0, [false, false], [-900.0, 450.0]);
     use robot_model::MotorEncoding;
     assert_eq!(o.scaled_as(true, MotorEncoding::Signed)[3..], [-50.0, 25.0]);
     assert_eq!(

@@ -49,7 +49,7 @@ impl<T: Float> Codebook<T> {
             .checked_mul(stride)
             .filter(|n| *n <= isize::MAX as usize / std::mem::size_of::<T>())?;
         let lines =
-            somrl_traits::memory::try_filled(len.div_ceil(CHUNK), Line([T::zero(); CHUNK]))?;
+            somrl_traits::__private::try_filled(len.div_ceil(CHUNK), Line([T::zero(); CHUNK]))?;
         Some(Self {
             lines,
             units,

@@ -6,6 +6,7 @@ use crate::error::{Error, Result};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+#[non_exhaustive]
 pub enum Topology {
     /// A square grid: unit (r, c) sits at (r, c); its 4 Manhattan neighbours are at distance 1,
     /// its diagonal ones at sqrt(2).
@@ -20,6 +21,7 @@ pub enum Topology {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+#[non_exhaustive]
 pub enum Boundary {
     /// Edges are edges: units on them have fewer neighbours.
     #[default]

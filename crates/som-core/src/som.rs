@@ -80,7 +80,7 @@ impl<T> std::fmt::Debug for Scratch<T> {
 
 impl<T: Float> Scratch<T> {
     fn new(l: &Lattice, dim: usize) -> Option<Self> {
-        use somrl_traits::memory::try_filled;
+        use somrl_traits::__private::try_filled;
         Some(Self {
             h: try_filled(l.n_units(), 0.0)?,
             rows: try_filled(l.rows(), 0.0)?,

@@ -11,6 +11,7 @@ use rand::Rng;
 /// termination biases learned values downward.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub struct Step<O> {
     /// The observation after the action.
     pub observation: O,
@@ -24,6 +25,24 @@ pub struct Step<O> {
 }
 
 impl<O> Step<O> {
+    /// A step's result, in Gymnasium's order: the observation, the reward, whether a terminal
+    /// state was reached, whether the episode was cut off.
+    ///
+    /// ```
+    /// use somrl_traits::Step;
+    /// let step = Step::new(3usize, 1.0, true, false);
+    /// assert_eq!((step.observation, step.reward), (3, 1.0));
+    /// assert!(step.done());
+    /// ```
+    pub const fn new(observation: O, reward: f64, terminated: bool, truncated: bool) -> Self {
+        Self {
+            observation,
+            reward,
+            terminated,
+            truncated,
+        }
+    }
+
     /// Whether the episode is over, for either reason.
     pub fn done(&self) -> bool {
         self.terminated || self.truncated
@@ -69,8 +88,7 @@ impl<O> Step<O> {
 ///             i => return Err(BadAction(i)),
 ///         }
 ///         let terminated = self.pos == 4;
-///         Ok(Step { observation: self.pos, reward: if terminated { 1.0 } else { 0.0 },
-///                   terminated, truncated: false })
+///         Ok(Step::new(self.pos, if terminated { 1.0 } else { 0.0 }, terminated, false))
 ///     }
 /// }
 ///

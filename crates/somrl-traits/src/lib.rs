@@ -6,7 +6,7 @@ mod environment;
 mod error;
 mod ids;
 mod map_input;
-pub mod memory;
+mod memory;
 pub mod param;
 mod policy;
 mod quantizer;
@@ -29,6 +29,17 @@ pub use schedule::{
     AnySchedule, Constant, Exponential, InverseTime, LinearDecay, Scaled, Schedule,
 };
 pub use transition::Transition;
+
+/// Not public API: helpers the other crates of the family share, exempt from semver.
+///
+/// `memory::try_filled` (allocation that reports failure) is used by som-core, qlearn,
+/// robot-model and vsam; it lives here once rather than five times, and is hidden because it is
+/// no part of what the family offers its users. Do not use it from outside the family: it may
+/// change or go in any release.
+#[doc(hidden)]
+pub mod __private {
+    pub use crate::memory::try_filled;
+}
 
 /// The random number generator traits every drawing function takes (`rng: &mut R` with
 /// `R: Rng + ?Sized`), and [`RngExt`] for its drawing methods (`random_range`, `random_bool`),

@@ -16,6 +16,7 @@ use crate::{ActionId, StateId};
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub struct Transition {
     /// The state the action was taken in.
     pub state: StateId,

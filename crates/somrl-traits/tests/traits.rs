@@ -44,12 +44,12 @@ impl Environment for Ring {
         };
         self.steps += 1;
         let terminated = self.pos == 0;
-        Ok(Step {
-            observation: self.pos as f64,
-            reward: if terminated { 1.0 } else { -0.1 },
+        Ok(Step::new(
+            self.pos as f64,
+            if terminated { 1.0 } else { -0.1 },
             terminated,
-            truncated: !terminated && self.steps >= self.limit,
-        })
+            !terminated && self.steps >= self.limit,
+        ))
     }
 }
 

@@ -9,6 +9,7 @@ use somrl_traits::{ActionId, Environment, Policy, Quantizer, Schedule, StateId, 
 
 /// What a Dyna-Q run gave.
 #[derive(Debug, Clone)]
+#[non_exhaustive]
 pub struct DynaOutcome {
     /// The learned values.
     pub table: QTable,
@@ -278,7 +279,7 @@ where
     S: Schedule,
     R: Rng + ?Sized,
 {
-    DynaQ::builder(step_size::borrowed(step_size))
+    DynaQ::builder(step_size.as_ref())
         .gamma(gamma)
         .planning(planning)
         .episodes(episodes)

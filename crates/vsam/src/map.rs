@@ -8,6 +8,7 @@ use somrl_traits::{ActionId, StateId, Transition};
 /// One observed successor of a (state, action): how often, with what rewards.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub struct Successor {
     /// The next state.
     pub next: StateId,
@@ -76,7 +77,7 @@ impl StateActionMap {
             n_states,
             n_actions,
         };
-        use somrl_traits::memory::try_filled;
+        use somrl_traits::__private::try_filled;
         Ok(Self {
             n_states,
             n_actions,

@@ -9,6 +9,7 @@ use somrl_traits::{ActionId, StateId};
 /// and whether it ends the episode.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub struct Outcome {
     /// The next state.
     pub next: StateId,
@@ -20,6 +21,25 @@ pub struct Outcome {
     pub reward: f64,
     /// Whether the next state is terminal.
     pub terminal: bool,
+}
+
+impl Outcome {
+    /// An outcome: `next` reached with `probability`, giving `reward`, `terminal` or not (checked
+    /// when a model is given it, by [`ExplicitModel::set`]).
+    ///
+    /// ```
+    /// use somrl_traits::StateId;
+    /// let o = vsam::Outcome::new(StateId::new(1), 1.0, -1.0, true);
+    /// assert_eq!((o.probability, o.terminal), (1.0, true));
+    /// ```
+    pub const fn new(next: StateId, probability: f64, reward: f64, terminal: bool) -> Self {
+        Self {
+            next,
+            probability,
+            reward,
+            terminal,
+        }
+    }
 }
 
 /// A model of an environment's dynamics over discrete states and actions: for each known
@@ -166,10 +186,12 @@ impl ExplicitModel {
         Ok(Self {
             n_states,
             n_actions,
-            outcomes: somrl_traits::memory::try_filled(n, Vec::new()).ok_or(Error::EmptyModel {
-                n_states,
-                n_actions,
-            })?,
+            outcomes: somrl_traits::__private::try_filled(n, Vec::new()).ok_or(
+                Error::EmptyModel {
+                    n_states,
+                    n_actions,
+                },
+            )?,
         })
     }
 

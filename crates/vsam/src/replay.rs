@@ -296,6 +296,7 @@ fn lowest_reward<M: TransitionModel + ?Sized>(model: &M, reward: ReplayReward) -
 /// Which reward an offline update takes for a drawn outcome (s, a) -> s'.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum ReplayReward {
     /// The outcome's own reward: for a [`StateActionMap`](crate::StateActionMap), the mean
     /// reward of the (s, a, s') transitions recorded (the default, and the form of
@@ -403,7 +404,7 @@ where
 {
     ReplayQLearning::builder()
         .gamma(gamma)
-        .step_size(step_size::borrowed(step_size))
+        .step_size(step_size.as_ref())
         .max_updates(max_updates)
         .tolerance(tolerance)
         .unvisited(unvisited)

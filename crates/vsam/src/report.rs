@@ -3,6 +3,7 @@
 /// The account of an offline learning run: how much work it did and how close it got.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub struct Report {
     /// Full sweeps over the pairs (value iteration); 0 for the others.
     pub sweeps: u64,

@@ -14,13 +14,3 @@ pub(crate) fn check<S: Schedule>(step_size: &StepSize<S>) -> Result<()> {
         other => Error::Qlearn(other),
     })
 }
-
-/// `step_size` borrowed, for the positional wrappers of the builders (no `Clone` needed).
-pub(crate) fn borrowed<S>(step_size: &StepSize<S>) -> StepSize<&S> {
-    match step_size {
-        StepSize::Global(schedule) => StepSize::Global(schedule),
-        StepSize::VisitCount { exponent } => StepSize::VisitCount {
-            exponent: *exponent,
-        },
-    }
-}

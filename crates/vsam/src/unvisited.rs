@@ -43,6 +43,7 @@ use somrl_traits::param;
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum Unvisited {
     /// Planned as [`Unvisited::Ignore`]; in the table, Q below every recorded value.
     #[default]

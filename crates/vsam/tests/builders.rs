@@ -87,12 +87,7 @@ fn every_builder_checks_its_parameters_at_build_time() {
 #[test]
 fn input_values_that_are_not_finite_are_the_shared_non_finite_error() {
     let mut m = ExplicitModel::new(1, 1).unwrap();
-    let o = Outcome {
-        next: StateId::new(0),
-        probability: 1.0,
-        reward: f64::NAN,
-        terminal: true,
-    };
+    let o = Outcome::new(StateId::new(0), 1.0, f64::NAN, true);
     match m.set(StateId::new(0), ActionId::new(0), vec![o]) {
         Err(Error::NonFinite(e)) => {
             assert_eq!(e.what, "reward");
@@ -120,12 +115,12 @@ fn input_values_that_are_not_finite_are_the_shared_non_finite_error() {
 fn chain() -> ExplicitModel {
     let mut m = ExplicitModel::new(3, 1).unwrap();
     for s in 0..3 {
-        let o = Outcome {
-            next: StateId::new((s + 1).min(2)),
-            probability: 1.0,
-            reward: if s == 2 { 1.0 } else { 0.0 },
-            terminal: s == 2,
-        };
+        let o = Outcome::new(
+            StateId::new((s + 1).min(2)),
+            1.0,
+            if s == 2 { 1.0 } else { 0.0 },
+            s == 2,
+        );
         m.set(StateId::new(s), ActionId::new(0), vec![o]).unwrap();
     }
     m
@@ -210,12 +205,7 @@ fn after_planning_with_the_default_greedy_on_the_table_picks_a_recorded_action()
 #[test]
 fn the_pessimistic_value_that_overflows_is_a_typed_error() {
     let mut m = ExplicitModel::new(1, 2).unwrap();
-    let o = Outcome {
-        next: StateId::new(0),
-        probability: 1.0,
-        reward: -f64::MAX / 2.0,
-        terminal: true,
-    };
+    let o = Outcome::new(StateId::new(0), 1.0, -f64::MAX / 2.0, true);
     m.set(StateId::new(0), ActionId::new(0), vec![o]).unwrap();
     let vi = ValueIteration::builder().build().unwrap();
     assert!(matches!(vi.run(&m), Err(Error::NonFinite(_))));

@@ -50,7 +50,7 @@ proptest! {
             Err(e) => prop_assert!(e.to_string().contains("at least one state"), "{}", e),
         }
         let Ok(mut m) = ExplicitModel::new(states, actions) else { return Ok(()); };
-        let o = Outcome { next: StateId::new(0), probability: p, reward: r, terminal: false };
+        let o = Outcome::new(StateId::new(0), p, r, false);
         if let Err(e) = m.set(StateId::new(0), ActionId::new(0), vec![o]) {
             let msg = e.to_string();
             prop_assert!(msg.contains("probabilit") || msg.contains("reward"), "{}", msg);

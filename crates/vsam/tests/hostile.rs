@@ -96,12 +96,7 @@ fn an_action_beyond_the_model_is_unknown_never_the_next_states_row() {
     let mut map = StateActionMap::new(2, 2).unwrap();
     map.record(&t(1, 0, -1.0, 0)).unwrap();
     let mut explicit = ExplicitModel::new(2, 2).unwrap();
-    let o = Outcome {
-        next: StateId::new(0),
-        probability: 1.0,
-        reward: -1.0,
-        terminal: false,
-    };
+    let o = Outcome::new(StateId::new(0), 1.0, -1.0, false);
     explicit
         .set(StateId::new(1), ActionId::new(0), vec![o])
         .unwrap();
@@ -137,12 +132,7 @@ fn an_action_beyond_the_model_is_unknown_never_the_next_states_row() {
 
 /// A user's model that breaks the trait's contract: a next state beyond the model.
 struct Lying;
-static LIE: [Outcome; 1] = [Outcome {
-    next: StateId::new(7),
-    probability: 1.0,
-    reward: 0.0,
-    terminal: false,
-}];
+static LIE: [Outcome; 1] = [Outcome::new(StateId::new(7), 1.0, 0.0, false)];
 impl TransitionModel for Lying {
     fn n_states(&self) -> usize {
         2

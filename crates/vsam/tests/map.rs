@@ -94,12 +94,7 @@ fn bad_transitions_models_and_discounts_are_errors() {
     assert!(StateActionMap::new(0, 3).is_err());
     assert!(map.declare_mapped(&[StateId::new(7)]).is_err());
     let mut m = ExplicitModel::new(2, 1).unwrap();
-    let o = |p: f64| Outcome {
-        next: StateId::new(1),
-        probability: p,
-        reward: 0.0,
-        terminal: false,
-    };
+    let o = |p: f64| Outcome::new(StateId::new(1), p, 0.0, false);
     let e = m
         .set(StateId::new(0), ActionId::new(0), vec![o(0.6), o(0.6)])
         .unwrap_err();
@@ -192,12 +187,7 @@ fn explicit_models_round_trip_and_are_validated_on_load() {
     m.set(
         StateId::new(0),
         ActionId::new(0),
-        vec![Outcome {
-            next: StateId::new(1),
-            probability: 1.0,
-            reward: 2.0,
-            terminal: true,
-        }],
+        vec![Outcome::new(StateId::new(1), 1.0, 2.0, true)],
     )
     .unwrap();
     let json = serde_json::to_string(&m).unwrap();

@@ -80,12 +80,7 @@ fn frozen_lake() -> ExplicitModel {
         for a in 0..4 {
             let outs: Vec<Outcome> = frozen_lake_outcomes(s, a)
                 .into_iter()
-                .map(|(n, p, r, t)| Outcome {
-                    next: StateId::new(n),
-                    probability: p,
-                    reward: r,
-                    terminal: t,
-                })
+                .map(|(n, p, r, t)| Outcome::new(StateId::new(n), p, r, t))
                 .collect();
             if !outs.is_empty() {
                 m.set(StateId::new(s), ActionId::new(a), outs).unwrap();
@@ -140,12 +135,7 @@ fn grid_model(g: &GridWorld) -> ExplicitModel {
             m.set(
                 StateId::new(s),
                 ActionId::new(a),
-                vec![Outcome {
-                    next: n,
-                    probability: 1.0,
-                    reward: r,
-                    terminal: t,
-                }],
+                vec![Outcome::new(n, 1.0, r, t)],
             )
             .unwrap();
         }
@@ -213,12 +203,7 @@ fn unvisited_pairs_are_ignored_or_fixed() {
     m.set(
         StateId::new(0),
         ActionId::new(0),
-        vec![Outcome {
-            next: StateId::new(1),
-            probability: 1.0,
-            reward: 1.0,
-            terminal: true,
-        }],
+        vec![Outcome::new(StateId::new(1), 1.0, 1.0, true)],
     )
     .unwrap();
     let (q, _) = value_iteration(&m, 0.9, 1e-12, 100, Unvisited::Ignore).unwrap();

@@ -173,12 +173,7 @@ fn node_slot_rewards_on_a_model_without_slots_are_an_error() {
     m.set(
         StateId::new(0),
         ActionId::new(0),
-        vec![Outcome {
-            next: StateId::new(1),
-            probability: 1.0,
-            reward: -1.0,
-            terminal: true,
-        }],
+        vec![Outcome::new(StateId::new(1), 1.0, -1.0, true)],
     )
     .unwrap();
     let e = replay_q_learning_rewarded(

@@ -129,11 +129,11 @@ impl Environment for Chain {
         }
         self.pos = self.moved(self.pos, dir);
         let terminated = self.pos == self.n - 1;
-        Ok(Step {
-            observation: StateId::new(self.pos),
-            reward: if terminated { self.goal_reward } else { 0.0 },
+        Ok(Step::new(
+            StateId::new(self.pos),
+            if terminated { self.goal_reward } else { 0.0 },
             terminated,
-            truncated: false,
-        })
+            false,
+        ))
     }
 }

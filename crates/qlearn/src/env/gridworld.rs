@@ -9,6 +9,7 @@ type Outcome = (StateId, f64, bool);
 
 /// What a cell of a [`GridWorld`] is.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum Cell {
     /// Free to enter.
     Free,
@@ -69,7 +70,8 @@ impl GridWorld {
         Ok(Self {
             width,
             height,
-            cells: somrl_traits::memory::try_filled(n, Cell::Free).ok_or(Error::TooManyStates)?,
+            cells: somrl_traits::__private::try_filled(n, Cell::Free)
+                .ok_or(Error::TooManyStates)?,
             start: 0,
             step_reward: -1.0,
             time_limit: None,
@@ -310,11 +312,11 @@ impl Environment for GridWorld {
         let ((next, reward, terminated), at) = self.model_at(self.at, a)?;
         self.at = at;
         self.t += 1;
-        Ok(Step {
-            observation: next,
+        Ok(Step::new(
+            next,
             reward,
             terminated,
-            truncated: !terminated && self.time_limit.is_some_and(|l| self.t >= l),
-        })
+            !terminated && self.time_limit.is_some_and(|l| self.t >= l),
+        ))
     }
 }

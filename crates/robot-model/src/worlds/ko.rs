@@ -23,6 +23,7 @@ use somrl_traits::{ActionId, Environment, StateId, Step};
 /// touch sensor fires and the step costs -5); -1 per ordinary step, +100 on reaching the goal cell
 /// (terminal); episodes truncated at 200 steps. The body is a disc of radius 6 cm.
 #[derive(Debug, Clone)]
+#[non_exhaustive]
 pub struct KoConfig {
     /// The arena with its inner walls.
     pub arena: Arena,
@@ -86,6 +87,7 @@ impl KoConfig {
 
 /// What Ko et al.'s robot senses, with where it is.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct KoObservation {
     /// The grid cell of the robot's centre (row-major from the bottom-left cell).
     pub cell: StateId,
@@ -288,11 +290,11 @@ impl Environment for KoWorld {
         } else {
             c.step_reward
         };
-        Ok(Step {
-            observation: obs,
+        Ok(Step::new(
+            obs,
             reward,
-            terminated: at_goal,
-            truncated: !at_goal && self.steps >= c.time_limit,
-        })
+            at_goal,
+            !at_goal && self.steps >= c.time_limit,
+        ))
     }
 }

@@ -28,6 +28,7 @@ use somrl_traits::{ActionId, Environment, Step};
 /// [`Tactile::front_right`]; wheel noise 5% (Enki's uniform factor); random start poses; episodes
 /// truncated at 800 iterations.
 #[derive(Debug, Clone)]
+#[non_exhaustive]
 pub struct NxtConfig {
     /// The course.
     pub arena: Arena,
@@ -141,6 +142,7 @@ pub enum MotorEncoding {
 
 /// What the NXT robot senses after each iteration.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct NxtObservation {
     /// The ultrasonic reading, cm (255: no echo).
     pub sonar: u8,
@@ -151,6 +153,23 @@ pub struct NxtObservation {
 }
 
 impl NxtObservation {
+    /// Readings taken elsewhere (a real robot's, a log's), to scale them as the study does or to
+    /// score them with [`NxtWorld::reward`].
+    ///
+    /// ```
+    /// use robot_model::{NxtObservation, NxtWorld};
+    /// let o = NxtObservation::new(100, [false, false], [540.0, 540.0]);
+    /// assert_eq!(NxtWorld::reward(&o), 1.0);
+    /// assert_eq!(o.scaled(false).len(), 3);
+    /// ```
+    pub const fn new(sonar: u8, bumpers: [bool; 2], motor_speeds: [f64; 2]) -> Self {
+        Self {
+            sonar,
+            bumpers,
+            motor_speeds,
+        }
+    }
+
     /// The SOM input of the study: each reading times 100 / (max - min) of its range (sonar
     /// 0..255, bumpers 0..1, motor speeds -900..900, signed: [`MotorEncoding::Signed`]). `with_motors` gives the (a) variants'
     /// length-5 vector [sonar, left bumper, right bumper, left motor, right motor], otherwise the
@@ -315,11 +334,11 @@ impl Environment for NxtWorld {
         ];
         let obs = self.sense(speeds, rng)?;
         self.last = Some(obs);
-        Ok(Step {
-            observation: obs,
-            reward: Self::reward(&obs),
-            terminated: false,
-            truncated: self.steps >= self.config.iterations,
-        })
+        Ok(Step::new(
+            obs,
+            Self::reward(&obs),
+            false,
+            self.steps >= self.config.iterations,
+        ))
     }
 }

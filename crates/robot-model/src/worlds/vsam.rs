@@ -25,6 +25,7 @@ use somrl_traits::{ActionId, Environment, Step};
 /// [`Tactile::vsam_pair`]; no wheel noise; random start poses; episodes without end (the
 /// experiments run a fixed number of steps) unless `time_limit` is set.
 #[derive(Debug, Clone)]
+#[non_exhaustive]
 pub struct VsamConfig {
     /// The arena.
     pub arena: Arena,
@@ -75,6 +76,7 @@ impl VsamConfig {
 
 /// What the VSAM robot observes after each action.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct VsamObservation {
     /// The preprocessed camera image: 12 x 9 cells, blurred, row by row.
     pub features: Vec<f32>,
@@ -197,11 +199,11 @@ impl Environment for VsamWorld {
         } else {
             0.0
         };
-        Ok(Step {
-            observation: obs,
+        Ok(Step::new(
+            obs,
             reward,
-            terminated: false,
-            truncated: self.config.time_limit.is_some_and(|l| self.steps >= l),
-        })
+            false,
+            self.config.time_limit.is_some_and(|l| self.steps >= l),
+        ))
     }
 }

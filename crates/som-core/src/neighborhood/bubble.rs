@@ -17,6 +17,7 @@ use somrl_traits::{AnySchedule, Schedule};
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub struct Bubble<L = AnySchedule, R = AnySchedule> {
     /// alpha(t). Online training only: batch training ignores it (it cancels in the
     /// weighted mean; see the [module docs](super)).
