@@ -156,11 +156,11 @@ pub(crate) fn check_pair<M: TransitionModel + ?Sized>(
 /// let mut m = ExplicitModel::new(2, 1)?;
 /// let (s0, s1, a) = (StateId::new(0), StateId::new(1), ActionId::new(0));
 /// m.set(s0, a, vec![
-///     Outcome { next: s1, probability: 0.25, reward: 1.0, terminal: true },
-///     Outcome { next: s0, probability: 0.75, reward: 0.0, terminal: false },
+///     Outcome::new(s1, 0.25, 1.0, true),
+///     Outcome::new(s0, 0.75, 0.0, false),
 /// ])?;
 /// assert_eq!(m.outcomes(s0, a).len(), 2);
-/// let bad = vec![Outcome { next: s1, probability: 0.5, reward: 0.0, terminal: false }];
+/// let bad = vec![Outcome::new(s1, 0.5, 0.0, false)];
 /// assert!(m.set(s1, a, bad).is_err()); // sums to 0.5
 /// # Ok::<(), vsam::Error>(())
 /// ```

@@ -40,7 +40,7 @@ impl Ord for Priority {
 /// // A chain 0 -> 1 -> ... -> 9 -> goal (reward 1).
 /// let mut m = ExplicitModel::new(10, 1)?;
 /// for s in 0..10 {
-///     let o = Outcome { next: StateId::new((s + 1).min(9)), probability: 1.0, reward: if s == 9 { 1.0 } else { 0.0 }, terminal: s == 9 };
+///     let o = Outcome::new(StateId::new((s + 1).min(9)), 1.0, if s == 9 { 1.0 } else { 0.0 }, s == 9);
 ///     m.set(StateId::new(s), ActionId::new(0), vec![o])?;
 /// }
 /// let (ps, r) = PrioritizedSweeping::builder().gamma(0.9).theta(1e-12).build()?.run(&m)?;
@@ -240,7 +240,7 @@ impl ParamGuard for PrioritizedSweepingBuilder {
 /// use vsam::{ExplicitModel, Outcome, Unvisited, prioritized_sweeping};
 /// use somrl_traits::{ActionId, StateId};
 /// let mut m = ExplicitModel::new(1, 1)?;
-/// m.set(StateId::new(0), ActionId::new(0), vec![Outcome { next: StateId::new(0), probability: 1.0, reward: 1.0, terminal: true }])?;
+/// m.set(StateId::new(0), ActionId::new(0), vec![Outcome::new(StateId::new(0), 1.0, 1.0, true)])?;
 /// let (q, _) = prioritized_sweeping(&m, 0.9, 1e-12, 1_000, Unvisited::Ignore)?;
 /// assert_eq!(q.values(), &[1.0]);
 /// # Ok::<(), vsam::Error>(())

@@ -26,7 +26,7 @@ use somrl_traits::{ActionId, AnySchedule, InvalidParameter, Schedule, StateId};
 /// use qlearn::StepSize;
 /// use somrl_traits::{ActionId, Constant, StateId};
 /// let mut m = ExplicitModel::new(2, 1)?;
-/// let o = |n, r, t| vec![Outcome { next: StateId::new(n), probability: 1.0, reward: r, terminal: t }];
+/// let o = |n, r, t| vec![Outcome::new(StateId::new(n), 1.0, r, t)];
 /// m.set(StateId::new(0), ActionId::new(0), o(1, 0.0, false))?;
 /// m.set(StateId::new(1), ActionId::new(0), o(1, -1.0, true))?;
 /// let planner = ReplayQLearning::builder()
@@ -318,7 +318,7 @@ pub enum ReplayReward {
 /// use qlearn::StepSize;
 /// use somrl_traits::{ActionId, Constant, StateId};
 /// let mut m = ExplicitModel::new(2, 1)?;
-/// let o = |n, r, t| vec![Outcome { next: StateId::new(n), probability: 1.0, reward: r, terminal: t }];
+/// let o = |n, r, t| vec![Outcome::new(StateId::new(n), 1.0, r, t)];
 /// m.set(StateId::new(0), ActionId::new(0), o(1, 0.0, false))?;
 /// m.set(StateId::new(1), ActionId::new(0), o(1, -1.0, true))?;
 /// let mut rng = rand::rngs::StdRng::seed_from_u64(0);

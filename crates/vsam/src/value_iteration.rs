@@ -18,7 +18,7 @@ use somrl_traits::param::{self, ParamGuard};
 /// use somrl_traits::{ActionId, StateId};
 /// // One state, one action, reward 1 for ever: Q = 1 / (1 - gamma).
 /// let mut m = ExplicitModel::new(1, 1)?;
-/// m.set(StateId::new(0), ActionId::new(0), vec![Outcome { next: StateId::new(0), probability: 1.0, reward: 1.0, terminal: false }])?;
+/// m.set(StateId::new(0), ActionId::new(0), vec![Outcome::new(StateId::new(0), 1.0, 1.0, false)])?;
 /// let planner = ValueIteration::builder().gamma(0.9).tolerance(1e-10).max_sweeps(10_000).build()?;
 /// let (q, report) = planner.run(&m)?;
 /// assert!((q.values()[0] - 10.0).abs() < 1e-8);
@@ -193,7 +193,7 @@ impl ParamGuard for ValueIterationBuilder {
 /// use vsam::{ExplicitModel, Outcome, Unvisited, value_iteration};
 /// use somrl_traits::{ActionId, StateId};
 /// let mut m = ExplicitModel::new(1, 1)?;
-/// m.set(StateId::new(0), ActionId::new(0), vec![Outcome { next: StateId::new(0), probability: 1.0, reward: 1.0, terminal: false }])?;
+/// m.set(StateId::new(0), ActionId::new(0), vec![Outcome::new(StateId::new(0), 1.0, 1.0, false)])?;
 /// let (q, _) = value_iteration(&m, 0.9, 1e-10, 10_000, Unvisited::Ignore)?;
 /// assert!((q.values()[0] - 10.0).abs() < 1e-8);
 /// # Ok::<(), vsam::Error>(())
