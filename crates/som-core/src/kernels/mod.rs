@@ -14,6 +14,9 @@
 
 use crate::Float;
 
+#[cfg(test)]
+mod forced;
+
 /// Lanes of a distance: one AVX-512 register of `f32`s, one 64-byte cache line.
 const LANES: usize = 16;
 
@@ -428,13 +431,27 @@ pub(crate) fn argmin_distance<T: Float>(g: &[T], sq: &[T]) -> usize {
 #[cfg(target_arch = "x86_64")]
 #[inline]
 fn has_avx2() -> bool {
-    std::arch::is_x86_feature_detected!("avx2")
+    !portable_forced() && std::arch::is_x86_feature_detected!("avx2")
 }
 
 #[cfg(target_arch = "x86_64")]
 #[inline]
 fn has_avx512() -> bool {
-    std::arch::is_x86_feature_detected!("avx512f")
+    !portable_forced() && std::arch::is_x86_feature_detected!("avx512f")
+}
+
+/// Whether the portable kernels run although the CPU has vector ones: always in a build with
+/// `--cfg somrl_portable_kernels` (CI runs this crate's tests so, `.ci/portable`: the code every
+/// other architecture runs, tested on x86 too), and in this crate's unit tests on a thread
+/// inside [`forced::portable`]. A constant `false` otherwise, so dispatch costs nothing more.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn portable_forced() -> bool {
+    #[cfg(test)]
+    if forced::active() {
+        return true;
+    }
+    cfg!(somrl_portable_kernels)
 }
 
 /// Squared Euclidean distance between two equally long slices.
