@@ -3,7 +3,7 @@
 
 use som_core::{
     AnyNeighborhood, BatchAccumulator, Boundary, Bubble, Dataset, Distance, Error, FixedPointScale,
-    Gaussian, Lattice, Linear, MexicanHat, Som, SomBuilder, Topology, Touzet,
+    Gaussian, Lattice, Linear, MexicanHat, Som, Topology, Touzet,
 };
 
 fn send_sync<T: Send + Sync>() {}
