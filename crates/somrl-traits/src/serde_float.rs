@@ -12,7 +12,7 @@
 //! those go through the reader's own number parser.
 //!
 //! Used through `#[serde(with = "...")]` on the fields of the family's saved types:
-//! [`value`] for one float, [`vec`] for a sequence, [`rows`] for a sequence of sequences.
+//! [`value`] for one float, [`vec`](mod@vec) for a sequence, [`rows`] for a sequence of sequences.
 //!
 //! ```
 //! #[derive(serde::Serialize, serde::Deserialize, PartialEq, Debug)]
