@@ -3,6 +3,19 @@
 use crate::error::{Error, Result};
 
 /// How units are packed in the plane.
+///
+/// `#[non_exhaustive]`, like [`Boundary`], so that a packing can be added without breaking
+/// users: a `match` outside this crate needs a wildcard arm.
+///
+/// ```compile_fail,E0004
+/// use som_core::Topology;
+/// fn name(t: Topology) -> &'static str {
+///     match t {
+///         Topology::Rectangular => "rectangular",
+///         Topology::Hexagonal => "hexagonal",
+///     }
+/// }
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]

@@ -9,6 +9,13 @@ use rand::Rng;
 /// reached a terminal state (no future value after it), `truncated` means it was cut off from
 /// outside, usually by a time limit, and the state still has a future. Treating truncation as
 /// termination biases learned values downward.
+///
+/// Built with [`Step::new`]: the struct is `#[non_exhaustive]`, so that a field added later
+/// (Gymnasium's `info`, say) breaks no user. A struct literal is refused outside this crate:
+///
+/// ```compile_fail,E0639
+/// let step = somrl_traits::Step { observation: 0usize, reward: 0.0, terminated: false, truncated: false };
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
