@@ -3,9 +3,23 @@
 use crate::error::{Error, Result};
 
 /// How units are packed in the plane.
+///
+/// `#[non_exhaustive]`, like [`Boundary`], so that a packing can be added without breaking
+/// users: a `match` outside this crate needs a wildcard arm.
+///
+/// ```compile_fail,E0004
+/// use som_core::Topology;
+/// fn name(t: Topology) -> &'static str {
+///     match t {
+///         Topology::Rectangular => "rectangular",
+///         Topology::Hexagonal => "hexagonal",
+///     }
+/// }
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+#[non_exhaustive]
 pub enum Topology {
     /// A square grid: unit (r, c) sits at (r, c); its 4 Manhattan neighbours are at distance 1,
     /// its diagonal ones at sqrt(2).
@@ -20,6 +34,7 @@ pub enum Topology {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+#[non_exhaustive]
 pub enum Boundary {
     /// Edges are edges: units on them have fewer neighbours.
     #[default]

@@ -9,8 +9,16 @@ use rand::Rng;
 /// reached a terminal state (no future value after it), `truncated` means it was cut off from
 /// outside, usually by a time limit, and the state still has a future. Treating truncation as
 /// termination biases learned values downward.
+///
+/// Built with [`Step::new`]: the struct is `#[non_exhaustive]`, so that a field added later
+/// (Gymnasium's `info`, say) breaks no user. A struct literal is refused outside this crate:
+///
+/// ```compile_fail,E0639
+/// let step = somrl_traits::Step { observation: 0usize, reward: 0.0, terminated: false, truncated: false };
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub struct Step<O> {
     /// The observation after the action.
     pub observation: O,
@@ -24,22 +32,21 @@ pub struct Step<O> {
 }
 
 impl<O> Step<O> {
-    /// What an environment's step usually returns: the observation, the reward and whether a
-    /// terminal state was reached; not truncated (a time limit is the runner's `max_steps`, or
-    /// set the field).
+    /// A step's result, in Gymnasium's order: the observation, the reward, whether a terminal
+    /// state was reached, whether the episode was cut off.
     ///
     /// ```
     /// use somrl_traits::Step;
-    /// let goal = Step::new([0.9, 0.9], 1.0, true);
-    /// assert_eq!(goal, Step { observation: [0.9, 0.9], reward: 1.0, terminated: true, truncated: false });
-    /// assert!(goal.done() && !Step::new(0, -0.01, false).done());
+    /// let step = Step::new(3usize, 1.0, true, false);
+    /// assert_eq!((step.observation, step.reward), (3, 1.0));
+    /// assert!(step.done());
     /// ```
-    pub fn new(observation: O, reward: f64, terminated: bool) -> Self {
+    pub const fn new(observation: O, reward: f64, terminated: bool, truncated: bool) -> Self {
         Self {
             observation,
             reward,
             terminated,
-            truncated: false,
+            truncated,
         }
     }
 
@@ -88,8 +95,7 @@ impl<O> Step<O> {
 ///             i => return Err(BadAction(i)),
 ///         }
 ///         let terminated = self.pos == 4;
-///         Ok(Step { observation: self.pos, reward: if terminated { 1.0 } else { 0.0 },
-///                   terminated, truncated: false })
+///         Ok(Step::new(self.pos, if terminated { 1.0 } else { 0.0 }, terminated, false))
 ///     }
 /// }
 ///

@@ -9,6 +9,7 @@ use somrl_traits::{ActionId, StateId};
 /// and whether it ends the episode.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub struct Outcome {
     /// The next state.
     pub next: StateId,
@@ -20,6 +21,25 @@ pub struct Outcome {
     pub reward: f64,
     /// Whether the next state is terminal.
     pub terminal: bool,
+}
+
+impl Outcome {
+    /// An outcome: `next` reached with `probability`, giving `reward`, `terminal` or not (checked
+    /// when a model is given it, by [`ExplicitModel::set`]).
+    ///
+    /// ```
+    /// use somrl_traits::StateId;
+    /// let o = vsam::Outcome::new(StateId::new(1), 1.0, -1.0, true);
+    /// assert_eq!((o.probability, o.terminal), (1.0, true));
+    /// ```
+    pub const fn new(next: StateId, probability: f64, reward: f64, terminal: bool) -> Self {
+        Self {
+            next,
+            probability,
+            reward,
+            terminal,
+        }
+    }
 }
 
 /// A model of an environment's dynamics over discrete states and actions: for each known
@@ -136,11 +156,11 @@ pub(crate) fn check_pair<M: TransitionModel + ?Sized>(
 /// let mut m = ExplicitModel::new(2, 1)?;
 /// let (s0, s1, a) = (StateId::new(0), StateId::new(1), ActionId::new(0));
 /// m.set(s0, a, vec![
-///     Outcome { next: s1, probability: 0.25, reward: 1.0, terminal: true },
-///     Outcome { next: s0, probability: 0.75, reward: 0.0, terminal: false },
+///     Outcome::new(s1, 0.25, 1.0, true),
+///     Outcome::new(s0, 0.75, 0.0, false),
 /// ])?;
 /// assert_eq!(m.outcomes(s0, a).len(), 2);
-/// let bad = vec![Outcome { next: s1, probability: 0.5, reward: 0.0, terminal: false }];
+/// let bad = vec![Outcome::new(s1, 0.5, 0.0, false)];
 /// assert!(m.set(s1, a, bad).is_err()); // sums to 0.5
 /// # Ok::<(), vsam::Error>(())
 /// ```
@@ -166,10 +186,12 @@ impl ExplicitModel {
         Ok(Self {
             n_states,
             n_actions,
-            outcomes: somrl_traits::memory::try_filled(n, Vec::new()).ok_or(Error::EmptyModel {
-                n_states,
-                n_actions,
-            })?,
+            outcomes: somrl_traits::__private::try_filled(n, Vec::new()).ok_or(
+                Error::EmptyModel {
+                    n_states,
+                    n_actions,
+                },
+            )?,
         })
     }
 

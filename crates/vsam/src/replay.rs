@@ -26,7 +26,7 @@ use somrl_traits::{ActionId, AnySchedule, InvalidParameter, Schedule, StateId};
 /// use qlearn::StepSize;
 /// use somrl_traits::{ActionId, Constant, StateId};
 /// let mut m = ExplicitModel::new(2, 1)?;
-/// let o = |n, r, t| vec![Outcome { next: StateId::new(n), probability: 1.0, reward: r, terminal: t }];
+/// let o = |n, r, t| vec![Outcome::new(StateId::new(n), 1.0, r, t)];
 /// m.set(StateId::new(0), ActionId::new(0), o(1, 0.0, false))?;
 /// m.set(StateId::new(1), ActionId::new(0), o(1, -1.0, true))?;
 /// let planner = ReplayQLearning::builder()
@@ -296,6 +296,7 @@ fn lowest_reward<M: TransitionModel + ?Sized>(model: &M, reward: ReplayReward) -
 /// Which reward an offline update takes for a drawn outcome (s, a) -> s'.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum ReplayReward {
     /// The outcome's own reward: for a [`StateActionMap`](crate::StateActionMap), the mean
     /// reward of the (s, a, s') transitions recorded (the default, and the form of
@@ -317,7 +318,7 @@ pub enum ReplayReward {
 /// use qlearn::StepSize;
 /// use somrl_traits::{ActionId, Constant, StateId};
 /// let mut m = ExplicitModel::new(2, 1)?;
-/// let o = |n, r, t| vec![Outcome { next: StateId::new(n), probability: 1.0, reward: r, terminal: t }];
+/// let o = |n, r, t| vec![Outcome::new(StateId::new(n), 1.0, r, t)];
 /// m.set(StateId::new(0), ActionId::new(0), o(1, 0.0, false))?;
 /// m.set(StateId::new(1), ActionId::new(0), o(1, -1.0, true))?;
 /// let mut rng = rand::rngs::StdRng::seed_from_u64(0);
@@ -403,7 +404,7 @@ where
 {
     ReplayQLearning::builder()
         .gamma(gamma)
-        .step_size(step_size::borrowed(step_size))
+        .step_size(step_size.as_ref())
         .max_updates(max_updates)
         .tolerance(tolerance)
         .unvisited(unvisited)

@@ -23,7 +23,7 @@ impl Environment for PointRobot {
         let [dx, dy] = [[0.0, 0.1], [0.1, 0.0], [0.0, -0.1], [-0.1, 0.0]][a.index()];
         self.0 = [self.0[0] + dx, self.0[1] + dy].map(|v| v.clamp(0.0, 1.0));
         let goal = (self.0[0] - 0.9).hypot(self.0[1] - 0.9) < 0.15;
-        Ok(Step::new(self.0, if goal { 1.0 } else { -0.01 }, goal))
+        Ok(Step::new(self.0, if goal { 1.0 } else { -0.01 }, goal, false))
     }
 }
 
