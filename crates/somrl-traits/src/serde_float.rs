@@ -12,7 +12,7 @@
 //! those go through the reader's own number parser.
 //!
 //! Used through `#[serde(with = "...")]` on the fields of the family's saved types:
-//! [`value`] for one float, [`vec`] for a sequence, [`rows`] for a sequence of sequences.
+//! [`value`] for one float, [`vec`](mod@vec) for a sequence, [`rows`] for a sequence of sequences.
 //!
 //! ```
 //! #[derive(serde::Serialize, serde::Deserialize, PartialEq, Debug)]
@@ -203,7 +203,7 @@ impl<'de, T: ExactFloat> Deserialize<'de> for Exact<T> {
     }
 }
 
-/// A row written through [`vec`].
+/// A row written through [`vec`](mod@vec).
 struct ExactRow<'a, T>(&'a [T]);
 
 impl<T: ExactFloat> Serialize for ExactRow<'_, T> {
@@ -212,7 +212,7 @@ impl<T: ExactFloat> Serialize for ExactRow<'_, T> {
     }
 }
 
-/// A row read through [`vec`].
+/// A row read through [`vec`](mod@vec).
 struct ExactVec<T>(Vec<T>);
 
 impl<'de, T: ExactFloat> Deserialize<'de> for ExactVec<T> {
