@@ -1,7 +1,7 @@
 //! The SVM's parameters: the soft-margin constant C, the kernel and the feature scaling.
 
 use crate::Scaling;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use somrl_traits::param;
 
 /// The kernel k(x, x') of the dual problem (Ko et al.'s eq. 7).
@@ -70,8 +70,8 @@ impl SvmParams {
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidParameter`] for a C outside (0, 1e6] or a gamma that is not finite and
-    /// positive.
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) for a C outside (0, 1e6] or a
+    /// gamma that is not finite and positive.
     pub fn new(c: f64, kernel: Kernel) -> Result<Self> {
         param::check(
             "c",
@@ -147,7 +147,7 @@ struct SvmParamsRaw {
 
 #[cfg(feature = "serde")]
 impl TryFrom<SvmParamsRaw> for SvmParams {
-    type Error = Error;
+    type Error = crate::Error;
     fn try_from(r: SvmParamsRaw) -> Result<Self> {
         Ok(SvmParams::new(r.c, r.kernel)?.with_scaling(r.scaling))
     }
