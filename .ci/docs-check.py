@@ -49,7 +49,7 @@ def check_readme(pkg, crate, doc):
             failures.append(f"{path}: [{m.group(1)}]({m.group(2)}) is an intra-doc link; "
                             "crates.io shows it broken: expected a URL")
         urls.append(m.group(2))
-    for m in re.finditer(r"\[(`[^`\]\n]+`)\](?![\[(:])", body):
+    for m in re.finditer(r"\[(`[^`\]\n]+`)\](?![\[(])", body):
         if m.group(1).lower() not in defs:
             failures.append(f"{path}: [{m.group(1)}] has no reference definition; crates.io "
                             "shows it as brackets: expected a line "

@@ -64,8 +64,13 @@ for package in sys.argv[1:]:
         key = label.strip("`")
         urls = a[key]; assert len(urls) == 1, (key, urls)
         return f"[{label}]({next(iter(urls))})"
+    existing = {m.group(1).lower() for m in
+                re.finditer(r"^\[(`[^`\]\n]+`)\]:\s*\S+\s*$", text, re.M)}
+
     def shortcut(m):
         key = m.group(1)
+        if f"`{key}`".lower() in existing:  # already has a definition (or is one)
+            return m.group(0)
         urls = a.get(key)
         assert urls and len(urls) == 1, (crate, key, urls)
         defs[f"[`{key}`]"] = next(iter(urls))
@@ -74,10 +79,13 @@ for package in sys.argv[1:]:
     for code, chunk in split_code(text):
         if not code:
             chunk = re.sub(r"\[([^\]\n]+)\]\(([^)\s]+)\)", inline, chunk)
-            chunk = re.sub(r"\[`([^`\]\n]+)`\](?![\[(:])", shortcut, chunk)
+            chunk = re.sub(r"\[`([^`\]\n]+)`\](?![\[(])", shortcut, chunk)
         out.append(chunk)
     text = "".join(out).rstrip("\n") + "\n"
-    if defs:
+    marker = "<!-- Link targets"
+    if defs and marker in text:
+        text += "".join(f"{k}: {v}\n" for k, v in defs.items())
+    elif defs:
         text += "\n<!-- Link targets, so that the links work on crates.io too (docs.rs resolves them the same way). -->\n\n"
         text += "".join(f"{k}: {v}\n" for k, v in defs.items())
     open(path, "w").write(text)
