@@ -218,7 +218,7 @@ impl<'de, T: ExactFloat> Deserialize<'de> for Exact<T> {
     }
 }
 
-/// A row written through [`vec`].
+/// A row written through [`vec`](mod@vec).
 struct ExactRow<'a, T>(&'a [T]);
 
 impl<T: ExactFloat> Serialize for ExactRow<'_, T> {
@@ -227,7 +227,7 @@ impl<T: ExactFloat> Serialize for ExactRow<'_, T> {
     }
 }
 
-/// A row read through [`vec`].
+/// A row read through [`vec`](mod@vec).
 struct ExactVec<T>(Vec<T>);
 
 impl<'de, T: ExactFloat> Deserialize<'de> for ExactVec<T> {
