@@ -17,7 +17,7 @@ import subprocess
 import sys
 
 # Crates whose README is not converted yet (their owner converts it; then remove it from here).
-PENDING = {"somrl"}
+PENDING = set()
 # Crates whose serde impls are all re-exported from the others.
 REEXPORTS = {"somrl"}
 
@@ -96,6 +96,9 @@ def check_badges(pkg, crate, doc):
                         "feature's impls (was the build run with --all-features?)")
     elif derived == 0:
         print(f"docs-check: {crate}: re-exports only, no serde impl of its own")
+    elif badged < derived and os.environ.get("SOMRL_DOCS_NO_DERIVE_BADGES"):
+        print(f"docs-check: {crate}: {badged} of {derived} serde impls badged (derive badges not "
+              "checked: this nightly predates rust-lang/rust#159722)", flush=True)
     elif badged < derived:
         failures.append(f"{crate}: {derived - badged} of {derived} Serialize/Deserialize impls "
                         "lack the 'crate feature serde' badge; expected all (a nightly after "
