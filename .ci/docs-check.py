@@ -83,6 +83,11 @@ def check_badges(pkg, crate, doc):
             if not f.endswith(".html"):
                 continue
             html = open(os.path.join(root, f), encoding="utf-8").read()
+            # A type that exists only with the feature carries the badge once, at its top, and
+            # rustdoc does not repeat it on its impls (their cfg is implied by the type's).
+            head = re.split(r'<h2 id=', html, maxsplit=1)[0]
+            if badge in head:
+                continue
             for m in re.finditer(r'<section id="impl-(?:Serialize|Deserialize%3C\'de%3E)-for-[^"]*"'
                                  r'.*?</section>', html, re.S):
                 # Only the impls this crate defines (the front door's re-exported types carry
