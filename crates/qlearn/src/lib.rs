@@ -29,3 +29,7 @@ pub use table::QTable;
 pub use table_builder::QTableBuilder;
 pub use trainer::{Observer, OnEpisode, Trainer, TrainerBuilder, TrainingReport};
 pub use update::{DoubleQLearning, ExpectedSarsa, QLearning, QLearningForm, Sarsa, UpdateRule};
+pub use update::{
+    HystereticQLearning, MaxminQLearning, RLearning, RhoUpdate, SpeedyQLearning, SpeedyStepSize,
+    VarianceWeights, WeightedQLearning,
+};

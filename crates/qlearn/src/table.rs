@@ -148,6 +148,17 @@ impl QTable {
         self.initial
     }
 
+    /// A copy, or [`Error::TooManyStates`] when the memory for it cannot be had (`clone` would
+    /// abort): for rules that keep copies of the agent's table.
+    pub(crate) fn try_clone(&self) -> Result<Self> {
+        let mut values = Vec::new();
+        values
+            .try_reserve_exact(self.values.len())
+            .map_err(|_| Error::TooManyStates)?;
+        values.extend_from_slice(&self.values);
+        Ok(Self { values, ..*self })
+    }
+
     /// Every value, state by state.
     pub fn values(&self) -> &[f64] {
         &self.values

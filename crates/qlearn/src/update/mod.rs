@@ -6,6 +6,11 @@
 //! | [`Sarsa`] | r + gamma Q(s', a') with a' the action taken next | on-policy |
 //! | [`ExpectedSarsa`] | r + gamma [(1 - eps) max_b Q(s', b) + eps mean_b Q(s', b)] | expectation under epsilon-greedy |
 //! | [`DoubleQLearning`] | r + gamma Q_B(s', argmax_b Q_A(s', b)) (or A and B swapped) | van Hasselt 2010 |
+//! | [`HystereticQLearning`] | as Q-learning; step alpha when y > Q(s, a), beta when below | Matignon, Laurent and Le Fort-Piat 2007 |
+//! | [`MaxminQLearning`] | r + gamma max_b min_i Q_i(s', b), one of N estimates updated | Lan, Pan, Fyshe and White 2020 |
+//! | [`WeightedQLearning`] | r + gamma sum_b w_b Q(s', b), w_b = P(b is the largest) under Gaussian estimates | D'Eramo, Restelli and Nuara 2016 |
+//! | [`SpeedyQLearning`] | both r + gamma max_b Q(s', b) and the same of the previous table, step 1/(n + 1) | Azar, Munos, Ghavamzadeh and Kappen 2011 |
+//! | [`RLearning`] | r - rho + max_b Q(s', b), rho the average reward (undiscounted) | Schwartz 1993 |
 //!
 //! After a step that `terminated` the target is r alone: a terminal state has no future. After a
 //! step that was only `truncated` (a time limit) the rules bootstrap as usual, since the state
@@ -14,13 +19,23 @@
 
 mod double;
 mod expected_sarsa;
+mod hysteretic;
+mod maxmin;
 mod q_learning;
+mod r_learning;
 mod sarsa;
+mod speedy;
+mod weighted;
 
 pub use double::DoubleQLearning;
 pub use expected_sarsa::ExpectedSarsa;
+pub use hysteretic::HystereticQLearning;
+pub use maxmin::{MaxminQLearning, MaxminQLearningBuilder};
 pub use q_learning::{QLearning, QLearningForm};
+pub use r_learning::{RLearning, RhoUpdate};
 pub use sarsa::Sarsa;
+pub use speedy::{SpeedyQLearning, SpeedyQLearningBuilder, SpeedyStepSize};
+pub use weighted::{VarianceWeights, WeightedQLearning, WeightedQLearningBuilder};
 
 use crate::QTable;
 use crate::error::{Error, Result};
@@ -164,6 +179,40 @@ pub(crate) fn check(q: &QTable, t: &Transition, alpha: f64, gamma: f64) -> Resul
 pub(crate) fn check_discount(gamma: f64) -> Result<f64> {
     let ok = (0.0..=1.0).contains(&gamma);
     Ok(param::check("gamma", gamma, ok, "a discount in [0, 1]")?)
+}
+
+/// Q-learning's target: r after a terminal step, else r + gamma max_b Q(s', b).
+#[inline(always)]
+pub(crate) fn q_target(q: &QTable, t: &Transition, gamma: f64) -> f64 {
+    if t.terminated {
+        t.reward
+    } else {
+        t.reward + gamma * crate::table::max_of(q.row_unchecked(t.next_state.index()))
+    }
+}
+
+/// A schedule's value at `step`, checked against [lo, hi] (`positive`: above lo): a schedule of
+/// the user's own has no bounds checked at construction, so every value is checked as it is used.
+#[inline]
+pub(crate) fn scheduled<S: somrl_traits::Schedule + ?Sized>(
+    name: &'static str,
+    schedule: &S,
+    step: u64,
+    positive: bool,
+    expected: &'static str,
+) -> Result<f64> {
+    let v = schedule.value(step);
+    let ok = v <= 1.0 && if positive { v > 0.0 } else { v >= 0.0 };
+    if ok {
+        Ok(v)
+    } else {
+        Err(Error::ScheduleOutOfRange {
+            name,
+            step,
+            value: v,
+            expected,
+        })
+    }
 }
 
 /// Refuses an update whose TD error or new value is not finite: finite inputs can still

@@ -1,7 +1,6 @@
-use super::{UpdateRule, check_update, move_toward};
+use super::{UpdateRule, check_update, move_toward, q_target};
 use crate::QTable;
 use crate::error::Result;
-use crate::table::max_of;
 use rand::Rng;
 use somrl_traits::{ActionId, Transition};
 
@@ -54,11 +53,7 @@ impl UpdateRule for QLearning {
         _step: u64,
         _rng: &mut R,
     ) -> Result<f64> {
-        let target = if t.terminated {
-            t.reward
-        } else {
-            t.reward + gamma * max_of(q.row_unchecked(t.next_state.index()))
-        };
+        let target = q_target(q, t, gamma);
         Ok(match self.form {
             QLearningForm::Incremental => move_toward(q, t, target, alpha)?,
             QLearningForm::Convex => {
