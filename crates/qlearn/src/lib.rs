@@ -30,6 +30,6 @@ pub use table_builder::QTableBuilder;
 pub use trainer::{Observer, OnEpisode, Trainer, TrainerBuilder, TrainingReport};
 pub use update::{DoubleQLearning, ExpectedSarsa, QLearning, QLearningForm, Sarsa, UpdateRule};
 pub use update::{
-    HystereticQLearning, MaxminQLearning, RLearning, RhoUpdate, SpeedyQLearning, SpeedyStepSize,
-    VarianceWeights, WeightedQLearning,
+    HystereticQLearning, MaxminQLearning, RLearning, RhoUpdate, SpeedyPrevious, SpeedyQLearning,
+    SpeedyStepSize, VarianceWeights, WeightedQLearning,
 };

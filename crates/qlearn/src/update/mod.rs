@@ -34,7 +34,7 @@ pub use maxmin::{MaxminQLearning, MaxminQLearningBuilder};
 pub use q_learning::{QLearning, QLearningForm};
 pub use r_learning::{RLearning, RhoUpdate};
 pub use sarsa::Sarsa;
-pub use speedy::{SpeedyQLearning, SpeedyQLearningBuilder, SpeedyStepSize};
+pub use speedy::{SpeedyPrevious, SpeedyQLearning, SpeedyQLearningBuilder, SpeedyStepSize};
 pub use weighted::{VarianceWeights, WeightedQLearning, WeightedQLearningBuilder};
 
 use crate::QTable;

@@ -161,10 +161,7 @@ impl<S: Schedule> UpdateRule for RLearning<S> {
         } else if old < max_before {
             max_before
         } else {
-            row.iter()
-                .enumerate()
-                .map(|(b, v)| if b == a { new } else { *v })
-                .fold(f64::NEG_INFINITY, |m, v| if v > m { v } else { m })
+            super::speedy::max_of_with(row, a, new)
         };
         let greedy_max = match self.rho_update {
             RhoUpdate::AfterUpdate => (new == max_after).then_some(max_after),

@@ -19,27 +19,50 @@ pub enum SpeedyStepSize {
     Agent,
 }
 
+/// Which table is speedy Q-learning's previous iterate Q_{k-1}.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+#[non_exhaustive]
+pub enum SpeedyPrevious {
+    /// Every entry at its value before its own latest update (the table's initial values for
+    /// entries not yet updated): when every pair is updated once a sweep, as in the paper's
+    /// synchronous algorithm, this is the previous sweep's table. One more table of memory.
+    #[default]
+    PerEntry,
+    /// The whole table as it was before the previous update of any pair, as mushroom-rl's
+    /// `SpeedyQLearning` keeps it (it copies the table at every step). Q_{k-1} then differs from
+    /// Q_k only in the entry that update changed, so the second term is mostly 0 and the rule
+    /// is close to Q-learning with steps 1/(k + 1), which converges slowly for gamma near 1.
+    LastStep,
+}
+
 /// Speedy Q-learning (Azar, Munos, Ghavamzadeh and Kappen, 2011), online: with T_k Q =
 /// r + gamma max_b Q(s', b) (r alone after a terminal step),
 ///
 /// Q_{k+1}(s, a) = Q_k(s, a) + alpha_k (T_k Q_{k-1} - Q_k(s, a)) + (1 - alpha_k) (T_k Q_k - T_k Q_{k-1})
 ///
-/// where Q_{k-1} is the table before the previous update. The second term takes a step of
+/// where Q_{k-1} is the previous iterate ([`SpeedyPrevious`]). The second term takes a step of
 /// nearly 1 along the latest change of the target, so that the slowly decaying alpha_k = 1/(k+1)
 /// (which gives Q-learning its slow convergence) no longer slows the tracking of the target:
 /// the paper's bound is O(1 / sqrt(k)) in the number of iterations where Q-learning with the
 /// same steps has a much slower rate.
 ///
-/// The paper states the synchronous algorithm (every pair each iteration). This is the one-
-/// transition form mushroom-rl implements: Q_{k-1} is the table as it was before the previous
-/// update, and k counts the updates of (s, a). Since one update changes one entry, Q_{k-1}
-/// differs from the table in at most that entry: the rule keeps it and its old value (O(1)
-/// memory, O(actions) a step) where mushroom-rl copies the table at every step.
+/// The paper states the synchronous algorithm (every pair each iteration, with one sampled
+/// next state used for both targets). Online, one transition at a time, k counts the updates of
+/// (s, a), and the previous iterate is by default each entry's value before its own latest
+/// update ([`SpeedyPrevious::PerEntry`], the paper's previous sweep when pairs are updated in
+/// sweeps); mushroom-rl's choice, the table before the previous update of any pair, is
+/// [`SpeedyPrevious::LastStep`] (kept as one entry and its old value: O(1) memory where
+/// mushroom-rl copies the table every step). Either costs O(actions) a step.
 ///
 /// ```
 /// use qlearn::{QTable, SpeedyQLearning, SpeedyStepSize};
 /// let q = QTable::new(3, 2, 0.0)?;
-/// let rule = SpeedyQLearning::builder().step_size(SpeedyStepSize::Visits).build(&q)?;
+/// let rule = SpeedyQLearning::builder()
+///     .step_size(SpeedyStepSize::Visits)
+///     .previous(qlearn::SpeedyPrevious::PerEntry)
+///     .build(&q)?;
 /// assert_eq!(rule.updates(1, 0), Some(0));
 /// # Ok::<(), qlearn::Error>(())
 /// ```
@@ -48,11 +71,18 @@ pub enum SpeedyStepSize {
 #[cfg_attr(feature = "serde", serde(try_from = "SpeedyRaw"))]
 pub struct SpeedyQLearning {
     step_size: SpeedyStepSize,
+    previous_kind: SpeedyPrevious,
     n_actions: usize,
+    /// The agent table's initial value, which its new states take, and so their previous values.
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
+    initial: f64,
+    /// [`SpeedyPrevious::PerEntry`]: each entry's value before its latest update (else empty).
+    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::vec"))]
+    before: Vec<f64>,
     /// k(s, a): the updates of each pair, state by state.
     updates: Vec<u64>,
-    /// The entry the previous update changed and its value before it: Q_{k-1} is the table
-    /// with this entry put back.
+    /// [`SpeedyPrevious::LastStep`]: the entry the previous update changed and its value before
+    /// it; Q_{k-1} is the table with this entry put back.
     #[cfg_attr(feature = "serde", serde(with = "previous_serde"))]
     previous: Option<(usize, f64)>,
 }
@@ -68,6 +98,7 @@ pub struct SpeedyQLearning {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct SpeedyQLearningBuilder {
     step_size: SpeedyStepSize,
+    previous: SpeedyPrevious,
 }
 
 impl SpeedyQLearningBuilder {
@@ -77,15 +108,35 @@ impl SpeedyQLearningBuilder {
         self
     }
 
-    /// The rule for an agent learning into `table` (its shape sets the counts').
+    /// Which table is the previous iterate (default: [`SpeedyPrevious::PerEntry`]).
+    pub fn previous(mut self, previous: SpeedyPrevious) -> Self {
+        self.previous = previous;
+        self
+    }
+
+    /// The rule for an agent learning into `table` (its shape sets the counts', its values the
+    /// first previous iterate).
     ///
     /// # Errors
     ///
-    /// [`Error::TooManyStates`] when the counts do not fit in memory.
+    /// [`Error::TooManyStates`] when the counts or the previous values do not fit in memory.
     pub fn build(self, table: &QTable) -> Result<SpeedyQLearning> {
+        let before = match self.previous {
+            SpeedyPrevious::PerEntry => {
+                let mut v = Vec::new();
+                v.try_reserve_exact(table.values().len())
+                    .map_err(|_| Error::TooManyStates)?;
+                v.extend_from_slice(table.values());
+                v
+            }
+            SpeedyPrevious::LastStep => Vec::new(),
+        };
         Ok(SpeedyQLearning {
             step_size: self.step_size,
+            previous_kind: self.previous,
             n_actions: table.n_actions(),
+            initial: table.initial(),
+            before,
             updates: somrl_traits::__private::try_filled(table.values().len(), 0)
                 .ok_or(Error::TooManyStates)?,
             previous: None,
@@ -104,6 +155,25 @@ impl SpeedyQLearning {
         self.step_size
     }
 
+    /// Which table is the previous iterate.
+    pub fn previous(&self) -> SpeedyPrevious {
+        self.previous_kind
+    }
+
+    /// The largest value of row `s2` of the previous iterate, given the row of the table now.
+    fn previous_max(&self, s2: usize, row: &[f64], now: f64) -> f64 {
+        let n = self.n_actions;
+        match self.previous_kind {
+            SpeedyPrevious::PerEntry => max_of(&self.before[s2 * n..(s2 + 1) * n]),
+            // The previous update changed an entry of this row: the max of the row with that
+            // entry's old value put back.
+            SpeedyPrevious::LastStep => match self.previous {
+                Some((j, old)) if j / n == s2 => max_of_with(row, j % n, old),
+                _ => now,
+            },
+        }
+    }
+
     /// k(s, a), the updates of (s, a) so far, or `None` beyond the rule's states and actions.
     pub fn updates(&self, s: usize, a: usize) -> Option<u64> {
         if a >= self.n_actions {
@@ -117,7 +187,11 @@ impl SpeedyQLearning {
 
 impl UpdateRule for SpeedyQLearning {
     fn check_shape(&self, q: &QTable) -> Result<()> {
-        if self.n_actions != q.n_actions() || self.updates.len() != q.values().len() {
+        let before_ok = match self.previous_kind {
+            SpeedyPrevious::PerEntry => self.before.len() == q.values().len(),
+            SpeedyPrevious::LastStep => true,
+        };
+        if self.n_actions != q.n_actions() || self.updates.len() != q.values().len() || !before_ok {
             return Err(Error::ShapeMismatch(
                 "speedy Q-learning's counts have a different shape from the agent's table",
             ));
@@ -130,9 +204,17 @@ impl UpdateRule for SpeedyQLearning {
             .checked_mul(self.n_actions)
             .ok_or(Error::TooManyStates)?;
         if len > self.updates.len() {
+            let per_entry = self.previous_kind == SpeedyPrevious::PerEntry;
+            // Both reserved before either grows: a failure leaves them as they were.
             self.updates
                 .try_reserve_exact(len - self.updates.len())
                 .map_err(|_| Error::TooManyStates)?;
+            if per_entry {
+                self.before
+                    .try_reserve_exact(len.saturating_sub(self.before.len()))
+                    .map_err(|_| Error::TooManyStates)?;
+                self.before.resize(len, self.initial);
+            }
             self.updates.resize(len, 0);
         }
         Ok(())
@@ -161,16 +243,7 @@ impl UpdateRule for SpeedyQLearning {
             let s2 = t.next_state.index();
             let row = q.row_unchecked(s2);
             let now = max_of(row);
-            let before = match self.previous {
-                // The previous update changed an entry of this row: the max of the row with
-                // that entry's old value put back.
-                Some((j, old)) if j / self.n_actions == s2 => row
-                    .iter()
-                    .enumerate()
-                    .map(|(b, v)| if b == j % self.n_actions { old } else { *v })
-                    .fold(f64::NEG_INFINITY, |m, v| if v > m { v } else { m }),
-                _ => now,
-            };
+            let before = self.previous_max(s2, row, now);
             (t.reward + gamma * now, t.reward + gamma * before)
         };
         let alpha = match self.step_size {
@@ -185,10 +258,21 @@ impl UpdateRule for SpeedyQLearning {
         check_update(target_now, td, new)?;
         check_update(target_before, target_before - e, new)?;
         *q.entry_mut(t.state.index(), t.action.index()) = new;
-        self.previous = Some((i, e));
+        match self.previous_kind {
+            SpeedyPrevious::PerEntry => self.before[i] = e,
+            SpeedyPrevious::LastStep => self.previous = Some((i, e)),
+        }
         self.updates[i] = self.updates[i].saturating_add(1);
         Ok(td)
     }
+}
+
+/// The largest value of `row` with entry `j` taken as `v`.
+pub(crate) fn max_of_with(row: &[f64], j: usize, v: f64) -> f64 {
+    row.iter()
+        .enumerate()
+        .map(|(b, x)| if b == j { v } else { *x })
+        .fold(f64::NEG_INFINITY, |m, x| if x > m { x } else { m })
 }
 
 #[cfg(feature = "serde")]
@@ -203,11 +287,17 @@ mod previous_serde {
         value: f64,
     }
 
-    pub(super) fn serialize<S: Serializer>(v: &Option<(usize, f64)>, s: S) -> Result<S::Ok, S::Error> {
-        v.map(|(index, value)| Previous { index, value }).serialize(s)
+    pub(super) fn serialize<S: Serializer>(
+        v: &Option<(usize, f64)>,
+        s: S,
+    ) -> Result<S::Ok, S::Error> {
+        v.map(|(index, value)| Previous { index, value })
+            .serialize(s)
     }
 
-    pub(super) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<(usize, f64)>, D::Error> {
+    pub(super) fn deserialize<'de, D: Deserializer<'de>>(
+        d: D,
+    ) -> Result<Option<(usize, f64)>, D::Error> {
         Ok(Option::<Previous>::deserialize(d)?.map(|p| (p.index, p.value)))
     }
 }
@@ -217,7 +307,12 @@ mod previous_serde {
 #[serde(deny_unknown_fields)]
 struct SpeedyRaw {
     step_size: SpeedyStepSize,
+    previous_kind: SpeedyPrevious,
     n_actions: usize,
+    #[serde(with = "somrl_traits::serde_float::value")]
+    initial: f64,
+    #[serde(with = "somrl_traits::serde_float::vec")]
+    before: Vec<f64>,
     updates: Vec<u64>,
     #[serde(with = "previous_serde")]
     previous: Option<(usize, f64)>,
@@ -234,6 +329,17 @@ impl TryFrom<SpeedyRaw> for SpeedyQLearning {
                 "speedy Q-learning's counts are not a whole number of rows",
             ));
         }
+        somrl_traits::param::finite_value("initial", raw.initial)?;
+        somrl_traits::param::all_finite("previous values", &raw.before)?;
+        let before_ok = match raw.previous_kind {
+            SpeedyPrevious::PerEntry => raw.before.len() == raw.updates.len(),
+            SpeedyPrevious::LastStep => raw.before.is_empty(),
+        };
+        if !before_ok {
+            return Err(Error::ShapeMismatch(
+                "speedy Q-learning's previous values do not match its counts",
+            ));
+        }
         if let Some((index, value)) = raw.previous {
             somrl_traits::param::finite_value("previous value", value)?;
             if index >= raw.updates.len() {
@@ -244,7 +350,10 @@ impl TryFrom<SpeedyRaw> for SpeedyQLearning {
         }
         Ok(Self {
             step_size: raw.step_size,
+            previous_kind: raw.previous_kind,
             n_actions: raw.n_actions,
+            initial: raw.initial,
+            before: raw.before,
             updates: raw.updates,
             previous: raw.previous,
         })

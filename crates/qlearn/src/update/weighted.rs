@@ -196,8 +196,7 @@ impl WeightedQLearning {
             n_actions,
             stats,
             wins: somrl_traits::__private::try_filled(n_actions, 0).ok_or(Error::TooManyStates)?,
-            sds: somrl_traits::__private::try_filled(n_actions, 0.0)
-                .ok_or(Error::TooManyStates)?,
+            sds: somrl_traits::__private::try_filled(n_actions, 0.0).ok_or(Error::TooManyStates)?,
         })
     }
 
@@ -218,7 +217,11 @@ impl WeightedQLearning {
             return None;
         }
         let i = s.checked_mul(self.n_actions)?.checked_add(a)?;
-        Some(sd_of(self.prior_sd, self.variance_weights, self.stats.get(i)?))
+        Some(sd_of(
+            self.prior_sd,
+            self.variance_weights,
+            self.stats.get(i)?,
+        ))
     }
 
     /// sum_b w_b Q(s', b), the weights from `samples` joint Gaussian draws.
@@ -270,7 +273,9 @@ fn sd_of(prior: f64, weights: VarianceWeights, p: &PairStats) -> f64 {
         VarianceWeights::MushroomRl => p.sd * (p.w2 / (p.w1 * 2.0 + 1e-10)).sqrt(),
         VarianceWeights::WeightedMean => p.sd * p.w2.sqrt() / p.w1,
     };
-    sd.max(1e-5)
+    // At least 1e-5 (NaN, from a loaded 0 / 0, too), at most f64::MAX: a draw mean + sd z is
+    // then never NaN.
+    sd.max(1e-5).min(f64::MAX)
 }
 
 /// Two independent standard normal draws (Box and Muller), from two uniforms of the rng.
@@ -383,7 +388,12 @@ impl TryFrom<WeightedRaw> for WeightedQLearning {
             ));
         }
         for p in &rule.stats {
-            param::check("sd", p.sd, p.sd.is_finite() && p.sd >= 0.0, "finite and >= 0")?;
+            param::check(
+                "sd",
+                p.sd,
+                p.sd.is_finite() && p.sd >= 0.0,
+                "finite and >= 0",
+            )?;
             param::check("w1", p.w1, (0.0..=1.0).contains(&p.w1), "in [0, 1]")?;
             param::check("w2", p.w2, (0.0..=1.0).contains(&p.w2), "in [0, 1]")?;
         }
