@@ -485,90 +485,321 @@ fn r_learning_finds_the_optimal_average_reward_of_a_continuing_task() {
 }
 
 /// Two runs of each rule from one seed give the same table bit for bit; the values match those
-/// recorded when the rules were written (to 1e-12: weighted Q-learning draws Gaussians through
-/// `ln` and `sin_cos`, which may differ in the last bit across platforms' libm).
+/// recorded when the rules were written (`cargo test -p qlearn --all-features --test more_rules
+/// seeded -- --nocapture` prints them), to 1e-12: weighted Q-learning draws Gaussians through
+/// `ln` and `sin_cos`, which may differ in the last bit across platforms' libm.
 #[test]
 fn seeded_runs_are_stable() {
-    fn run<U: UpdateRule + Clone>(
-        rule: U,
-        t: QTable,
-        step: StepSize<Constant>,
-        g: f64,
-    ) -> Vec<f64> {
+    fn run<U: UpdateRule>(rule: impl Fn(&QTable) -> U, gamma: f64) -> Vec<f64> {
         let mut env = Chain::new(5, 1.0).unwrap().with_slip(0.2).unwrap();
-        let mut a = agent(t, rule, 0.3, step, g);
+        let t = table(5, 2);
+        let mut a = agent(t.clone(), rule(&t), 0.3, constant_step(0.2), gamma);
         train(&mut env, &mut a, 50, 200, 11);
         a.into_table().values().to_vec()
     }
-    let t = table(5, 2);
-    let runs: Vec<(&str, Box<dyn Fn() -> Vec<f64>>)> = vec![
+    type Run = Box<dyn Fn() -> Vec<f64>>;
+    let c = |v: f64| Constant::new(v).unwrap();
+    let runs: Vec<(&str, Run, [f64; 8])> = vec![
         (
             "hysteretic",
-            Box::new(|| {
-                run(
-                    HystereticQLearning::new(Constant::new(0.02).unwrap()).unwrap(),
-                    table(5, 2),
-                    constant_step(0.2),
-                    GAMMA,
-                )
-            }),
+            Box::new(move || run(|_| HystereticQLearning::new(c(0.02)).unwrap(), GAMMA)),
+            [
+                0.5972324908538967,
+                0.7181482148636541,
+                0.6142947755479808,
+                0.8000382588596124,
+                0.6373807442347637,
+                0.8928707991625278,
+                0.5452026910606385,
+                0.9958630347615993,
+            ],
         ),
         (
             "maxmin",
             Box::new(|| {
-                run(
-                    MaxminQLearning::builder()
-                        .estimates(3)
-                        .build(&table(5, 2))
-                        .unwrap(),
-                    table(5, 2),
-                    constant_step(0.2),
-                    GAMMA,
-                )
+                let rule = |t: &QTable| MaxminQLearning::builder().estimates(3).build(t).unwrap();
+                run(rule, GAMMA)
             }),
+            [
+                0.026143523164644283,
+                0.13589802738799173,
+                0.04321540508801524,
+                0.2555179920087334,
+                0.04732396762162275,
+                0.4563803916213944,
+                0.17498372575769436,
+                0.8714867114647343,
+            ],
         ),
         (
             "weighted",
             Box::new(|| {
-                run(
-                    WeightedQLearning::builder()
-                        .samples(100)
-                        .build(&table(5, 2))
-                        .unwrap(),
-                    table(5, 2),
-                    constant_step(0.2),
-                    GAMMA,
-                )
+                let rule = |t: &QTable| WeightedQLearning::builder().samples(100).build(t).unwrap();
+                run(rule, GAMMA)
             }),
+            [
+                0.47066550649214095,
+                0.48576485360135613,
+                0.4805074311847961,
+                0.6333813818115978,
+                0.5567333367480936,
+                0.7693173806568441,
+                0.6860018675206798,
+                0.932849904484394,
+            ],
         ),
         (
             "speedy",
             Box::new(|| {
                 run(
-                    SpeedyQLearning::builder().build(&table(5, 2)).unwrap(),
-                    table(5, 2),
-                    constant_step(0.2),
+                    |t: &QTable| SpeedyQLearning::builder().build(t).unwrap(),
                     GAMMA,
                 )
             }),
+            [
+                0.09445265992712285,
+                0.4700627932083075,
+                0.3341009353129306,
+                0.608856857211543,
+                0.2582453101664138,
+                0.7951407593487433,
+                0.5184951148770144,
+                0.9352797385601512,
+            ],
         ),
         (
             "r-learning",
-            Box::new(|| {
-                run(
-                    RLearning::new(Constant::new(0.05).unwrap()).unwrap(),
-                    table(5, 2),
-                    constant_step(0.2),
-                    1.0,
-                )
-            }),
+            Box::new(move || run(|_| RLearning::new(c(0.05)).unwrap(), 1.0)),
+            [
+                -0.3917245649304513,
+                -0.25108967542466226,
+                -0.35256345669746136,
+                -0.08019592620186328,
+                -0.08774148597345649,
+                0.34161356114091057,
+                0.19404003369972367,
+                0.7180397106394776,
+            ],
         ),
     ];
-    let _ = t;
-    for (name, f) in &runs {
+    for (name, f, recorded) in &runs {
         let (a, b) = (f(), f());
         let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&a), bits(&b), "{name}");
         println!("{name}: {a:?}");
+        for (x, r) in a.iter().zip(recorded) {
+            assert!((x - r).abs() <= 1e-12 * r.abs().max(1.0), "{name}: {a:?}");
+        }
     }
+}
+
+/// Rewards near f64::MAX: every rule refuses the update that overflows with Error::Overflow and
+/// leaves the table, and its own state, as they were.
+#[test]
+fn overflowing_updates_leave_every_rule_and_table_unchanged() {
+    fn check<U: UpdateRule + Clone + PartialEq + std::fmt::Debug>(
+        name: &str,
+        mut rule: U,
+        gamma: f64,
+    ) {
+        let mut q = QTable::new(2, 2, 0.0).unwrap();
+        q.set(StateId::new(1), ActionId::new(0), f64::MAX).unwrap();
+        q.set(StateId::new(1), ActionId::new(1), f64::MAX).unwrap();
+        let t = Transition::new(
+            StateId::new(0),
+            ActionId::new(0),
+            f64::MAX,
+            StateId::new(1),
+            false,
+        );
+        let (q0, r0) = (q.clone(), rule.clone());
+        let mut rng = StdRng::seed_from_u64(12);
+        let e = rule.update(&mut q, &t, None, 1.0, gamma, 0, &mut rng);
+        assert!(
+            matches!(e, Err(qlearn::Error::Overflow { .. })),
+            "{name}: {e:?}"
+        );
+        assert_eq!(q, q0, "{name}");
+        assert_eq!(rule, r0, "{name}");
+    }
+    let t = QTable::new(2, 2, 0.0).unwrap();
+    let c = |v: f64| Constant::new(v).unwrap();
+    check("hysteretic", HystereticQLearning::new(c(0.1)).unwrap(), 1.0);
+    // N = 1: maxmin's other estimates would have to be as large for the min to overflow.
+    let mm = MaxminQLearning::builder().estimates(1).build(&t).unwrap();
+    check("maxmin", mm, 1.0);
+    check(
+        "weighted",
+        WeightedQLearning::builder().samples(10).build(&t).unwrap(),
+        1.0,
+    );
+    check("speedy", SpeedyQLearning::builder().build(&t).unwrap(), 1.0);
+    check("r-learning", RLearning::new(c(0.1)).unwrap(), 1.0);
+}
+
+#[test]
+fn parameters_are_checked_where_they_are_given() {
+    let t = QTable::new(2, 2, 0.0).unwrap();
+    let c = |v: f64| Constant::new(v).unwrap();
+    assert!(HystereticQLearning::new(c(1.5)).is_err());
+    assert!(HystereticQLearning::new(c(0.0)).is_ok());
+    assert!(RLearning::new(c(0.0)).is_err());
+    assert!(RLearning::new(c(0.1)).unwrap().with_rho(f64::NAN).is_err());
+    assert!(MaxminQLearning::builder().estimates(0).build(&t).is_err());
+    assert!(
+        MaxminQLearning::builder()
+            .estimates(1025)
+            .build(&t)
+            .is_err()
+    );
+    assert!(WeightedQLearning::builder().samples(0).build(&t).is_err());
+    assert!(
+        WeightedQLearning::builder()
+            .prior_sd(0.0)
+            .build(&t)
+            .is_err()
+    );
+    assert!(
+        WeightedQLearning::builder()
+            .prior_sd(f64::INFINITY)
+            .build(&t)
+            .is_err()
+    );
+    // R-learning is undiscounted: another gamma is refused, the table unchanged.
+    let mut q = t.clone();
+    let mut rule = RLearning::new(c(0.1)).unwrap();
+    let tr = Transition::new(
+        StateId::new(0),
+        ActionId::new(0),
+        1.0,
+        StateId::new(1),
+        false,
+    );
+    let e = rule.update(
+        &mut q,
+        &tr,
+        None,
+        0.5,
+        0.9,
+        0,
+        &mut StdRng::seed_from_u64(0),
+    );
+    assert!(
+        matches!(e, Err(qlearn::Error::InvalidParameter(_))),
+        "{e:?}"
+    );
+    assert_eq!(q, t);
+    // A rule with tables of its own refuses an agent table of another shape.
+    let other = QTable::new(3, 2, 0.0).unwrap();
+    let build = |rule| {
+        Agent::builder()
+            .fixed(Tabular::new(2))
+            .policy(EpsilonGreedy::new(c(0.1)).unwrap())
+            .update_rule(rule)
+            .step_size(constant_step(0.1))
+            .gamma(0.9)
+            .table(QTable::new(2, 3, 0.0).unwrap())
+            .build()
+            .map(|_| ())
+    };
+    assert!(
+        build(
+            MaxminQLearning::builder()
+                .estimates(2)
+                .build(&other)
+                .unwrap()
+        )
+        .is_err()
+    );
+}
+
+/// Each rule's state survives a save and a load; crafted files are errors, not rules that
+/// misbehave later.
+#[cfg(feature = "serde")]
+#[test]
+fn saved_rules_load_back_and_crafted_ones_are_refused() {
+    use serde::{Serialize, de::DeserializeOwned};
+    fn round<T: Serialize + DeserializeOwned + PartialEq + std::fmt::Debug>(v: &T) -> String {
+        let json = serde_json::to_string(v).unwrap();
+        let back: T = serde_json::from_str(&json).unwrap();
+        assert_eq!(&back, v);
+        json
+    }
+    fn refused<T: DeserializeOwned>(json: &str) {
+        assert!(serde_json::from_str::<T>(json).is_err(), "{json}");
+    }
+    // Rules that have learned something: a few seeded steps of an agent each.
+    let env = Chain::new(4, 1.0).unwrap().with_slip(0.2).unwrap();
+    let c = |v: f64| Constant::new(v).unwrap();
+    let t = table(4, 2);
+    macro_rules! learned {
+        ($rule:expr, $gamma:expr) => {{
+            let mut a = agent(t.clone(), $rule, 0.5, constant_step(0.3), $gamma);
+            train(&mut env.clone(), &mut a, 5, 50, 13);
+            a.rule().clone()
+        }};
+    }
+    let h = learned!(HystereticQLearning::new(c(0.05)).unwrap(), GAMMA);
+    let json = round(&h);
+    refused::<HystereticQLearning<Constant>>(&json.replace("0.05", "1.5"));
+
+    let m = learned!(
+        MaxminQLearning::builder().estimates(3).build(&t).unwrap(),
+        GAMMA
+    );
+    let json = round(&m);
+    // One estimate with a state fewer than the other.
+    let other = serde_json::to_string(&QTable::new(3, 2, 0.0).unwrap()).unwrap();
+    let first = serde_json::to_string(&m.others()[0]).unwrap();
+    refused::<MaxminQLearning>(&format!("{{\"others\":[{first},{other}]}}"));
+    assert!(json.starts_with("{\"others\":["));
+
+    let w = learned!(
+        WeightedQLearning::builder().samples(20).build(&t).unwrap(),
+        GAMMA
+    );
+    let json = round(&w);
+    refused::<WeightedQLearning>(&json.replace("\"samples\":20", "\"samples\":0"));
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let mut bad = v.clone();
+    bad["stats"][0]["w1"] = serde_json::json!(2.0);
+    refused::<WeightedQLearning>(&bad.to_string());
+    let mut bad = v.clone();
+    bad["stats"][0]["sd"] = serde_json::json!(-1.0);
+    refused::<WeightedQLearning>(&bad.to_string());
+    let mut bad = v;
+    bad["stats"].as_array_mut().unwrap().pop();
+    refused::<WeightedQLearning>(&bad.to_string());
+
+    for previous in [SpeedyPrevious::PerEntry, SpeedyPrevious::LastStep] {
+        let s = learned!(
+            SpeedyQLearning::builder()
+                .previous(previous)
+                .build(&t)
+                .unwrap(),
+            GAMMA
+        );
+        let json = round(&s);
+        let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+        let mut bad = v.clone();
+        bad["updates"].as_array_mut().unwrap().pop();
+        refused::<SpeedyQLearning>(&bad.to_string());
+        let mut bad = v;
+        match previous {
+            SpeedyPrevious::PerEntry => bad["before"][0] = serde_json::Value::Null,
+            _ => bad["previous"] = serde_json::json!({"index": 99, "value": 0.0}),
+        }
+        refused::<SpeedyQLearning>(&bad.to_string());
+    }
+
+    let r = learned!(RLearning::new(c(0.05)).unwrap(), 1.0);
+    assert_ne!(r.rho(), 0.0);
+    let json = round(&r);
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let mut bad = v.clone();
+    bad["rho"] = serde_json::Value::Null;
+    refused::<RLearning<Constant>>(&bad.to_string());
+    let mut bad = v;
+    bad["beta"] = serde_json::to_value(c(0.0)).unwrap();
+    refused::<RLearning<Constant>>(&bad.to_string());
 }

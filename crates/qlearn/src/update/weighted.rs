@@ -74,7 +74,7 @@ struct PairStats {
 /// assert!(WeightedQLearning::builder().samples(0).build(&q).is_err());
 /// # Ok::<(), qlearn::Error>(())
 /// ```
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(try_from = "WeightedRaw"))]
 pub struct WeightedQLearning {
@@ -90,6 +90,17 @@ pub struct WeightedQLearning {
     /// The standard deviations of the next state's estimates (scratch).
     #[cfg_attr(feature = "serde", serde(skip))]
     sds: Vec<f64>,
+}
+
+/// Equal parameters and statistics (the scratch space of the last update aside).
+impl PartialEq for WeightedQLearning {
+    fn eq(&self, other: &Self) -> bool {
+        self.samples == other.samples
+            && self.prior_sd == other.prior_sd
+            && self.variance_weights == other.variance_weights
+            && self.n_actions == other.n_actions
+            && self.stats == other.stats
+    }
 }
 
 /// The builder of a [`WeightedQLearning`] rule.
