@@ -324,7 +324,7 @@ impl TryFrom<SpeedyRaw> for SpeedyQLearning {
     /// The counts must form whole rows, the previous entry lie among them with a finite value.
     fn try_from(raw: SpeedyRaw) -> Result<Self> {
         crate::table::check_n_actions(raw.n_actions)?;
-        if raw.updates.len() % raw.n_actions != 0 {
+        if !raw.updates.len().is_multiple_of(raw.n_actions) {
             return Err(Error::ShapeMismatch(
                 "speedy Q-learning's counts are not a whole number of rows",
             ));

@@ -286,7 +286,11 @@ fn sd_of(prior: f64, weights: VarianceWeights, p: &PairStats) -> f64 {
     };
     // At least 1e-5 (NaN, from a loaded 0 / 0, too), at most f64::MAX: a draw mean + sd z is
     // then never NaN.
-    sd.max(1e-5).min(f64::MAX)
+    if sd.is_nan() {
+        1e-5
+    } else {
+        sd.clamp(1e-5, f64::MAX)
+    }
 }
 
 /// Two independent standard normal draws (Box and Muller), from two uniforms of the rng.
@@ -393,7 +397,7 @@ impl TryFrom<WeightedRaw> for WeightedQLearning {
             raw.n_actions,
             raw.stats,
         )?;
-        if rule.stats.len() % rule.n_actions != 0 {
+        if !rule.stats.len().is_multiple_of(rule.n_actions) {
             return Err(Error::ShapeMismatch(
                 "weighted Q-learning's statistics are not a whole number of rows",
             ));
