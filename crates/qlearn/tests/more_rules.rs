@@ -208,8 +208,7 @@ fn maxmin_q_learning_with_one_estimate_is_q_learning_bit_for_bit() {
 #[test]
 fn maxmin_q_learning_converges_to_q_star_on_a_chain() {
     // Deterministic: on a slippery chain the min of the noisy estimates lies below Q* while
-    // the steps are large (0.16 below after 3000 episodes with steps 1/n^0.8, where Q-learning
-    // is within 0.003): the bias the paper trades against Q-learning's.
+    // the steps are large (`maxmin_q_learning_underestimates_where_outcomes_vary`).
     let mut env = Chain::new(5, 1.0).unwrap();
     let q_star = chain_q_star(&env, GAMMA);
     let t = table(5, 2);
@@ -229,19 +228,104 @@ fn maxmin_q_learning_converges_to_q_star_on_a_chain() {
 }
 
 #[test]
+fn maxmin_q_learning_underestimates_where_outcomes_vary() {
+    // Slip 0.2, steps 1/n^0.8: after 3000 episodes Q-learning is close to Q*, the min of three
+    // noisy estimates below it everywhere (the bias the paper trades against Q-learning's
+    // overestimate; it vanishes as the steps do).
+    let env = Chain::new(5, 1.0).unwrap().with_slip(0.2).unwrap();
+    let q_star = chain_q_star(&env, GAMMA);
+    let t = table(5, 2);
+    let mut ql = agent(t.clone(), QLearning::default(), 1.0, visit_step(), GAMMA);
+    train(&mut env.clone(), &mut ql, 3000, 500, 5);
+    let rule = MaxminQLearning::builder().estimates(3).build(&t).unwrap();
+    let mut mm = agent(t, rule, 1.0, visit_step(), GAMMA);
+    train(&mut env.clone(), &mut mm, 3000, 500, 5);
+    let (e_ql, e_mm) = (
+        worst_error(ql.table(), &q_star),
+        worst_error(mm.table(), &q_star),
+    );
+    // `-- --nocapture` prints them: 0.003 and 0.158 when this was written.
+    println!("max |Q - Q*|: Q-learning {e_ql}, maxmin (N = 3) {e_mm}");
+    assert!(e_ql < 0.01, "{e_ql}");
+    let mut scratch = vec![0.0; 2];
+    for s in 0..4 {
+        let q_min = mm.rule().action_values(mm.table(), s, &mut scratch);
+        for a in 0..2 {
+            assert!(q_min[a] < q_star[s * 2 + a], "state {s}, action {a}");
+            // The agent acts on the min of the estimates.
+            let min = std::iter::once(mm.table())
+                .chain(mm.rule().others())
+                .map(|q| q.values()[s * 2 + a])
+                .fold(f64::INFINITY, f64::min);
+            assert_eq!(q_min[a], min);
+        }
+    }
+}
+
+/// An agent over 6 states whose table starts with 2.
+fn growing<U: UpdateRule>(rule: impl Fn(&QTable) -> U) -> RandomAgent<U> {
+    let t = table(2, 2);
+    Agent::builder()
+        .fixed(Tabular::new(6))
+        .policy(EpsilonGreedy::new(Constant::new(1.0).unwrap()).unwrap())
+        .update_rule(rule(&t))
+        .step_size(constant_step(0.5))
+        .gamma(GAMMA)
+        .table(t)
+        .build()
+        .unwrap()
+}
+
+#[test]
+fn rules_with_state_of_their_own_grow_with_the_agents_table() {
+    // The agent grows its table to the states the encoder gives, and the rule's own state with
+    // it; the rules then learn over all of them.
+    let mut env = Chain::new(6, 1.0).unwrap();
+    let mut rng = StdRng::seed_from_u64(14);
+    let mut a = growing(|t| MaxminQLearning::builder().estimates(2).build(t).unwrap());
+    assert_eq!(a.rule().others()[0].n_states(), 2);
+    train(&mut env, &mut a, 5, 100, 14);
+    assert_eq!(
+        (a.table().n_states(), a.rule().others()[0].n_states()),
+        (6, 6)
+    );
+    let mut a = growing(|t| SpeedyQLearning::builder().build(t).unwrap());
+    assert_eq!(a.rule().updates(5, 1), None);
+    a.start(&StateId::new(5), &mut rng).unwrap();
+    assert_eq!((a.table().n_states(), a.rule().updates(5, 1)), (6, Some(0)));
+    train(&mut env, &mut a, 5, 100, 15);
+    let mut a = growing(|t| WeightedQLearning::builder().samples(10).build(t).unwrap());
+    assert_eq!(a.rule().sd(5, 1), None);
+    train(&mut env, &mut a, 5, 100, 16);
+    assert_eq!((a.table().n_states(), a.rule().sd(5, 1)), (6, Some(1e10)));
+}
+
+#[test]
 fn speedy_q_learning_converges_to_q_star_on_a_slippery_chain() {
     let env = Chain::new(5, 1.0).unwrap().with_slip(0.2).unwrap();
     let q_star = chain_q_star(&env, GAMMA);
     let t = table(5, 2);
-    let rule = SpeedyQLearning::builder().build(&t).unwrap();
-    // The agent's step size is not used with the rule's own 1/(k + 1).
-    let mut a = agent(t, rule, 1.0, constant_step(1.0), GAMMA);
-    train(&mut env.clone(), &mut a, 3000, 500, 6);
-    // Within 0.026 here; mushroom-rl's previous iterate (SpeedyPrevious::LastStep) is 0.12 off
-    // in the same run, Q-learning with its 1/(k + 1) steps.
-    let err = worst_error(a.table(), &q_star);
-    assert!(err < 0.05, "max |Q - Q*| = {err}");
-    assert!(a.rule().updates(0, 1).unwrap() > 1000);
+    let mut errors = Vec::new();
+    for previous in [SpeedyPrevious::PerEntry, SpeedyPrevious::LastStep] {
+        let rule = SpeedyQLearning::builder()
+            .previous(previous)
+            .build(&t)
+            .unwrap();
+        // The agent's step size is not used with the rule's own 1/(k + 1).
+        let mut a = agent(t.clone(), rule, 1.0, constant_step(1.0), GAMMA);
+        train(&mut env.clone(), &mut a, 3000, 500, 6);
+        assert!(a.rule().updates(0, 1).unwrap() > 1000);
+        errors.push(worst_error(a.table(), &q_star));
+    }
+    // `-- --nocapture` prints them: 0.029 and 0.097 when this was written.
+    println!(
+        "max |Q - Q*|: per entry {}, last step {}",
+        errors[0], errors[1]
+    );
+    assert!(errors[0] < 0.05, "per entry: max |Q - Q*| = {}", errors[0]);
+    // mushroom-rl's previous iterate makes the rule nearly Q-learning with steps 1/(k + 1),
+    // which is slower for gamma = 0.9.
+    assert!(errors[1] > 2.0 * errors[0], "{errors:?}");
 }
 
 #[test]
@@ -312,6 +396,7 @@ fn weighted_q_learning_converges_to_q_star_on_a_slippery_chain() {
         let mut a = agent(t.clone(), rule, 1.0, visit_step(), GAMMA);
         train(&mut env.clone(), &mut a, 1500, 500, 8);
         let err = worst_error(a.table(), &q_star);
+        println!("{weights:?}: max |Q - Q*| = {err}");
         assert!(err < 0.03, "{weights:?}: max |Q - Q*| = {err}");
     }
 }
@@ -466,16 +551,19 @@ fn r_learning_finds_the_optimal_average_reward_of_a_continuing_task() {
         "drive on in the open, turn at the obstacle"
     );
     for update in [RhoUpdate::AfterUpdate, RhoUpdate::BeforeUpdate] {
-        let rule = RLearning::new(Constant::new(0.01).unwrap())
+        let rule = RLearning::new(Constant::new(0.002).unwrap())
             .unwrap()
             .with_rho_update(update);
-        let mut a = agent(table(3, 2), rule, 0.1, constant_step(0.1), 1.0);
+        let mut a = agent(table(3, 2), rule, 0.1, visit_step(), 1.0);
         // Truncated, never terminated: R-learning bootstraps across the time limit.
         train(&mut Avoidance { s: 0 }, &mut a, 20, 5000, 10);
         let rho = a.rule().rho();
-        // rho is the average reward of the greedy policy, learned from the steps it took.
+        println!("{update:?}: rho {rho}, rho* {rho_star}");
+        // rho estimates the greedy policy's average reward from the greedy steps of an
+        // epsilon-greedy run (0.802 for rho* = 0.818 when this was written: the values it
+        // learns from carry the exploration's cost).
         assert!(
-            (rho - rho_star).abs() < 0.05,
+            (rho - rho_star).abs() < 0.03,
             "{update:?}: rho {rho} vs rho* {rho_star}"
         );
         let greedy = a.table().greedy_policy();
