@@ -11,7 +11,10 @@ import sys
 
 # crates.io category slugs in use (https://crates.io/category_slugs). Add a slug here only after
 # checking it on that page: an unknown slug makes the upload fail.
-CATEGORIES = {"algorithms", "mathematics", "science", "science::robotics", "simulation"}
+CATEGORIES = {
+    "algorithms", "mathematics", "science", "science::robotics", "simulation",
+    "visualization",  # som-plot; the slug of crates.io's "Visualization" category
+}
 
 meta = json.loads(subprocess.run(
     ["cargo", "metadata", "--format-version", "1", "--locked", "--no-deps"],

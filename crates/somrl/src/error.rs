@@ -47,6 +47,11 @@ pub enum Error {
     #[cfg_attr(docsrs, doc(cfg(feature = "svm")))]
     #[error(transparent)]
     Svm(#[from] qlearn_svm::Error),
+    /// From som-plot: a picture's options, sizes, or its writing.
+    #[cfg(feature = "plot")]
+    #[cfg_attr(docsrs, doc(cfg(feature = "plot")))]
+    #[error(transparent)]
+    Plot(#[from] som_plot::Error),
     /// From somrl-traits: schedules, policy choices.
     #[error(transparent)]
     Traits(#[from] somrl_traits::Error),
@@ -139,6 +144,8 @@ fn wrapped<'a>(e: &'a (dyn StdError + 'static)) -> Option<&'a (dyn StdError + 's
             Error::Robot(e) => e,
             #[cfg(feature = "svm")]
             Error::Svm(e) => e,
+            #[cfg(feature = "plot")]
+            Error::Plot(e) => e,
             Error::Traits(e) => e,
             Error::InvalidParameter(e) => e,
             Error::NonFinite(e) => e,
@@ -199,6 +206,16 @@ fn wrapped<'a>(e: &'a (dyn StdError + 'static)) -> Option<&'a (dyn StdError + 's
             qlearn_svm::Error::NonFinite(n) => Some(n),
             qlearn_svm::Error::Qlearn(e) => Some(e),
             qlearn_svm::Error::Robot(e) => Some(e),
+            _ => None,
+        };
+    }
+    #[cfg(feature = "plot")]
+    if let Some(e) = e.downcast_ref::<som_plot::Error>() {
+        return match e {
+            som_plot::Error::InvalidParameter(p) => Some(p),
+            som_plot::Error::NonFinite(n) => Some(n),
+            som_plot::Error::Som(e) => Some(e),
+            som_plot::Error::Io(e) => Some(e),
             _ => None,
         };
     }

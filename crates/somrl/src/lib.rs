@@ -28,6 +28,12 @@ pub use robot_model as robot;
 #[cfg_attr(docsrs, doc(cfg(feature = "svm")))]
 pub use qlearn_svm as svm;
 
+/// Pictures of maps ([`som_plot`]): U-matrix, hit maps and component planes as PNG and CSV;
+/// feature `plot`, off by default because it brings a PNG encoder.
+#[cfg(feature = "plot")]
+#[cfg_attr(docsrs, doc(cfg(feature = "plot")))]
+pub use som_plot as plot;
+
 /// The `rand` crate of the family (`rand::rngs::StdRng`, `rand::SeedableRng`), so that no
 /// `rand` dependency of a matching version is needed.
 pub use somrl_traits::rand;

@@ -78,6 +78,17 @@ fn the_svm_crates_error_converts_too() {
     assert!(matches!(fit(), Err(somrl::Error::Svm(_))));
 }
 
+#[cfg(feature = "plot")]
+#[test]
+fn the_plot_crates_error_converts_and_its_parameter_is_found() {
+    fn picture() -> somrl::Result<somrl::plot::Picture> {
+        Ok(somrl::plot::Picture::builder().cell_pixels(0).build()?)
+    }
+    let err = picture().unwrap_err();
+    assert!(matches!(err, somrl::Error::Plot(_)));
+    assert_eq!(err.invalid_parameter().map(|p| p.name), Some("cell_pixels"));
+}
+
 #[test]
 fn invalid_parameter_is_found_through_every_wrapping() {
     let p = InvalidParameter::new("k", -1.0, "a finite number > 0");
