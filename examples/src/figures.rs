@@ -14,8 +14,9 @@ use vsam::TransitionModel;
 /// back-left, a6 ahead-left.
 const VSAM_DIRECTIONS: [f64; 6] = [90.0, 60.0, -60.0, -90.0, -120.0, 120.0];
 
-/// Writes the VSAM figures into `dir`: the codebook (Fig. 5), the Q-values (Fig. 6), the greedy
-/// path (Fig. 8), the coverage curve, and Table 1 (Markdown and CSV). Returns the PNG paths.
+/// Writes the VSAM figures into `dir`: the codebook (Fig. 5), the map's U-matrix and hit map
+/// (with their numbers as CSV), the Q-values (Fig. 6), the greedy path (Fig. 8), the coverage
+/// curve, and Table 1 (Markdown and CSV). Returns the PNG paths.
 pub fn vsam(out: &VsamOutcome, dir: &Path) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
     let (rows, cols) = (out.som.lattice().rows(), out.som.lattice().cols());
     let mut files = Vec::new();
@@ -31,6 +32,20 @@ pub fn vsam(out: &VsamOutcome, dir: &Path) -> Result<Vec<PathBuf>, Box<dyn std::
         (12, 9),
     )?;
     files.push(p);
+    // The map's U-matrix and hit map (som-plot): cluster borders and the mapped units.
+    let u = som_plot::UMatrix::of(&out.som)?;
+    files.push(plot::map_picture(
+        dir,
+        "vsam_u_matrix",
+        plot::MapPicture::UMatrix(&u),
+    )?);
+    let images = som_core::Dataset::new(&out.images, out.som.dim())?;
+    let hits = som_plot::UnitValues::hits(&out.som, &images)?;
+    files.push(plot::map_picture(
+        dir,
+        "vsam_hits",
+        plot::MapPicture::Values(&hits),
+    )?);
     let arrows: Vec<Vec<(f64, f64)>> = (0..out.som.n_units())
         .map(|u| {
             let s = StateId::new(u);

@@ -2,7 +2,7 @@
 
 use plotters::prelude::*;
 use robot_model::RgbImage;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Once;
 
 /// The result of drawing a figure.
@@ -39,6 +39,43 @@ pub fn save_rgb(img: &RgbImage, path: &Path) -> PlotResult {
     }
     root.present()?;
     Ok(())
+}
+
+/// Writes a map picture with som-plot: `{name}.png` (default picture: 24 pixels a cell,
+/// viridis, a scale bar) and `{name}.csv` (the numbers) in `dir`, each atomically; a U-matrix
+/// also `{name}_borders.csv`. Returns the PNG's path.
+pub fn map_picture(
+    dir: &Path,
+    name: &str,
+    picture: MapPicture<'_>,
+) -> Result<PathBuf, Box<dyn std::error::Error>> {
+    let (mut png, mut csv) = (Vec::new(), Vec::new());
+    let options = som_plot::Picture::default();
+    match picture {
+        MapPicture::UMatrix(u) => {
+            u.write_png(&mut png, &options)?;
+            u.write_csv(&mut csv)?;
+            let mut borders = Vec::new();
+            u.write_borders_csv(&mut borders)?;
+            crate::cli::write_atomic(&dir.join(format!("{name}_borders.csv")), &borders)?;
+        }
+        MapPicture::Values(v) => {
+            v.write_png(&mut png, &options)?;
+            v.write_csv(&mut csv)?;
+        }
+    }
+    crate::cli::write_atomic(&dir.join(format!("{name}.csv")), &csv)?;
+    let path = dir.join(format!("{name}.png"));
+    crate::cli::write_atomic(&path, &png)?;
+    Ok(path)
+}
+
+/// What [`map_picture`] draws.
+pub enum MapPicture<'a> {
+    /// A U-matrix, with the borders between units.
+    UMatrix(&'a som_plot::UMatrix),
+    /// One value a unit (hits, a component plane).
+    Values(&'a som_plot::UnitValues),
 }
 
 /// One line of a line chart, with an optional band (x, low, high) drawn under it.

@@ -189,6 +189,8 @@ pub struct VsamOutcome {
     pub som: Som<f32>,
     /// Its mapped units.
     pub mapped: Vec<usize>,
+    /// The images it was trained on, 108 values each (for the hit map).
+    pub images: Vec<f32>,
     /// The state-action map.
     pub map: StateActionMap,
     /// The offline-learned values.
@@ -518,6 +520,7 @@ pub fn run_vsam(
     let table1 = Table1::from_map(&map, &mapped_ids, unit_label(cols));
     Ok(VsamOutcome {
         numbers,
+        images: data.as_flat().to_vec(),
         som,
         mapped,
         map,
