@@ -26,13 +26,13 @@ pub struct NeighborDistance {
 /// Two conventions are in use, and this type holds both:
 ///
 /// - the unit values alone, one number a unit: MiniSom's `distance_map(scaling="mean")` before
-///   its division by the maximum (MiniSom also counts the 4 diagonal units of a rectangular
-///   lattice; here they are not neighbours, as in som-core's [`Som::u_matrix`], which these
-///   values equal up to rounding), somoclu's `umatrix`;
+///   its division by the maximum, somoclu's `umatrix` (both also count the 4 diagonal units of
+///   a rectangular lattice, somoclu as the units within 1.5 spacings; here they are not
+///   neighbours, as in som-core's [`Som::u_matrix`], which these values equal up to rounding);
 /// - the full U-matrix (Ultsch 1990; SOM Toolbox's `som_umat`), with a cell between every two
 ///   neighbours holding their distance: on a rectangular lattice SOM Toolbox interleaves these
-///   cells between the units' ((2 rows - 1) x (2 cols - 1) cells), and uses the median of the
-///   borders for the unit cells by default (the mean is its option `'mean'`, used here).
+///   cells between the units' ((2 rows - 1) x (2 cols - 1) cells), the unit cells holding the
+///   median or (its option `'mean'`, used here) the mean of their borders.
 ///
 /// [`write_png`](Self::write_png) draws the full form in a way that fits hexagons too: each
 /// unit's cell in the colour of its unit value, and a band along the boundary between two
