@@ -200,8 +200,10 @@ impl Picture {
     /// ```
     pub fn colour(&self, value: f64, (low, high): (f64, f64)) -> [u8; 3] {
         // Halves first: high - low and value - low overflow for ranges wider than f64::MAX.
-        let t = if high > low {
-            (value / 2.0 - low / 2.0) / (high / 2.0 - low / 2.0)
+        // A span that halves to 0 (subnormal ends) counts as constant too.
+        let span = high / 2.0 - low / 2.0;
+        let t = if span > 0.0 {
+            (value / 2.0 - low / 2.0) / span
         } else {
             0.5
         };

@@ -463,6 +463,20 @@ fn wrong_inputs_are_typed_errors() {
 }
 
 #[test]
+fn colours_are_defined_for_any_finite_range() {
+    let p = Picture::default();
+    let mid = ColourMap::Viridis.colour(0.5);
+    assert_eq!(p.colour(1.0, (1.0, 1.0)), mid);
+    assert_eq!(p.colour(0.0, (0.0, 5e-324)), mid);
+    assert_eq!(
+        p.colour(f64::MAX, (-f64::MAX, f64::MAX)),
+        ColourMap::Viridis.colour(1.0)
+    );
+    assert_eq!(p.colour(1e300, (0.0, 1.0)), ColourMap::Viridis.colour(1.0));
+    assert_eq!(p.colour(-1e300, (0.0, 1.0)), ColourMap::Viridis.colour(0.0));
+}
+
+#[test]
 fn a_constant_map_is_drawn_in_the_middle_colour() {
     let lattice = Lattice::rectangular(2, 2).unwrap();
     let values = UnitValues::new(lattice, vec![3.0; 4]).unwrap();
