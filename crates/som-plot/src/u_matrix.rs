@@ -29,6 +29,9 @@ pub struct NeighborDistance {
 ///   its division by the maximum, somoclu's `umatrix` (both also count the 4 diagonal units of
 ///   a rectangular lattice, somoclu as the units within 1.5 spacings; here they are not
 ///   neighbours, as in som-core's [`Som::u_matrix`], which these values equal up to rounding);
+///   on a hexagonal lattice they are MiniSom 2.3.6's `distance_map(scaling="mean")` times its
+///   maximum, MiniSom's unit (x, y) being this lattice's (row y, column x) (checked to 1e-12
+///   against MiniSom in this crate's tests);
 /// - the full U-matrix (Ultsch 1990; SOM Toolbox's `som_umat`), with a cell between every two
 ///   neighbours holding their distance: on a rectangular lattice SOM Toolbox interleaves these
 ///   cells between the units' ((2 rows - 1) x (2 cols - 1) cells), the unit cells holding the
