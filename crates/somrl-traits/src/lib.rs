@@ -2,11 +2,14 @@
 #![cfg_attr(docsrs, feature(doc_cfg))]
 
 mod action_values;
+mod dyn_environment;
+mod dyn_policy;
 mod environment;
 mod error;
 mod ids;
 mod map_input;
 mod memory;
+mod outcome;
 pub mod param;
 mod policy;
 mod quantizer;
@@ -18,10 +21,13 @@ pub mod serde_float;
 mod transition;
 
 pub use action_values::ActionValues;
+pub use dyn_environment::DynEnvironment;
+pub use dyn_policy::DynPolicy;
 pub use environment::{Environment, Step};
 pub use error::{Error, Result};
 pub use ids::{ActionId, StateId};
 pub use map_input::{MapInput, MapInputRef, QuantizerExt};
+pub use outcome::Outcome;
 pub use param::{InvalidParameter, NonFinite, ParamGuard};
 pub use policy::Policy;
 pub use quantizer::{AdaptiveQuantizer, Quantizer};

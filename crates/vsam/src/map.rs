@@ -179,11 +179,13 @@ impl StateActionMap {
         let total: u64 = succ.iter().map(|s| s.count).sum();
         self.outcomes[pair] = succ
             .iter()
-            .map(|s| Outcome {
-                next: s.next,
-                probability: s.count as f64 / total as f64,
-                reward: s.reward_sum / s.count as f64,
-                terminal: s.terminal,
+            .map(|s| {
+                Outcome::new(
+                    s.next,
+                    s.count as f64 / total as f64,
+                    s.reward_sum / s.count as f64,
+                    s.terminal,
+                )
             })
             .collect();
     }

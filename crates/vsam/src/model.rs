@@ -6,41 +6,14 @@ use somrl_traits::param;
 use somrl_traits::{ActionId, StateId};
 
 /// One outcome of an action: the next state, its probability, the mean reward of reaching it,
-/// and whether it ends the episode.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[non_exhaustive]
-pub struct Outcome {
-    /// The next state.
-    pub next: StateId,
-    /// Its probability.
-    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
-    pub probability: f64,
-    /// The mean reward of this outcome.
-    #[cfg_attr(feature = "serde", serde(with = "somrl_traits::serde_float::value"))]
-    pub reward: f64,
-    /// Whether the next state is terminal.
-    pub terminal: bool,
-}
-
-impl Outcome {
-    /// An outcome: `next` reached with `probability`, giving `reward`, `terminal` or not (checked
-    /// when a model is given it, by [`ExplicitModel::set`]).
-    ///
-    /// ```
-    /// use somrl_traits::StateId;
-    /// let o = vsam::Outcome::new(StateId::new(1), 1.0, -1.0, true);
-    /// assert_eq!((o.probability, o.terminal), (1.0, true));
-    /// ```
-    pub const fn new(next: StateId, probability: f64, reward: f64, terminal: bool) -> Self {
-        Self {
-            next,
-            probability,
-            reward,
-            terminal,
-        }
-    }
-}
+/// and whether it ends the episode (checked when a model is given it, by [`ExplicitModel::set`]).
+///
+/// ```
+/// use somrl_traits::StateId;
+/// let o = vsam::Outcome::new(StateId::new(1), 1.0, -1.0, true);
+/// assert_eq!((o.probability, o.terminal), (1.0, true));
+/// ```
+pub use somrl_traits::Outcome;
 
 /// A model of an environment's dynamics over discrete states and actions: for each known
 /// (state, action), the distribution of outcomes.
