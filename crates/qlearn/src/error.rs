@@ -96,6 +96,27 @@ pub enum Error {
     /// An error from a chooser of actions of the user's own ([`rollout`](crate::rollout)).
     #[error("policy: {0}")]
     Policy(Box<dyn std::error::Error + Send + Sync>),
+    /// An explicit model ([`FiniteMdp`](crate::FiniteMdp)) that is not a Markov decision
+    /// process: probabilities that do not sum to 1, a state with outcomes for some actions only,
+    /// a non-terminal outcome into an absorbing state, a start distribution on one.
+    #[error("invalid model at state {state}{}: {problem}, found {value}", .action.map_or(String::new(), |a| format!(", action {a}")))]
+    InvalidModel {
+        /// The state where the model is wrong.
+        state: usize,
+        /// The action, when the problem is one action's.
+        action: Option<usize>,
+        /// What is wrong, and what was expected.
+        problem: &'static str,
+        /// The offending value (a sum of probabilities, a probability, a state index).
+        value: f64,
+    },
+    /// `step` was called on an environment with no current state: before `reset`, or after an
+    /// episode ended in an absorbing state (one with no outcomes).
+    #[error(
+        "the environment has no current state: call `reset` before `step`, and after an episode \
+         ended in an absorbing state"
+    )]
+    NotReset,
     /// Any other error from somrl-traits. Its parameter and non-finite errors arrive as
     /// [`Error::InvalidParameter`] and [`Error::NonFinite`] instead, so that one pattern matches them whichever crate found them.
     #[error(transparent)]

@@ -20,6 +20,10 @@ pub use agent::{Adaptive, Agent, Encoder, Fixed};
 pub use agent_builder::AgentBuilder;
 pub use discretize::{Bins, Product, Tabular};
 pub use env::{Cell, Chain, GridWorld};
+pub use env::{
+    FiniteMdp, FiniteMdpBuilder, FrozenLake, FrozenLakeBuilder, ObservationNoise, StickyActions,
+    Taxi, TaxiState, TimeLimit,
+};
 pub use episode::{Episode, EpisodeEnd, Rewards, StepRecord, run_episode};
 pub use error::{Error, Result};
 pub use evaluate::{evaluate, rollout};
