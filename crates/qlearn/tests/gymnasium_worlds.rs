@@ -132,3 +132,43 @@ fn a_model_that_differs_in_one_entry_is_caught() {
     assert!(changed);
     assert!(first_difference("taxi", &b.build().unwrap(), 6).is_some());
 }
+
+/// The optimal expected return from the start within `horizon` steps, undiscounted, by
+/// backward induction on the model: V_0 = 0, V_{k+1}(s) = max_a sum_o p (r + [not terminal] V_k).
+fn optimal_return(m: &FiniteMdp, n_actions: usize, horizon: usize) -> f64 {
+    let mut v = vec![0.0; m.n_states()];
+    for _ in 0..horizon {
+        v = (0..m.n_states())
+            .map(|s| {
+                (0..n_actions)
+                    .map(|a| {
+                        m.outcomes(StateId::new(s), ActionId::new(a))
+                            .unwrap()
+                            .iter()
+                            .map(|o| {
+                                o.probability
+                                    * (o.reward + if o.terminal { 0.0 } else { v[o.next.index()] })
+                            })
+                            .sum::<f64>()
+                    })
+                    .fold(f64::NEG_INFINITY, f64::max)
+            })
+            .collect();
+    }
+    m.start_distribution().iter().zip(&v).map(|(p, v)| p * v).sum()
+}
+
+#[test]
+fn the_optima_are_those_gymnasium_registers() {
+    // Gymnasium's envs/__init__.py beside each registration (with its time limit):
+    // FrozenLake-v1 "optimum = 0.74", FrozenLake8x8-v1 "optimum = 0.91". Its Taxi-v4 says
+    // "optimum = 8.46", a figure from Taxi-v2 (openai/gym pull request 345, 2017); the same
+    // backward induction on Gymnasium 1.4.0's own `P` gives 7.93, as ours does.
+    let lake4 = optimal_return(FrozenLake::four_by_four(true).model(), 4, 100);
+    let lake8 = optimal_return(FrozenLake::eight_by_eight(true).model(), 4, 200);
+    let taxi = optimal_return(Taxi::new().model(), 6, 200);
+    eprintln!("optimal returns: 4x4 {lake4:.4}, 8x8 {lake8:.4}, taxi {taxi:.4}");
+    assert!((lake4 - 0.74).abs() < 0.005, "{lake4}");
+    assert!((lake8 - 0.91).abs() < 0.005, "{lake8}");
+    assert!((taxi - 7.93).abs() < 1e-9, "{taxi}");
+}
