@@ -43,8 +43,12 @@ fn first_difference(name: &str, ours: &FiniteMdp, n_actions: usize) -> Option<St
                 let next = t[1].as_u64().unwrap() as usize;
                 let r = t[2].as_f64().unwrap();
                 let term = t[3].as_bool().unwrap();
-                if (o.probability.to_bits(), o.next.index(), o.reward.to_bits(), o.terminal)
-                    != (p.to_bits(), next, r.to_bits(), term)
+                if (
+                    o.probability.to_bits(),
+                    o.next.index(),
+                    o.reward.to_bits(),
+                    o.terminal,
+                ) != (p.to_bits(), next, r.to_bits(), term)
                 {
                     return Some(format!("{name}: P[{s}][{a}]: ours {o:?}, Gymnasium's {t}"));
                 }
@@ -57,7 +61,11 @@ fn first_difference(name: &str, ours: &FiniteMdp, n_actions: usize) -> Option<St
         .iter()
         .map(|x| x.as_f64().unwrap().to_bits())
         .collect();
-    let ours_isd: Vec<u64> = ours.start_distribution().iter().map(|x| x.to_bits()).collect();
+    let ours_isd: Vec<u64> = ours
+        .start_distribution()
+        .iter()
+        .map(|x| x.to_bits())
+        .collect();
     (ours_isd != isd).then(|| format!("{name}: initial_state_distrib"))
 }
 
@@ -111,7 +119,10 @@ fn a_model_that_differs_in_one_entry_is_caught() {
         .build()
         .unwrap();
     let diff = first_difference("frozen_lake_4x4_slippery", off.model(), 4).unwrap();
-    assert!(diff.starts_with("frozen_lake_4x4_slippery: P[0][0]"), "{diff}");
+    assert!(
+        diff.starts_with("frozen_lake_4x4_slippery: P[0][0]"),
+        "{diff}"
+    );
     // And Taxi with one reward changed (a legal drop-off made illegal) is not Gymnasium's.
     let mut b = FiniteMdp::builder()
         .n_states(500)
@@ -121,7 +132,10 @@ fn a_model_that_differs_in_one_entry_is_caught() {
     let mut changed = false;
     for s in 0..500 {
         for a in 0..6 {
-            let mut o = taxi.model().outcomes(StateId::new(s), ActionId::new(a)).unwrap()[0];
+            let mut o = taxi
+                .model()
+                .outcomes(StateId::new(s), ActionId::new(a))
+                .unwrap()[0];
             if o.reward == 20.0 && !changed {
                 o.reward = -10.0;
                 changed = true;
@@ -155,7 +169,11 @@ fn optimal_return(m: &FiniteMdp, n_actions: usize, horizon: usize) -> f64 {
             })
             .collect();
     }
-    m.start_distribution().iter().zip(&v).map(|(p, v)| p * v).sum()
+    m.start_distribution()
+        .iter()
+        .zip(&v)
+        .map(|(p, v)| p * v)
+        .sum()
 }
 
 #[test]

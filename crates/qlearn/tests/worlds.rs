@@ -78,9 +78,18 @@ fn the_builder_refuses_what_is_not_an_mdp() {
             .outcome(s(st), a(ac), Outcome::new(s(next), 1.0, 0.0, true))
             .build()
     };
-    assert!(matches!(far(2, 0, 0), Err(Error::StateOutOfRange { state: 2, .. })));
-    assert!(matches!(far(0, 0, 7), Err(Error::StateOutOfRange { state: 7, .. })));
-    assert!(matches!(far(0, 1, 0), Err(Error::ActionOutOfRange { action: 1, .. })));
+    assert!(matches!(
+        far(2, 0, 0),
+        Err(Error::StateOutOfRange { state: 2, .. })
+    ));
+    assert!(matches!(
+        far(0, 0, 7),
+        Err(Error::StateOutOfRange { state: 7, .. })
+    ));
+    assert!(matches!(
+        far(0, 1, 0),
+        Err(Error::ActionOutOfRange { action: 1, .. })
+    ));
     // Outcomes for one action of a state but not the other.
     let partial = FiniteMdp::builder()
         .n_states(1)
@@ -103,10 +112,11 @@ fn the_builder_refuses_what_is_not_an_mdp() {
     assert!(matches!(leak, Err(Error::InvalidModel { state: 0, .. })));
     // Start distributions: wrong length, not summing to 1, on an absorbing state.
     let two = || {
-        FiniteMdp::builder()
-            .n_states(2)
-            .n_actions(1)
-            .outcome(s(0), a(0), Outcome::new(s(1), 1.0, 1.0, true))
+        FiniteMdp::builder().n_states(2).n_actions(1).outcome(
+            s(0),
+            a(0),
+            Outcome::new(s(1), 1.0, 1.0, true),
+        )
     };
     assert!(two().build().is_ok());
     assert!(matches!(
@@ -211,7 +221,10 @@ fn steps_need_a_reset_and_end_at_absorbing_states() {
         Err(Error::ActionOutOfRange { action: 2, .. })
     ));
     let last = m.step(a(1), &mut rng).unwrap();
-    assert_eq!((last.observation, last.reward, last.terminated), (s(1), 5.0, true));
+    assert_eq!(
+        (last.observation, last.reward, last.terminated),
+        (s(1), 5.0, true)
+    );
     assert_eq!(m.state(), None);
     assert!(matches!(m.step(a(0), &mut rng), Err(Error::NotReset)));
     assert_eq!(m.reset(&mut rng).unwrap(), s(0));
@@ -275,7 +288,11 @@ fn taxi_starts_where_gymnasium_starts_and_pays_what_it_pays() {
         assert!(x.passenger < 4 && x.passenger != x.destination);
         seen.insert(st.index());
     }
-    assert_eq!(seen.len(), 300, "6000 draws reach every one of the 300 start states");
+    assert_eq!(
+        seen.len(),
+        300,
+        "6000 draws reach every one of the 300 start states"
+    );
     // Pick up at R and drop off at G: -1 per move, +20 at the end.
     use qlearn::TaxiState;
     let start = TaxiState {
@@ -287,10 +304,24 @@ fn taxi_starts_where_gymnasium_starts_and_pays_what_it_pays() {
     let mut m = FiniteMdp::builder()
         .n_states(500)
         .n_actions(6)
-        .start_distribution((0..500).map(|i| if i == Taxi::encode(start).unwrap().index() { 1.0 } else { 0.0 }).collect());
+        .start_distribution(
+            (0..500)
+                .map(|i| {
+                    if i == Taxi::encode(start).unwrap().index() {
+                        1.0
+                    } else {
+                        0.0
+                    }
+                })
+                .collect(),
+        );
     for st in 0..500 {
         for ac in 0..6 {
-            m = m.outcome(s(st), a(ac), taxi.model().outcomes(s(st), a(ac)).unwrap()[0]);
+            m = m.outcome(
+                s(st),
+                a(ac),
+                taxi.model().outcomes(s(st), a(ac)).unwrap()[0],
+            );
         }
     }
     let mut m = m.build().unwrap();
@@ -300,7 +331,9 @@ fn taxi_starts_where_gymnasium_starts_and_pays_what_it_pays() {
     let (south, north, east, pick, drop) = (0, 1, 2, 4, 5);
     let mut total = 0.0;
     let mut last = None;
-    for ac in [pick, south, south, east, east, east, east, north, north, drop] {
+    for ac in [
+        pick, south, south, east, east, east, east, north, north, drop,
+    ] {
         let step = m.step(a(ac), &mut rng).unwrap();
         total += step.reward;
         last = Some(step);
@@ -315,7 +348,13 @@ fn taxi_starts_where_gymnasium_starts_and_pays_what_it_pays() {
     assert_eq!(m.step(a(pick), &mut rng).unwrap().reward, -10.0);
     // Encoding errors.
     assert!(Taxi::decode(s(500)).is_err());
-    assert!(Taxi::encode(TaxiState { destination: 4, ..start }).is_err());
+    assert!(
+        Taxi::encode(TaxiState {
+            destination: 4,
+            ..start
+        })
+        .is_err()
+    );
 }
 
 #[test]
@@ -337,19 +376,28 @@ fn frozen_lake_maps_are_checked_and_random_maps_have_a_path() {
         Err(Error::InvalidParameter(_))
     ));
     assert!(matches!(
-        FrozenLake::builder().reward_schedule(f64::NAN, 0.0, 0.0).build(),
+        FrozenLake::builder()
+            .reward_schedule(f64::NAN, 0.0, 0.0)
+            .build(),
         Err(Error::NonFinite(_))
     ));
     // Two start cells: each half the time, as Gymnasium's normalized `desc == b"S"`.
     let two = FrozenLake::builder().map(&["SFS", "FHG"]).build().unwrap();
-    assert_eq!(two.model().start_distribution(), [0.5, 0.0, 0.5, 0.0, 0.0, 0.0]);
+    assert_eq!(
+        two.model().start_distribution(),
+        [0.5, 0.0, 0.5, 0.0, 0.0, 0.0]
+    );
     // Random maps: S and G in their corners, a path between them, reproducible for a seed.
     let mut rng = StdRng::seed_from_u64(9);
     for size in [2, 4, 8, 16] {
         let map = FrozenLake::random_map(size, 0.7, 10_000, &mut rng).unwrap();
         assert_eq!(map.len(), size);
         assert!(map[0].starts_with('S') && map[size - 1].ends_with('G'));
-        let lake = FrozenLake::builder().map(&map).slippery(false).build().unwrap();
+        let lake = FrozenLake::builder()
+            .map(&map)
+            .slippery(false)
+            .build()
+            .unwrap();
         // The goal is reachable: deterministic value iteration gives the start a value.
         assert!(reachable_goal(&lake), "{map:?}");
     }
@@ -402,7 +450,10 @@ fn a_saved_model_loads_equal_and_a_crafted_one_is_refused() {
     for bad in [
         ok.replace(r#""probability":1.0"#, r#""probability":0.5"#),
         ok.replace(r#""next":0"#, r#""next":3"#),
-        ok.replace(r#""outcomes":[[{"next":0,"probability":1.0,"reward":0.0,"terminal":false}]]"#, r#""outcomes":[]"#),
+        ok.replace(
+            r#""outcomes":[[{"next":0,"probability":1.0,"reward":0.0,"terminal":false}]]"#,
+            r#""outcomes":[]"#,
+        ),
         ok.replace(r#""start":[1.0]"#, r#""start":[0.0]"#),
         ok.replace(r#""n_actions":1"#, r#""n_actions":0"#),
         ok.replace(r#""start":[1.0]"#, r#""start":[1.0],"x":1"#),
