@@ -1,49 +1,32 @@
 //! The planners against exact answers.
 
-use qlearn::{GridWorld, QTable, StepSize, Tabular};
+use qlearn::{FrozenLake, GridWorld, QTable, StepSize, Tabular};
 use rand::SeedableRng;
 use rand::rngs::StdRng;
 use somrl_traits::{ActionId, Constant, StateId};
+use std::sync::LazyLock;
 use vsam::{
     ExplicitModel, Outcome, StateActionMap, TransitionModel, Unvisited, dyna_q,
     prioritized_sweeping, record_random, replay_q_learning, value_iteration,
 };
 
-/// The 4 x 4 slippery FrozenLake of Gymnasium: S F F F / F H F H / F F F H / H F F G. Actions
-/// 0 left, 1 down, 2 right, 3 up; the intended direction or either perpendicular one, each with
-/// probability 1/3; reward 1 on reaching G; holes and the goal end the episode.
-const MAP: [&str; 4] = ["SFFF", "FHFH", "FFFH", "HFFG"];
+/// The 4 x 4 slippery FrozenLake of Gymnasium: qlearn's, which its tests compare with
+/// Gymnasium's own table entry for entry.
+static LAKE: LazyLock<FrozenLake> = LazyLock::new(|| FrozenLake::four_by_four(true));
 
-fn cell(s: usize) -> char {
-    MAP[s / 4].as_bytes()[s % 4] as char
-}
-
-fn moved(s: usize, a: usize) -> usize {
-    let (r, c) = ((s / 4) as i64, (s % 4) as i64);
-    let (dr, dc) = [(0, -1), (1, 0), (0, 1), (-1, 0)][a];
-    let (nr, nc) = ((r + dr).clamp(0, 3), (c + dc).clamp(0, 3));
-    (nr * 4 + nc) as usize
-}
-
-/// P(s' | s, a) and the rewards as plain arrays: (next, probability, reward, terminal).
+/// P(s' | s, a) and the rewards as plain arrays: (next, probability, reward, terminal); none in
+/// the holes and the goal, where no action is ever taken.
 fn frozen_lake_outcomes(s: usize, a: usize) -> Vec<(usize, f64, f64, bool)> {
-    if matches!(cell(s), 'H' | 'G') {
-        return vec![]; // terminal states: no action is ever taken there
+    let (row, col) = LAKE.coords(StateId::new(s));
+    if matches!(LAKE.map()[row].as_bytes()[col], b'H' | b'G') {
+        return vec![];
     }
-    let mut out: Vec<(usize, f64, f64, bool)> = Vec::new();
-    for b in [(a + 3) % 4, a, (a + 1) % 4] {
-        let n = moved(s, b);
-        let (r, t) = match cell(n) {
-            'G' => (1.0, true),
-            'H' => (0.0, true),
-            _ => (0.0, false),
-        };
-        match out.iter_mut().find(|o| o.0 == n && o.3 == t) {
-            Some(o) => o.1 += 1.0 / 3.0,
-            None => out.push((n, 1.0 / 3.0, r, t)),
-        }
-    }
-    out
+    let outcomes = LAKE.model().outcomes(StateId::new(s), ActionId::new(a));
+    outcomes
+        .unwrap()
+        .iter()
+        .map(|o| (o.next.index(), o.probability, o.reward, o.terminal))
+        .collect()
 }
 
 /// Q* by Jacobi value iteration on the plain arrays, written independently of the crate.

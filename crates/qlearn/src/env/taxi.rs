@@ -87,10 +87,10 @@ impl Taxi {
         let mut start = vec![0.0; Self::N_STATES];
         // Gymnasium's loop order (row, col, passenger, destination) is the encoding's, so the
         // pairs come out in state order.
-        for s in 0..Self::N_STATES {
+        for (s, p) in start.iter_mut().enumerate() {
             let x = decoded(s);
             if x.passenger < 4 && x.passenger != x.destination {
-                start[s] = 1.0;
+                *p = 1.0;
             }
             for a in 0..6 {
                 pairs.push(vec![transition(x, a)]);
