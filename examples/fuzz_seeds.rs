@@ -151,6 +151,16 @@ fn valid_models() -> Result<Vec<(&'static str, Value)>> {
         ("q_table", serde_json::to_value(&q)?),
         ("state_action_map", serde_json::to_value(&map)?),
         ("explicit_model", serde_json::to_value(&model)?),
+        (
+            "finite_mdp",
+            serde_json::to_value(
+                qlearn::FrozenLake::builder()
+                    .map(&["SF", "HG"])
+                    .slippery(false)
+                    .build()?
+                    .into_model(),
+            )?,
+        ),
         ("generalizer", serde_json::to_value(&generalizer)?),
         ("schedule_inverse_time", serde_json::to_value(&schedule)?),
         (
@@ -269,7 +279,16 @@ fn crafted() -> Result<Vec<(&'static str, Value)>> {
     let map = &valid["state_action_map"];
     let model = &valid["explicit_model"];
     let g = &valid["generalizer"];
+    let mdp = &valid["finite_mdp"];
     Ok(vec![
+        (
+            "crafted_finite_mdp_huge_states",
+            with(mdp, &["n_states"], json!(1u64 << 40)),
+        ),
+        (
+            "crafted_finite_mdp_probability",
+            with(mdp, &["outcomes", "0", "0", "probability"], json!(0.5)),
+        ),
         (
             "crafted_som_huge_dim",
             with(som, &["dim"], json!(100_000_000u64)),

@@ -15,6 +15,14 @@ fuzz_target!(|data: &[u8]| {
     if let Ok(q) = serde_json::from_slice::<qlearn::QTable>(data) {
         let _ = q.greedy_policy();
     }
+    if let Ok(mut mdp) = serde_json::from_slice::<qlearn::FiniteMdp>(data) {
+        // A loaded model is a world that runs: reset and step it.
+        use somrl_traits::Environment;
+        let mut rng = <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(0);
+        if mdp.reset(&mut rng).is_ok() {
+            let _ = mdp.step(somrl_traits::ActionId::new(0), &mut rng).expect("a loaded model steps");
+        }
+    }
     if let Ok(map) = serde_json::from_slice::<vsam::StateActionMap>(data) {
         let _ = (map.coverage(), map.mapped_states());
     }

@@ -140,7 +140,14 @@ fn the_builder_refuses_what_is_not_an_mdp() {
         FiniteMdp::builder().n_states(3).n_actions(2).build(),
         Err(Error::InvalidModel { .. })
     ));
-    // Sizes that overflow.
+    // Sizes that overflow, or that no memory holds.
+    assert!(matches!(
+        FiniteMdp::builder()
+            .n_states(usize::MAX / 16)
+            .n_actions(1)
+            .build(),
+        Err(Error::TooManyStates)
+    ));
     assert!(matches!(
         FiniteMdp::builder()
             .n_states(usize::MAX)
@@ -460,4 +467,18 @@ fn a_saved_model_loads_equal_and_a_crafted_one_is_refused() {
     ] {
         assert!(serde_json::from_str::<FiniteMdp>(&bad).is_err(), "{bad}");
     }
+}
+
+#[test]
+fn the_worlds_and_wrappers_are_send_and_sync() {
+    fn send_sync<T: Send + Sync>() {}
+    send_sync::<FiniteMdp>();
+    send_sync::<qlearn::FiniteMdpBuilder>();
+    send_sync::<FrozenLake>();
+    send_sync::<qlearn::FrozenLakeBuilder>();
+    send_sync::<Taxi>();
+    send_sync::<qlearn::TaxiState>();
+    send_sync::<qlearn::TimeLimit<Taxi>>();
+    send_sync::<qlearn::StickyActions<FrozenLake>>();
+    send_sync::<qlearn::ObservationNoise<qlearn::TimeLimit<FrozenLake>>>();
 }

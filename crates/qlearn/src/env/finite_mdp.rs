@@ -31,6 +31,9 @@ use somrl_traits::{ActionId, Environment, Outcome, StateId, Step, param};
 /// same episode, bit for bit; the draws are not numpy's, so the episodes are not Gymnasium's.
 /// A step costs O(outcomes of the pair), a reset O(n_states).
 ///
+/// With the feature `serde` the model is saved (not its current state: a loaded model needs a
+/// reset) and a loaded one passes the builder's checks.
+///
 /// [`outcomes`]: FiniteMdp::outcomes
 ///
 /// # Example
@@ -352,6 +355,37 @@ impl Environment for FiniteMdp {
     }
 }
 
+/// `impl Environment for $world` through its field `mdp: FiniteMdp`: a world that is its model
+/// (FrozenLake, Taxi) and nothing more.
+macro_rules! environment_through_model {
+    ($world:ty) => {
+        impl somrl_traits::Environment for $world {
+            type Observation = somrl_traits::StateId;
+            type Error = crate::Error;
+
+            fn n_actions(&self) -> usize {
+                somrl_traits::Environment::n_actions(&self.mdp)
+            }
+
+            fn reset<R: rand::Rng + ?Sized>(
+                &mut self,
+                rng: &mut R,
+            ) -> crate::Result<somrl_traits::StateId> {
+                self.mdp.reset(rng)
+            }
+
+            fn step<R: rand::Rng + ?Sized>(
+                &mut self,
+                a: somrl_traits::ActionId,
+                rng: &mut R,
+            ) -> crate::Result<somrl_traits::Step<somrl_traits::StateId>> {
+                self.mdp.step(a, rng)
+            }
+        }
+    };
+}
+pub(crate) use environment_through_model;
+
 /// The parts of a [`FiniteMdp`], checked at [`build`](FiniteMdpBuilder::build). Made by
 /// [`FiniteMdp::builder`].
 ///
@@ -425,7 +459,8 @@ impl FiniteMdpBuilder {
     /// outcome's index out of range; [`Error::ShapeMismatch`] for dense arrays not of length
     /// `n_states x n_actions x n_states`, for both dense arrays and outcomes, or for a start
     /// distribution not of length `n_states`; [`Error::TooManyStates`] when the model's size
-    /// overflows `usize`; [`Error::InvalidModel`] for anything else the model's documentation
+    /// overflows `usize` or its `n_states x n_actions` lists cannot be allocated (building costs
+    /// O(n_states x n_actions + outcomes)); [`Error::InvalidModel`] for anything else the model's documentation
     /// lists ([`FiniteMdp`]).
     pub fn build(self) -> Result<FiniteMdp> {
         let n_states = self
@@ -453,7 +488,8 @@ impl FiniteMdpBuilder {
             }
             outcomes = dense_outcomes(n_states, n_actions, &p, &r)?;
         }
-        let mut pairs: Vec<Vec<Outcome>> = vec![Vec::new(); n_pairs];
+        let mut pairs: Vec<Vec<Outcome>> =
+            somrl_traits::__private::try_filled(n_pairs, Vec::new()).ok_or(Error::TooManyStates)?;
         for (s, a, o) in outcomes {
             for state in [s.index(), o.next.index()] {
                 if state >= n_states {

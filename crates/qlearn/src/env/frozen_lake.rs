@@ -1,7 +1,7 @@
 use crate::FiniteMdp;
 use crate::error::{Error, Result};
 use rand::{Rng, RngExt};
-use somrl_traits::{ActionId, Environment, InvalidParameter, Outcome, StateId, Step, param};
+use somrl_traits::{InvalidParameter, Outcome, StateId, param};
 
 /// Gymnasium's 4 x 4 map (`map_name="4x4"`).
 const FOUR_BY_FOUR: [&str; 4] = ["SFFF", "FHFH", "FFFH", "HFFG"];
@@ -283,22 +283,7 @@ fn has_path(board: &[u8], size: usize) -> bool {
     false
 }
 
-impl Environment for FrozenLake {
-    type Observation = StateId;
-    type Error = Error;
-
-    fn n_actions(&self) -> usize {
-        4
-    }
-
-    fn reset<R: Rng + ?Sized>(&mut self, rng: &mut R) -> Result<StateId> {
-        self.mdp.reset(rng)
-    }
-
-    fn step<R: Rng + ?Sized>(&mut self, a: ActionId, rng: &mut R) -> Result<Step<StateId>> {
-        self.mdp.step(a, rng)
-    }
-}
+crate::env::finite_mdp::environment_through_model!(FrozenLake);
 
 /// The parts of a [`FrozenLake`], each with Gymnasium's default, checked at
 /// [`build`](FrozenLakeBuilder::build). Made by [`FrozenLake::builder`].

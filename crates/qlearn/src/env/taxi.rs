@@ -1,7 +1,6 @@
 use crate::FiniteMdp;
 use crate::error::{Error, Result};
-use rand::Rng;
-use somrl_traits::{ActionId, Environment, Outcome, StateId, Step, param};
+use somrl_traits::{Outcome, StateId, param};
 
 /// Gymnasium's map: `|` is a wall between two cells, `:` none.
 const MAP: [&[u8; 11]; 7] = [
@@ -214,19 +213,4 @@ fn transition(x: TaxiState, a: usize) -> Outcome {
     Outcome::new(StateId::new(encoded(next)), 1.0, reward, terminal)
 }
 
-impl Environment for Taxi {
-    type Observation = StateId;
-    type Error = Error;
-
-    fn n_actions(&self) -> usize {
-        6
-    }
-
-    fn reset<R: Rng + ?Sized>(&mut self, rng: &mut R) -> Result<StateId> {
-        self.mdp.reset(rng)
-    }
-
-    fn step<R: Rng + ?Sized>(&mut self, a: ActionId, rng: &mut R) -> Result<Step<StateId>> {
-        self.mdp.step(a, rng)
-    }
-}
+crate::env::finite_mdp::environment_through_model!(Taxi);
