@@ -3,7 +3,7 @@
 
 Writes Gymnasium's transition tables `env.unwrapped.P` (for each state and action the list of
 (probability, next state, reward, terminated), in Gymnasium's order) and start distributions
-`env.unwrapped.initial_state_distrib` for FrozenLake 4x4 and 8x8, slippery and not, and Taxi,
+`env.unwrapped.initial_state_distrib` for FrozenLake 4x4 and 8x8, slippery and not, and Taxi, dry and rainy,
 as JSON. Python's floats are written in their shortest round-trip form, so the test compares
 them bit for bit.
 
@@ -22,7 +22,8 @@ WORLDS = [
     ("frozen_lake_4x4", "FrozenLake-v1", {"map_name": "4x4", "is_slippery": False}),
     ("frozen_lake_8x8_slippery", "FrozenLake8x8-v1", {"is_slippery": True}),
     ("frozen_lake_8x8", "FrozenLake8x8-v1", {"is_slippery": False}),
-    ("taxi", "Taxi-v4" if "Taxi-v4" in gym.registry else "Taxi-v3", {}),
+    ("taxi", "Taxi-v4", {}),
+    ("taxi_rainy", "Taxi-v4", {"is_rainy": True, "rainy_probability": 0.8}),
 ]
 
 out = {"gymnasium": gym.__version__, "numpy": np.__version__, "worlds": []}

@@ -109,6 +109,13 @@ fn taxi_is_gymnasiums_entry_for_entry() {
     assert_eq!(first_difference("taxi", taxi.model(), 6), None);
     assert_valid(taxi.model(), 6);
     assert_eq!(reference("taxi")["max_episode_steps"], 200);
+    let rainy = Taxi::rainy(0.8).unwrap();
+    assert_eq!(first_difference("taxi_rainy", rainy.model(), 6), None);
+    assert_valid(rainy.model(), 6);
+    // Another probability is another table.
+    let wet = Taxi::rainy(0.7).unwrap();
+    assert!(first_difference("taxi_rainy", wet.model(), 6).is_some());
+    assert!(Taxi::rainy(1.5).is_err());
 }
 
 #[test]

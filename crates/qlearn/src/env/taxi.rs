@@ -27,10 +27,12 @@ pub struct TaxiState {
 }
 
 /// Gymnasium's Taxi (`TaxiEnv`, Dietterich's taxi problem; checked against Gymnasium 1.4.0,
-/// where it is registered as `Taxi-v4`), its default form (not rainy, no fickle passenger).
+/// where it is registered as `Taxi-v4`): its default form ([`Taxi::new`]) and the rainy one
+/// ([`Taxi::rainy`]). Gymnasium's fickle passenger (a destination changed during the ride,
+/// outside the table `P`) is not offered.
 ///
 /// The same as Gymnasium's, entry for entry (the test `gymnasium_worlds` compares the whole
-/// model and the start distribution with Gymnasium's `env.unwrapped.P` and
+/// model and the start distribution, dry and rainy, with Gymnasium's `env.unwrapped.P` and
 /// `initial_state_distrib`, dumped by `benches/compare/gymnasium_reference.py`):
 ///
 /// - 500 states `((taxi_row * 5 + taxi_col) * 5 + passenger) * 4 + destination`
@@ -82,6 +84,37 @@ impl Taxi {
     /// assert_eq!(qlearn::Taxi::new().model().n_states(), 500);
     /// ```
     pub fn new() -> Self {
+        Self::with_rain(None)
+    }
+
+    /// Gymnasium's rainy taxi (`is_rainy=True`, `rainy_probability`; Gymnasium's default 0.8):
+    /// a move that is possible goes the intended way with probability `rainy_probability`, and
+    /// to the cell on its left or on its right (relative to the heading) with half the rest
+    /// each, walls and edges stopping a sideways move east or west as Gymnasium's
+    /// `_calc_new_position` does; a move into a wall or an edge stays, in three entries of those
+    /// probabilities; every move gives -1. Pick-up and drop-off are as in [`Taxi::new`].
+    ///
+    /// ```
+    /// use qlearn::{Taxi, TaxiState};
+    /// use somrl_traits::ActionId;
+    /// let taxi = Taxi::rainy(0.8)?;
+    /// let s = Taxi::encode(TaxiState { taxi_row: 2, taxi_col: 2, passenger: 0, destination: 1 })?;
+    /// let south = taxi.model().outcomes(s, ActionId::new(0))?;
+    /// assert_eq!(south.iter().map(|o| o.probability).collect::<Vec<_>>(), [0.8, 0.09999999999999998, 0.09999999999999998]);
+    /// # Ok::<(), qlearn::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] for a probability outside [0, 1].
+    pub fn rainy(rainy_probability: f64) -> Result<Self> {
+        Ok(Self::with_rain(Some(param::probability(
+            "rainy_probability",
+            rainy_probability,
+        )?)))
+    }
+
+    fn with_rain(rain: Option<f64>) -> Self {
         let mut pairs = Vec::with_capacity(Self::N_STATES * 6);
         let mut start = vec![0.0; Self::N_STATES];
         // Gymnasium's loop order (row, col, passenger, destination) is the encoding's, so the
@@ -92,15 +125,19 @@ impl Taxi {
                 *p = 1.0;
             }
             for a in 0..6 {
-                pairs.push(vec![transition(x, a)]);
+                pairs.push(match rain {
+                    Some(p) if a < 4 => rainy_moves(x, a, p),
+                    _ => vec![transition(x, a)],
+                });
             }
         }
         let n_start = start.iter().sum::<f64>();
         for p in &mut start {
             *p /= n_start;
         }
-        // Every pair has one outcome of probability 1, no state is absorbing, and the start
-        // distribution is uniform: a valid model (the tests check it through the builder).
+        // Every pair's probabilities sum to 1 (p + 2 (1 - p) / 2), no state is absorbing, and
+        // the start distribution is uniform: a valid model (the tests check it through the
+        // builder).
         Self {
             mdp: FiniteMdp::from_valid_parts(Self::N_STATES, 6, pairs, start),
         }
@@ -178,7 +215,61 @@ fn decoded(s: usize) -> TaxiState {
     }
 }
 
-/// The one outcome of action `a` in state `x`.
+/// The outcomes of move `a` (0-3) in state `x` in the rain with `p` the intended way:
+/// Gymnasium's `_build_rainy_transitions`, in its order (intended, left, right).
+fn rainy_moves(x: TaxiState, a: usize, p: f64) -> Vec<Outcome> {
+    // (intended, left, right) of each heading, as (row, col) offsets.
+    const MOVES: [[(isize, isize); 3]; 4] = [
+        [(1, 0), (0, 1), (0, -1)],  // south: left is east
+        [(-1, 0), (0, -1), (0, 1)], // north: left is west
+        [(0, 1), (-1, 0), (1, 0)],  // east: left is north
+        [(0, -1), (1, 0), (-1, 0)], // west: left is south
+    ];
+    let (row, col) = (x.taxi_row, x.taxi_col);
+    let clamp = |(dr, dc): (isize, isize)| {
+        (
+            row.saturating_add_signed(dr).min(4),
+            col.saturating_add_signed(dc).min(4),
+        )
+    };
+    // Gymnasium's `_calc_new_position`: a sideways move east or west is stopped by the map's
+    // character beside the cell it would reach.
+    let sideways = |m: (isize, isize)| {
+        let (r, c) = clamp(m);
+        let blocked =
+            (m.1 == 1 && MAP[1 + r][2 * c] != b':') || (m.1 == -1 && MAP[1 + r][2 * c + 2] != b':');
+        if blocked { (row, col) } else { (r, c) }
+    };
+    let possible = match a {
+        0 => row < 4,
+        1 => row > 0,
+        2 => MAP[1 + row][2 * col + 2] == b':',
+        _ => MAP[1 + row][2 * col] == b':',
+    };
+    let [intended, left, right] = if possible {
+        [
+            clamp(MOVES[a][0]),
+            sideways(MOVES[a][1]),
+            sideways(MOVES[a][2]),
+        ]
+    } else {
+        [(row, col); 3]
+    };
+    let lateral = (1.0 - p) / 2.0;
+    [(intended, p), (left, lateral), (right, lateral)]
+        .into_iter()
+        .map(|((r, c), q)| {
+            let next = TaxiState {
+                taxi_row: r,
+                taxi_col: c,
+                ..x
+            };
+            Outcome::new(StateId::new(encoded(next)), q, -1.0, false)
+        })
+        .collect()
+}
+
+/// The one outcome of action `a` in state `x` (without rain).
 fn transition(x: TaxiState, a: usize) -> Outcome {
     let (row, col) = (x.taxi_row, x.taxi_col);
     let mut next = x;
