@@ -191,6 +191,17 @@ fn dense_arrays_are_read_as_mushroom_rl_reads_them() {
     );
     assert!(m.is_absorbing(s(2)) && !m.is_absorbing(s(0)) && !m.is_absorbing(s(9)));
     assert_eq!(m.start_distribution(), [0.5, 0.5, 0.0]);
+    // A NaN reward is refused even where its probability is 0.
+    let mut nan = r.clone();
+    nan[0] = f64::NAN;
+    assert!(matches!(
+        FiniteMdp::builder()
+            .n_states(3)
+            .n_actions(2)
+            .dense(p.clone(), nan)
+            .build(),
+        Err(Error::NonFinite(_))
+    ));
     // Wrong lengths, and dense arrays with outcomes as well.
     assert!(matches!(
         FiniteMdp::builder()

@@ -90,7 +90,8 @@ pub struct FiniteMdp {
 
 impl FiniteMdp {
     /// How far from 1 the probabilities of a pair, and of the start distribution, may sum:
-    /// 1e-9, absolute. Gymnasium's slippery FrozenLake sums to 1 + 2.2e-16.
+    /// 1e-9, absolute: a list of rounded probabilities (thirds, tenths) passes, a list missing
+    /// an outcome does not.
     pub const TOLERANCE: f64 = 1e-9;
 
     /// A builder: the number of states and of actions are required, then outcomes or dense
@@ -565,6 +566,8 @@ fn dense_outcomes(
     for v in p {
         param::probability("probability", *v)?;
     }
+    // Every reward, also those of probability 0, which would otherwise be carried unread.
+    param::all_finite("reward", r)?;
     let row = |s: usize| &p[s * n_actions * n_states..(s + 1) * n_actions * n_states];
     let absorbing: Vec<bool> = (0..n_states)
         .map(|s| row(s).iter().all(|v| *v == 0.0))

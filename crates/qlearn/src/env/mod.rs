@@ -1,8 +1,8 @@
 //! Reference environments for tests, docs and benchmarks: a chain, a gridworld with walls, and
 //! Sutton and Barto's cliff walking; a world given by its model ([`FiniteMdp`]); Gymnasium's
 //! FrozenLake and Taxi, entry for entry; and wrappers (a time limit, observation noise, sticky
-//! actions). Each observes a [`StateId`](somrl_traits::StateId) and exposes its model, so that a
-//! test can compute Q* by value iteration.
+//! actions). The worlds observe a [`StateId`](somrl_traits::StateId) and expose their model, so
+//! that a test can compute Q* by value iteration.
 
 mod chain;
 mod finite_mdp;

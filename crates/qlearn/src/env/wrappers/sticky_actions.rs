@@ -10,7 +10,7 @@ use somrl_traits::{ActionId, Environment, Step, param};
 /// The first step after a reset has no previous action: it takes the agent's, unless an
 /// initial action is given ([`with_initial_action`](Self::with_initial_action); the ALE starts
 /// from NOOP, action 0). One `f64` is drawn from the caller's rng per step that has a previous
-/// action (none when `p` is 0). An action out of range is passed to the inner world as it is,
+/// action and an action in range (none when `p` is 0). An action out of range is passed to the inner world as it is,
 /// so that its error is the inner world's; errors are the inner world's, unchanged.
 ///
 /// ```
