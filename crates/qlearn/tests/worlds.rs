@@ -57,6 +57,11 @@ fn the_builder_refuses_what_is_not_an_mdp() {
             "{p}"
         );
     }
+    assert_eq!(
+        one(0.9).unwrap_err().to_string(),
+        "invalid model at state 0, action 0: the outcomes' probabilities sum to a value other \
+         than 1 (expected 1 within 1e-9), found 0.9"
+    );
     let over = FiniteMdp::builder()
         .n_states(1)
         .n_actions(1)
