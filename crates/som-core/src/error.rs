@@ -154,6 +154,17 @@ pub enum Error {
         /// The value it would have got.
         value: f64,
     },
+    /// A buffer or list of the wrong length given with a map (an output buffer with one value
+    /// per unit, labels with one per sample).
+    #[error("{what} of length {found}: expected {expected}")]
+    LengthMismatch {
+        /// What it is: "activation buffer", "membership buffer", "labels".
+        what: &'static str,
+        /// The length it must have.
+        expected: usize,
+        /// The length given.
+        found: usize,
+    },
     /// Any other error of a schedule or of somrl-traits (a schedule's parameter errors become
     /// [`Error::InvalidParameter`], see the `From` impl).
     #[error(transparent)]

@@ -1,15 +1,18 @@
 #![doc = include_str!("../README.md")]
 #![cfg_attr(docsrs, feature(doc_cfg))]
 
+mod activation;
 mod batch;
 mod builder;
 mod codebook;
 mod dataset;
 mod distance;
+mod distance_map;
 mod error;
 mod float;
 mod gemm_winners;
 mod init;
+mod labels;
 mod kernels;
 mod lattice;
 pub mod neighborhood;
@@ -17,17 +20,21 @@ mod quality;
 mod quantizer;
 #[cfg(feature = "serde")]
 mod serde_impl;
+mod soft;
 mod som;
 
 pub use batch::{BatchAccumulator, FixedPointScale};
 pub use builder::SomBuilder;
 pub use dataset::Dataset;
 pub use distance::Distance;
+pub use distance_map::DistanceMapScaling;
 pub use error::{Error, Result};
 pub use float::Float;
+pub use labels::{LabelMap, Vote};
 pub use lattice::{Boundary, Lattice, Topology};
 pub use neighborhood::{
     AnyNeighborhood, Bubble, Cutoff, Gaussian, Linear, MexicanHat, Neighborhood, Touzet,
 };
 pub use quality::Adjacency;
+pub use soft::{Membership, SoftSom};
 pub use som::Som;

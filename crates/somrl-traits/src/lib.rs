@@ -10,6 +10,7 @@ mod memory;
 pub mod param;
 mod policy;
 mod quantizer;
+mod soft_quantizer;
 pub mod save;
 pub mod schedule;
 #[cfg(feature = "serde")]
@@ -25,6 +26,7 @@ pub use map_input::{MapInput, MapInputRef, QuantizerExt};
 pub use param::{InvalidParameter, NonFinite, ParamGuard};
 pub use policy::Policy;
 pub use quantizer::{AdaptiveQuantizer, Quantizer};
+pub use soft_quantizer::SoftQuantizer;
 pub use schedule::{
     AnySchedule, Constant, Exponential, InverseTime, LinearDecay, Scaled, Schedule,
 };
