@@ -22,7 +22,7 @@ import numpy as np
 
 CASES = [
     # name, x size, y size, topology, dim, samples, classes, steps, seed
-    ("rect_5x4_d3", 5, 4, "rectangular", 3, 80, 3, 400, 11),
+    ("rect_6x5_d3", 6, 5, "rectangular", 3, 50, 3, 400, 11),
     ("hex_4x6_d3", 4, 6, "hexagonal", 3, 90, 4, 400, 12),
 ]
 

@@ -70,7 +70,12 @@ impl<T: Float, N> Som<T, N> {
     /// [`best_matching_unit`](Som::best_matching_unit) for `x`.
     pub fn k_best_units(&self, x: &[T], k: usize) -> Result<Vec<usize>> {
         let ok = (1..=self.n_units()).contains(&k);
-        param::check("k", k as f64, ok, "a count of units in 1..=units of the map")?;
+        param::check(
+            "k",
+            k as f64,
+            ok,
+            "a count of units in 1..=units of the map",
+        )?;
         self.check_sample(x)?;
         Ok(self.k_best_unchecked(x, k))
     }

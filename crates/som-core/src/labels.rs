@@ -155,7 +155,12 @@ impl<T: Float, N> Som<T, N> {
     /// [`Error::InvalidParameter`] (named `k`) for an inverse-distance rule over more units
     /// than the map has; [`Error::EmptyData`] for a label map no sample hit (not one
     /// [`labels_map`](Som::labels_map) builds).
-    pub fn predict<'l, L: Ord>(&self, x: &[T], labels: &'l LabelMap<L>, vote: Vote) -> Result<&'l L> {
+    pub fn predict<'l, L: Ord>(
+        &self,
+        x: &[T],
+        labels: &'l LabelMap<L>,
+        vote: Vote,
+    ) -> Result<&'l L> {
         check_len("label map", self.n_units(), labels.n_units())?;
         self.check_sample(x)?;
         let winner = match vote {

@@ -46,7 +46,12 @@ impl Membership {
         let sigma = param::positive("sigma", sigma)?;
         let two_sigma2 = 2.0 * sigma * sigma;
         let ok = two_sigma2.is_finite() && two_sigma2 > 0.0;
-        param::check("sigma", sigma, ok, "a width whose 2 sigma^2 is finite and > 0")?;
+        param::check(
+            "sigma",
+            sigma,
+            ok,
+            "a width whose 2 sigma^2 is finite and > 0",
+        )?;
         Ok(Self(Rule::LatticeGaussian { two_sigma2 }))
     }
 

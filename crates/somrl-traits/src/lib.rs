@@ -10,12 +10,12 @@ mod memory;
 pub mod param;
 mod policy;
 mod quantizer;
-mod soft_quantizer;
 pub mod save;
 pub mod schedule;
 #[cfg(feature = "serde")]
 #[cfg_attr(docsrs, doc(cfg(feature = "serde")))]
 pub mod serde_float;
+mod soft_quantizer;
 mod transition;
 
 pub use action_values::ActionValues;
@@ -26,10 +26,10 @@ pub use map_input::{MapInput, MapInputRef, QuantizerExt};
 pub use param::{InvalidParameter, NonFinite, ParamGuard};
 pub use policy::Policy;
 pub use quantizer::{AdaptiveQuantizer, Quantizer};
-pub use soft_quantizer::SoftQuantizer;
 pub use schedule::{
     AnySchedule, Constant, Exponential, InverseTime, LinearDecay, Scaled, Schedule,
 };
+pub use soft_quantizer::SoftQuantizer;
 pub use transition::Transition;
 
 /// Not public API: helpers the other crates of the family share, exempt from semver.
