@@ -11,5 +11,6 @@ pub mod figures;
 pub mod ko_exp;
 pub mod nxt_exp;
 pub mod plot;
+pub mod soft_exp;
 pub mod stats;
 pub mod vsam_exp;
