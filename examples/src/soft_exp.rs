@@ -149,7 +149,7 @@ pub fn run(
                 .step_size(alpha)
                 .gamma(0.95)
                 .table(table)
-                .build::<[f64; 2]>()?;
+                .build()?;
             for _ in 0..episodes {
                 let ep = agent.run_episode(&mut env, LIMIT, Rewards::Total, &mut rng)?;
                 steps.push(ep.steps as f64);

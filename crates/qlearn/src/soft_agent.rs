@@ -30,7 +30,8 @@ use somrl_traits::{
 /// per-rule choice is not implemented. The step size is a global schedule: visit counts are not
 /// defined for states visited in part ([`StepSize::VisitCount`] is refused).
 ///
-/// Each step costs O(states x actions) beyond the encoding, and allocates nothing.
+/// Each step costs O(states x actions) beyond the encoding, and allocates nothing (but the
+/// first, which sizes the membership buffers to the quantizer's states).
 ///
 /// ```
 /// use qlearn::{EpsilonGreedy, QTable, Rewards, SoftAgent, StepSize};
@@ -164,12 +165,38 @@ where
         Q: SoftQuantizer<X>,
         Q::Error: Send + Sync + 'static,
     {
+        let n = self.quantizer.n_states();
+        if n != self.mu_next.len() {
+            self.grow(n)?;
+        }
         let s = self
             .quantizer
             .memberships(x, &mut self.mu_next)
             .map_err(|e| Error::Encoder(Box::new(e)))?;
         check_memberships(&self.mu_next)?;
         Ok(s)
+    }
+
+    /// The membership buffers and the table grown to `n` states (at the first observation, or
+    /// when the quantizer has grown): rare, so out of the step's loop. The current memberships
+    /// keep their values (a new state has none).
+    #[cold]
+    fn grow(&mut self, n: usize) -> Result<()> {
+        if n < self.mu_next.len() {
+            return Err(Error::ShapeMismatch(
+                "the soft quantizer has fewer states than before",
+            ));
+        }
+        let extra = n - self.mu_next.len();
+        for buffer in [&mut self.mu, &mut self.mu_next] {
+            buffer
+                .try_reserve_exact(extra)
+                .map_err(|_| Error::TooManyStates)?;
+        }
+        self.table.ensure_states(n)?;
+        self.mu.resize(n, 0.0);
+        self.mu_next.resize(n, 0.0);
+        Ok(())
     }
 
     fn choose<R: Rng + ?Sized>(&mut self, rng: &mut R) -> Result<ActionId> {
@@ -323,11 +350,10 @@ impl<Q, P, S> SoftAgentBuilder<Q, P, S> {
     ///
     /// [`Error::MissingPart`] naming the first part not given; [`Error::InvalidParameter`] for
     /// gamma outside [0, 1], a step size that can leave (0, 1], or one from visit counts (named
-    /// `step_size`); [`Error::TooManyStates`] when the table cannot grow to the quantizer's
-    /// states.
-    pub fn build<X: ?Sized>(self) -> Result<SoftAgent<Q, P, S>>
+    /// `step_size`). The table grows to the quantizer's states at the first observation
+    /// ([`Error::TooManyStates`] there if it cannot).
+    pub fn build(self) -> Result<SoftAgent<Q, P, S>>
     where
-        Q: SoftQuantizer<X>,
         S: Schedule,
     {
         let missing = |part| Error::MissingPart { part };
@@ -335,19 +361,17 @@ impl<Q, P, S> SoftAgentBuilder<Q, P, S> {
         let policy = self.policy.ok_or(missing("policy"))?;
         let step_size = self.step_size.ok_or(missing("step_size"))?;
         let gamma = check_discount(self.gamma.ok_or(missing("gamma"))?)?;
-        let mut table = self.table.ok_or(missing("table"))?;
+        let table = self.table.ok_or(missing("table"))?;
         step_size.check()?;
         if let StepSize::VisitCount { exponent } = step_size {
             let msg = "a global schedule (visit counts are not defined for soft states)";
             return Err(InvalidParameter::new("step_size", exponent, msg).into());
         }
-        let n = quantizer.n_states();
-        table.ensure_states(n)?;
-        let buffer = |len| try_filled(len, 0.0).ok_or(Error::TooManyStates);
         Ok(SoftAgent {
-            mu: buffer(n)?,
-            mu_next: buffer(n)?,
-            values: buffer(table.n_actions())?,
+            mu: Vec::new(),
+            mu_next: Vec::new(),
+            // At most QTable::MAX_ACTIONS values.
+            values: try_filled(table.n_actions(), 0.0).ok_or(Error::TooManyStates)?,
             quantizer,
             policy,
             step_size,
