@@ -418,6 +418,40 @@ where
     /// Runs the agent in `env` for one episode of at most `max_steps` steps, learning as it
     /// goes: [`run_episode`](crate::run_episode) for a soft agent.
     ///
+    /// ```
+    /// use qlearn::{Chain, Greedy, QTable, Rewards, SoftAgent, StepSize, Tabular};
+    /// use somrl_traits::{Constant, Quantizer, SoftQuantizer, StateId};
+    /// use rand::SeedableRng;
+    ///
+    /// // A chain's states, each all in itself: tabular Q-learning.
+    /// struct OneHot;
+    /// impl Quantizer<StateId> for OneHot {
+    ///     type Error = std::convert::Infallible;
+    ///     fn n_states(&self) -> usize { 3 }
+    ///     fn quantize(&self, s: &StateId) -> Result<StateId, Self::Error> { Ok(*s) }
+    /// }
+    /// impl SoftQuantizer<StateId> for OneHot {
+    ///     fn memberships(&self, s: &StateId, out: &mut [f64]) -> Result<StateId, Self::Error> {
+    ///         out.fill(0.0);
+    ///         out[s.index()] = 1.0;
+    ///         Ok(*s)
+    ///     }
+    /// }
+    ///
+    /// let mut env = Chain::new(3, 1.0)?; // action 1 moves right; the last state pays 1
+    /// let mut agent = SoftAgent::builder()
+    ///     .quantizer(OneHot)
+    ///     .policy(Greedy)
+    ///     .step_size(StepSize::global(Constant::new(0.5)?)?)
+    ///     .gamma(0.9)
+    ///     .table(QTable::builder().n_actions(2).initial_value(1.0).build()?)
+    ///     .build()?;
+    /// let mut rng = rand::rngs::StdRng::seed_from_u64(0);
+    /// let ep = agent.run_episode(&mut env, 50, Rewards::Total, &mut rng)?;
+    /// assert_eq!(agent.steps(), ep.steps);
+    /// # Ok::<(), qlearn::Error>(())
+    /// ```
+    ///
     /// # Errors
     ///
     /// As [`run_episode`](crate::run_episode), with the errors of [`start`](Self::start) and

@@ -141,6 +141,21 @@ impl<T: Float, N> SoftSom<T, N> {
     /// best-matching unit. Cost O(units x dim) (plus O(units) memory for an inverse-distance
     /// rule over fewer than all units).
     ///
+    /// ```
+    /// use som_core::{Lattice, Membership, SoftSom, Som, Touzet};
+    ///
+    /// let som = Som::<f64>::with_weights(
+    ///     Lattice::rectangular(1, 3)?, 1, Touzet::default().into(), &[0.0, 1.0, 2.0],
+    /// )?;
+    /// // Shared with the lattice neighbours of the winner (unit 2), by exp(-d^2 / 2).
+    /// let soft = SoftSom::new(som, Membership::lattice_gaussian(1.0)?)?;
+    /// let mut m = [0.0; 3];
+    /// assert_eq!(soft.memberships_of(&[1.8], &mut m)?, 2);
+    /// assert!(m[2] > m[1] && m[1] > m[0] && m[0] > 0.0);
+    /// assert!((m.iter().sum::<f64>() - 1.0).abs() < 1e-15);
+    /// # Ok::<(), som_core::Error>(())
+    /// ```
+    ///
     /// # Errors
     ///
     /// The errors of [`Som::best_matching_unit`] for `x`; [`Error::LengthMismatch`] if `out`
