@@ -18,6 +18,7 @@ pub mod schedule;
 #[cfg(feature = "serde")]
 #[cfg_attr(docsrs, doc(cfg(feature = "serde")))]
 pub mod serde_float;
+mod soft_quantizer;
 mod transition;
 
 pub use action_values::ActionValues;
@@ -34,6 +35,7 @@ pub use quantizer::{AdaptiveQuantizer, Quantizer};
 pub use schedule::{
     AnySchedule, Constant, Exponential, InverseTime, LinearDecay, Scaled, Schedule,
 };
+pub use soft_quantizer::SoftQuantizer;
 pub use transition::Transition;
 
 /// Not public API: helpers the other crates of the family share, exempt from semver.
