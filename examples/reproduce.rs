@@ -1,6 +1,9 @@
 //! All three papers at their default settings, one side-by-side summary: the README's main job.
 //!
 //! `cargo run --release --example reproduce -- --json r.json`
+//!
+//! `--open-questions` runs the NXT study's open questions instead
+//! (docs/reproductions/nxt-open-questions.md).
 
 use clap::Parser;
 use somrl_examples::nxt_exp::{self, Controller, NxtRow};
@@ -17,10 +20,66 @@ struct Args {
     /// about 40 more runs: 15-20 s); `vsam_camera --seeds 10 --curve` runs it alone.
     #[arg(long)]
     vsam_curve: bool,
+    /// Run the NXT study's open questions instead of the three papers: why motor speeds
+    /// pollute QSOMa's map and why QTa is poor, and how the approach scales with 1, 3 and 5
+    /// sonars (docs/reproductions/nxt-open-questions.md; 30 runs per cell, a few minutes in
+    /// release; with --quick 2 runs per cell).
+    #[arg(long)]
+    open_questions: bool,
+}
+
+/// The NXT study's open questions: the tables on standard output, the figures under
+/// `--out` (or target/somrl-out/nxt-open), the numbers in `--json`.
+fn open_questions(c: &cli::Common) -> Result<(), Box<dyn std::error::Error>> {
+    use somrl_examples::nxt_open;
+    let start = std::time::Instant::now();
+    let runs = nxt_open::study_runs(c.quick);
+    let bar = c.progress(nxt_open::study_size(runs) as u64, "NXT open questions");
+    let study = nxt_open::study(runs, 800, c.seed, &mut || bar.inc(1))?;
+    bar.finish_and_clear();
+    let dir = c.out_dir("nxt-open")?;
+    let files = figures::nxt_open(&study, &dir)?;
+    println!(
+        "The NXT study's open questions ({runs} runs per cell, seeds {}..{}, 800 iterations, {:.1} s; {})\n",
+        c.seed,
+        c.seed.wrapping_add(runs as u64 - 1),
+        start.elapsed().as_secs_f64(),
+        nxt_exp::settings_line(&nxt_exp::NxtSettings::paper())
+    );
+    println!(
+        "Pollution: total reward by motor weight\n\n{}",
+        nxt_open::pollution_table(&study)
+    );
+    println!(
+        "Pollution: the map at the last probe (iteration 800; over its last 100 inputs)\n\n{}",
+        nxt_open::mechanism_table(&study)
+    );
+    println!(
+        "Pollution: correlation over runs of the total reward with each measure\n\n{}",
+        nxt_open::correlation_table(&study)
+    );
+    println!(
+        "Scalability: sonars fanned {} degrees apart\n\n{}",
+        nxt_open::FAN_SPACING_DEG,
+        nxt_open::scaling_table(&study)
+    );
+    println!("figures:");
+    for f in &files {
+        println!("  {}", f.display());
+    }
+    if let Some(path) = &c.json {
+        let mut v = nxt_open::json(&study);
+        v["figures"] = serde_json::json!(files);
+        cli::write_json(path, &v)?;
+    }
+    Ok(())
 }
 
 fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     let c = &args.common;
+    if args.open_questions {
+        return open_questions(c);
+    }
     let start = std::time::Instant::now();
     let runs = if c.quick { 5 } else { 30 };
     // VSAM over ten seeds (three with --quick), from --seed on; the figures are the first seed's.

@@ -428,3 +428,172 @@ pub fn ko_curve(study: &KoStudy, dir: &Path) -> Result<Vec<PathBuf>, Box<dyn std
     )?;
     Ok(vec![p])
 }
+
+/// Draws series of mean and 95% band: `lines` holds per series its name and (x, summary)
+/// points.
+fn summary_chart(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    lines: &[(String, Vec<(f64, crate::stats::Summary)>)],
+) -> Result<PathBuf, Box<dyn std::error::Error>> {
+    let series: Vec<Series<'_>> = lines
+        .iter()
+        .map(|(name, pts)| Series {
+            name,
+            points: pts.iter().map(|(x, s)| (*x, s.mean)).collect(),
+            band: Some(
+                pts.iter()
+                    .map(|(x, s)| {
+                        let h = if s.ci95.is_finite() { s.ci95 } else { 0.0 };
+                        (*x, s.mean - h, s.mean + h)
+                    })
+                    .collect(),
+            ),
+        })
+        .collect();
+    plot::line_chart(path, title, x_label, y_label, &series)?;
+    Ok(path.to_path_buf())
+}
+
+/// Writes the figures of the NXT study's open questions (docs/reproductions/nxt-open-questions.md)
+/// into `dir`: for the pollution question, the total reward and the map's measures at the last
+/// probe against the motor components' weight (a line per controller and SOM schedule), and the
+/// sonar's quantization error over training; for the scalability question, the total reward and
+/// the states used against the number of sonars. Bands are 95% intervals of the mean.
+pub fn nxt_open(
+    study: &crate::nxt_open::OpenStudy,
+    dir: &Path,
+) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
+    use crate::nxt_open::{Cell, Probe, Rule, SomSchedule, mean_churn};
+    let mut files = Vec::new();
+    let label = |r: &crate::nxt_open::SomRow| {
+        let base = if r.rule == Rule::Smith {
+            "QSOMa"
+        } else {
+            "QTa"
+        };
+        format!("{base}, SOM lr {}", r.schedule_name())
+    };
+    let by_weight = |f: &dyn Fn(&Cell) -> Option<crate::stats::Summary>| {
+        let mut lines: Vec<(String, Vec<(f64, crate::stats::Summary)>)> = Vec::new();
+        for (row, cell) in &study.pollution {
+            let name = label(row);
+            let point = f(cell).map(|s| (row.motor_weight.unwrap_or(0.0), s));
+            match lines.iter_mut().find(|(n, _)| *n == name) {
+                Some((_, pts)) => pts.extend(point),
+                None => lines.push((name, point.into_iter().collect())),
+            }
+        }
+        lines
+    };
+    let weight_axis = "motor components' weight (x the study's 100/1800 scaling)";
+    type Measure = (&'static str, &'static str, &'static str, fn(&Probe) -> f64);
+    let measures: [Measure; 4] = [
+        (
+            "open_pollution_sonar_qe.png",
+            "Sonar quantization error at iteration 800 (mean, 95% interval)",
+            "sonar QE, % of 255 cm",
+            |p| p.quantization_error[0],
+        ),
+        (
+            "open_pollution_motor_share.png",
+            "Motor components' share of the codebook's variance at iteration 800",
+            "share of variance across the 36 units",
+            |p| p.variance_share[2],
+        ),
+        (
+            "open_pollution_sonar_units.png",
+            "Units whose nearest used unit differs mostly in the sonar (iteration 800)",
+            "units separated by the sonar",
+            |p| p.separated_by[0] as f64,
+        ),
+        (
+            "open_pollution_motor_units.png",
+            "Units whose nearest used unit differs mostly in the motors (iteration 800)",
+            "units separated by the motors",
+            |p| p.separated_by[2] as f64,
+        ),
+    ];
+    files.push(summary_chart(
+        &dir.join("open_pollution_reward.png"),
+        "Total reward over 800 iterations against the motor weight",
+        weight_axis,
+        "total reward",
+        &by_weight(&|c| Some(c.totals())),
+    )?);
+    for (file, title, y, f) in measures {
+        files.push(summary_chart(
+            &dir.join(file),
+            title,
+            weight_axis,
+            y,
+            &by_weight(&|c| c.last_probe(|p| Some(f(p)))),
+        )?);
+    }
+    files.push(summary_chart(
+        &dir.join("open_pollution_churn.png"),
+        "Churn: inputs whose state changed since the last probe (mean over probes)",
+        weight_axis,
+        "share of the window's inputs",
+        &by_weight(&|c| {
+            let v: Option<Vec<f64>> = c.runs.iter().map(mean_churn).collect();
+            v.filter(|v| !v.is_empty())
+                .map(|v| crate::stats::Summary::of(&v))
+        }),
+    )?);
+    for (rule, file, name) in [
+        (Rule::Smith, "open_training_qsoma.png", "QSOMa"),
+        (Rule::Touzet, "open_training_qta.png", "QTa"),
+    ] {
+        let lines: Vec<(String, Vec<(f64, crate::stats::Summary)>)> = study
+            .pollution
+            .iter()
+            .filter(|(r, _)| r.rule == rule && r.schedule == SomSchedule::Paper)
+            .map(|(r, cell)| {
+                let k = cell.runs.iter().map(|x| x.probes.len()).min().unwrap_or(0);
+                let pts = (0..k)
+                    .filter_map(|i| {
+                        let s = cell.probe(i, |p| Some(p.quantization_error[0]))?;
+                        Some((cell.runs[0].probes[i].step as f64, s))
+                    })
+                    .collect();
+                (format!("motors x{}", r.motor_weight.unwrap_or(0.0)), pts)
+            })
+            .collect();
+        files.push(summary_chart(
+            &dir.join(file),
+            &format!("{name} (the study's schedule): sonar quantization error over training"),
+            "iteration",
+            "sonar QE over the last 100 inputs, % of 255 cm",
+            &lines,
+        )?);
+    }
+    let by_sonars = |f: &dyn Fn(&Cell) -> crate::stats::Summary| {
+        let mut lines: Vec<(String, Vec<(f64, crate::stats::Summary)>)> = Vec::new();
+        for cell in &study.scaling {
+            let point = (cell.world.sonars as f64, f(cell));
+            match lines.iter_mut().find(|(n, _)| *n == cell.row) {
+                Some((_, pts)) => pts.push(point),
+                None => lines.push((cell.row.clone(), vec![point])),
+            }
+        }
+        lines
+    };
+    files.push(summary_chart(
+        &dir.join("open_scaling_reward.png"),
+        "Total reward over 800 iterations against the number of sonars",
+        "sonars (0, +-30, +-60 degrees)",
+        "total reward",
+        &by_sonars(&Cell::totals),
+    )?);
+    files.push(summary_chart(
+        &dir.join("open_scaling_states.png"),
+        "States used in a run against the number of sonars",
+        "sonars (0, +-30, +-60 degrees)",
+        "distinct states in 800 iterations",
+        &by_sonars(&Cell::states_used),
+    )?);
+    Ok(files)
+}

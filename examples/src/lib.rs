@@ -10,6 +10,7 @@ pub mod cli;
 pub mod figures;
 pub mod ko_exp;
 pub mod nxt_exp;
+pub mod nxt_open;
 pub mod plot;
 pub mod stats;
 pub mod vsam_exp;

@@ -323,20 +323,24 @@ pub struct NxtRun {
 }
 
 /// What [`run_agent`] hands back: the run and the encoder as it ended.
-struct AgentRun<E> {
-    total: f64,
-    rewards: Vec<f64>,
-    sonar: Vec<u8>,
-    encoder: E,
+pub(crate) struct AgentRun<E> {
+    pub(crate) total: f64,
+    pub(crate) rewards: Vec<f64>,
+    pub(crate) sonar: Vec<u8>,
+    pub(crate) encoder: E,
 }
 
-fn run_agent<E: Encoder<NxtObservation>>(
+/// One run of the study's Q-learning agent (gamma 0.5, Q starting at 0.5, the step size `lr`,
+/// epsilon lr/4 with the reward-proportional random choice) over `encoder`'s states in the
+/// world of `config`, from `seed`.
+pub(crate) fn run_agent<E: Encoder<NxtObservation>>(
     encoder: E,
     lr: AnySchedule,
     config: NxtConfig,
     seed: u64,
 ) -> Result<AgentRun<E>, Box<dyn std::error::Error>> {
     let iterations = config.iterations;
+    let n_states = encoder.n_states();
     let mut world = Recording {
         world: NxtWorld::new(config)?,
         sonar: Vec::new(),
@@ -349,7 +353,7 @@ fn run_agent<E: Encoder<NxtObservation>>(
         .gamma(0.5)
         .table(
             QTable::builder()
-                .n_states(36)
+                .n_states(n_states)
                 .n_actions(3)
                 .initial_value(0.5)
                 .build()?,

@@ -31,6 +31,7 @@ pub use preprocess::{BlurCombine, CellDistance, Preprocessor, PreprocessorBuilde
 pub use render::{RgbImage, TopDown};
 pub use sensors::{Infrared, ScalarField, Tactile, Ultrasonic, UltrasonicBuilder};
 pub use worlds::{
-    KoConfig, KoObservation, KoWorld, MotorEncoding, NXT_FULL_SPEED, NXT_SPECULAR_LIMIT_DEG,
-    NxtConfig, NxtObservation, NxtWorld, VsamConfig, VsamObservation, VsamWorld,
+    KoConfig, KoObservation, KoWorld, MotorEncoding, NXT_FULL_SPEED, NXT_MAX_SIDE_SONARS,
+    NXT_SPECULAR_LIMIT_DEG, NxtConfig, NxtObservation, NxtWorld, VsamConfig, VsamObservation,
+    VsamWorld,
 };

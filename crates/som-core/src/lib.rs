@@ -9,6 +9,7 @@ mod distance;
 mod error;
 mod float;
 mod gemm_winners;
+mod groups;
 mod init;
 mod kernels;
 mod lattice;
@@ -25,6 +26,7 @@ pub use dataset::Dataset;
 pub use distance::Distance;
 pub use error::{Error, Result};
 pub use float::Float;
+pub use groups::InputGroups;
 pub use lattice::{Boundary, Lattice, Topology};
 pub use neighborhood::{
     AnyNeighborhood, Bubble, Cutoff, Gaussian, Linear, MexicanHat, Neighborhood, Touzet,

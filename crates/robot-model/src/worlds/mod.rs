@@ -7,6 +7,7 @@ mod vsam;
 
 pub use ko::{KoConfig, KoObservation, KoWorld};
 pub use nxt::{
-    MotorEncoding, NXT_FULL_SPEED, NXT_SPECULAR_LIMIT_DEG, NxtConfig, NxtObservation, NxtWorld,
+    MotorEncoding, NXT_FULL_SPEED, NXT_MAX_SIDE_SONARS, NXT_SPECULAR_LIMIT_DEG, NxtConfig,
+    NxtObservation, NxtWorld,
 };
 pub use vsam::{VsamConfig, VsamObservation, VsamWorld};

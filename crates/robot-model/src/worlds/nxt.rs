@@ -27,6 +27,9 @@ use somrl_traits::{ActionId, Environment, Step};
 /// ultrasonic sensor reads 255 off an oblique wall), and bumpers of [`Tactile::front_left`] /
 /// [`Tactile::front_right`]; wheel noise 5% (Enki's uniform factor); random start poses; episodes
 /// truncated at 800 iterations.
+///
+/// Beyond the paper: more sonars fanned around the forward one ([`NxtConfig::with_sonar_fan`],
+/// the paper's closing question of scaling with sensor inputs); none by default.
 #[derive(Debug, Clone)]
 #[non_exhaustive]
 pub struct NxtConfig {
@@ -42,8 +45,12 @@ pub struct NxtConfig {
     pub drive: DiffDrive,
     /// Seconds per iteration.
     pub dt: f64,
-    /// The ultrasonic sensor.
+    /// The ultrasonic sensor (forward; the reward's).
     pub sonar: Ultrasonic,
+    /// Sonars besides [`sonar`](Self::sonar), read after it in this order, at most
+    /// [`NXT_MAX_SIDE_SONARS`]; empty (the paper's robot) unless set, e.g. by
+    /// [`NxtConfig::with_sonar_fan`]. They are inputs only: the reward reads the forward sonar.
+    pub side_sonars: Vec<Ultrasonic>,
     /// The bumpers (left, right).
     pub bumpers: [Tactile; 2],
     /// The actions.
@@ -87,6 +94,7 @@ impl NxtConfig {
             sonar: Ultrasonic::builder()
                 .specular_limit(NXT_SPECULAR_LIMIT_DEG.to_radians())
                 .build()?,
+            side_sonars: Vec::new(),
             bumpers: [Tactile::front_left(), Tactile::front_right()],
             actions: ActionSet::three(),
             iterations: 800,
@@ -109,7 +117,54 @@ impl NxtConfig {
         self.motor_speed = speed;
         Ok(self)
     }
+
+    /// The same configuration with `count` sonars fanned `spacing` rad apart: the forward
+    /// [`sonar`](Self::sonar) and, as [`side_sonars`](Self::side_sonars), copies of it turned
+    /// +spacing, -spacing, +2 spacing, -2 spacing, ... (left before right, the inner pair first;
+    /// positive angles turn counter-clockwise, to the robot's left), each mounted on the body's
+    /// rim in the direction it faces. `count` 1 removes the side sonars. The fan of 5 at 30
+    /// degrees faces 0, +-30, +-60 degrees; its first three are the fan of 3.
+    ///
+    /// ```
+    /// use robot_model::NxtConfig;
+    /// let five = NxtConfig::paper()?.with_sonar_fan(5, 30f64.to_radians())?;
+    /// let degrees: Vec<f64> = five.side_sonars.iter().map(|s| s.angle().to_degrees().round()).collect();
+    /// assert_eq!(degrees, [30.0, -30.0, 60.0, -60.0]);
+    /// assert!(NxtConfig::paper()?.with_sonar_fan(4, 0.5).is_err()); // even: no forward centre
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `count` unless it is odd and at most
+    /// 1 + [`NXT_MAX_SIDE_SONARS`], `spacing` unless it is finite, > 0 and the outermost sonar
+    /// faces at most pi rad (180 degrees) to either side.
+    pub fn with_sonar_fan(mut self, count: usize, spacing: f64) -> Result<Self> {
+        param::check(
+            "count",
+            count as f64,
+            count % 2 == 1 && count <= 1 + NXT_MAX_SIDE_SONARS,
+            "an odd number of sonars, at most 9 (1 + NXT_MAX_SIDE_SONARS)",
+        )?;
+        let spacing = param::positive("spacing", spacing)?;
+        let pairs = (count - 1) / 2;
+        param::check(
+            "spacing",
+            spacing,
+            pairs as f64 * spacing <= std::f64::consts::PI,
+            "a spacing whose outermost sonar faces at most pi rad to either side",
+        )?;
+        let forward = self.sonar.angle();
+        self.side_sonars = (1..=pairs)
+            .flat_map(|k| [k as f64 * spacing, -(k as f64) * spacing])
+            .map(|off| self.sonar.to_builder().angle(forward + off).build())
+            .collect::<Result<_>>()?;
+        Ok(self)
+    }
 }
+
+/// The most side sonars an NXT world reads (8: a fan of 9 with the forward one).
+pub const NXT_MAX_SIDE_SONARS: usize = 8;
 
 /// The NXT motor's full speed, deg/s: the paper's motor speeds range over -900..900.
 pub const NXT_FULL_SPEED: f64 = 900.0;
@@ -150,6 +205,9 @@ pub struct NxtObservation {
     pub bumpers: [bool; 2],
     /// The motors' commanded speeds (left, right), deg/s, in -900..900.
     pub motor_speeds: [f64; 2],
+    /// The side sonars' readings, cm, in [`NxtConfig::side_sonars`]' order (the first `n_side`).
+    side: [u8; NXT_MAX_SIDE_SONARS],
+    n_side: u8,
 }
 
 impl NxtObservation {
@@ -167,13 +225,53 @@ impl NxtObservation {
             sonar,
             bumpers,
             motor_speeds,
+            side: [0; NXT_MAX_SIDE_SONARS],
+            n_side: 0,
         }
     }
 
+    /// The same readings with the side sonars' `side` (cm, in [`NxtConfig::side_sonars`]'
+    /// order), as a world with a sonar fan senses them.
+    ///
+    /// ```
+    /// use robot_model::NxtObservation;
+    /// let o = NxtObservation::new(100, [false, false], [900.0, 900.0]).with_side_sonars(&[40, 255])?;
+    /// assert_eq!(o.side_sonars(), [40, 255]);
+    /// assert_eq!(o.scaled(false).len(), 5); // three sonars, two bumpers
+    /// assert!(o.with_side_sonars(&[0; 9]).is_err());
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming `side_sonars` for more than [`NXT_MAX_SIDE_SONARS`].
+    pub fn with_side_sonars(mut self, side: &[u8]) -> Result<Self> {
+        if side.len() > NXT_MAX_SIDE_SONARS {
+            return Err(InvalidParameter::new(
+                "side_sonars",
+                side.len() as f64,
+                "at most 8 side sonars (NXT_MAX_SIDE_SONARS)",
+            )
+            .into());
+        }
+        self.side = [0; NXT_MAX_SIDE_SONARS];
+        self.side[..side.len()].copy_from_slice(side);
+        self.n_side = side.len() as u8;
+        Ok(self)
+    }
+
+    /// The side sonars' readings, cm (255: no echo), in [`NxtConfig::side_sonars`]' order;
+    /// empty for the paper's robot.
+    pub fn side_sonars(&self) -> &[u8] {
+        &self.side[..usize::from(self.n_side)]
+    }
+
     /// The SOM input of the study: each reading times 100 / (max - min) of its range (sonar
-    /// 0..255, bumpers 0..1, motor speeds -900..900, signed: [`MotorEncoding::Signed`]). `with_motors` gives the (a) variants'
-    /// length-5 vector [sonar, left bumper, right bumper, left motor, right motor], otherwise the
-    /// (b) variants' length-3 vector.
+    /// 0..255, bumpers 0..1, motor speeds -900..900, signed: [`MotorEncoding::Signed`]).
+    /// `with_motors` gives the (a) variants' length-5 vector [sonar, left bumper, right bumper,
+    /// left motor, right motor], otherwise the (b) variants' length-3 vector. The side sonars'
+    /// readings, if any, follow the forward sonar's, scaled as it is (so the paper's robot, with
+    /// none, gets the paper's vectors).
     pub fn scaled(&self, with_motors: bool) -> Vec<f64> {
         self.scaled_as(with_motors, MotorEncoding::Signed)
     }
@@ -184,11 +282,12 @@ impl NxtObservation {
             MotorEncoding::Signed => s,
             MotorEncoding::Magnitude => s.abs(),
         };
-        let mut v = vec![
-            f64::from(self.sonar) * 100.0 / 255.0,
-            f64::from(u8::from(self.bumpers[0])) * 100.0,
-            f64::from(u8::from(self.bumpers[1])) * 100.0,
-        ];
+        let sonar = |d: u8| f64::from(d) * 100.0 / 255.0;
+        let mut v = Vec::with_capacity(5 + self.side_sonars().len());
+        v.push(sonar(self.sonar));
+        v.extend(self.side_sonars().iter().map(|&d| sonar(d)));
+        v.push(f64::from(u8::from(self.bumpers[0])) * 100.0);
+        v.push(f64::from(u8::from(self.bumpers[1])) * 100.0);
         if with_motors {
             v.push(motor(self.motor_speeds[0]) * 100.0 / 1800.0);
             v.push(motor(self.motor_speeds[1]) * 100.0 / 1800.0);
@@ -228,13 +327,22 @@ impl NxtWorld {
     /// # Errors
     ///
     /// [`Error::InvalidParameter`] naming `dt`, `radius` or `wheel_radius` if it is not finite
-    /// and > 0, `motor_speed` if it is not in (0, 900], `iterations` if it is 0 (an
+    /// and > 0, `motor_speed` if it is not in (0, 900], `iterations` if it is 0, `side_sonars`
+    /// if there are more than [`NXT_MAX_SIDE_SONARS`] (an
     /// [`ActionSet`] is never empty).
     pub fn new(config: NxtConfig) -> Result<Self> {
         param::positive("dt", config.dt)?;
         param::positive("radius", config.radius)?;
         param::positive("wheel_radius", config.wheel_radius)?;
         check_motor_speed(config.motor_speed)?;
+        if config.side_sonars.len() > NXT_MAX_SIDE_SONARS {
+            return Err(InvalidParameter::new(
+                "side_sonars",
+                config.side_sonars.len() as f64,
+                "at most 8 side sonars (NXT_MAX_SIDE_SONARS)",
+            )
+            .into());
+        }
         if config.iterations == 0 {
             return Err(InvalidParameter::new("iterations", 0.0, "at least one iteration").into());
         }
@@ -296,11 +404,18 @@ impl NxtWorld {
     ) -> Result<NxtObservation> {
         let body = self.body.ok_or(Error::NotReset)?;
         let c = &self.config;
-        Ok(NxtObservation {
-            sonar: c.sonar.read(&c.arena, &body, rng),
-            bumpers: c.bumpers.map(|b| b.pressed(&c.arena, &body)),
+        let mut obs = NxtObservation::new(
+            c.sonar.read(&c.arena, &body, rng),
+            c.bumpers.map(|b| b.pressed(&c.arena, &body)),
             motor_speeds,
-        })
+        );
+        // After the forward sonar and the bumpers, so that a world without side sonars draws
+        // exactly what it drew before they existed.
+        for (slot, s) in obs.side.iter_mut().zip(&c.side_sonars) {
+            *slot = s.read(&c.arena, &body, rng);
+        }
+        obs.n_side = c.side_sonars.len() as u8;
+        Ok(obs)
     }
 }
 
