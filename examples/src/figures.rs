@@ -466,19 +466,18 @@ pub fn nxt_open(
     study: &crate::nxt_open::OpenStudy,
     dir: &Path,
 ) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
-    use crate::nxt_open::{Cell, Probe, Rule, SomSchedule, mean_churn};
+    use crate::nxt_open::{Cell, Probe, QSchedule, Rule, SomSchedule, mean_churn};
     let mut files = Vec::new();
     let label = |r: &crate::nxt_open::SomRow| {
-        let base = if r.rule == Rule::Smith {
-            "QSOMa"
+        if r.q_schedule == QSchedule::Paper {
+            format!("SOM lr {}", r.schedule_name())
         } else {
-            "QTa"
-        };
-        format!("{base}, SOM lr {}", r.schedule_name())
+            format!("SOM lr {}; {}", r.schedule_name(), r.q_schedule_name())
+        }
     };
-    let by_weight = |f: &dyn Fn(&Cell) -> Option<crate::stats::Summary>| {
+    let by_weight = |rule: Rule, f: &dyn Fn(&Cell) -> Option<crate::stats::Summary>| {
         let mut lines: Vec<(String, Vec<(f64, crate::stats::Summary)>)> = Vec::new();
-        for (row, cell) in &study.pollution {
+        for (row, cell) in study.pollution.iter().filter(|(r, _)| r.rule == rule) {
             let name = label(row);
             let point = f(cell).map(|s| (row.motor_weight.unwrap_or(0.0), s));
             match lines.iter_mut().find(|(n, _)| *n == name) {
@@ -492,57 +491,62 @@ pub fn nxt_open(
     type Measure = (&'static str, &'static str, &'static str, fn(&Probe) -> f64);
     let measures: [Measure; 4] = [
         (
-            "open_pollution_sonar_qe.png",
-            "Sonar quantization error at iteration 800 (mean, 95% interval)",
+            "open_pollution_sonar_qe",
+            "sonar quantization error at iteration 800",
             "sonar QE, % of 255 cm",
             |p| p.quantization_error[0],
         ),
         (
-            "open_pollution_motor_share.png",
-            "Motor components' share of the codebook's variance at iteration 800",
+            "open_pollution_motor_share",
+            "motors' share of the codebook's variance (it. 800)",
             "share of variance across the 36 units",
             |p| p.variance_share[2],
         ),
         (
-            "open_pollution_sonar_units.png",
-            "Units whose nearest used unit differs mostly in the sonar (iteration 800)",
+            "open_pollution_sonar_units",
+            "units told apart from their nearest by the sonar (it. 800)",
             "units separated by the sonar",
             |p| p.separated_by[0] as f64,
         ),
         (
-            "open_pollution_motor_units.png",
-            "Units whose nearest used unit differs mostly in the motors (iteration 800)",
+            "open_pollution_motor_units",
+            "units told apart from their nearest by the motors (it. 800)",
             "units separated by the motors",
             |p| p.separated_by[2] as f64,
         ),
     ];
-    files.push(summary_chart(
-        &dir.join("open_pollution_reward.png"),
-        "Total reward over 800 iterations against the motor weight",
-        weight_axis,
-        "total reward",
-        &by_weight(&|c| Some(c.totals())),
-    )?);
-    for (file, title, y, f) in measures {
+    for (rule, tag, name) in [
+        (Rule::Smith, "qsoma", "QSOMa"),
+        (Rule::Touzet, "qta", "QTa"),
+    ] {
         files.push(summary_chart(
-            &dir.join(file),
-            title,
+            &dir.join(format!("open_pollution_reward_{tag}.png")),
+            &format!("{name}: total reward over 800 iterations against the motor weight"),
             weight_axis,
-            y,
-            &by_weight(&|c| c.last_probe(|p| Some(f(p)))),
+            "total reward",
+            &by_weight(rule, &|c| Some(c.totals())),
+        )?);
+        for (file, title, y, f) in measures {
+            files.push(summary_chart(
+                &dir.join(format!("{file}_{tag}.png")),
+                &format!("{name}: {title}"),
+                weight_axis,
+                y,
+                &by_weight(rule, &|c| c.last_probe(|p| Some(f(p)))),
+            )?);
+        }
+        files.push(summary_chart(
+            &dir.join(format!("open_pollution_churn_{tag}.png")),
+            &format!("{name}: inputs whose state changed since the last probe (mean over probes)"),
+            weight_axis,
+            "share of the window's inputs",
+            &by_weight(rule, &|c| {
+                let v: Option<Vec<f64>> = c.runs.iter().map(mean_churn).collect();
+                v.filter(|v| !v.is_empty())
+                    .map(|v| crate::stats::Summary::of(&v))
+            }),
         )?);
     }
-    files.push(summary_chart(
-        &dir.join("open_pollution_churn.png"),
-        "Churn: inputs whose state changed since the last probe (mean over probes)",
-        weight_axis,
-        "share of the window's inputs",
-        &by_weight(&|c| {
-            let v: Option<Vec<f64>> = c.runs.iter().map(mean_churn).collect();
-            v.filter(|v| !v.is_empty())
-                .map(|v| crate::stats::Summary::of(&v))
-        }),
-    )?);
     for (rule, file, name) in [
         (Rule::Smith, "open_training_qsoma.png", "QSOMa"),
         (Rule::Touzet, "open_training_qta.png", "QTa"),
@@ -550,7 +554,11 @@ pub fn nxt_open(
         let lines: Vec<(String, Vec<(f64, crate::stats::Summary)>)> = study
             .pollution
             .iter()
-            .filter(|(r, _)| r.rule == rule && r.schedule == SomSchedule::Paper)
+            .filter(|(r, _)| {
+                r.rule == rule
+                    && r.schedule == SomSchedule::Paper
+                    && r.q_schedule == QSchedule::Paper
+            })
             .map(|(r, cell)| {
                 let k = cell.runs.iter().map(|x| x.probes.len()).min().unwrap_or(0);
                 let pts = (0..k)

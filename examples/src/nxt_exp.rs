@@ -233,7 +233,7 @@ pub struct Published {
 
 /// The index of the action whose motor speeds these are (0 forward, 1 left back, 2 right back),
 /// with 0 before the first action.
-fn current_action(o: &NxtObservation) -> f64 {
+pub(crate) fn current_action(o: &NxtObservation) -> f64 {
     match (o.motor_speeds[0] < 0.0, o.motor_speeds[1] < 0.0) {
         (true, _) => 1.0,
         (_, true) => 2.0,
@@ -331,11 +331,12 @@ pub(crate) struct AgentRun<E> {
 }
 
 /// One run of the study's Q-learning agent (gamma 0.5, Q starting at 0.5, the step size `lr`,
-/// epsilon lr/4 with the reward-proportional random choice) over `encoder`'s states in the
-/// world of `config`, from `seed`.
+/// epsilon `explore`/4 with the reward-proportional random choice; the study's `explore` is
+/// `lr`) over `encoder`'s states in the world of `config`, from `seed`.
 pub(crate) fn run_agent<E: Encoder<NxtObservation>>(
     encoder: E,
     lr: AnySchedule,
+    explore: AnySchedule,
     config: NxtConfig,
     seed: u64,
 ) -> Result<AgentRun<E>, Box<dyn std::error::Error>> {
@@ -347,7 +348,7 @@ pub(crate) fn run_agent<E: Encoder<NxtObservation>>(
     };
     let mut agent = Agent::builder()
         .encoder(encoder)
-        .policy(EpsilonProportional::new(lr.clone().scaled(0.25)?)?)
+        .policy(EpsilonProportional::new(explore.scaled(0.25)?)?)
         .update_rule(QLearning::new(QLearningForm::Convex))
         .step_size(StepSize::global(lr)?)
         .gamma(0.5)
@@ -402,7 +403,7 @@ pub fn run_controller_with(
     };
     if !controller.uses_som() {
         let enc = Fixed(NxtBins::new(controller == Controller::Qa));
-        let run = run_agent(enc, lr, config, seed)?;
+        let run = run_agent(enc, lr.clone(), lr, config, seed)?;
         return Ok(NxtRun {
             total: run.total,
             rewards: run.rewards,
@@ -423,7 +424,7 @@ pub fn run_controller_with(
         with_motors,
         encoding: settings.encoding,
     });
-    let run = run_agent(enc, lr, config, seed)?;
+    let run = run_agent(enc, lr.clone(), lr, config, seed)?;
     let codebook = run
         .encoder
         .0

@@ -177,7 +177,7 @@ impl OpenController for Tabular {
         }
         let enc = Counted::new(qlearn::Fixed(FanBins(Product::new(parts)?)));
         let lr: AnySchedule = InverseTime::new(1.0, 100.0)?.into();
-        let run = run_agent(enc, lr, world.config(iterations)?, seed)?;
+        let run = run_agent(enc, lr.clone(), lr, world.config(iterations)?, seed)?;
         Ok(OpenRun {
             total: run.total,
             n_states: run.encoder.n_states(),
@@ -240,6 +240,21 @@ pub struct SomRow {
     pub schedule: SomSchedule,
     /// Iterations between probes of the map (0: none), each over the last so many inputs.
     pub probe_every: u64,
+    /// The Q-learning side's schedules.
+    pub q_schedule: QSchedule,
+}
+
+/// The Q-learning side's step size and exploration (epsilon = a quarter of a schedule, the
+/// random action drawn in proportion to the Q-values, as in the study).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub enum QSchedule {
+    /// The study's: the step size and epsilon/4 both the controller's learning rate (QSOM
+    /// 1/(1 + t/100); QT 0.9, so QT explores with epsilon 0.225 for all 800 iterations).
+    Paper,
+    /// Both 1/(1 + t/tau).
+    InverseTime(f64),
+    /// The study's step size, epsilon/4 = 1/(1 + t/tau): only the exploration changes.
+    Exploration(f64),
 }
 
 impl SomRow {
@@ -252,6 +267,7 @@ impl SomRow {
             motor_weight,
             schedule: SomSchedule::Paper,
             probe_every: 100,
+            q_schedule: QSchedule::Paper,
         }
     }
 
@@ -262,6 +278,15 @@ impl SomRow {
             (Rule::Touzet, SomSchedule::Paper) => "constant 0.9/0.4".into(),
             (Rule::Smith, SomSchedule::InverseTime(tau)) => format!("1/(1+t/{tau})"),
             (Rule::Touzet, SomSchedule::InverseTime(tau)) => format!("0.9/0.4 x 1/(1+t/{tau})"),
+        }
+    }
+
+    /// The Q-learning side's schedules' name.
+    pub fn q_schedule_name(&self) -> String {
+        match self.q_schedule {
+            QSchedule::Paper => "Q lr and epsilon x4: the study's".into(),
+            QSchedule::InverseTime(tau) => format!("Q lr and epsilon x4 1/(1+t/{tau})"),
+            QSchedule::Exploration(tau) => format!("epsilon x4 1/(1+t/{tau})"),
         }
     }
 
@@ -292,14 +317,23 @@ impl SomRow {
             encoding: world.settings.encoding,
             every: self.probe_every,
             window: Vec::new(),
+            actions: Vec::new(),
             probes: Vec::new(),
             encoded: 0,
         });
-        let lr: AnySchedule = match self.rule {
+        let paper: AnySchedule = match self.rule {
             Rule::Smith => InverseTime::new(1.0, 100.0)?.into(),
             Rule::Touzet => Constant::new(0.9)?.into(),
         };
-        let run = run_agent(enc, lr, world.config(iterations)?, seed)?;
+        let (lr, explore): (AnySchedule, AnySchedule) = match self.q_schedule {
+            QSchedule::Paper => (paper.clone(), paper),
+            QSchedule::InverseTime(tau) => {
+                let s: AnySchedule = InverseTime::new(1.0, tau)?.into();
+                (s.clone(), s)
+            }
+            QSchedule::Exploration(tau) => (paper, InverseTime::new(1.0, tau)?.into()),
+        };
+        let run = run_agent(enc, lr, explore, world.config(iterations)?, seed)?;
         Ok(OpenRun {
             total: run.total,
             n_states: run.encoder.n_states(),
@@ -323,6 +357,9 @@ impl OpenController for SomRow {
         }
         if self.schedule != SomSchedule::Paper {
             name.push_str(&format!(", SOM lr {}", self.schedule_name()));
+        }
+        if self.q_schedule != QSchedule::Paper {
+            name.push_str(&format!(", {}", self.q_schedule_name()));
         }
         name
     }
@@ -376,6 +413,10 @@ pub struct Probe {
     /// Of those, how many differ from their nearest used unit mostly in each group
     /// ([`Som::separating_groups`]): the states spent on sonar, bumper and motor distinctions.
     pub separated_by: [usize; 3],
+    /// The distinct winners among the window's inputs that follow each action (forward, left
+    /// back, right back; 0 for an action not taken in the window): the states the map gives
+    /// the sonar and bumper situations met after one action.
+    pub units_per_action: [usize; 3],
     /// The share of the window's inputs whose winner differs from their winner under the map
     /// of the previous probe (`None` at the first probe): how far the states' meaning drifts
     /// under the Q-values attached to them.
@@ -390,6 +431,7 @@ struct ProbedSom<N> {
     encoding: robot_model::MotorEncoding,
     every: u64,
     window: Vec<Vec<f64>>,
+    actions: Vec<usize>,
     probes: Vec<Probe>,
     encoded: u64,
 }
@@ -430,6 +472,18 @@ impl<N> ProbedSom<N> {
         {
             separated_by[g] += 1;
         }
+        let mut units_per_action = [0usize; 3];
+        for (a, n) in units_per_action.iter_mut().enumerate() {
+            let mut w: Vec<usize> = winners
+                .iter()
+                .zip(&self.actions)
+                .filter(|(_, b)| **b == a)
+                .map(|(u, _)| *u)
+                .collect();
+            w.sort_unstable();
+            w.dedup();
+            *n = w.len();
+        }
         let churn = if self.probes.is_empty() {
             None
         } else {
@@ -445,6 +499,7 @@ impl<N> ProbedSom<N> {
             quantization_error: pad(self.som.group_quantization_error(&data, &self.groups)?),
             units_used: used.len(),
             separated_by,
+            units_per_action,
             churn,
         })
     }
@@ -459,12 +514,15 @@ impl<N: Neighborhood + Clone> Encoder<NxtObservation> for ProbedSom<N> {
         let c = self.som.step(&v, step).map_err(som_error)?;
         if self.every > 0 {
             self.window.push(v);
+            self.actions
+                .push(crate::nxt_exp::current_action(o) as usize);
             self.encoded += 1;
             if self.encoded % self.every == 0 {
                 let p = self.probe().map_err(som_error)?;
                 self.probes.push(p);
                 self.previous = self.som.clone();
                 self.window.clear();
+                self.actions.clear();
             }
         }
         Ok(StateId::new(c))
@@ -570,7 +628,9 @@ pub fn pollution_schedules(rule: Rule) -> [SomSchedule; 3] {
 }
 
 /// The pollution question's rows: QSOMa and QTa at each of [`MOTOR_WEIGHTS`] with each of
-/// their [`pollution_schedules`] (weight 0 is the (b) variant: its motor components stay 0).
+/// their [`pollution_schedules`] (weight 0 is the (b) variant: its motor components stay 0),
+/// then QTa with the study's map and QSOM's decaying exploration ([`QSchedule::Exploration`])
+/// or step size and exploration ([`QSchedule::InverseTime`]), each at 1/(1 + t/100).
 pub fn pollution_rows() -> Vec<SomRow> {
     let mut rows = Vec::new();
     for rule in [Rule::Smith, Rule::Touzet] {
@@ -581,6 +641,16 @@ pub fn pollution_rows() -> Vec<SomRow> {
                     ..SomRow::study(rule, Some(w))
                 });
             }
+        }
+    }
+    // QT explores with a constant epsilon of 0.225 (a quarter of its constant 0.9): the same
+    // map with QSOM's decaying exploration alone, and with QSOM's step size and exploration.
+    for q_schedule in [QSchedule::Exploration(100.0), QSchedule::InverseTime(100.0)] {
+        for w in MOTOR_WEIGHTS {
+            rows.push(SomRow {
+                q_schedule,
+                ..SomRow::study(Rule::Touzet, Some(w))
+            });
         }
     }
     rows
@@ -699,7 +769,7 @@ fn cell_text(s: Option<Summary>, decimals: usize) -> String {
 /// The pollution question's total rewards: a line per controller and SOM schedule, a column
 /// per motor weight, mean [95% interval].
 pub fn pollution_table(study: &OpenStudy) -> String {
-    let mut out = String::from("| controller | SOM learning rate |");
+    let mut out = String::from("| controller | SOM learning rate (Q side if not the study's) |");
     for w in MOTOR_WEIGHTS {
         out.push_str(&format!(" motors x{w} |"));
     }
@@ -714,7 +784,12 @@ pub fn pollution_table(study: &OpenStudy) -> String {
         } else {
             "QTa"
         };
-        out.push_str(&format!("| {base} | {} |", row.schedule_name()));
+        let q = if row.q_schedule == QSchedule::Paper {
+            String::new()
+        } else {
+            format!("; {}", row.q_schedule_name())
+        };
+        out.push_str(&format!("| {base} | {}{q} |", row.schedule_name()));
         for (_, cell) in chunk {
             out.push_str(&format!(" {} |", cell.totals().mean_ci(1)));
         }
@@ -727,13 +802,13 @@ pub fn pollution_table(study: &OpenStudy) -> String {
 /// study's runs), a line per setting: mean [95% interval] over the runs.
 pub fn mechanism_table(study: &OpenStudy) -> String {
     let mut out = String::from(
-        "| setting | total | states used (run) | sonar QE | motor QE | sonar var. share | motor var. share | units used | sep. by sonar | sep. by bumpers | sep. by motors | churn |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| setting | total | states used (run) | sonar QE | motor QE | sonar var. share | motor var. share | units used | units after forward | sep. by sonar | sep. by bumpers | sep. by motors | churn |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for (row, cell) in &study.pollution {
         let f = |g: &dyn Fn(&Probe) -> Option<f64>, d| cell_text(cell.last_probe(g), d);
         let churn: Option<Vec<f64>> = cell.runs.iter().map(mean_churn).collect();
         out.push_str(&format!(
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
             row.name(),
             cell.totals().mean_ci(1),
             cell.states_used().mean_ci(1),
@@ -742,6 +817,7 @@ pub fn mechanism_table(study: &OpenStudy) -> String {
             f(&|p| Some(p.variance_share[0]), 3),
             f(&|p| Some(p.variance_share[2]), 3),
             f(&|p| Some(p.units_used as f64), 1),
+            f(&|p| Some(p.units_per_action[0] as f64), 1),
             f(&|p| Some(p.separated_by[0] as f64), 1),
             f(&|p| Some(p.separated_by[1] as f64), 1),
             f(&|p| Some(p.separated_by[2] as f64), 1),
@@ -770,42 +846,80 @@ pub fn pearson(x: &[f64], y: &[f64]) -> Option<f64> {
     (sxx > 0.0 && syy > 0.0).then(|| sxy / (sxx * syy).sqrt())
 }
 
-/// For each rule, the correlation over all its pollution runs (every weight and schedule)
-/// between a run's total reward and each measure at its last probe (and its mean churn).
+/// The measures of a run that [`correlation_table`] correlates with its total reward: at the
+/// last probe, sonar QE, motor variance share, units used, units after forward, units told
+/// apart by the sonar; over the run, states used and the mean churn.
+fn run_measures(r: &OpenRun) -> Option<[f64; 7]> {
+    let p = r.probes.last()?;
+    Some([
+        p.quantization_error[0],
+        p.variance_share[2],
+        p.units_used as f64,
+        p.units_per_action[0] as f64,
+        p.separated_by[0] as f64,
+        r.states_used as f64,
+        mean_churn(r)?,
+    ])
+}
+
+/// For each rule, the correlation between a run's total reward and each of its measures, over
+/// all its pollution runs (pooled: across settings, so it mixes the settings' effects) and
+/// within settings (each run's values minus its cell's means: what varies from seed to seed
+/// under one setting).
 pub fn correlation_table(study: &OpenStudy) -> String {
     let mut out = String::from(
-        "| runs | n | sonar QE | motor var. share | units used | sep. by sonar | sep. by motors | churn |\n|---|---|---|---|---|---|---|---|\n",
+        "| runs | n | sonar QE | motor var. share | units used | units after forward | sep. by sonar | states used (run) | churn |\n|---|---|---|---|---|---|---|---|---|\n",
     );
-    for (rule, name) in [
-        (Rule::Smith, "QSOMa, all settings"),
-        (Rule::Touzet, "QTa, all settings"),
-    ] {
-        let runs: Vec<&OpenRun> = study
+    for (rule, name) in [(Rule::Smith, "QSOMa"), (Rule::Touzet, "QTa")] {
+        // Per cell: (total, measures) of each run.
+        let cells: Vec<Vec<(f64, [f64; 7])>> = study
             .pollution
             .iter()
             .filter(|(r, _)| r.rule == rule)
-            .flat_map(|(_, c)| &c.runs)
-            .filter(|r| !r.probes.is_empty())
+            .map(|(_, c)| {
+                c.runs
+                    .iter()
+                    .filter_map(|r| run_measures(r).map(|m| (r.total, m)))
+                    .collect()
+            })
             .collect();
-        let totals: Vec<f64> = runs.iter().map(|r| r.total).collect();
-        let last = |f: &dyn Fn(&Probe) -> f64| -> Vec<f64> {
-            runs.iter()
-                .map(|r| f(r.probes.last().expect("probed runs")))
-                .collect()
-        };
-        let r =
-            |v: Vec<f64>| pearson(&totals, &v).map_or_else(|| "-".into(), |c| format!("{c:.2}"));
-        let churn: Vec<f64> = runs.iter().map(|r| mean_churn(r).unwrap_or(0.0)).collect();
-        out.push_str(&format!(
-            "| {name} | {} | {} | {} | {} | {} | {} | {} |\n",
-            runs.len(),
-            r(last(&|p| p.quantization_error[0])),
-            r(last(&|p| p.variance_share[2])),
-            r(last(&|p| p.units_used as f64)),
-            r(last(&|p| p.separated_by[0] as f64)),
-            r(last(&|p| p.separated_by[2] as f64)),
-            r(churn),
-        ));
+        for centred in [false, true] {
+            let mut totals = Vec::new();
+            let mut measures: Vec<Vec<f64>> = vec![Vec::new(); 7];
+            for cell in cells.iter().filter(|c| !c.is_empty()) {
+                let n = cell.len() as f64;
+                let mt = if centred {
+                    cell.iter().map(|(t, _)| t).sum::<f64>() / n
+                } else {
+                    0.0
+                };
+                for (t, m) in cell {
+                    totals.push(t - mt);
+                    for (k, v) in measures.iter_mut().enumerate() {
+                        let mk = if centred {
+                            cell.iter().map(|(_, m)| m[k]).sum::<f64>() / n
+                        } else {
+                            0.0
+                        };
+                        v.push(m[k] - mk);
+                    }
+                }
+            }
+            let cellsr: Vec<String> = measures
+                .iter()
+                .map(|v| pearson(&totals, v).map_or_else(|| "-".into(), |c| format!("{c:.2}")))
+                .collect();
+            out.push_str(&format!(
+                "| {name}, {} | {} | {} |\n",
+                if centred {
+                    "within settings"
+                } else {
+                    "all settings pooled"
+                },
+                totals.len(),
+                cellsr.join(" | ")
+            ));
+        }
     }
     out
 }
