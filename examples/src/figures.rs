@@ -489,7 +489,13 @@ pub fn nxt_open(
     };
     let weight_axis = "motor components' weight (x the study's 100/1800 scaling)";
     type Measure = (&'static str, &'static str, &'static str, fn(&Probe) -> f64);
-    let measures: [Measure; 4] = [
+    let measures: [Measure; 5] = [
+        (
+            "open_pollution_forward_units",
+            "units that win the inputs after a forward move (it. 800)",
+            "distinct winners after forward, last 100 inputs",
+            |p| p.units_per_action[0] as f64,
+        ),
         (
             "open_pollution_sonar_qe",
             "sonar quantization error at iteration 800",

@@ -517,7 +517,7 @@ impl<N: Neighborhood + Clone> Encoder<NxtObservation> for ProbedSom<N> {
             self.actions
                 .push(crate::nxt_exp::current_action(o) as usize);
             self.encoded += 1;
-            if self.encoded % self.every == 0 {
+            if self.encoded.is_multiple_of(self.every) {
                 let p = self.probe().map_err(som_error)?;
                 self.probes.push(p);
                 self.previous = self.som.clone();
@@ -963,6 +963,7 @@ pub fn json(study: &OpenStudy) -> serde_json::Value {
                     "quantization_error": (0..3).map(|j| g(&|p| Some(p.quantization_error[j]))).collect::<Vec<_>>(),
                     "units_used": g(&|p| Some(p.units_used as f64)),
                     "separated_by": (0..3).map(|j| g(&|p| Some(p.separated_by[j] as f64))).collect::<Vec<_>>(),
+                    "units_per_action": (0..3).map(|j| g(&|p| Some(p.units_per_action[j] as f64))).collect::<Vec<_>>(),
                     "churn": g(&|p| p.churn),
                 })
             })

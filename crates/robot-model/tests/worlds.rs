@@ -393,3 +393,98 @@ fn the_ko_light_costs_and_warms() {
     assert!(s.observation.temperature > 35.0);
     assert!(world.step(ActionId::new(4), &mut rng).is_err());
 }
+
+#[test]
+fn a_sonar_fan_reads_to_the_sides_and_leaves_the_paper_world_as_it_was() {
+    let paper = NxtConfig::paper().unwrap();
+    assert!(paper.side_sonars.is_empty());
+    // A fan of 1 is the paper's robot: the same observations, draw for draw, over a run.
+    let one = paper.clone().with_sonar_fan(1, 0.5).unwrap();
+    let five = paper.clone().with_sonar_fan(5, 30f64.to_radians()).unwrap();
+    let degrees: Vec<f64> = five
+        .side_sonars
+        .iter()
+        .map(|s| s.angle().to_degrees())
+        .collect();
+    assert!(
+        degrees
+            .iter()
+            .zip([30.0, -30.0, 60.0, -60.0])
+            .all(|(a, b)| (a - b).abs() < 1e-9),
+        "{degrees:?}"
+    );
+    // Each side sonar is the forward one turned: same cone, noise and specular limit.
+    assert!(five.side_sonars.iter().all(|s| {
+        s.specular_limit() == paper.sonar.specular_limit()
+            && s.rays() == paper.sonar.rays()
+            && s.noise() == paper.sonar.noise()
+    }));
+    let run = |cfg: NxtConfig| {
+        let mut world = NxtWorld::new(cfg).unwrap();
+        let mut rng = StdRng::seed_from_u64(11);
+        let mut seen = vec![world.reset(&mut rng).unwrap()];
+        for i in 0..200u64 {
+            seen.push(
+                world
+                    .step(ActionId::new((i % 3) as usize), &mut rng)
+                    .unwrap()
+                    .observation,
+            );
+        }
+        seen
+    };
+    let (a, b) = (run(paper.clone()), run(one));
+    assert_eq!(a, b);
+    assert!(a.iter().all(|o| o.side_sonars().is_empty()));
+    let fan = run(five.clone());
+    assert!(fan.iter().all(|o| o.side_sonars().len() == 4));
+    // The forward sonar of the fan reads what a lone one reads at the first pose (the side
+    // sonars draw after it).
+    assert_eq!(fan[0].sonar, a[0].sonar);
+    assert_eq!(fan[0].scaled(true).len(), 9);
+
+    // Facing east 50 cm from the east wall, noise off: the +90 degree sonar (left, north)
+    // reads the north wall, the -90 degree one the south wall.
+    let quiet = Ultrasonic::builder().noise(0.0).build().unwrap();
+    let mut cfg = paper.clone();
+    cfg.arena = Arena::new(200.0, 100.0).unwrap();
+    cfg.sonar = quiet;
+    let cfg = cfg.with_sonar_fan(3, 90f64.to_radians()).unwrap();
+    let mut world = NxtWorld::new(cfg).unwrap();
+    let mut rng = StdRng::seed_from_u64(0);
+    let o = world
+        .reset_at(Pose::new(150.0, 30.0, 0.0).unwrap(), &mut rng)
+        .unwrap();
+    // 8 cm body radius: forward 200 - 158 = 42, left 100 - 38 = 62, right 30 - 8 = 22.
+    assert_eq!((o.sonar, o.side_sonars()), (42, &[62u8, 22][..]));
+    // The reward reads the forward sonar only.
+    let near_side = NxtObservation::new(100, [false, false], [900.0, 900.0])
+        .with_side_sonars(&[5, 5])
+        .unwrap();
+    assert_eq!(NxtWorld::reward(&near_side), 1.0);
+
+    // Refused: an even fan, one of more than 9, a spacing that is not finite and > 0 or that
+    // turns the outermost sonar past 180 degrees, more than 8 side sonars set by hand.
+    for (count, spacing) in [
+        (2, 0.5),
+        (11, 0.1),
+        (3, 0.0),
+        (3, f64::NAN),
+        (5, 1.6),
+        (3, f64::INFINITY),
+    ] {
+        assert!(
+            matches!(
+                paper.clone().with_sonar_fan(count, spacing),
+                Err(Error::InvalidParameter(_))
+            ),
+            "{count} {spacing}"
+        );
+    }
+    let mut crowded = paper;
+    crowded.side_sonars = vec![Ultrasonic::nxt(); 9];
+    assert!(matches!(
+        NxtWorld::new(crowded),
+        Err(Error::InvalidParameter(p)) if p.name == "side_sonars"
+    ));
+}

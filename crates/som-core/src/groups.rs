@@ -82,6 +82,11 @@ impl InputGroups {
         (g < self.len()).then(|| self.starts[g]..self.starts[g + 1])
     }
 
+    /// Every group's components, in order.
+    fn ranges(&self) -> impl Iterator<Item = std::ops::Range<usize>> + '_ {
+        self.starts.windows(2).map(|w| w[0]..w[1])
+    }
+
     fn check<T: Float, N>(&self, som: &Som<T, N>) -> Result<()> {
         if self.dim() != som.dim() {
             return Err(Error::DimensionMismatch {
@@ -177,15 +182,14 @@ impl<T: Float, N> Som<T, N> {
                 .sum();
             top * variance.sqrt()
         };
-        Ok((0..groups.len())
-            .map(|g| spread(groups.columns(g).expect("a group index")))
-            .collect())
+        Ok(groups.ranges().map(spread).collect())
     }
 
     /// The quantization error of each group: the mean over the samples of the Euclidean
     /// distance between the sample's components of the group and its best-matching unit's
     /// (the unit nearest over the whole vector, as [`Som::quantization_error`] finds it). A
-    /// map that spends its units on one group leaves the others' errors high. Costs
+    /// map that spends its units on one group leaves the others' errors high. The squares are
+    /// scaled, so a distance is infinite only if it exceeds `f64::MAX` itself. Costs
     /// O(samples x units x dim).
     ///
     /// ```
@@ -215,8 +219,8 @@ impl<T: Float, N> Som<T, N> {
             for (dj, (xj, wj)) in d.iter_mut().zip(x.iter().zip(w)) {
                 *dj = half_difference(*xj, *wj);
             }
-            for (g, m) in mean.iter_mut().enumerate() {
-                let e = 2.0 * norm(&d[groups.columns(g).expect("a group index")]);
+            for (cols, m) in groups.ranges().zip(mean.iter_mut()) {
+                let e = 2.0 * norm(&d[cols]);
                 // A running mean: no sum to overflow.
                 *m += (e - *m) / (i + 1) as f64;
             }
@@ -282,9 +286,7 @@ impl<T: Float, N> Som<T, N> {
                     return None;
                 }
                 let d = diff(u, nearest.1);
-                let parts: Vec<f64> = (0..groups.len())
-                    .map(|g| norm(&d[groups.columns(g).expect("a group index")]))
-                    .collect();
+                let parts: Vec<f64> = groups.ranges().map(|cols| norm(&d[cols])).collect();
                 (0..parts.len()).fold(None, |best: Option<usize>, g| match best {
                     Some(b) if parts[b] >= parts[g] => Some(b),
                     _ => Some(g),
@@ -341,9 +343,10 @@ mod tests {
         let s = huge.group_spread(&g).unwrap();
         assert_eq!(s[0], 1e300);
         assert!(s[1].is_finite() && s[1] > 1e307);
-        let data = Dataset::new(&[f64::MAX, -f64::MAX], 2).unwrap();
+        // Distances up to f64::MAX come out exactly, with no overflow of their squares.
+        let data = Dataset::new(&[0.0, 0.0], 2).unwrap();
         let e = huge.group_quantization_error(&data, &g).unwrap();
-        assert!(e.iter().all(|x| x.is_finite()), "{e:?}");
+        assert_eq!(e, [1e300, f64::MAX]);
         assert!(
             InputGroups::variance_shares(&s)
                 .iter()
