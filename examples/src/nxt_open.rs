@@ -1062,6 +1062,43 @@ mod tests {
     }
 
     #[test]
+    fn a_small_study_fills_every_table_row_and_the_json() {
+        let study = study(2, 200, 5, &mut || {}).unwrap();
+        assert_eq!(study.pollution.len(), pollution_rows().len());
+        assert_eq!(
+            study.scaling.len(),
+            scaling_rows().len() * SONAR_COUNTS.len()
+        );
+        let lines = |t: String| t.lines().count();
+        // Header and rule, then a line per schedule (4 weights each), per setting, per rule and
+        // pooling, per scaling row.
+        assert_eq!(
+            lines(pollution_table(&study)),
+            2 + pollution_rows().len() / 4
+        );
+        assert_eq!(lines(mechanism_table(&study)), 2 + pollution_rows().len());
+        assert_eq!(lines(correlation_table(&study)), 2 + 4);
+        assert_eq!(lines(scaling_table(&study)), 2 + scaling_rows().len());
+        let v = json(&study);
+        assert_eq!(
+            v["pollution"].as_array().map(Vec::len),
+            Some(study.pollution.len())
+        );
+        assert_eq!(
+            v["pollution"][0]["probes"].as_array().map(Vec::len),
+            Some(2)
+        );
+        // The same seeds, the same numbers.
+        let again = json(&super::study(2, 200, 5, &mut || {}).unwrap());
+        assert_eq!(v, again);
+        assert_eq!(
+            pearson(&[1.0, 2.0, 3.0], &[2.0, 4.0, 6.5]).map(|r| r > 0.99),
+            Some(true)
+        );
+        assert_eq!(pearson(&[1.0, 1.0, 1.0], &[2.0, 4.0, 6.0]), None);
+    }
+
+    #[test]
     fn a_fan_of_sonars_multiplies_the_tabular_states() {
         let tab = Tabular {
             bins: SonarBins::Three,
