@@ -233,7 +233,7 @@ pub struct Published {
 
 /// The index of the action whose motor speeds these are (0 forward, 1 left back, 2 right back),
 /// with 0 before the first action.
-fn current_action(o: &NxtObservation) -> f64 {
+pub(crate) fn current_action(o: &NxtObservation) -> f64 {
     match (o.motor_speeds[0] < 0.0, o.motor_speeds[1] < 0.0) {
         (true, _) => 1.0,
         (_, true) => 2.0,
@@ -323,33 +323,38 @@ pub struct NxtRun {
 }
 
 /// What [`run_agent`] hands back: the run and the encoder as it ended.
-struct AgentRun<E> {
-    total: f64,
-    rewards: Vec<f64>,
-    sonar: Vec<u8>,
-    encoder: E,
+pub(crate) struct AgentRun<E> {
+    pub(crate) total: f64,
+    pub(crate) rewards: Vec<f64>,
+    pub(crate) sonar: Vec<u8>,
+    pub(crate) encoder: E,
 }
 
-fn run_agent<E: Encoder<NxtObservation>>(
+/// One run of the study's Q-learning agent (gamma 0.5, Q starting at 0.5, the step size `lr`,
+/// epsilon `explore`/4 with the reward-proportional random choice; the study's `explore` is
+/// `lr`) over `encoder`'s states in the world of `config`, from `seed`.
+pub(crate) fn run_agent<E: Encoder<NxtObservation>>(
     encoder: E,
     lr: AnySchedule,
+    explore: AnySchedule,
     config: NxtConfig,
     seed: u64,
 ) -> Result<AgentRun<E>, Box<dyn std::error::Error>> {
     let iterations = config.iterations;
+    let n_states = encoder.n_states();
     let mut world = Recording {
         world: NxtWorld::new(config)?,
         sonar: Vec::new(),
     };
     let mut agent = Agent::builder()
         .encoder(encoder)
-        .policy(EpsilonProportional::new(lr.clone().scaled(0.25)?)?)
+        .policy(EpsilonProportional::new(explore.scaled(0.25)?)?)
         .update_rule(QLearning::new(QLearningForm::Convex))
         .step_size(StepSize::global(lr)?)
         .gamma(0.5)
         .table(
             QTable::builder()
-                .n_states(36)
+                .n_states(n_states)
                 .n_actions(3)
                 .initial_value(0.5)
                 .build()?,
@@ -398,7 +403,7 @@ pub fn run_controller_with(
     };
     if !controller.uses_som() {
         let enc = Fixed(NxtBins::new(controller == Controller::Qa));
-        let run = run_agent(enc, lr, config, seed)?;
+        let run = run_agent(enc, lr.clone(), lr, config, seed)?;
         return Ok(NxtRun {
             total: run.total,
             rewards: run.rewards,
@@ -419,7 +424,7 @@ pub fn run_controller_with(
         with_motors,
         encoding: settings.encoding,
     });
-    let run = run_agent(enc, lr, config, seed)?;
+    let run = run_agent(enc, lr.clone(), lr, config, seed)?;
     let codebook = run
         .encoder
         .0

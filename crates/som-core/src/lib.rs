@@ -11,6 +11,7 @@ mod distance_map;
 mod error;
 mod float;
 mod gemm_winners;
+mod groups;
 mod init;
 mod kernels;
 mod labels;
@@ -30,6 +31,7 @@ pub use distance::Distance;
 pub use distance_map::DistanceMapScaling;
 pub use error::{Error, Result};
 pub use float::Float;
+pub use groups::InputGroups;
 pub use labels::{LabelMap, Vote};
 pub use lattice::{Boundary, Lattice, Topology};
 pub use neighborhood::{
