@@ -339,7 +339,8 @@ where
         Ok((alpha, i))
     }
 
-    /// Begins an episode at observation `x`; returns the first action.
+    /// Begins an episode at observation `x`; returns the first action. The rule forgets the last
+    /// episode's traces, if it keeps any ([`UpdateRule::begin_episode`]).
     ///
     /// # Errors
     ///
@@ -352,6 +353,9 @@ where
     {
         let s = self.encode(x)?;
         let a = self.choose(s, rng)?;
+        // A new episode: a rule with traces forgets the last one's (only once the start has
+        // succeeded, so that a failed start leaves the agent as it was).
+        self.rule.begin_episode();
         self.current = Some((s, a));
         Ok(a)
     }

@@ -13,6 +13,7 @@ pub mod policy;
 mod step_size;
 mod table;
 mod table_builder;
+pub mod traces;
 mod trainer;
 pub mod update;
 
@@ -27,5 +28,6 @@ pub use policy::{EpsilonGreedy, EpsilonProportional, Greedy, Softmax};
 pub use step_size::StepSize;
 pub use table::QTable;
 pub use table_builder::QTableBuilder;
+pub use traces::{SarsaLambda, TrueOnlineSarsaLambda, WatkinsQLambda};
 pub use trainer::{Observer, OnEpisode, Trainer, TrainerBuilder, TrainingReport};
 pub use update::{DoubleQLearning, ExpectedSarsa, QLearning, QLearningForm, Sarsa, UpdateRule};

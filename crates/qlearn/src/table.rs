@@ -153,6 +153,12 @@ impl QTable {
         &self.values
     }
 
+    /// Every value, writable: for rules that update many entries a step (eligibility traces),
+    /// which keep the values finite themselves.
+    pub(crate) fn values_mut(&mut self) -> &mut [f64] {
+        &mut self.values
+    }
+
     /// Appends a state whose entries are the initial value, and returns it.
     pub fn add_state(&mut self) -> StateId {
         let s = self.n_states();

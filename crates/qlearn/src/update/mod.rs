@@ -82,6 +82,12 @@ pub trait UpdateRule {
         Ok(())
     }
 
+    /// Forgets what the rule keeps within an episode (the eligibility traces of
+    /// [`SarsaLambda`](crate::SarsaLambda) and the other rules of [`traces`](crate::traces));
+    /// [`Agent::start`](crate::Agent::start) calls it at the start of every episode. One-step
+    /// rules keep nothing and do nothing.
+    fn begin_episode(&mut self) {}
+
     /// Applies transition `t` with step size `alpha` and discount `gamma` at global step
     /// `step`, and returns the TD error y - Q(s, a). `next_action` is a' for rules that need it.
     /// Checks the states and action against the table, the reward, alpha and gamma, then runs
@@ -148,14 +154,16 @@ pub(crate) fn check(q: &QTable, t: &Transition, alpha: f64, gamma: f64) -> Resul
     q.check_action(t.action)?;
     q.check_state(t.next_state)?;
     param::finite_value("reward", t.reward)?;
-    param::check(
-        "alpha",
-        alpha,
-        alpha > 0.0 && alpha <= 1.0,
-        "a step size in (0, 1]",
-    )?;
+    check_alpha(alpha)?;
     check_discount(gamma)?;
     Ok(())
+}
+
+/// alpha must lie in (0, 1].
+#[inline]
+pub(crate) fn check_alpha(alpha: f64) -> Result<f64> {
+    let ok = alpha > 0.0 && alpha <= 1.0;
+    Ok(param::check("alpha", alpha, ok, "a step size in (0, 1]")?)
 }
 
 /// gamma must lie in [0, 1]: unlike offline planning ([`param::discount`], [0, 1)), an online
