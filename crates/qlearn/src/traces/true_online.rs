@@ -18,14 +18,14 @@ use somrl_traits::{ActionId, Transition};
 /// use somrl_traits::Constant;
 /// use rand::SeedableRng;
 ///
-/// let mut env = Chain::new(6, 1.0)?; // the last state pays 1
+/// let mut env = Chain::new(6, 1.0)?; // the last state pays 1; initial values of 1 explore
 /// let mut agent = Agent::builder()
 ///     .fixed(Tabular::new(6))
 ///     .policy(EpsilonGreedy::new(Constant::new(0.2)?)?)
 ///     .update_rule(TrueOnlineSarsaLambda::builder().lambda(0.8).build()?)
 ///     .step_size(StepSize::global(Constant::new(0.3)?)?)
 ///     .gamma(0.9)
-///     .table(QTable::builder().n_states(6).n_actions(2).build()?)
+///     .table(QTable::builder().n_states(6).n_actions(2).initial_value(1.0).build()?)
 ///     .build()?;
 /// let mut rng = rand::rngs::StdRng::seed_from_u64(2);
 /// Trainer::builder().episodes(200).max_steps(100).build()?.train(&mut env, &mut agent, &mut (), &mut rng)?;
