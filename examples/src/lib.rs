@@ -13,3 +13,4 @@ pub mod nxt_exp;
 pub mod plot;
 pub mod stats;
 pub mod vsam_exp;
+pub mod walk_exp;
