@@ -75,10 +75,39 @@ pub mod grid {
             .expect("valid agent")
     }
 
+    /// The agent type of the SARSA(lambda) workload.
+    pub type SarsaLambdaAgent =
+        Agent<Fixed<Tabular>, EpsilonGreedy<Constant>, qlearn::SarsaLambda, Constant>;
+
+    /// A fresh agent for [`world`] as [`agent`] but learning with SARSA(lambda): lambda 0.9,
+    /// `trace`, sparse traces with the default cut-off (1e-4).
+    pub fn sarsa_lambda_agent(trace: qlearn::traces::Trace) -> SarsaLambdaAgent {
+        let rule = qlearn::SarsaLambda::builder()
+            .lambda(0.9)
+            .trace(trace)
+            .build()
+            .expect("valid");
+        Agent::builder()
+            .fixed(Tabular::new(100))
+            .policy(EpsilonGreedy::new(Constant::new(0.1).expect("valid")).expect("valid"))
+            .update_rule(rule)
+            .step_size(StepSize::global(Constant::new(0.1).expect("valid")).expect("valid"))
+            .gamma(0.99)
+            .table(
+                QTable::builder()
+                    .n_states(100)
+                    .n_actions(4)
+                    .build()
+                    .expect("valid"),
+            )
+            .build()
+            .expect("valid agent")
+    }
+
     /// Runs episodes until `updates` updates are done; returns the total reward.
-    pub fn learn<R: rand::Rng + ?Sized>(
+    pub fn learn<U: qlearn::UpdateRule, R: rand::Rng + ?Sized>(
         env: &mut GridWorld,
-        agent: &mut GridAgent,
+        agent: &mut Agent<Fixed<Tabular>, EpsilonGreedy<Constant>, U, Constant>,
         updates: u64,
         rng: &mut R,
     ) -> f64 {

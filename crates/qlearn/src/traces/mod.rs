@@ -264,18 +264,37 @@ impl<L> TracesBuilder<L> {
 macro_rules! trace_learner {
     ($ty:ident, dutch_only = $dutch:expr) => {
         impl $ty {
-            /// The builder of this learner (see [`TracesBuilder`]).
+            /// The builder of this learner (see
+            /// [`TracesBuilder`](crate::traces::TracesBuilder)).
+            ///
+            /// ```
+            #[doc = concat!("let l = qlearn::traces::", stringify!($ty), "::builder().lambda(0.5).build()?;")]
+            /// assert_eq!(l.params().lambda(), 0.5);
+            /// # Ok::<(), qlearn::Error>(())
+            /// ```
             pub fn builder() -> $crate::traces::TracesBuilder<Self> {
                 $crate::traces::TracesBuilder::default()
             }
 
             /// Its parameters.
+            ///
+            /// ```
+            #[doc = concat!("let l = qlearn::traces::", stringify!($ty), "::builder().lambda(0.9).cutoff(0.0).build()?;")]
+            /// assert_eq!((l.params().lambda(), l.params().cutoff()), (0.9, 0.0));
+            /// # Ok::<(), qlearn::Error>(())
+            /// ```
             pub fn params(&self) -> &$crate::traces::TraceParams {
                 &self.params
             }
 
             /// The number of pairs (states, for prediction) whose trace is above the cut-off
             /// now: what the next step touches (see the [module](crate::traces) for its bound).
+            ///
+            /// ```
+            #[doc = concat!("let l = qlearn::traces::", stringify!($ty), "::builder().lambda(0.9).build()?;")]
+            /// assert_eq!(l.active(), 0); // none before the first step
+            /// # Ok::<(), qlearn::Error>(())
+            /// ```
             pub fn active(&self) -> usize {
                 self.traces.len()
             }
@@ -283,6 +302,12 @@ macro_rules! trace_learner {
 
         impl $crate::traces::TracesBuilder<$ty> {
             /// The learner.
+            ///
+            /// ```
+            #[doc = concat!("use qlearn::traces::", stringify!($ty), ";")]
+            #[doc = concat!("assert!(", stringify!($ty), "::builder().lambda(1.0).build().is_ok());")]
+            #[doc = concat!("assert!(", stringify!($ty), "::builder().lambda(1.01).build().is_err());")]
+            /// ```
             ///
             /// # Errors
             ///

@@ -4,11 +4,11 @@ use crate::{QTable, UpdateRule};
 use rand::Rng;
 use somrl_traits::{ActionId, Transition};
 
-/// SARSA(lambda) (Sutton and Barto, 2nd ed., section 12.7, tabular): delta = r + gamma Q(s', a')
-/// - Q(s, a) with a' the action taken next (r - Q(s, a) after a terminal step); the trace of
-/// (s, a) grows, every pair with a trace moves by alpha delta z, then every trace decays by
-/// gamma lambda. Sparse traces (see the [module](crate::traces) for the cut-off and the cost).
-/// With lambda = 0 it is [`Sarsa`](crate::Sarsa), bit for bit.
+/// SARSA(lambda) (Sutton and Barto, 2nd ed., section 12.7, tabular): the TD error is
+/// delta = r + gamma Q(s', a') - Q(s, a) with a' the action taken next (r - Q(s, a) after a
+/// terminal step); the trace of (s, a) grows, every pair with a trace moves by alpha delta z,
+/// then every trace decays by gamma lambda. Sparse traces (see the [module](crate::traces) for
+/// the cut-off and the cost). With lambda = 0 it is [`Sarsa`](crate::Sarsa), bit for bit.
 ///
 /// ```
 /// use qlearn::traces::{SarsaLambda, Trace};
