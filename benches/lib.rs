@@ -37,9 +37,18 @@ pub mod grid {
 
     /// A fresh agent for [`world`].
     pub fn agent() -> GridAgent {
+        agent_with(QLearning::default())
+    }
+
+    /// A fresh agent for [`world`] learning with `rule`: epsilon-greedy (0.1), a constant step
+    /// size (0.1), gamma 0.99.
+    pub fn agent_with<U: qlearn::UpdateRule>(
+        rule: U,
+    ) -> Agent<Fixed<Tabular>, EpsilonGreedy<Constant>, U, Constant> {
         Agent::builder()
             .fixed(Tabular::new(100))
             .policy(EpsilonGreedy::new(Constant::new(0.1).expect("valid")).expect("valid"))
+            .update_rule(rule)
             .step_size(StepSize::global(Constant::new(0.1).expect("valid")).expect("valid"))
             .gamma(0.99)
             .table(
@@ -87,21 +96,7 @@ pub mod grid {
             .trace(trace)
             .build()
             .expect("valid");
-        Agent::builder()
-            .fixed(Tabular::new(100))
-            .policy(EpsilonGreedy::new(Constant::new(0.1).expect("valid")).expect("valid"))
-            .update_rule(rule)
-            .step_size(StepSize::global(Constant::new(0.1).expect("valid")).expect("valid"))
-            .gamma(0.99)
-            .table(
-                QTable::builder()
-                    .n_states(100)
-                    .n_actions(4)
-                    .build()
-                    .expect("valid"),
-            )
-            .build()
-            .expect("valid agent")
+        agent_with(rule)
     }
 
     /// Runs episodes until `updates` updates are done; returns the total reward.

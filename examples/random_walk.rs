@@ -35,7 +35,7 @@ fn alphas(quick: bool) -> Vec<f64> {
         return vec![0.05, 0.1, 0.2, 0.4, 0.6, 0.8];
     }
     let mut a = vec![0.01, 0.025, 0.05, 0.075, 0.1, 0.125, 0.15, 0.175];
-    a.extend((4..=20).map(|i| i as f64 * 0.05));
+    a.extend((4..=20).map(|i| f64::from(i) / 20.0));
     a
 }
 
@@ -71,7 +71,7 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     let true_online = curves(Algorithm::TrueOnline, &settings)?;
     bar.finish_and_clear();
     let n = format!("{} runs", settings.runs);
-    let y = (0.2, 0.55);
+    let y = (0.1, 0.55);
     for (curves, file, what) in [
         (
             &td,

@@ -324,7 +324,7 @@ pub fn figure(
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font(("sans-serif", 14))
-        .position(SeriesLabelPosition::LowerRight)
+        .position(SeriesLabelPosition::LowerLeft)
         .draw()?;
     root.present()?;
     Ok(())
@@ -360,7 +360,7 @@ mod tests {
         let s = Settings {
             runs: 30,
             episodes: 10,
-            alphas: (1..=20).map(|i| i as f64 * 0.05).collect(),
+            alphas: (1..=20).map(|i| f64::from(i) / 20.0).collect(),
             lambdas: vec![0.0, 0.8, 1.0],
             cutoff: 0.0,
             seed: 1,

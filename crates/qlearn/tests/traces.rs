@@ -578,3 +578,14 @@ fn the_saved_form_is_the_parameters_checked_on_load() {
     let dutch = json.replace("replacing", "dutch");
     assert!(serde_json::from_str::<TrueOnlineTdLambda>(&dutch).is_ok());
 }
+
+#[test]
+fn the_learners_are_send_and_sync() {
+    fn send_sync<T: Send + Sync>() {}
+    send_sync::<SarsaLambda>();
+    send_sync::<WatkinsQLambda>();
+    send_sync::<TrueOnlineSarsaLambda>();
+    send_sync::<TdLambda>();
+    send_sync::<TrueOnlineTdLambda>();
+    send_sync::<qlearn::traces::TracesBuilder<SarsaLambda>>();
+}

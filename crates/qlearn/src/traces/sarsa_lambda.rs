@@ -1,5 +1,5 @@
 use super::{PairTraces, TraceParams, pair_index, plain_step, td_error, trace_learner};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::{QTable, UpdateRule};
 use rand::Rng;
 use somrl_traits::{ActionId, Transition};
@@ -59,8 +59,8 @@ impl UpdateRule for SarsaLambda {
 
     /// # Errors
     ///
-    /// [`Error::NotStarted`] without a next action after a non-terminal step, and the errors of
-    /// [`UpdateRule::update_checked`]; [`Error::ShapeMismatch`] when the traces are of a table
+    /// [`Error::NotStarted`](crate::Error::NotStarted) without a next action after a non-terminal step, and the errors of
+    /// [`UpdateRule::update_checked`]; [`Error::ShapeMismatch`](crate::Error::ShapeMismatch) when the traces are of a table
     /// with another number of actions. On an error the table and the traces are unchanged.
     fn update_checked<R: Rng + ?Sized>(
         &mut self,
@@ -72,13 +72,7 @@ impl UpdateRule for SarsaLambda {
         _step: u64,
         _rng: &mut R,
     ) -> Result<f64> {
-        let target = if t.terminated {
-            t.reward
-        } else {
-            let a2 = next_action.ok_or(Error::NotStarted)?;
-            q.check_action(a2)?;
-            t.reward + gamma * q.row_unchecked(t.next_state.index())[a2.index()]
-        };
+        let target = crate::update::sarsa::target(q, t, next_action, gamma)?;
         let index = pair_index(q, t);
         let td = td_error(target, q.values()[index])?;
         let step = plain_step(&self.params, index, alpha, gamma, td);

@@ -1,5 +1,5 @@
 use super::{PairTraces, TraceParams, pair_index, td_error, trace_learner, true_online_step};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::{QTable, UpdateRule};
 use rand::Rng;
 use somrl_traits::{ActionId, Transition};
@@ -65,8 +65,8 @@ impl UpdateRule for TrueOnlineSarsaLambda {
 
     /// # Errors
     ///
-    /// [`Error::NotStarted`] without a next action after a non-terminal step, and the errors of
-    /// [`UpdateRule::update_checked`]; [`Error::ShapeMismatch`] when the traces are of a table
+    /// [`Error::NotStarted`](crate::Error::NotStarted) without a next action after a non-terminal step, and the errors of
+    /// [`UpdateRule::update_checked`]; [`Error::ShapeMismatch`](crate::Error::ShapeMismatch) when the traces are of a table
     /// with another number of actions. On an error the table and the traces are unchanged.
     fn update_checked<R: Rng + ?Sized>(
         &mut self,
@@ -78,13 +78,8 @@ impl UpdateRule for TrueOnlineSarsaLambda {
         _step: u64,
         _rng: &mut R,
     ) -> Result<f64> {
-        let q_next = if t.terminated {
-            0.0
-        } else {
-            let a2 = next_action.ok_or(Error::NotStarted)?;
-            q.check_action(a2)?;
-            q.row_unchecked(t.next_state.index())[a2.index()]
-        };
+        // Q' = 0 after a terminal step: x' = 0 in the book's box.
+        let q_next = crate::update::sarsa::next_value(q, t, next_action)?.unwrap_or(0.0);
         let index = pair_index(q, t);
         let q_sa = q.values()[index];
         let td = td_error(t.reward + gamma * q_next, q_sa)?;

@@ -68,11 +68,7 @@ impl UpdateRule for WatkinsQLambda {
         _step: u64,
         _rng: &mut R,
     ) -> Result<f64> {
-        let target = if t.terminated {
-            t.reward
-        } else {
-            t.reward + gamma * max_of(q.row_unchecked(t.next_state.index()))
-        };
+        let target = crate::update::q_learning::target(q, t, gamma);
         let index = pair_index(q, t);
         let td = td_error(target, q.values()[index])?;
         let row = q.row_unchecked(t.state.index());

@@ -14,8 +14,8 @@
 
 mod double;
 mod expected_sarsa;
-mod q_learning;
-mod sarsa;
+pub(crate) mod q_learning;
+pub(crate) mod sarsa;
 
 pub use double::DoubleQLearning;
 pub use expected_sarsa::ExpectedSarsa;

@@ -54,11 +54,7 @@ impl UpdateRule for QLearning {
         _step: u64,
         _rng: &mut R,
     ) -> Result<f64> {
-        let target = if t.terminated {
-            t.reward
-        } else {
-            t.reward + gamma * max_of(q.row_unchecked(t.next_state.index()))
-        };
+        let target = target(q, t, gamma);
         Ok(match self.form {
             QLearningForm::Incremental => move_toward(q, t, target, alpha)?,
             QLearningForm::Convex => {
@@ -70,5 +66,16 @@ impl UpdateRule for QLearning {
                 td
             }
         })
+    }
+}
+
+/// Q-learning's target: r + gamma max_b Q(s', b), or r after a terminal step; shared with
+/// Watkins's Q(lambda).
+#[inline(always)]
+pub(crate) fn target(q: &QTable, t: &Transition, gamma: f64) -> f64 {
+    if t.terminated {
+        t.reward
+    } else {
+        t.reward + gamma * max_of(q.row_unchecked(t.next_state.index()))
     }
 }

@@ -29,13 +29,45 @@ impl UpdateRule for Sarsa {
         _step: u64,
         _rng: &mut R,
     ) -> Result<f64> {
-        let target = if t.terminated {
-            t.reward
-        } else {
-            let a2 = next_action.ok_or(Error::NotStarted)?;
-            q.check_action(a2)?;
-            t.reward + gamma * q.row_unchecked(t.next_state.index())[a2.index()]
-        };
-        move_toward(q, t, target, alpha)
+        move_toward(q, t, target(q, t, next_action, gamma)?, alpha)
     }
+}
+
+/// Q(s', a') with a' the next action, or `None` after a terminal step (no future): SARSA's
+/// bootstrap, shared with the rules of [`traces`](crate::traces).
+///
+/// # Errors
+///
+/// [`Error::NotStarted`] without a next action after a non-terminal step,
+/// [`Error::ActionOutOfRange`] for a next action beyond the table.
+#[inline]
+pub(crate) fn next_value(
+    q: &QTable,
+    t: &Transition,
+    next_action: Option<ActionId>,
+) -> Result<Option<f64>> {
+    if t.terminated {
+        return Ok(None);
+    }
+    let a2 = next_action.ok_or(Error::NotStarted)?;
+    q.check_action(a2)?;
+    Ok(Some(q.row_unchecked(t.next_state.index())[a2.index()]))
+}
+
+/// SARSA's target: r + gamma Q(s', a'), or r after a terminal step.
+///
+/// # Errors
+///
+/// Those of [`next_value`].
+#[inline]
+pub(crate) fn target(
+    q: &QTable,
+    t: &Transition,
+    next_action: Option<ActionId>,
+    gamma: f64,
+) -> Result<f64> {
+    Ok(match next_value(q, t, next_action)? {
+        None => t.reward,
+        Some(v) => t.reward + gamma * v,
+    })
 }
