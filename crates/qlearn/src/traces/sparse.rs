@@ -59,12 +59,8 @@ impl SparseTraces {
     /// [`Error::ShapeMismatch`] when an index is beyond `values` (traces of another table),
     /// [`Error::Overflow`] when a new value is not finite.
     pub(crate) fn apply(&mut self, values: &mut [f64], step: &TraceStep) -> Result<()> {
-        let found = self.active.iter().position(|&(i, _)| i == step.index);
-        let old = found.map_or(0.0, |p| self.active[p].1);
-        let z_index = step.trace.bumped(old, step.alpha);
         let beyond = || Error::ShapeMismatch("a trace's index is beyond the table of values");
-        let check = |i: usize, z: f64| -> Result<()> {
-            let new = step.moved(*values.get(i).ok_or_else(beyond)?, z, i == step.index);
+        let finite = |new: f64| -> Result<()> {
             if new.is_finite() {
                 Ok(())
             } else {
@@ -74,22 +70,29 @@ impl SparseTraces {
                 })
             }
         };
-        for &(i, z) in &self.active {
-            check(i, if i == step.index { z_index } else { z })?;
+        // Pass 1 (reads only): the visited entry's place, every other entry's new value checked.
+        let mut found = None;
+        for (p, &(i, z)) in self.active.iter().enumerate() {
+            if i == step.index {
+                found = Some(p);
+            } else {
+                finite(step.moved(*values.get(i).ok_or_else(beyond)?, z, false))?;
+            }
         }
-        if found.is_none() {
-            check(step.index, z_index)?;
-        }
-        // Checked: now write.
+        let z_index = step
+            .trace
+            .bumped(found.map_or(0.0, |p| self.active[p].1), step.alpha);
+        let value = *values.get(step.index).ok_or_else(beyond)?;
+        finite(step.moved(value, z_index, true))?;
+        // Checked: pass 2 writes every value, decays every trace and drops those at or below
+        // the cut-off (written as "keep while above", so that c = 0 drops the exact zeros of
+        // gamma lambda = 0).
         match found {
             Some(p) => self.active[p].1 = z_index,
             None => self.active.push((step.index, z_index)),
         }
-        for &(i, z) in &self.active {
-            values[i] = step.moved(values[i], z, i == step.index);
-        }
-        // Written as "keep while above" so that c = 0 drops exact zeros (gamma lambda = 0).
-        self.active.retain_mut(|(_, z)| {
+        self.active.retain_mut(|(i, z)| {
+            values[*i] = step.moved(values[*i], *z, *i == step.index);
             *z *= step.decay;
             *z > step.cutoff
         });
