@@ -421,7 +421,7 @@ fn plain_step(
     }
 }
 
-/// The TraceStep of a true online learner (the book's box on p. 300 and 307): every value moves
+/// The TraceStep of a true online learner (the boxed algorithms of the book's sections 12.5 and 12.7): every value moves
 /// by alpha (delta + v - v_old) z, the visited one also by -alpha (v - v_old).
 fn true_online_step(
     params: &TraceParams,

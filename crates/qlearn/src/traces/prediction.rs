@@ -102,7 +102,7 @@ impl TdLambda {
 trace_learner!(TdLambda, dutch_only = false);
 
 /// True online TD(lambda) (van Seijen and Sutton 2014; Sutton and Barto, 2nd ed., section 12.5,
-/// the box on p. 300, with tabular features; the book's figure 12.8): with V = V(s), V' = V(s')
+/// its boxed algorithm, with tabular features; the book's figure 12.8): with V = V(s), V' = V(s')
 /// (0 at the end of an episode) and delta = r + gamma V' - V, the dutch trace of s grows, every
 /// state moves by alpha (delta + V - V_old) z, s also by -alpha (V - V_old), and V_old = V'. With
 /// the cut-off 0 it gives the online lambda-return algorithm's values (the crate's tests check

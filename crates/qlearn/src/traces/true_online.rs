@@ -5,7 +5,7 @@ use rand::Rng;
 use somrl_traits::{ActionId, Transition};
 
 /// True online SARSA(lambda) (van Seijen and Sutton 2014; Sutton and Barto, 2nd ed., section
-/// 12.8, the box on p. 307, with tabular features): with Q = Q(s, a), Q' = Q(s', a') (0 after a
+/// 12.7, its boxed algorithm, with tabular features): with Q = Q(s, a), Q' = Q(s', a') (0 after a
 /// terminal step) and delta = r + gamma Q' - Q, the dutch trace of (s, a) grows, every pair moves
 /// by alpha (delta + Q - Q_old) z, (s, a) also by -alpha (Q - Q_old), and Q_old = Q' for the next
 /// step (0 at an episode's start). Dutch traces only; sparse (see the [module](crate::traces)).
