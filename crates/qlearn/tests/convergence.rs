@@ -48,16 +48,16 @@ fn maze() -> GridWorld {
         .unwrap()
 }
 
-#[test]
-fn q_learning_converges_to_the_value_iteration_q_star() {
+/// The largest |Q - Q*| over the maze's reachable pairs after 4000 episodes of `rule` with an
+/// epsilon-greedy behaviour.
+fn error_to_q_star<U: UpdateRule>(rule: U, epsilon: f64) -> f64 {
     let g = maze();
     let gamma = 0.9;
     let q_star = value_iteration(&g, gamma);
-    // Off-policy: a uniformly random behaviour visits every pair; Q-learning still learns Q*.
     let mut agent = Agent::new(
         Fixed(Tabular::new(g.n_states())),
-        EpsilonGreedy::new(Constant::new(1.0).unwrap()).unwrap(),
-        QLearning::default(),
+        EpsilonGreedy::new(Constant::new(epsilon).unwrap()).unwrap(),
+        rule,
         StepSize::Global(Constant::new(0.5).unwrap()),
         gamma,
         QTable::new(g.n_states(), 4, 0.0).unwrap(),
@@ -81,6 +81,24 @@ fn q_learning_converges_to_the_value_iteration_q_star() {
             }
         }
     }
+    worst
+}
+
+#[test]
+fn q_learning_converges_to_the_value_iteration_q_star() {
+    // Off-policy: a uniformly random behaviour visits every pair; Q-learning still learns Q*.
+    let worst = error_to_q_star(QLearning::default(), 1.0);
+    assert!(worst < 1e-6, "max |Q - Q*| = {worst:e}");
+}
+
+#[test]
+fn watkins_q_lambda_converges_to_the_value_iteration_q_star() {
+    // Off-policy too: its traces are cut after each exploratory action (half of them here).
+    let rule = qlearn::WatkinsQLambda::builder()
+        .lambda(0.9)
+        .build()
+        .unwrap();
+    let worst = error_to_q_star(rule, 0.5);
     assert!(worst < 1e-6, "max |Q - Q*| = {worst:e}");
 }
 
