@@ -15,3 +15,4 @@ pub mod plot;
 pub mod soft_exp;
 pub mod stats;
 pub mod vsam_exp;
+pub mod walk_exp;

@@ -14,6 +14,7 @@ mod soft_agent;
 mod step_size;
 mod table;
 mod table_builder;
+pub mod traces;
 mod trainer;
 pub mod update;
 
@@ -33,6 +34,7 @@ pub use soft_agent::{SoftAgent, SoftAgentBuilder};
 pub use step_size::StepSize;
 pub use table::QTable;
 pub use table_builder::QTableBuilder;
+pub use traces::{SarsaLambda, TrueOnlineSarsaLambda, WatkinsQLambda};
 pub use trainer::{Observer, OnEpisode, Trainer, TrainerBuilder, TrainingReport};
 pub use update::{DoubleQLearning, ExpectedSarsa, QLearning, QLearningForm, Sarsa, UpdateRule};
 pub use update::{

@@ -23,7 +23,7 @@ mod hysteretic;
 mod maxmin;
 mod q_learning;
 mod r_learning;
-mod sarsa;
+pub(crate) mod sarsa;
 mod speedy;
 mod weighted;
 
@@ -97,6 +97,12 @@ pub trait UpdateRule {
         Ok(())
     }
 
+    /// Forgets what the rule keeps within an episode (the eligibility traces of
+    /// [`SarsaLambda`](crate::SarsaLambda) and the other rules of [`traces`](crate::traces));
+    /// [`Agent::start`](crate::Agent::start) calls it at the start of every episode. One-step
+    /// rules keep nothing and do nothing.
+    fn begin_episode(&mut self) {}
+
     /// Applies transition `t` with step size `alpha` and discount `gamma` at global step
     /// `step`, and returns the TD error y - Q(s, a). `next_action` is a' for rules that need it.
     /// Checks the states and action against the table, the reward, alpha and gamma, then runs
@@ -163,14 +169,16 @@ pub(crate) fn check(q: &QTable, t: &Transition, alpha: f64, gamma: f64) -> Resul
     q.check_action(t.action)?;
     q.check_state(t.next_state)?;
     param::finite_value("reward", t.reward)?;
-    param::check(
-        "alpha",
-        alpha,
-        alpha > 0.0 && alpha <= 1.0,
-        "a step size in (0, 1]",
-    )?;
+    check_alpha(alpha)?;
     check_discount(gamma)?;
     Ok(())
+}
+
+/// alpha must lie in (0, 1].
+#[inline]
+pub(crate) fn check_alpha(alpha: f64) -> Result<f64> {
+    let ok = alpha > 0.0 && alpha <= 1.0;
+    Ok(param::check("alpha", alpha, ok, "a step size in (0, 1]")?)
 }
 
 /// gamma must lie in [0, 1]: unlike offline planning ([`param::discount`], [0, 1)), an online
@@ -181,7 +189,8 @@ pub(crate) fn check_discount(gamma: f64) -> Result<f64> {
     Ok(param::check("gamma", gamma, ok, "a discount in [0, 1]")?)
 }
 
-/// Q-learning's target: r after a terminal step, else r + gamma max_b Q(s', b).
+/// Q-learning's target: r after a terminal step, else r + gamma max_b Q(s', b); shared by
+/// Q-learning, the rules built on it and Watkins's Q(lambda).
 #[inline(always)]
 pub(crate) fn q_target(q: &QTable, t: &Transition, gamma: f64) -> f64 {
     if t.terminated {
