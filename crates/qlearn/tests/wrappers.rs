@@ -201,3 +201,21 @@ fn observation_noise_is_gaussian_with_the_given_sigma() {
         assert!(ObservationNoise::new(Still(center), sigma).is_err());
     }
 }
+
+#[test]
+fn an_initial_action_out_of_range_is_refused_where_it_is_given() {
+    // Unchecked, an initial action of 2 in a world of 2 actions was repeated at every step with
+    // p = 1 and refused by the world each time: every step of every episode failed.
+    let sticky = || StickyActions::new(Chain::new(5, 1.0).unwrap(), 1.0).unwrap();
+    assert!(matches!(
+        sticky().with_initial_action(a(2)),
+        Err(Error::ActionOutOfRange {
+            action: 2,
+            n_actions: 2
+        })
+    ));
+    let mut env = sticky().with_initial_action(a(1)).unwrap();
+    let mut rng = StdRng::seed_from_u64(0);
+    env.reset(&mut rng).unwrap();
+    assert_eq!(env.step(a(0), &mut rng).unwrap().observation.index(), 1);
+}

@@ -57,15 +57,29 @@ impl<E: Environment> StickyActions<E> {
     /// use qlearn::{Chain, StickyActions};
     /// use somrl_traits::{ActionId, Environment, StateId};
     /// use somrl_traits::rand::{SeedableRng, rngs::StdRng};
-    /// let mut env = StickyActions::new(Chain::new(5, 1.0)?, 1.0)?.with_initial_action(ActionId::new(0));
+    /// let mut env = StickyActions::new(Chain::new(5, 1.0)?, 1.0)?.with_initial_action(ActionId::new(0))?;
     /// let mut rng = StdRng::seed_from_u64(0);
     /// env.reset(&mut rng)?;
     /// assert_eq!(env.step(ActionId::new(1), &mut rng)?.observation, StateId::new(0)); // left
+    /// // Chain has 2 actions: an initial action 2 would be refused by the world at every step.
+    /// assert!(StickyActions::new(Chain::new(5, 1.0)?, 1.0)?.with_initial_action(ActionId::new(2)).is_err());
     /// # Ok::<(), qlearn::Error>(())
     /// ```
-    pub fn with_initial_action(mut self, action: ActionId) -> Self {
+    ///
+    /// # Errors
+    ///
+    /// [`Error::ActionOutOfRange`](crate::Error::ActionOutOfRange) for an action beyond the
+    /// world's: repeated with probability `p`, it would make that share of the steps fail.
+    pub fn with_initial_action(mut self, action: ActionId) -> Result<Self> {
+        let n_actions = self.env.n_actions();
+        if action.index() >= n_actions {
+            return Err(crate::Error::ActionOutOfRange {
+                action: action.index(),
+                n_actions,
+            });
+        }
         self.initial = Some(action);
-        self
+        Ok(self)
     }
 
     /// The probability of repeating.
