@@ -891,3 +891,35 @@ fn saved_rules_load_back_and_crafted_ones_are_refused() {
     bad["beta"] = serde_json::to_value(c(0.0)).unwrap();
     refused::<RLearning<Constant>>(&bad.to_string());
 }
+
+#[test]
+fn speedy_q_learning_built_from_another_table_steps_as_from_the_agents_own() {
+    // The previous iterate of an entry not yet updated is the agent's table's value: a rule
+    // built from a table of another initial value (or a rule grown with the agent's table)
+    // took the other table's instead, silently (1.0 here where the first step gives 5.5).
+    let t = Transition::new(
+        StateId::new(0),
+        ActionId::new(0),
+        1.0,
+        StateId::new(1),
+        false,
+    );
+    for previous in [SpeedyPrevious::PerEntry, SpeedyPrevious::LastStep] {
+        let mut answers = Vec::new();
+        for built_from in [
+            QTable::new(2, 2, 5.0).unwrap(),
+            QTable::new(2, 2, 0.0).unwrap(),
+        ] {
+            let mut rule = SpeedyQLearning::builder()
+                .previous(previous)
+                .build(&built_from)
+                .unwrap();
+            let mut q = QTable::new(2, 2, 5.0).unwrap();
+            let mut rng = StdRng::seed_from_u64(0);
+            rule.update(&mut q, &t, None, 0.5, 0.9, 0, &mut rng)
+                .unwrap();
+            answers.push(q.get(StateId::new(0), ActionId::new(0)).unwrap());
+        }
+        assert_eq!(answers, [5.5, 5.5], "{previous:?}");
+    }
+}

@@ -25,8 +25,8 @@ pub enum SpeedyStepSize {
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 #[non_exhaustive]
 pub enum SpeedyPrevious {
-    /// Every entry at its value before its own latest update (the table's initial values for
-    /// entries not yet updated): when every pair is updated once a sweep, as in the paper's
+    /// Every entry at its value before its own latest update (for an entry not yet updated,
+    /// its value in the agent's table, whichever table the rule was built from): when every pair is updated once a sweep, as in the paper's
     /// synchronous algorithm, this is the previous sweep's table. One more table of memory.
     #[default]
     PerEntry,
@@ -164,7 +164,17 @@ impl SpeedyQLearning {
     fn previous_max(&self, s2: usize, row: &[f64], now: f64) -> f64 {
         let n = self.n_actions;
         match self.previous_kind {
-            SpeedyPrevious::PerEntry => max_of(&self.before[s2 * n..(s2 + 1) * n]),
+            // An entry not yet updated has had no other value than the table's own: its
+            // previous iterate is that value, whatever table the rule was built from.
+            SpeedyPrevious::PerEntry => {
+                let range = s2 * n..(s2 + 1) * n;
+                self.before[range.clone()]
+                    .iter()
+                    .zip(&self.updates[range])
+                    .zip(row)
+                    .map(|((b, k), now)| if *k == 0 { *now } else { *b })
+                    .fold(f64::NEG_INFINITY, |m, x| if x > m { x } else { m })
+            }
             // The previous update changed an entry of this row: the max of the row with that
             // entry's old value put back.
             SpeedyPrevious::LastStep => match self.previous {
