@@ -15,7 +15,10 @@ use somrl_traits::{ActionId, Transition, param};
 /// rng stream is Q-learning's too.
 ///
 /// The paper updates a random subset of the estimates from a replay buffer; this is its
-/// one-estimate, one-transition form (mushroom-rl's choice).
+/// one-estimate, one-transition form (mushroom-rl's choice). The step size is the agent's, and
+/// a visit-count step size counts the visits of (s, a) over all estimates; mushroom-rl gives
+/// each estimate a learning rate of its own, which counts only that estimate's updates (the
+/// same for a constant step size).
 ///
 /// ```
 /// use qlearn::{MaxminQLearning, QTable};
