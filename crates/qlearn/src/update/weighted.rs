@@ -48,9 +48,9 @@ struct PairStats {
 /// The weights are estimated from `samples` joint draws (mushroom-rl's `precision`, 1000), each
 /// won by its largest action (ties: the lowest index).
 ///
-/// Q-learning's max overestimates and double Q-learning underestimates; the weighted mean of
-/// the values lies between them, and its bias is smaller than either's when the estimates are
-/// noisy (the paper's Section 4), which is the case of a robot's rewards.
+/// Q-learning's max overestimates and double Q-learning underestimates; the weighted estimate's
+/// bias lies between theirs (the paper's Section 4), so in absolute value it is at most the
+/// larger of the two, whichever way the noise of the estimates (a robot's rewards) pushes.
 ///
 /// A pair's standard deviation is `prior_sd` (mushroom-rl's 1e10: nothing known) until it has
 /// had two updates, then that of its estimate, at least 1e-5 (mushroom-rl's variance floor of
