@@ -2,7 +2,7 @@
 
 use crate::AgentBuilder;
 use crate::error::{Error, Result};
-use crate::{QLearning, QTable, StepSize, UpdateRule};
+use crate::{Planner, QLearning, QTable, StepSize, UpdateRule};
 use rand::Rng;
 use somrl_traits::{
     __private::try_filled, ActionId, AdaptiveQuantizer, AnySchedule, Policy, Quantizer, Schedule,
@@ -380,6 +380,60 @@ where
     where
         E: Encoder<X>,
     {
+        self.step_planned(reward, x, terminated, truncated, &mut (), rng)
+    }
+
+    /// [`step`](Agent::step) with planning: after the update of the real step, `planner` is
+    /// given the table and the real transition (see [`Planner`]), and only then is the next
+    /// action chosen, on the planned values (for a rule that learns from the next action,
+    /// SARSA, that action was chosen before the update, as in `step`, and planning comes after
+    /// it). The step with the planner `()` is `step`, bit for bit.
+    ///
+    /// ```
+    /// use qlearn::{Agent, Greedy, Planner, QTable, StepSize, Tabular};
+    /// use rand::{Rng, SeedableRng};
+    /// use somrl_traits::{ActionId, StateId, Transition};
+    ///
+    /// /// Makes action 1 of every state look best before each choice.
+    /// struct Prefer1;
+    /// impl Planner for Prefer1 {
+    ///     fn plan<R: Rng + ?Sized>(&mut self, q: &mut QTable, real: &Transition, _: &mut R) -> qlearn::Result<()> {
+    ///         q.set(real.next_state, ActionId::new(1), 10.0)
+    ///     }
+    /// }
+    /// let mut agent = Agent::builder()
+    ///     .fixed(Tabular::new(3))
+    ///     .policy(Greedy)
+    ///     .step_size(StepSize::visit_count(1.0)?)
+    ///     .gamma(0.9)
+    ///     .table(QTable::builder().n_states(3).n_actions(2).build()?)
+    ///     .build()?;
+    /// let mut rng = rand::rngs::StdRng::seed_from_u64(0);
+    /// let first = agent.start(&StateId::new(0), &mut rng)?;
+    /// let next = agent.step_planned(0.0, &StateId::new(2), false, false, &mut Prefer1, &mut rng)?;
+    /// assert_eq!(next, Some(ActionId::new(1))); // chosen after the planner wrote its values
+    /// # let _ = first;
+    /// # Ok::<(), qlearn::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// Those of [`step`](Agent::step), and the planner's. On an error of the planner the real
+    /// step's update has been made (the table holds it and whatever the planner wrote before it
+    /// failed) and the agent has ended its episode: [`start`](Agent::start) begins the next.
+    pub fn step_planned<X: ?Sized, Pl, R: Rng + ?Sized>(
+        &mut self,
+        reward: f64,
+        x: &X,
+        terminated: bool,
+        truncated: bool,
+        planner: &mut Pl,
+        rng: &mut R,
+    ) -> Result<Option<ActionId>>
+    where
+        E: Encoder<X>,
+        Pl: Planner + ?Sized,
+    {
         let (s, a) = self.current.ok_or(Error::NotStarted)?;
         param::finite_value("reward", reward)?;
         let s2 = self.encode(x)?;
@@ -403,6 +457,7 @@ where
                 self.step,
                 rng,
             )?;
+            self.plan(&t, count, planner, rng)?;
             None
         } else if self.rule.needs_next_action() {
             let a2 = self.choose(s2, rng)?;
@@ -415,6 +470,7 @@ where
                 self.step,
                 rng,
             )?;
+            self.plan(&t, count, planner, rng)?;
             Some(a2)
         } else {
             self.rule.update_checked(
@@ -426,16 +482,37 @@ where
                 self.step,
                 rng,
             )?;
+            self.plan(&t, count, planner, rng)?;
             Some(self.choose(s2, rng)?)
         };
-        if let Some(i) = count {
-            self.visits[i] = self.visits[i].saturating_add(1);
-        }
         self.step += 1;
         self.current = match next {
             Some(a2) if !truncated => Some((s2, a2)),
             _ => None,
         };
         Ok(if truncated { None } else { next })
+    }
+
+    /// After a real step's update: counts the visit of the updated pair, then plans. A failed
+    /// plan ends the episode (the update stays: it was made and counted).
+    #[inline(always)]
+    fn plan<Pl, R>(
+        &mut self,
+        t: &Transition,
+        count: Option<usize>,
+        planner: &mut Pl,
+        rng: &mut R,
+    ) -> Result<()>
+    where
+        Pl: Planner + ?Sized,
+        R: Rng + ?Sized,
+    {
+        if let Some(i) = count {
+            self.visits[i] = self.visits[i].saturating_add(1);
+        }
+        planner.plan(&mut self.table, t, rng).inspect_err(|_| {
+            self.step += 1;
+            self.current = None;
+        })
     }
 }

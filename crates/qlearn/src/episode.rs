@@ -1,9 +1,9 @@
 //! Running an agent for one episode of an environment, learning; the loop that
 //! [`evaluate`](crate::evaluate) shares.
 
-use crate::UpdateRule;
 use crate::agent::{Agent, Encoder};
 use crate::error::{Error, Result};
+use crate::{Planner, UpdateRule};
 use rand::Rng;
 use somrl_traits::{ActionId, Environment, InvalidParameter, Policy, Schedule, Step, param};
 
@@ -87,16 +87,17 @@ pub(crate) trait Actor<O> {
     ) -> Result<Option<ActionId>>;
 }
 
-/// An agent that learns from every step.
-struct Learner<'a, E, P, U, S>(&'a mut Agent<E, P, U, S>);
+/// An agent that learns from every step, with a planner after each (`()` for none).
+struct Learner<'a, E, P, U, S, Pl: ?Sized>(&'a mut Agent<E, P, U, S>, &'a mut Pl);
 
-impl<O, E, P, U, S> Actor<O> for Learner<'_, E, P, U, S>
+impl<O, E, P, U, S, Pl> Actor<O> for Learner<'_, E, P, U, S, Pl>
 where
     E: Encoder<O>,
     P: Policy,
     Error: From<P::Error>,
     U: UpdateRule,
     S: Schedule,
+    Pl: Planner + ?Sized,
 {
     fn first<R: Rng + ?Sized>(&mut self, obs: &O, rng: &mut R) -> Result<ActionId> {
         self.0.start(obs, rng)
@@ -108,11 +109,12 @@ where
         rng: &mut R,
     ) -> Result<Option<ActionId>> {
         // At the step limit the last update bootstraps, as for a truncation.
-        self.0.step(
+        self.0.step_planned(
             out.reward,
             &out.observation,
             out.terminated,
             out.truncated || stop,
+            self.1,
             rng,
         )
     }
@@ -244,13 +246,15 @@ where
     S: Schedule,
     R: Rng + ?Sized,
 {
-    run_learning(env, agent, max_steps, rewards, |_| {}, rng)
+    run_learning(env, agent, &mut (), max_steps, rewards, |_| {}, rng)
 }
 
-/// [`run_episode`] with `on_step` shown every step (the trainer's observers).
-pub(crate) fn run_learning<Env, E, P, U, S, F, R>(
+/// [`run_episode`] with `planner` after every step's update and `on_step` shown every step
+/// (the trainer's observers).
+pub(crate) fn run_learning<Env, E, P, U, S, Pl, F, R>(
     env: &mut Env,
     agent: &mut Agent<E, P, U, S>,
+    planner: &mut Pl,
     max_steps: u64,
     rewards: Rewards,
     on_step: F,
@@ -264,8 +268,16 @@ where
     Error: From<P::Error>,
     U: UpdateRule,
     S: Schedule,
+    Pl: Planner + ?Sized,
     R: Rng + ?Sized,
 {
     check_run(env, agent.table().n_actions(), max_steps)?;
-    run_actor(env, &mut Learner(agent), max_steps, rewards, on_step, rng)
+    run_actor(
+        env,
+        &mut Learner(agent, planner),
+        max_steps,
+        rewards,
+        on_step,
+        rng,
+    )
 }

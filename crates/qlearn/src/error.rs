@@ -96,6 +96,9 @@ pub enum Error {
     /// An error from a chooser of actions of the user's own ([`rollout`](crate::rollout)).
     #[error("policy: {0}")]
     Policy(Box<dyn std::error::Error + Send + Sync>),
+    /// An error of a [`Planner`](crate::Planner)'s own (its model's), other than a table's.
+    #[error("planner: {0}")]
+    Planner(Box<dyn std::error::Error + Send + Sync>),
     /// Any other error from somrl-traits. Its parameter and non-finite errors arrive as
     /// [`Error::InvalidParameter`] and [`Error::NonFinite`] instead, so that one pattern matches them whichever crate found them.
     #[error(transparent)]

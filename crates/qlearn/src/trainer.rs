@@ -3,7 +3,7 @@
 
 use crate::episode::{Episode, EpisodeEnd, Rewards, StepRecord, check_max_steps, run_learning};
 use crate::error::{Error, Result};
-use crate::{Agent, Encoder, UpdateRule};
+use crate::{Agent, Encoder, Planner, UpdateRule};
 use rand::Rng;
 use somrl_traits::{Environment, Policy, Schedule, param};
 use std::ops::ControlFlow;
@@ -332,10 +332,78 @@ impl Trainer {
         O: Observer + ?Sized,
         R: Rng + ?Sized,
     {
+        self.train_planned(env, agent, &mut (), observer, rng)
+    }
+
+    /// [`train`](Trainer::train) with `planner` called after every real step's update, before
+    /// the agent's next choice (see [`Planner`] and [`Agent::step_planned`]): Dyna-style
+    /// learning, with vsam's `DynaQPlanner` or `PrioritizedSweepingPlanner`, or a planner of
+    /// the user's own. With the planner `()` it is `train`, bit for bit.
+    ///
+    /// ```
+    /// use qlearn::{Agent, Chain, EpsilonGreedy, Planner, QTable, StepSize, Tabular, Trainer};
+    /// use rand::{Rng, SeedableRng};
+    /// use somrl_traits::{Constant, Transition};
+    ///
+    /// /// Counts the real steps it is shown.
+    /// struct Count(u64);
+    /// impl Planner for Count {
+    ///     fn plan<R: Rng + ?Sized>(&mut self, _: &mut QTable, _: &Transition, _: &mut R) -> qlearn::Result<()> {
+    ///         self.0 += 1;
+    ///         Ok(())
+    ///     }
+    /// }
+    /// let mut env = Chain::new(5, 1.0)?;
+    /// let mut agent = Agent::builder()
+    ///     .fixed(Tabular::new(5))
+    ///     .policy(EpsilonGreedy::new(Constant::new(0.3)?)?)
+    ///     .step_size(StepSize::global(Constant::new(0.5)?)?)
+    ///     .gamma(0.9)
+    ///     .table(QTable::builder().n_states(5).n_actions(2).build()?)
+    ///     .build()?;
+    /// let mut count = Count(0);
+    /// let trainer = Trainer::builder().episodes(10).max_steps(100).build()?;
+    /// let report = trainer.train_planned(&mut env, &mut agent, &mut count, &mut (), &mut rand::rngs::StdRng::seed_from_u64(3))?;
+    /// assert_eq!(count.0, report.lengths.iter().sum::<u64>()); // once per real step
+    /// # Ok::<(), qlearn::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// Those of [`train`](Trainer::train), and the planner's (see [`Agent::step_planned`]).
+    // Why seven arguments: `train`'s six and the planner; a builder of one call would only hide them.
+    #[allow(clippy::too_many_arguments)]
+    pub fn train_planned<Env, E, P, U, S, Pl, O, R>(
+        &self,
+        env: &mut Env,
+        agent: &mut Agent<E, P, U, S>,
+        planner: &mut Pl,
+        observer: &mut O,
+        rng: &mut R,
+    ) -> Result<TrainingReport>
+    where
+        Env: Environment,
+        E: Encoder<Env::Observation>,
+        P: Policy,
+        Error: From<P::Error>,
+        U: UpdateRule,
+        S: Schedule,
+        Pl: Planner + ?Sized,
+        O: Observer + ?Sized,
+        R: Rng + ?Sized,
+    {
         let mut report = TrainingReport::default();
         for episode in 0..self.episodes {
             let on_step = |step: &StepRecord| observer.on_step(episode, step);
-            let ep = run_learning(env, agent, self.max_steps, Rewards::Total, on_step, rng)?;
+            let ep = run_learning(
+                env,
+                agent,
+                planner,
+                self.max_steps,
+                Rewards::Total,
+                on_step,
+                rng,
+            )?;
             report.push(&ep);
             if observer.on_episode(episode, &ep).is_break() {
                 report.stopped_early = episode + 1 < self.episodes;

@@ -3,6 +3,7 @@
 
 mod compiled;
 mod dyna;
+mod dyna_planner;
 mod error;
 mod greedy;
 mod map;
@@ -12,11 +13,13 @@ mod record;
 mod replay;
 mod report;
 mod step_size;
+mod sweeping_planner;
 mod table1;
 mod unvisited;
 mod value_iteration;
 
 pub use dyna::{DynaOutcome, DynaQ, DynaQBuilder, dyna_q};
+pub use dyna_planner::{DynaQPlanner, DynaQPlannerBuilder, DynaSampling};
 pub use error::{Error, Result};
 pub use greedy::{RecordedGreedy, greedy_recorded};
 pub use map::{StateActionMap, Successor};
@@ -28,6 +31,7 @@ pub use replay::{
     replay_q_learning_rewarded,
 };
 pub use report::Report;
+pub use sweeping_planner::{PrioritizedSweepingPlanner, PrioritizedSweepingPlannerBuilder};
 pub use table1::Table1;
 pub use unvisited::Unvisited;
 pub use value_iteration::{ValueIteration, ValueIterationBuilder, value_iteration};

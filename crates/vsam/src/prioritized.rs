@@ -9,7 +9,7 @@ use std::collections::BinaryHeap;
 
 /// A priority with a total order for the heap (priorities are finite and >= 0).
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Priority(f64, usize);
+pub(crate) struct Priority(pub f64, pub usize);
 impl Eq for Priority {}
 impl PartialOrd for Priority {
     fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {

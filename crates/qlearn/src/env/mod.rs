@@ -3,6 +3,7 @@
 //! exposes its model, so that a test can compute Q* by value iteration.
 
 mod chain;
+mod dyna_maze;
 mod gridworld;
 
 pub use chain::Chain;

@@ -4,6 +4,7 @@
 //! |---|---|---|
 //! | [`Greedy`] | 1: the action of highest value, ties to the lowest index | evaluation |
 //! | [`EpsilonGreedy`] | eps(t): uniform random; else greedy | the usual exploration |
+//! | [`EpsilonGreedyRandomTies`] | eps(t): uniform random; else greedy, ties at random | Sutton and Barto's Dyna maze |
 //! | [`EpsilonProportional`] | eps(t): random, each action with probability proportional to its value; else greedy | the NXT study's rule |
 //! | [`Softmax`] | p(a) = exp(Q(a)/tau(t)) / sum_b exp(Q(b)/tau(t)) | Boltzmann exploration |
 //!
@@ -16,11 +17,13 @@
 mod epsilon_greedy;
 mod greedy;
 mod proportional;
+mod random_ties;
 mod softmax;
 
 pub use epsilon_greedy::EpsilonGreedy;
 pub use greedy::Greedy;
 pub use proportional::EpsilonProportional;
+pub use random_ties::EpsilonGreedyRandomTies;
 pub use softmax::Softmax;
 
 use crate::error::{Error, Result};
