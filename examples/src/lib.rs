@@ -7,6 +7,7 @@
 #![allow(clippy::missing_errors_doc, clippy::missing_panics_doc)]
 
 pub mod cli;
+pub mod dyna_exp;
 pub mod figures;
 pub mod ko_exp;
 pub mod nxt_exp;

@@ -41,8 +41,9 @@ pub(crate) struct DynaModel {
 
 impl DynaModel {
     pub fn new(n_states: usize, n_actions: usize, sampling: DynaSampling) -> Result<Self> {
-        let map = StateActionMap::new(n_states, n_actions)?;
-        // A planner indexes states as u32 (as the offline planners do).
+        crate::model::checked_pairs(n_states, n_actions)?;
+        // A planner indexes states and actions as u32 (as the offline planners do): checked
+        // before anything is allocated.
         if u32::try_from(n_states - 1).is_err() || u32::try_from(n_actions - 1).is_err() {
             return Err(somrl_traits::InvalidParameter::new(
                 "n_states",
@@ -51,6 +52,7 @@ impl DynaModel {
             )
             .into());
         }
+        let map = StateActionMap::new(n_states, n_actions)?;
         let actions =
             somrl_traits::__private::try_filled(n_states, Vec::new()).ok_or(Error::EmptyModel {
                 n_states,

@@ -216,8 +216,8 @@ impl ParamGuard for PrioritizedSweepingPlannerBuilder {
             "a finite threshold > 0",
         )?;
         let (ns, na) = (self.n_states, self.n_actions);
-        let map = StateActionMap::new(ns, na)?;
-        let pairs = ns * na; // checked by the map
+        let pairs = crate::model::checked_pairs(ns, na)?;
+        // Checked before anything is allocated: the queue names pairs as u32.
         if u32::try_from(pairs - 1).is_err() {
             return Err(somrl_traits::InvalidParameter::new(
                 "n_states",
@@ -226,6 +226,7 @@ impl ParamGuard for PrioritizedSweepingPlannerBuilder {
             )
             .into());
         }
+        let map = StateActionMap::new(ns, na)?;
         let too_big = || Error::EmptyModel {
             n_states: ns,
             n_actions: na,

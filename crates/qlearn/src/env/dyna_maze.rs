@@ -102,37 +102,31 @@ impl GridWorld {
         None
     }
 
-    /// Whether the greedy policy of `q` (ties to the lowest index) goes from the start to a goal
-    /// in the fewest steps: the "optimal path found" of Sutton and Barto's Example 8.4.
+    /// The steps the greedy policy of `q` (ties to the lowest index) takes from the start to a
+    /// goal, or `None` when it never reaches one (it goes round a cycle): compared with
+    /// [`shortest_path_steps`](GridWorld::shortest_path_steps), whether the "optimal path" of
+    /// Sutton and Barto's Example 8.4 is found. Costs at most `n_states` greedy steps.
     ///
     /// ```
     /// use qlearn::{GridWorld, QTable};
+    /// use somrl_traits::{ActionId, StateId};
     /// let g = GridWorld::new(3, 1)?.with_goal(2, 0, 1.0)?;
     /// let mut q = QTable::new(3, 4, 0.0)?;
-    /// assert!(!g.greedy_is_shortest(&q)?); // "up" bumps against the edge for ever
+    /// assert_eq!(g.greedy_steps(&q)?, None); // "up" bumps against the edge for ever
     /// for s in 0..2 {
-    ///     q.set(somrl_traits::StateId::new(s), somrl_traits::ActionId::new(1), 1.0)?;
+    ///     q.set(StateId::new(s), ActionId::new(1), 1.0)?;
     /// }
-    /// assert!(g.greedy_is_shortest(&q)?);
+    /// assert_eq!(g.greedy_steps(&q)?, g.shortest_path_steps());
     /// # Ok::<(), qlearn::Error>(())
     /// ```
     ///
     /// # Errors
     ///
     /// Those of [`GridWorld::greedy_path`].
-    pub fn greedy_is_shortest(&self, q: &QTable) -> Result<bool> {
-        let Some(best) = self.shortest_path_steps() else {
-            return Ok(false);
-        };
-        let path = self.greedy_path(
-            q,
-            usize::try_from(best)
-                .unwrap_or(usize::MAX)
-                .saturating_add(1),
-        )?;
-        let last = path.last().copied().unwrap_or(StateId::new(0));
-        let reached = path.len() as u64 == best + 1 && self.is_goal(last);
-        Ok(reached)
+    pub fn greedy_steps(&self, q: &QTable) -> Result<Option<u64>> {
+        let path = self.greedy_path(q, usize::MAX)?;
+        let last = path.last().copied().unwrap_or(self.start());
+        Ok((path.len() > 1 && self.is_goal(last)).then(|| path.len() as u64 - 1))
     }
 
     fn is_goal(&self, s: StateId) -> bool {
