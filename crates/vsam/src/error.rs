@@ -85,6 +85,21 @@ pub enum Error {
         /// What it must be.
         expected: String,
     },
+    /// A planner that reached its stated work limit before its tolerance (policy iteration's
+    /// iterations or evaluation sweeps).
+    #[error(
+        "{what} did not converge within {limit} {unit}: the last largest change was {last_max_change}, expected below the tolerance"
+    )]
+    NotConverged {
+        /// The planner.
+        what: &'static str,
+        /// The limit reached.
+        limit: u64,
+        /// What the limit counts ("iterations", "evaluation sweeps").
+        unit: &'static str,
+        /// The largest change of a state value in the last sweep.
+        last_max_change: f64,
+    },
     /// Nothing recorded or known to learn from.
     #[error("no transitions to learn from: {0}")]
     NothingToLearn(&'static str),

@@ -8,6 +8,7 @@ mod error;
 mod greedy;
 mod map;
 mod model;
+mod policy_iteration;
 mod prioritized;
 mod record;
 mod replay;
@@ -24,6 +25,10 @@ pub use error::{Error, Result};
 pub use greedy::{RecordedGreedy, greedy_recorded};
 pub use map::{StateActionMap, Successor};
 pub use model::{ExplicitModel, Outcome, TransitionModel};
+pub use policy_iteration::{
+    ModifiedPolicyIteration, ModifiedPolicyIterationBuilder, PolicyIteration,
+    PolicyIterationBuilder,
+};
 pub use prioritized::{PrioritizedSweeping, PrioritizedSweepingBuilder, prioritized_sweeping};
 pub use record::{record_random, record_random_observed};
 pub use replay::{
