@@ -1,5 +1,6 @@
-//! vsam: value iteration on a model of the VSAM experiment's size, and recording 600 random
-//! steps from the VSAM world through a SOM.
+//! vsam: value iteration on a model of the VSAM experiment's size, recording 600 random steps
+//! from the VSAM world through a SOM, and a Dyna-Q step (a real step of a Q-learning agent and
+//! 10 planning updates) on Sutton and Barto's Dyna maze.
 //!
 //! `cargo bench -p somrl-benches --bench vsam`
 
@@ -61,6 +62,65 @@ fn benches(c: &mut Criterion) {
         })
     });
     g.finish();
+    dyna_q_step(c);
+}
+
+/// One real step of a Q-learning agent in the Dyna maze with vsam's `DynaQPlanner` making 10
+/// planning updates after it, through `Agent::step_planned` (the step `Trainer::train_planned`
+/// makes), after 20 episodes of learning, so that the model holds the maze (the cost of an
+/// update does not depend on the model's size, the draw of a state and an action does not
+/// either). An episode's end costs a reset and a start, in the iteration that reaches the goal.
+fn dyna_q_step(c: &mut Criterion) {
+    use qlearn::{Agent, EpsilonGreedyRandomTies, GridWorld, QTable, StepSize, Tabular, Trainer};
+    use somrl_traits::{Constant, Environment};
+    let mut env = GridWorld::dyna_maze();
+    let mut agent = Agent::builder()
+        .fixed(Tabular::new(54))
+        .policy(EpsilonGreedyRandomTies::new(Constant::new(0.1).unwrap()).unwrap())
+        .step_size(StepSize::global(Constant::new(0.1).unwrap()).unwrap())
+        .gamma(0.95)
+        .table(QTable::builder().n_states(54).n_actions(4).build().unwrap())
+        .build()
+        .unwrap();
+    let mut planner = vsam::DynaQPlanner::builder(54, 4)
+        .alpha(0.1)
+        .gamma(0.95)
+        .planning(10)
+        .build()
+        .unwrap();
+    let mut rng = rand::rngs::StdRng::seed_from_u64(5);
+    Trainer::builder()
+        .episodes(20)
+        .max_steps(100_000)
+        .build()
+        .unwrap()
+        .train_planned(&mut env, &mut agent, &mut planner, &mut (), &mut rng)
+        .unwrap();
+    let mut a = agent
+        .start(&env.reset(&mut rng).unwrap(), &mut rng)
+        .unwrap();
+    c.bench_function("vsam/dyna_q_step_planning10_dyna_maze", |b| {
+        b.iter(|| {
+            let out = env.step(a, &mut rng).unwrap();
+            let next = agent
+                .step_planned(
+                    out.reward,
+                    &out.observation,
+                    out.terminated,
+                    out.truncated,
+                    &mut planner,
+                    &mut rng,
+                )
+                .unwrap();
+            a = match next {
+                Some(next) => next,
+                None => agent
+                    .start(&env.reset(&mut rng).unwrap(), &mut rng)
+                    .unwrap(),
+            };
+            black_box(a)
+        })
+    });
 }
 
 criterion_group!(vsam_benches, benches);

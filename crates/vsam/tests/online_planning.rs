@@ -3,7 +3,7 @@
 
 use qlearn::{
     Agent, EpsilonGreedyRandomTies, GridWorld, Planner, QLearning, QTable, StepSize, Tabular,
-    Trainer, UpdateRule,
+    Trainer,
 };
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
