@@ -122,6 +122,29 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         );
     }
     println!("figure: {}", fig1.display());
+    println!("\nRuns whose greedy policy takes a shortest path (14 steps) after episode k:");
+    println!(
+        "| planning steps | k = 1 | 2 | 3 | 5 | 10 | 20 | {} |",
+        args.episodes
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    for k in &curves {
+        let at = |e: usize| {
+            let f = k.greedy_shortest[(e - 1).min(k.greedy_shortest.len() - 1)];
+            format!("{:.0}%", 100.0 * f)
+        };
+        println!(
+            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            k.planning,
+            at(1),
+            at(2),
+            at(3),
+            at(5),
+            at(10),
+            at(20),
+            at(args.episodes)
+        );
+    }
 
     let params = SweepParams {
         planning: 5,
@@ -169,7 +192,8 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
         );
     }
     type Pick = fn(&dyna_exp::SweepPoint) -> Option<&Summary>;
-    let line = |m: Method, pick: Pick| -> (Vec<(f64, f64)>, Vec<(f64, f64, f64)>) {
+    type Band = Vec<(f64, f64, f64)>;
+    let line = |m: Method, pick: Pick| -> (Vec<(f64, f64)>, Band) {
         let pts: Vec<_> = points
             .iter()
             .filter(|p| p.method == m)

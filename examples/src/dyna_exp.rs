@@ -35,17 +35,19 @@ pub struct Curve {
     pub lengths: Vec<Vec<u64>>,
     /// Mean and 95% interval over the runs, per episode.
     pub per_episode: Vec<Summary>,
+    /// The fraction of the runs whose greedy path is a shortest one after each episode.
+    pub greedy_shortest: Vec<f64>,
 }
 
 /// One run of Dyna-Q on the Dyna maze with `planning` planning updates per real step, through
 /// qlearn's `Trainer` and vsam's `DynaQPlanner`: the steps of each of `episodes` episodes (at
-/// most `max_steps` each).
+/// most `max_steps` each), and whether the greedy path is a shortest one after each.
 pub fn dyna_q_run(
     planning: usize,
     episodes: usize,
     max_steps: u64,
     seed: u64,
-) -> Result<Vec<u64>, Box<dyn std::error::Error>> {
+) -> Result<Run, Box<dyn std::error::Error>> {
     let mut env = GridWorld::dyna_maze();
     let (ns, na) = (env.n_states(), env.n_actions());
     let mut agent = Agent::builder()
@@ -60,13 +62,32 @@ pub fn dyna_q_run(
         .gamma(GAMMA)
         .planning(planning)
         .build()?;
+    // One episode a call (the same steps as one call for all episodes: the trainer runs its
+    // episodes one after the other on the same generator), to look at the greedy path between.
     let trainer = Trainer::builder()
-        .episodes(episodes)
+        .episodes(1)
         .max_steps(max_steps)
         .build()?;
     let mut rng = StdRng::seed_from_u64(seed);
-    let report = trainer.train_planned(&mut env, &mut agent, &mut planner, &mut (), &mut rng)?;
-    Ok(report.lengths)
+    let shortest = env.shortest_path_steps();
+    let (mut lengths, mut greedy) = (Vec::new(), Vec::new());
+    for _ in 0..episodes {
+        let report =
+            trainer.train_planned(&mut env, &mut agent, &mut planner, &mut (), &mut rng)?;
+        lengths.extend(report.lengths);
+        greedy.push(env.greedy_steps(agent.table())? == shortest);
+    }
+    Ok(Run { lengths, greedy })
+}
+
+/// One run of [`dyna_q_run`].
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct Run {
+    /// The steps of each episode.
+    pub lengths: Vec<u64>,
+    /// After each episode, whether the greedy policy (ties to the lowest index) takes a
+    /// shortest path (14 steps).
+    pub greedy: Vec<bool>,
 }
 
 /// Figure 8.2: `runs` runs of `episodes` episodes for each number of planning steps.
@@ -79,14 +100,13 @@ pub fn figure_8_2(
 ) -> Result<Vec<Curve>, Box<dyn std::error::Error>> {
     let mut curves = Vec::new();
     for &n in plannings {
-        let mut lengths = Vec::new();
+        let (mut lengths, mut greedy) = (Vec::new(), vec![0usize; episodes]);
         for run in 0..runs {
-            lengths.push(dyna_q_run(
-                n,
-                episodes,
-                1_000_000,
-                run_seed(seed, n as u64, run as u64),
-            )?);
+            let r = dyna_q_run(n, episodes, 1_000_000, run_seed(seed, n as u64, run as u64))?;
+            for (count, g) in greedy.iter_mut().zip(&r.greedy) {
+                *count += usize::from(*g);
+            }
+            lengths.push(r.lengths);
             tick();
         }
         let per_episode = (0..episodes)
@@ -96,6 +116,7 @@ pub fn figure_8_2(
             planning: n,
             lengths,
             per_episode,
+            greedy_shortest: greedy.iter().map(|g| *g as f64 / runs as f64).collect(),
         });
     }
     Ok(curves)
@@ -275,7 +296,33 @@ mod tests {
         let a = dyna_q_run(50, 3, 1_000_000, 7).unwrap();
         assert_eq!(a, dyna_q_run(50, 3, 1_000_000, 7).unwrap());
         let zero = dyna_q_run(0, 3, 1_000_000, 7).unwrap();
-        assert!(a[1] < zero[1], "{a:?} {zero:?}");
+        assert!(a.lengths[1] < zero.lengths[1], "{a:?} {zero:?}");
+        // One episode a call is the trainer's run of them all.
+        let mut env = GridWorld::dyna_maze();
+        let mut agent = Agent::builder()
+            .fixed(Tabular::new(54))
+            .policy(EpsilonGreedyRandomTies::new(Constant::new(EPSILON).unwrap()).unwrap())
+            .step_size(StepSize::global(Constant::new(ALPHA).unwrap()).unwrap())
+            .gamma(GAMMA)
+            .table(QTable::builder().n_states(54).n_actions(4).build().unwrap())
+            .build()
+            .unwrap();
+        let mut planner = DynaQPlanner::builder(54, 4).planning(50).build().unwrap();
+        let all = Trainer::builder()
+            .episodes(3)
+            .max_steps(1_000_000)
+            .build()
+            .unwrap();
+        let report = all
+            .train_planned(
+                &mut env,
+                &mut agent,
+                &mut planner,
+                &mut (),
+                &mut StdRng::seed_from_u64(7),
+            )
+            .unwrap();
+        assert_eq!(report.lengths, a.lengths);
     }
 
     #[test]
