@@ -25,5 +25,6 @@ fn the_public_types_are_send_and_sync() {
     send_sync::<Episode>();
     send_sync::<GridWorld>();
     send_sync::<Chain>();
+    send_sync::<qlearn::EpsilonGreedyRandomTies>();
     send_sync::<Error>();
 }

@@ -23,4 +23,9 @@ fn the_public_types_are_send_and_sync() {
     send_sync::<Table1>();
     send_sync::<Unvisited>();
     send_sync::<Error>();
+    send_sync::<vsam::DynaQPlanner>();
+    send_sync::<vsam::PrioritizedSweepingPlanner>();
+    send_sync::<vsam::PolicyIteration>();
+    send_sync::<vsam::ModifiedPolicyIteration>();
+    send_sync::<vsam::DynaSampling>();
 }

@@ -34,6 +34,30 @@ fn agent(env: &GridWorld, alpha: f64) -> MazeAgent {
         .unwrap()
 }
 
+/// `episodes` episodes of at most `max_steps` steps with `planner`, from `seed`.
+fn train<P: Planner>(
+    env: &mut GridWorld,
+    agent: &mut MazeAgent,
+    planner: &mut P,
+    episodes: usize,
+    max_steps: u64,
+    seed: u64,
+) -> qlearn::TrainingReport {
+    Trainer::builder()
+        .episodes(episodes)
+        .max_steps(max_steps)
+        .build()
+        .unwrap()
+        .train_planned(
+            env,
+            agent,
+            planner,
+            &mut (),
+            &mut StdRng::seed_from_u64(seed),
+        )
+        .unwrap()
+}
+
 #[test]
 fn no_planning_is_the_agent_alone_bit_for_bit() {
     let env = GridWorld::dyna_maze();
@@ -150,19 +174,7 @@ fn the_trainer_with_the_dyna_q_planner_is_the_books_tabular_dyna_q_bit_for_bit()
             .planning(n)
             .build()
             .unwrap();
-        let report = Trainer::builder()
-            .episodes(12)
-            .max_steps(1_000_000)
-            .build()
-            .unwrap()
-            .train_planned(
-                &mut env,
-                &mut a,
-                &mut planner,
-                &mut (),
-                &mut StdRng::seed_from_u64(21),
-            )
-            .unwrap();
+        let report = train(&mut env, &mut a, &mut planner, 12, 1_000_000, 21);
         assert_eq!(report.lengths, book_lengths, "n = {n}");
         assert_eq!(a.table().values(), book_q.as_slice(), "n = {n}");
         assert_eq!(
@@ -197,19 +209,7 @@ fn pair_sampling_draws_pairs_uniformly_and_still_learns() {
         .sampling(DynaSampling::Pair)
         .build()
         .unwrap();
-    let report = Trainer::builder()
-        .episodes(30)
-        .max_steps(100_000)
-        .build()
-        .unwrap()
-        .train_planned(
-            &mut env.clone(),
-            &mut a,
-            &mut planner,
-            &mut (),
-            &mut StdRng::seed_from_u64(2),
-        )
-        .unwrap();
+    let report = train(&mut env.clone(), &mut a, &mut planner, 30, 100_000, 2);
     assert!(*report.lengths.last().unwrap() < 40, "{:?}", report.lengths);
 }
 
@@ -265,19 +265,7 @@ fn prioritized_sweeping_spends_at_most_n_updates_a_step_and_repeats_for_a_seed()
             .planning(5)
             .build()
             .unwrap();
-        let report = Trainer::builder()
-            .episodes(10)
-            .max_steps(100_000)
-            .build()
-            .unwrap()
-            .train_planned(
-                &mut env.clone(),
-                &mut a,
-                &mut planner,
-                &mut (),
-                &mut StdRng::seed_from_u64(8),
-            )
-            .unwrap();
+        let report = train(&mut env.clone(), &mut a, &mut planner, 10, 100_000, 8);
         let steps: u64 = report.lengths.iter().sum();
         assert!(planner.updates() <= 5 * steps);
         assert!(planner.queued() <= 54 * 4);
