@@ -47,6 +47,12 @@ pub use vsam::{
     ValueIteration, record_random,
 };
 
+// Planning inside the loop (docs/planning.md) and policy iteration.
+pub use qlearn::{EpsilonGreedyRandomTies, Planner};
+pub use vsam::{
+    DynaQPlanner, ModifiedPolicyIteration, PolicyIteration, PrioritizedSweepingPlanner,
+};
+
 pub use robot_model::{ActionSet, Pose, VsamConfig, VsamObservation, VsamWorld};
 
 #[cfg(feature = "svm")]
