@@ -371,8 +371,6 @@ impl Trainer {
     /// # Errors
     ///
     /// Those of [`train`](Trainer::train), and the planner's (see [`Agent::step_planned`]).
-    // Why seven arguments: `train`'s six and the planner; a builder of one call would only hide them.
-    #[allow(clippy::too_many_arguments)]
     pub fn train_planned<Env, E, P, U, S, Pl, O, R>(
         &self,
         env: &mut Env,
