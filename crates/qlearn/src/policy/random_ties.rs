@@ -1,5 +1,4 @@
-use super::{check_values, probability, uniform_index};
-use crate::bounds::{PROBABILITY, check_schedule};
+use super::{EpsilonGreedy, check_values, probability, uniform_index};
 use crate::error::{Error, Result};
 use rand::{Rng, RngExt};
 use somrl_traits::{ActionId, AnySchedule, Policy, Schedule};
@@ -24,21 +23,22 @@ use somrl_traits::{ActionId, AnySchedule, Policy, Schedule};
 /// assert!(EpsilonGreedyRandomTies::new(Constant::new(1.5)?).is_err());
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-///
-/// [`EpsilonGreedy`]: crate::EpsilonGreedy
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(
     feature = "serde",
     serde(
-        try_from = "EpsilonGreedyRandomTiesRaw<S>",
-        bound(deserialize = "S: Schedule + serde::Deserialize<'de>")
+        transparent,
+        bound(
+            serialize = "S: serde::Serialize",
+            deserialize = "S: Schedule + serde::Deserialize<'de>"
+        )
     )
 )]
-pub struct EpsilonGreedyRandomTies<S = AnySchedule> {
-    /// eps(t), a probability (private: checked at construction).
-    epsilon: S,
-}
+pub struct EpsilonGreedyRandomTies<S = AnySchedule>(
+    /// The same epsilon, checked the same way (and saved the same way, validated on load).
+    EpsilonGreedy<S>,
+);
 
 impl<S: Schedule> EpsilonGreedyRandomTies<S> {
     /// Epsilon-greedy with random ties and `epsilon(t)`, every value of which must be in [0, 1]
@@ -48,28 +48,21 @@ impl<S: Schedule> EpsilonGreedyRandomTies<S> {
     ///
     /// [`Error::InvalidParameter`] naming `epsilon` when the schedule's bounds leave [0, 1].
     pub fn new(epsilon: S) -> Result<Self> {
-        check_schedule("epsilon", &epsilon, PROBABILITY)?;
-        Ok(Self { epsilon })
+        EpsilonGreedy::new(epsilon).map(Self)
     }
 
     /// The schedule epsilon(t).
     pub fn epsilon(&self) -> &S {
-        &self.epsilon
+        self.0.epsilon()
     }
 }
-
-#[cfg(feature = "serde")]
-crate::bounds::checked_deserialize!(
-    EpsilonGreedyRandomTies,
-    EpsilonGreedyRandomTiesRaw { epsilon }
-);
 
 impl<S: Schedule> Policy for EpsilonGreedyRandomTies<S> {
     type Error = Error;
 
     fn choose<R: Rng + ?Sized>(&self, values: &[f64], step: u64, rng: &mut R) -> Result<ActionId> {
         check_values(values)?;
-        let eps = probability(&self.epsilon, step)?;
+        let eps = probability(self.epsilon(), step)?;
         if eps >= 1.0 || (eps > 0.0 && rng.random::<f64>() < eps) {
             return Ok(ActionId::new(uniform_index(rng, values.len())));
         }
