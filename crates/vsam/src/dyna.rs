@@ -1,9 +1,10 @@
 //! Dyna-Q: learning from real steps and from steps imagined with the learned model.
 
+use crate::dyna_planner::{DynaModel, DynaSampling};
 use crate::error::{Error, Result};
-use crate::{StateActionMap, TransitionModel, step_size};
-use qlearn::{QTable, StepSize};
-use rand::{Rng, RngExt};
+use crate::{StateActionMap, TransitionModel, Unvisited, step_size};
+use qlearn::{QLearning, QTable, StepSize, UpdateRule};
+use rand::Rng;
 use somrl_traits::param::{self, ParamGuard};
 use somrl_traits::{ActionId, Environment, Policy, Quantizer, Schedule, StateId, Transition};
 
@@ -26,7 +27,10 @@ pub struct DynaOutcome {
 /// Dyna-Q (Sutton and Barto, section 8.2): for `episodes` episodes of at most `max_steps` real
 /// steps each, act with `policy` on Q, apply the Q-learning update to the real step, record it in
 /// the model, then make `planning` further Q-learning updates on (state, action) pairs drawn
-/// uniformly from those seen, with outcomes drawn from the model.
+/// uniformly from those seen, with outcomes drawn from the model ([`DynaSampling::Pair`]; the
+/// book draws a state, then an action taken in it: [`DynaQPlanner`](crate::DynaQPlanner), the
+/// planner a qlearn agent calls between its own steps, offers both). The table returned holds,
+/// for the pairs never tried, what [`DynaQBuilder::unvisited`] says.
 ///
 /// Built with [`DynaQ::builder`], which checks every parameter at
 /// [`build`](DynaQBuilder::build); [`run`](DynaQ::run) then learns in an environment.
@@ -57,12 +61,14 @@ pub struct DynaQ<S> {
     planning: usize,
     episodes: u64,
     max_steps: u64,
+    unvisited: Unvisited,
 }
 
 /// The parameters of [`DynaQ`], checked by [`build`](DynaQBuilder::build).
 ///
 /// Defaults (Sutton and Barto's Dyna maze): gamma 0.95, 5 planning updates per real step, 50
-/// episodes, and at most 10,000 real steps per episode.
+/// episodes, at most 10,000 real steps per episode, and [`Unvisited::Pessimistic`] for the pairs
+/// never tried in the returned table.
 #[derive(Debug, Clone, PartialEq)]
 #[must_use = "a builder does nothing until `build` is called"]
 pub struct DynaQBuilder<S> {
@@ -81,6 +87,7 @@ impl<S> DynaQ<S> {
                 planning: 5,
                 episodes: 50,
                 max_steps: 10_000,
+                unvisited: Unvisited::default(),
             },
         }
     }
@@ -110,6 +117,17 @@ impl<S> DynaQBuilder<S> {
         self.params.max_steps = max_steps;
         self
     }
+
+    /// What the returned table holds for the pairs never tried. While learning every pair starts
+    /// at Q = 0, as in the book, and a pair never tried keeps it; at the end
+    /// [`Unvisited::Pessimistic`] writes the value below every learned one (so that greedy on
+    /// the table picks a tried action), [`Unvisited::Ignore`] leaves the 0, and
+    /// [`Unvisited::Fixed`] holds its value from the start (a pair is set to 0 when first tried),
+    /// so that it takes part in the max while learning.
+    pub fn unvisited(mut self, unvisited: Unvisited) -> Self {
+        self.params.unvisited = unvisited;
+        self
+    }
 }
 
 impl<S: Schedule> DynaQBuilder<S> {
@@ -117,7 +135,8 @@ impl<S: Schedule> DynaQBuilder<S> {
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidParameter`] naming `gamma` outside [0, 1), `max_steps` = 0, `exponent`
+    /// [`Error::InvalidParameter`] naming `unvisited` for a NaN or infinite
+    /// [`Unvisited::Fixed`] value, `gamma` outside [0, 1), `max_steps` = 0, `exponent`
     /// for a visit-count exponent outside (0, 1], or `step_size` for a schedule whose
     /// [`bounds`](Schedule::bounds) leave (0, 1].
     pub fn build(self) -> Result<DynaQ<S>> {
@@ -139,6 +158,7 @@ impl<S: Schedule> ParamGuard for DynaQBuilder<S> {
             "at least one step per episode",
         )?;
         step_size::check(&p.step_size)?;
+        p.unvisited.check()?;
         Ok(p)
     }
 }
@@ -154,7 +174,9 @@ impl<S: Schedule> DynaQ<S> {
     /// policy; the errors of [`StateActionMap::record`] for a step it refuses (a state out of
     /// range, a non-finite reward, an overflowing count or reward sum); [`Error::Qlearn`] from a
     /// step-size schedule without bounds that leaves (0, 1] or when an update would make a
-    /// Q-value non-finite.
+    /// Q-value non-finite; [`Error::InvalidParameter`] naming `n_states` for more than 2^32
+    /// states or actions; [`Error::NonFinite`] when the pessimistic value of
+    /// [`Unvisited::Pessimistic`] overflows (rewards near `-f64::MAX`).
     pub fn run<E, Q, P, R>(
         &self,
         env: &mut E,
@@ -177,32 +199,19 @@ impl<S: Schedule> DynaQ<S> {
             planning,
             episodes,
             max_steps,
+            unvisited,
         } = *self;
         let (ns, na) = (quantizer.n_states(), env.n_actions());
-        let mut q = QTable::new(ns, na, 0.0)?;
-        let mut map = StateActionMap::new(ns, na)?;
-        let mut seen: Vec<usize> = Vec::new();
-        let mut is_seen = vec![false; ns * na];
+        let mut q = QTable::new(ns, na, unvisited.initial(false))?;
+        let mut model = DynaModel::new(ns, na, DynaSampling::Pair)?;
         let mut t = 0u64;
         let mut planning_updates = 0u64;
+        let mut lowest_reward = f64::INFINITY;
         // Reserve for the common case only: `episodes` is the caller's and may be huge.
         let mut lengths = Vec::with_capacity(episodes.min(1 << 16) as usize);
         let env_err = |e: E::Error| Error::Environment(Box::new(e));
         let enc_err = |e: Q::Error| Error::Encoder(Box::new(e));
-        let update = |q: &mut QTable, tr: &Transition, alpha: f64| -> Result<()> {
-            let future = if tr.terminated {
-                0.0
-            } else {
-                q.max_value(tr.next_state)?
-            };
-            let old = q.get(tr.state, tr.action)?;
-            q.set(
-                tr.state,
-                tr.action,
-                old + alpha * (tr.reward + gamma * future - old),
-            )?;
-            Ok(())
-        };
+        let mut rule = QLearning::default();
         for _ in 0..episodes {
             let mut s = quantizer
                 .quantize(&env.reset(rng).map_err(env_err)?)
@@ -215,19 +224,16 @@ impl<S: Schedule> DynaQ<S> {
                 let out = env.step(a, rng).map_err(env_err)?;
                 let s2 = quantizer.quantize(&out.observation).map_err(enc_err)?;
                 let tr = Transition::new(s, a, out.reward, s2, out.terminated);
-                update(&mut q, &tr, step_size.alpha(t, 1)?)?;
-                map.record(&tr)?;
-                let p = s.index() * na + a.index();
-                if !is_seen[p] {
-                    is_seen[p] = true;
-                    seen.push(p);
+                if matches!(unvisited, Unvisited::Fixed(_)) && !model.map.is_known(s, a) {
+                    q.set(s, a, 0.0)?; // tried now: no longer the fixed value
                 }
+                let alpha = step_size.alpha(t, 1)?;
+                rule.update(&mut q, &tr, None, alpha, gamma, t, rng)?;
+                model.record(&tr)?;
+                lowest_reward = lowest_reward.min(tr.reward);
                 for _ in 0..planning {
-                    let p = seen[rng.random_range(0..seen.len())];
-                    let (ps, pa) = (StateId::new(p / na), ActionId::new(p % na));
-                    if let Some(o) = map.sample(ps, pa, rng) {
-                        let imagined = Transition::new(ps, pa, o.reward, o.next, o.terminal);
-                        update(&mut q, &imagined, step_size.alpha(t, 1)?)?;
+                    if let Some(imagined) = model.imagine(rng) {
+                        rule.update(&mut q, &imagined, None, alpha, gamma, t, rng)?;
                         planning_updates += 1;
                     }
                 }
@@ -240,9 +246,18 @@ impl<S: Schedule> DynaQ<S> {
             }
             lengths.push(steps);
         }
+        let known: Vec<bool> = (0..ns * na)
+            .map(|p| {
+                model
+                    .map
+                    .is_known(StateId::new(p / na), ActionId::new(p % na))
+            })
+            .collect();
+        let mut values = q.values().to_vec();
+        unvisited.finish(&mut values, &known, gamma, || lowest_reward)?;
         Ok(DynaOutcome {
-            table: q,
-            map,
+            table: QTable::from_values(na, 0.0, values)?,
+            map: model.map,
             real_steps: t,
             planning_updates,
             episode_lengths: lengths,

@@ -9,8 +9,8 @@ use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 use somrl_traits::{ActionId, Constant, Environment, Policy, StateId, Transition};
 use vsam::{
-    DynaQPlanner, DynaSampling, PrioritizedSweepingPlanner, StateActionMap, Unvisited,
-    ValueIteration,
+    DynaQPlanner, DynaSampling, PrioritizedSweepingPlanner, StateActionMap, TransitionModel,
+    Unvisited, ValueIteration,
 };
 
 type MazeAgent =
@@ -400,4 +400,69 @@ fn the_planners_check_their_parameters() {
             .build()
             .is_err()
     );
+}
+
+#[test]
+fn the_offline_dyna_q_table_values_untried_pairs_as_unvisited_says() {
+    // -1 a step: every learned value is negative, so an untried pair left at 0 wins the greedy
+    // choice (the leftover this option mends).
+    let run = |unvisited: Unvisited| {
+        let mut env = GridWorld::new(5, 5).unwrap().with_goal(4, 4, 0.0).unwrap();
+        vsam::DynaQ::builder(StepSize::Global(Constant::new(0.5).unwrap()))
+            .planning(5)
+            .episodes(2)
+            .max_steps(200)
+            .unvisited(unvisited)
+            .build()
+            .unwrap()
+            .run(
+                &mut env,
+                &Tabular::new(25),
+                &qlearn::EpsilonGreedy::new(Constant::new(0.5).unwrap()).unwrap(),
+                &mut StdRng::seed_from_u64(3),
+            )
+            .unwrap()
+    };
+    let tried_greedy = |o: &vsam::DynaOutcome| {
+        (0..25).all(|s| {
+            let s = StateId::new(s);
+            let any = (0..4).any(|a| o.map.is_known(s, ActionId::new(a)));
+            let g = ActionId::new(qlearn_argmax(o.table.row(s).unwrap()));
+            !any || o.map.is_known(s, g)
+        })
+    };
+    let pessimistic = run(Unvisited::Pessimistic);
+    let ignore = run(Unvisited::Ignore);
+    assert!(tried_greedy(&pessimistic));
+    assert!(!tried_greedy(&ignore));
+    // The tried pairs learned the same values either way, bit for bit.
+    for p in 0..100 {
+        let (s, a) = (StateId::new(p / 4), ActionId::new(p % 4));
+        if pessimistic.map.is_known(s, a) {
+            assert_eq!(
+                pessimistic.table.get(s, a).unwrap(),
+                ignore.table.get(s, a).unwrap()
+            );
+        } else {
+            assert_eq!(ignore.table.get(s, a).unwrap(), 0.0);
+        }
+    }
+    let fixed = run(Unvisited::Fixed(-100.0));
+    for p in 0..100 {
+        let (s, a) = (StateId::new(p / 4), ActionId::new(p % 4));
+        if !fixed.map.is_known(s, a) {
+            assert_eq!(fixed.table.get(s, a).unwrap(), -100.0);
+        }
+    }
+}
+
+/// The first index of the largest value (the table's greedy rule).
+fn qlearn_argmax(row: &[f64]) -> usize {
+    let mut best = 0;
+    for (i, v) in row.iter().enumerate() {
+        if *v > row[best] {
+            best = i;
+        }
+    }
+    best
 }
