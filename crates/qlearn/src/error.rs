@@ -117,6 +117,9 @@ pub enum Error {
          ended in an absorbing state"
     )]
     NotReset,
+    /// An error of a [`Planner`](crate::Planner)'s own (its model's), other than a table's.
+    #[error("planner: {0}")]
+    Planner(Box<dyn std::error::Error + Send + Sync>),
     /// Any other error from somrl-traits. Its parameter and non-finite errors arrive as
     /// [`Error::InvalidParameter`] and [`Error::NonFinite`] instead, so that one pattern matches them whichever crate found them.
     #[error(transparent)]

@@ -9,6 +9,7 @@ pub mod env;
 mod episode;
 mod error;
 mod evaluate;
+mod planner;
 pub mod policy;
 mod soft_agent;
 mod step_size;
@@ -29,7 +30,8 @@ pub use env::{
 pub use episode::{Episode, EpisodeEnd, Rewards, StepRecord, run_episode};
 pub use error::{Error, Result};
 pub use evaluate::{evaluate, rollout};
-pub use policy::{EpsilonGreedy, EpsilonProportional, Greedy, Softmax};
+pub use planner::Planner;
+pub use policy::{EpsilonGreedy, EpsilonGreedyRandomTies, EpsilonProportional, Greedy, Softmax};
 pub use soft_agent::{SoftAgent, SoftAgentBuilder};
 pub use step_size::StepSize;
 pub use table::QTable;

@@ -5,6 +5,7 @@
 //! that a test can compute Q* by value iteration.
 
 mod chain;
+mod dyna_maze;
 mod finite_mdp;
 mod frozen_lake;
 mod gridworld;
