@@ -66,12 +66,32 @@ impl Distance {
                     nx += a * a;
                     nw += b * b;
                 }
-                if nx == 0.0 || nw == 0.0 {
-                    1.0
-                } else {
+                if nx.is_normal() && nw.is_normal() && dot.is_finite() {
                     1.0 - dot / (nx.sqrt() * nw.sqrt())
+                } else {
+                    cosine_scaled(x, w)
                 }
             }
         }
     }
+}
+
+/// The cosine distance from `x` and `w` each divided by its largest magnitude (the cosine does
+/// not change): the squares of components beyond 1e154 overflow `f64` and those below 1e-154
+/// underflow, which the direct sums of [`Distance::rank`] would read as NaN or as a zero vector.
+#[cold]
+fn cosine_scaled<T: Float>(x: &[T], w: &[T]) -> f64 {
+    let top = |v: &[T]| v.iter().fold(0.0f64, |m, a| m.max(a.as_f64().abs()));
+    let (sx, sw) = (top(x), top(w));
+    if sx == 0.0 || sw == 0.0 {
+        return 1.0;
+    }
+    let (mut dot, mut nx, mut nw) = (0.0, 0.0, 0.0);
+    for (a, b) in x.iter().zip(w) {
+        let (a, b) = (a.as_f64() / sx, b.as_f64() / sw);
+        dot += a * b;
+        nx += a * a;
+        nw += b * b;
+    }
+    1.0 - dot / (nx.sqrt() * nw.sqrt())
 }

@@ -1,7 +1,7 @@
 //! MiniSom's `distance_map`: each unit's summed or mean distance to its neighbours' weights,
 //! divided by the largest.
 
-use crate::{Float, Som, Topology, kernels};
+use crate::{Float, Som, Topology};
 
 /// How [`Som::distance_map`] combines a unit's distances to its neighbours (MiniSom 2.3.6's
 /// `scaling`).
@@ -26,7 +26,10 @@ impl<T: Float, N> Som<T, N> {
     /// (MiniSom has no torus), each counted once on tori too small for 8 distinct ones. Where
     /// MiniSom divides 0 by 0 (all weights equal, or a one-unit map) and returns NaN, this gives
     /// 0. [`u_matrix`](Som::u_matrix) is the unnormalized mean over the 4 (rectangular) or 6
-    /// neighbours at lattice distance 1. Cost O(units x dim).
+    /// neighbours at lattice distance 1. The distances are [`u_matrix`](Som::u_matrix)'s (a sum
+    /// of squares that overflows or underflows the float type is recomputed scaled, so weights
+    /// of 1e20 in an `f32` map or 1e-200 in an `f64` one keep their ratios). Cost
+    /// O(units x dim).
     ///
     /// ```
     /// use som_core::{DistanceMapScaling, Lattice, Som, Touzet};
@@ -44,14 +47,7 @@ impl<T: Float, N> Som<T, N> {
         let mut map: Vec<f64> = (0..self.n_units())
             .map(|u| {
                 let ns = self.minisom_neighbors(u);
-                let sum: f64 = ns
-                    .iter()
-                    .map(|&n| {
-                        kernels::squared_euclidean(self.weights.row(u), self.weights.row(n))
-                            .as_f64()
-                            .sqrt()
-                    })
-                    .sum();
+                let sum: f64 = ns.iter().map(|&n| self.weight_distance(u, n)).sum();
                 match scaling {
                     _ if ns.is_empty() => 0.0,
                     DistanceMapScaling::Sum => sum,
@@ -65,7 +61,7 @@ impl<T: Float, N> Som<T, N> {
                 *v /= max;
             }
         } else if max > 0.0 {
-            // Distances beyond the float type's range: the overflowing units read 1, the rest 0
+            // Sums beyond f64's range: the overflowing units read 1, the rest 0
             // (inf / inf would be NaN).
             for v in &mut map {
                 *v = if v.is_finite() { 0.0 } else { 1.0 };

@@ -176,9 +176,24 @@ impl<T: Float, N> Som<T, N> {
         if pairs == 0 { 0.0 } else { sum / pairs as f64 }
     }
 
-    fn weight_distance(&self, a: usize, b: usize) -> f64 {
-        kernels::squared_euclidean(self.weights.row(a), self.weights.row(b))
-            .as_f64()
-            .sqrt()
+    /// The Euclidean distance between two units' weights: the kernel's, or, when its sum of
+    /// squares overflows or underflows the float type, the same from `f64` values scaled by
+    /// their largest magnitude (so weights near `f32::MAX` or of 1e-30 give the distance, not
+    /// inf or 0; infinite only past `f64::MAX`).
+    pub(crate) fn weight_distance(&self, a: usize, b: usize) -> f64 {
+        let (a, b) = (self.weights.row(a), self.weights.row(b));
+        let direct = kernels::squared_euclidean(a, b).as_f64();
+        if direct.is_finite() && direct >= T::MIN_POSITIVE {
+            return direct.sqrt();
+        }
+        let pairs = a.iter().zip(b).map(|(x, y)| (x.as_f64(), y.as_f64()));
+        let scale = pairs
+            .clone()
+            .fold(0.0f64, |m, (x, y)| m.max(x.abs()).max(y.abs()));
+        if scale == 0.0 {
+            return 0.0;
+        }
+        let scaled: f64 = pairs.map(|(x, y)| (x / scale - y / scale).powi(2)).sum();
+        scale * scaled.sqrt()
     }
 }

@@ -202,7 +202,8 @@ pub(crate) fn memberships<T: Float, N>(
             };
             let nearest = out[c];
             if nearest.is_nan() {
-                // Only a cosine distance of overflowing vectors: the winner takes all.
+                // Not reached by the distances of this crate (finite, or +inf on overflow);
+                // kept so that a NaN could never reach the memberships: the winner takes all.
                 out.fill(0.0);
                 out[c] = 1.0;
                 return Ok(c);
