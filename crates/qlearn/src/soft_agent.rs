@@ -234,8 +234,11 @@ where
     /// [`Error::NotStarted`] before [`start`](Self::start) or after an episode's end;
     /// [`Error::NonFinite`] for a NaN or infinite reward; the errors of
     /// [`start`](Self::start) for `x`; [`Error::ScheduleOutOfRange`] for a step size out of
-    /// (0, 1]; [`Error::Overflow`] when the rewards and values overflow `f64`. On an error the
-    /// table is unchanged and the agent stays where it was.
+    /// (0, 1]; [`Error::Overflow`] when the rewards and values overflow `f64`. On any of these
+    /// the table is unchanged and the agent stays where it was. The policy's errors for the next
+    /// action (as [`Agent::step`](crate::Agent::step)'s, e.g. [`Error::NonFinite`] when the
+    /// blended values of `x` overflow once the update is made) come after the update is
+    /// written: the table keeps it, and the agent stays at the last action.
     pub fn step<X: ?Sized, R: Rng + ?Sized>(
         &mut self,
         reward: f64,

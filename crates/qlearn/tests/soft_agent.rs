@@ -189,3 +189,61 @@ fn bad_memberships_and_parts_are_typed_errors() {
     assert!(matches!(e, Error::Overflow { .. }), "{e}");
     assert_eq!(agent.table(), &before);
 }
+
+/// Memberships [1, 0] for an observation of 0, and (0.5 + 4e-10) each (a sum 8e-10 above 1,
+/// within the tolerance) otherwise.
+struct Edge;
+
+impl Quantizer<f64> for Edge {
+    type Error = std::convert::Infallible;
+    fn n_states(&self) -> usize {
+        2
+    }
+    fn quantize(&self, x: &f64) -> Result<StateId, Self::Error> {
+        Ok(StateId::new(usize::from(*x != 0.0)))
+    }
+}
+
+impl SoftQuantizer<f64> for Edge {
+    fn memberships(&self, x: &f64, out: &mut [f64]) -> Result<StateId, Self::Error> {
+        if *x == 0.0 {
+            out.copy_from_slice(&[1.0, 0.0]);
+        } else {
+            out.fill(0.5 + 4e-10);
+        }
+        self.quantize(x)
+    }
+}
+
+#[test]
+fn a_policy_error_after_the_update_keeps_the_update_as_documented() {
+    // Every q at M: x = 1 blends to M (1 + 8e-10) < f64::MAX, so the target (gamma 0: the
+    // reward, f64::MAX) is finite and q(0, 0) rises to f64::MAX; the next action's values at
+    // x = 1 then blend beyond f64::MAX and Greedy refuses them.
+    let m = f64::MAX * (1.0 - 1e-9);
+    let mut agent = SoftAgent::builder()
+        .quantizer(Edge)
+        .policy(qlearn::Greedy)
+        .step_size(StepSize::global(Constant::new(1.0).unwrap()).unwrap())
+        .gamma(0.0)
+        .table(
+            QTable::builder()
+                .n_actions(1)
+                .initial_value(m)
+                .build()
+                .unwrap(),
+        )
+        .build()
+        .unwrap();
+    let mut rng = StdRng::seed_from_u64(0);
+    let a = agent.start(&0.0, &mut rng).unwrap();
+    let err = agent
+        .step(f64::MAX, &1.0, false, false, &mut rng)
+        .unwrap_err();
+    assert!(matches!(err, Error::NonFinite(_)), "{err}");
+    assert_eq!(agent.table().get(StateId::new(0), a).unwrap(), f64::MAX);
+    assert_eq!(agent.table().get(StateId::new(1), a).unwrap(), m);
+    assert_eq!(agent.steps(), 0);
+    // A terminal step from the same place bootstraps nothing and succeeds.
+    assert_eq!(agent.step(0.0, &1.0, true, false, &mut rng).unwrap(), None);
+}
