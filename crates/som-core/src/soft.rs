@@ -122,7 +122,9 @@ impl<T: Float, N> SoftSom<T, N> {
         &self.som
     }
 
-    /// The map, to train further (its lattice, hence the rule's check, cannot change).
+    /// The map, to train further. Training keeps its lattice; a map put in its place with
+    /// fewer units than an inverse-distance rule's `k` shares each observation among all of
+    /// its units.
     pub fn som_mut(&mut self) -> &mut Som<T, N> {
         &mut self.som
     }

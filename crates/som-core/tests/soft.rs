@@ -223,3 +223,23 @@ fn bad_buffers_and_counts_are_typed_errors() {
         );
     }
 }
+
+#[test]
+fn a_map_replaced_through_som_mut_by_a_smaller_one_shares_among_all_its_units() {
+    let big = som_f64(
+        Lattice::rectangular(1, 4).unwrap(),
+        1,
+        &[0.0, 1.0, 2.0, 3.0],
+    );
+    let mut soft = SoftSom::new(big, Membership::inverse_distance(1.0, 3).unwrap()).unwrap();
+    *soft.som_mut() = som_f64(Lattice::rectangular(1, 2).unwrap(), 1, &[0.0, 1.0]);
+    let mut m = [0.0; 2];
+    assert_eq!(
+        soft.memberships(&[0.25][..], &mut m).unwrap(),
+        StateId::new(0)
+    );
+    assert!(
+        (m[0] - 0.75).abs() < 1e-12 && (m[1] - 0.25).abs() < 1e-12,
+        "{m:?}"
+    );
+}
