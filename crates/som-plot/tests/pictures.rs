@@ -78,6 +78,13 @@ fn check_u_matrix<T: Float>(som: &Som<T>, tolerance: f64) {
                 / ns.len() as f64
         };
         assert_eq!(v.to_bits(), direct.to_bits(), "unit {unit} of {lattice:?}");
+        // (An infinite core value would pass the comparison below: som-core's sum of squares
+        // in f32 overflowed at 1e30 before it was rescaled.)
+        assert!(
+            core[unit].is_finite(),
+            "unit {unit}: som-core {}",
+            core[unit]
+        );
         assert!(
             (v - core[unit]).abs() <= tolerance * core[unit].abs().max(1.0),
             "unit {unit}"
