@@ -15,8 +15,9 @@ use somrl_traits::{Quantizer, SoftQuantizer, StateId, param};
 ///   only through its winner.
 /// - [`Membership::inverse_distance`]: Shepard's inverse-distance weights d_j^-p over the `k`
 ///   units nearest to `x` in input space (0 for the others), normalized: the sharing follows how
-///   far `x` is from each unit. An `x` equal to a unit's weights belongs to it (and to any
-///   unit with the same weights) entirely.
+///   far `x` is from each unit. An `x` equal to a unit's weights belongs to it entirely,
+///   shared equally with any other of the `k` nearest that holds the same weights (with `k` 1,
+///   only the winner: the lowest index).
 ///
 /// ```
 /// use som_core::Membership;

@@ -243,3 +243,21 @@ fn a_map_replaced_through_som_mut_by_a_smaller_one_shares_among_all_its_units() 
         "{m:?}"
     );
 }
+
+#[test]
+fn an_x_on_duplicated_weights_is_shared_among_the_k_nearest_only() {
+    let s = som_f64(Lattice::rectangular(1, 3).unwrap(), 1, &[1.0, 1.0, 5.0]);
+    for (k, want) in [
+        (1, [1.0, 0.0, 0.0]),
+        (2, [0.5, 0.5, 0.0]),
+        (3, [0.5, 0.5, 0.0]),
+    ] {
+        let soft = SoftSom::new(s.clone(), Membership::inverse_distance(2.0, k).unwrap()).unwrap();
+        let mut m = [0.0; 3];
+        assert_eq!(
+            soft.memberships(&[1.0][..], &mut m).unwrap(),
+            StateId::new(0)
+        );
+        assert_eq!(m, want, "k {k}");
+    }
+}
