@@ -15,8 +15,9 @@ use somrl_traits::{Quantizer, SoftQuantizer, StateId, param};
 ///   only through its winner.
 /// - [`Membership::inverse_distance`]: Shepard's inverse-distance weights d_j^-p over the `k`
 ///   units nearest to `x` in input space (0 for the others), normalized: the sharing follows how
-///   far `x` is from each unit. An `x` equal to a unit's weights belongs to it (and to any
-///   unit with the same weights) entirely.
+///   far `x` is from each unit. An `x` equal to a unit's weights belongs to it entirely,
+///   shared equally with any other of the `k` nearest that holds the same weights (with `k` 1,
+///   only the winner: the lowest index).
 ///
 /// ```
 /// use som_core::Membership;
@@ -122,7 +123,9 @@ impl<T: Float, N> SoftSom<T, N> {
         &self.som
     }
 
-    /// The map, to train further (its lattice, hence the rule's check, cannot change).
+    /// The map, to train further. Training keeps its lattice; a map put in its place with
+    /// fewer units than an inverse-distance rule's `k` shares each observation among all of
+    /// its units.
     pub fn som_mut(&mut self) -> &mut Som<T, N> {
         &mut self.som
     }
@@ -202,7 +205,8 @@ pub(crate) fn memberships<T: Float, N>(
             };
             let nearest = out[c];
             if nearest.is_nan() {
-                // Only a cosine distance of overflowing vectors: the winner takes all.
+                // Not reached by the distances of this crate (finite, or +inf on overflow);
+                // kept so that a NaN could never reach the memberships: the winner takes all.
                 out.fill(0.0);
                 out[c] = 1.0;
                 return Ok(c);

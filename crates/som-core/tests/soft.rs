@@ -223,3 +223,41 @@ fn bad_buffers_and_counts_are_typed_errors() {
         );
     }
 }
+
+#[test]
+fn a_map_replaced_through_som_mut_by_a_smaller_one_shares_among_all_its_units() {
+    let big = som_f64(
+        Lattice::rectangular(1, 4).unwrap(),
+        1,
+        &[0.0, 1.0, 2.0, 3.0],
+    );
+    let mut soft = SoftSom::new(big, Membership::inverse_distance(1.0, 3).unwrap()).unwrap();
+    *soft.som_mut() = som_f64(Lattice::rectangular(1, 2).unwrap(), 1, &[0.0, 1.0]);
+    let mut m = [0.0; 2];
+    assert_eq!(
+        soft.memberships(&[0.25][..], &mut m).unwrap(),
+        StateId::new(0)
+    );
+    assert!(
+        (m[0] - 0.75).abs() < 1e-12 && (m[1] - 0.25).abs() < 1e-12,
+        "{m:?}"
+    );
+}
+
+#[test]
+fn an_x_on_duplicated_weights_is_shared_among_the_k_nearest_only() {
+    let s = som_f64(Lattice::rectangular(1, 3).unwrap(), 1, &[1.0, 1.0, 5.0]);
+    for (k, want) in [
+        (1, [1.0, 0.0, 0.0]),
+        (2, [0.5, 0.5, 0.0]),
+        (3, [0.5, 0.5, 0.0]),
+    ] {
+        let soft = SoftSom::new(s.clone(), Membership::inverse_distance(2.0, k).unwrap()).unwrap();
+        let mut m = [0.0; 3];
+        assert_eq!(
+            soft.memberships(&[1.0][..], &mut m).unwrap(),
+            StateId::new(0)
+        );
+        assert_eq!(m, want, "k {k}");
+    }
+}
