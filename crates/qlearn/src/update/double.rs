@@ -1,4 +1,4 @@
-use super::UpdateRule;
+use super::{UpdateRule, bootstrap, move_toward};
 use crate::QTable;
 use crate::error::{Error, Result};
 use crate::table::argmax;
@@ -90,13 +90,9 @@ impl UpdateRule for DoubleQLearning {
         } else {
             (&mut self.b, &*q)
         };
-        let target = if t.terminated {
-            t.reward
-        } else {
-            let s2 = t.next_state.index();
-            let a_star = argmax(update.row_unchecked(s2));
-            t.reward + gamma * evaluate.row_unchecked(s2)[a_star]
-        };
-        super::move_toward(update, t, target, alpha)
+        let target = bootstrap(t, gamma, |s2| {
+            evaluate.row_unchecked(s2)[argmax(update.row_unchecked(s2))]
+        });
+        move_toward(update, t, target, alpha)
     }
 }

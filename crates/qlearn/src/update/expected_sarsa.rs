@@ -1,7 +1,7 @@
-use super::{UpdateRule, move_toward};
+use super::{UpdateRule, bootstrap, move_toward, scheduled};
 use crate::QTable;
 use crate::bounds::{PROBABILITY, check_schedule};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::table::argmax;
 use rand::Rng;
 use somrl_traits::{ActionId, AnySchedule, Schedule, Transition};
@@ -40,7 +40,7 @@ impl<S: Schedule> ExpectedSarsa<S> {
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidParameter`] naming `epsilon` when the schedule's bounds leave that range
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming `epsilon` when the schedule's bounds leave that range
     /// (a constant epsilon of 1.5).
     pub fn new(epsilon: S) -> Result<Self> {
         check_schedule("epsilon", &epsilon, PROBABILITY)?;
@@ -75,19 +75,15 @@ impl<S: Schedule> UpdateRule for ExpectedSarsa<S> {
         step: u64,
         _rng: &mut R,
     ) -> Result<f64> {
-        let eps = self.epsilon.value(step);
-        if !(0.0..=1.0).contains(&eps) {
-            return Err(Error::ScheduleOutOfRange {
-                name: "epsilon",
-                step,
-                value: eps,
-                expected: "a probability in [0, 1]",
-            });
-        }
-        let target = if t.terminated {
-            t.reward
-        } else {
-            let row = q.row_unchecked(t.next_state.index());
+        let eps = scheduled(
+            "epsilon",
+            &self.epsilon,
+            step,
+            false,
+            "a probability in [0, 1]",
+        )?;
+        let target = bootstrap(t, gamma, |s2| {
+            let row = q.row_unchecked(s2);
             let n = row.len() as f64;
             let mut mean = row.iter().sum::<f64>() / n;
             if !mean.is_finite() {
@@ -95,8 +91,8 @@ impl<S: Schedule> UpdateRule for ExpectedSarsa<S> {
                 // first (only then, so that ordinary values keep their bits).
                 mean = row.iter().map(|v| v / n).sum::<f64>();
             }
-            t.reward + gamma * ((1.0 - eps) * row[argmax(row)] + eps * mean)
-        };
+            (1.0 - eps) * row[argmax(row)] + eps * mean
+        });
         move_toward(q, t, target, alpha)
     }
 }

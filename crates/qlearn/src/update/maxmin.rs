@@ -1,4 +1,4 @@
-use super::{UpdateRule, move_toward};
+use super::{UpdateRule, bootstrap, move_toward};
 use crate::QTable;
 use crate::error::{Error, Result};
 use rand::{Rng, RngExt};
@@ -169,10 +169,7 @@ impl UpdateRule for MaxminQLearning {
         rng: &mut R,
     ) -> Result<f64> {
         self.check_shape(q)?;
-        let target = if t.terminated {
-            t.reward
-        } else {
-            let s2 = t.next_state.index();
+        let target = bootstrap(t, gamma, |s2| {
             let mut best = f64::NEG_INFINITY;
             for (b, v) in q.row_unchecked(s2).iter().enumerate() {
                 let min = self
@@ -184,8 +181,8 @@ impl UpdateRule for MaxminQLearning {
                     best = min;
                 }
             }
-            t.reward + gamma * best
-        };
+            best
+        });
         // No draw for a single estimate: N = 1 leaves the rng as Q-learning leaves it.
         let i = if self.others.is_empty() {
             0

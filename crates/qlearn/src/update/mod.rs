@@ -184,11 +184,31 @@ pub(crate) fn check_discount(gamma: f64) -> Result<f64> {
 /// Q-learning's target: r after a terminal step, else r + gamma max_b Q(s', b).
 #[inline(always)]
 pub(crate) fn q_target(q: &QTable, t: &Transition, gamma: f64) -> f64 {
+    bootstrap(t, gamma, |s2| crate::table::max_of(q.row_unchecked(s2)))
+}
+
+/// Every bootstrapping rule's target: r after a terminal step, else r + gamma v(s'), with v(s')
+/// what `next_value` gives for the next state's index. `next_value` is called only when the
+/// step did not terminate, so a rule that draws to estimate v(s') draws nothing after a
+/// terminal step.
+#[inline(always)]
+pub(crate) fn bootstrap(t: &Transition, gamma: f64, next_value: impl FnOnce(usize) -> f64) -> f64 {
     if t.terminated {
         t.reward
     } else {
-        t.reward + gamma * crate::table::max_of(q.row_unchecked(t.next_state.index()))
+        t.reward + gamma * next_value(t.next_state.index())
     }
+}
+
+/// The TD error y - Q(s, a) and the new value Q(s, a) + alpha (y - Q(s, a)) of an entry whose
+/// value is `old`, checked by [`check_update`] but not written: for a rule with more to check
+/// (or to update) before it writes; [`move_toward`] for one without.
+#[inline(always)]
+pub(crate) fn toward(old: f64, target: f64, alpha: f64) -> Result<(f64, f64)> {
+    let td = target - old;
+    let new = old + alpha * td;
+    check_update(target, td, new)?;
+    Ok((td, new))
 }
 
 /// A schedule's value at `step`, checked against [lo, hi] (`positive`: above lo): a schedule of
@@ -247,9 +267,7 @@ fn overflow(target: f64, td: f64, new: f64) -> Error {
 #[inline(always)]
 pub(crate) fn move_toward(q: &mut QTable, t: &Transition, target: f64, alpha: f64) -> Result<f64> {
     let e = q.entry_mut(t.state.index(), t.action.index());
-    let td = target - *e;
-    let new = *e + alpha * td;
-    check_update(target, td, new)?;
+    let (td, new) = toward(*e, target, alpha)?;
     *e = new;
     Ok(td)
 }

@@ -1,4 +1,4 @@
-use super::{UpdateRule, check_update, scheduled};
+use super::{UpdateRule, scheduled, toward};
 use crate::QTable;
 use crate::bounds::{STEP_SIZE, check_schedule};
 use crate::error::{Error, Result};
@@ -152,9 +152,7 @@ impl<S: Schedule> UpdateRule for RLearning<S> {
         let row = q.row_unchecked(s);
         let (old, max_before) = (row[a], max_of(row));
         let target = t.reward - self.rho + next;
-        let td = target - old;
-        let new = old + alpha * td;
-        check_update(target, td, new)?;
+        let (td, new) = toward(old, target, alpha)?;
         // The row's max after Q(s, a) takes `new`.
         let max_after = if new >= max_before {
             new

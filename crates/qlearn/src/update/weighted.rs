@@ -1,4 +1,4 @@
-use super::{UpdateRule, check_update};
+use super::{UpdateRule, bootstrap, toward};
 use crate::QTable;
 use crate::error::{Error, Result};
 use rand::{Rng, RngExt};
@@ -342,17 +342,10 @@ impl UpdateRule for WeightedQLearning {
         rng: &mut R,
     ) -> Result<f64> {
         self.check_shape(q)?;
-        let target = if t.terminated {
-            t.reward
-        } else {
-            t.reward + gamma * self.weighted_value(q, t.next_state.index(), rng)
-        };
+        let target = bootstrap(t, gamma, |s2| self.weighted_value(q, s2, rng));
         let (s, a) = (t.state.index(), t.action.index());
         let i = s * self.n_actions + a;
-        let e = q.row_unchecked(s)[a];
-        let td = target - e;
-        let new = e + alpha * td;
-        check_update(target, td, new)?;
+        let (td, new) = toward(q.row_unchecked(s)[a], target, alpha)?;
         let p = self.stats[i];
         let sd = (1.0 - alpha).sqrt() * p.sd.hypot(alpha.sqrt() * td);
         if !sd.is_finite() {
