@@ -66,16 +66,6 @@ where
         self.sigma
     }
 
-    /// The inner world.
-    pub fn inner(&self) -> &E {
-        &self.env
-    }
-
-    /// The inner world, owned.
-    pub fn into_inner(self) -> E {
-        self.env
-    }
-
     fn add_noise<R: Rng + ?Sized>(
         &self,
         x: &mut E::Observation,
@@ -98,35 +88,28 @@ where
     }
 }
 
-impl<E> Environment for ObservationNoise<E>
+wrapper!(ObservationNoise where E::Observation: AsMut<[f64]>, E::Error: From<NonFinite>);
+
+impl<E> super::Hooks<E> for ObservationNoise<E>
 where
     E: Environment,
     E::Observation: AsMut<[f64]>,
     E::Error: From<NonFinite>,
 {
-    type Observation = E::Observation;
-    type Error = E::Error;
-
-    fn n_actions(&self) -> usize {
-        self.env.n_actions()
+    fn after_reset<R: Rng + ?Sized>(
+        &mut self,
+        first: &mut E::Observation,
+        rng: &mut R,
+    ) -> std::result::Result<(), E::Error> {
+        self.add_noise(first, rng)
     }
 
-    fn reset<R: Rng + ?Sized>(
+    fn after_step<R: Rng + ?Sized>(
         &mut self,
+        _executed: ActionId,
+        step: &mut Step<E::Observation>,
         rng: &mut R,
-    ) -> std::result::Result<E::Observation, E::Error> {
-        let mut x = self.env.reset(rng)?;
-        self.add_noise(&mut x, rng)?;
-        Ok(x)
-    }
-
-    fn step<R: Rng + ?Sized>(
-        &mut self,
-        action: ActionId,
-        rng: &mut R,
-    ) -> std::result::Result<Step<E::Observation>, E::Error> {
-        let mut step = self.env.step(action, rng)?;
-        self.add_noise(&mut step.observation, rng)?;
-        Ok(step)
+    ) -> std::result::Result<(), E::Error> {
+        self.add_noise(&mut step.observation, rng)
     }
 }

@@ -78,41 +78,22 @@ impl<E: Environment> StickyActions<E> {
     pub fn previous(&self) -> Option<ActionId> {
         self.previous
     }
-
-    /// The inner world.
-    pub fn inner(&self) -> &E {
-        &self.env
-    }
-
-    /// The inner world, owned.
-    pub fn into_inner(self) -> E {
-        self.env
-    }
 }
 
-impl<E: Environment> Environment for StickyActions<E> {
-    type Observation = E::Observation;
-    type Error = E::Error;
+wrapper!(StickyActions);
 
-    fn n_actions(&self) -> usize {
-        self.env.n_actions()
-    }
-
-    fn reset<R: Rng + ?Sized>(
+impl<E: Environment> super::Hooks<E> for StickyActions<E> {
+    fn after_reset<R: Rng + ?Sized>(
         &mut self,
-        rng: &mut R,
-    ) -> std::result::Result<E::Observation, E::Error> {
-        let first = self.env.reset(rng)?;
+        _first: &mut E::Observation,
+        _rng: &mut R,
+    ) -> std::result::Result<(), E::Error> {
         self.previous = self.initial;
-        Ok(first)
+        Ok(())
     }
 
-    fn step<R: Rng + ?Sized>(
-        &mut self,
-        action: ActionId,
-        rng: &mut R,
-    ) -> std::result::Result<Step<E::Observation>, E::Error> {
-        let executed = match self.previous {
+    fn executed<R: Rng + ?Sized>(&mut self, action: ActionId, rng: &mut R) -> ActionId {
+        match self.previous {
             Some(prev)
                 if action.index() < self.env.n_actions()
                     && self.p > 0.0
@@ -121,9 +102,16 @@ impl<E: Environment> Environment for StickyActions<E> {
                 prev
             }
             _ => action,
-        };
-        let step = self.env.step(executed, rng)?;
+        }
+    }
+
+    fn after_step<R: Rng + ?Sized>(
+        &mut self,
+        executed: ActionId,
+        _step: &mut Step<E::Observation>,
+        _rng: &mut R,
+    ) -> std::result::Result<(), E::Error> {
         self.previous = Some(executed);
-        Ok(step)
+        Ok(())
     }
 }

@@ -60,43 +60,28 @@ impl<E: Environment> TimeLimit<E> {
     pub fn elapsed(&self) -> u64 {
         self.elapsed
     }
-
-    /// The inner world.
-    pub fn inner(&self) -> &E {
-        &self.env
-    }
-
-    /// The inner world, owned.
-    pub fn into_inner(self) -> E {
-        self.env
-    }
 }
 
-impl<E: Environment> Environment for TimeLimit<E> {
-    type Observation = E::Observation;
-    type Error = E::Error;
+wrapper!(TimeLimit);
 
-    fn n_actions(&self) -> usize {
-        self.env.n_actions()
-    }
-
-    fn reset<R: Rng + ?Sized>(
+impl<E: Environment> super::Hooks<E> for TimeLimit<E> {
+    fn after_reset<R: Rng + ?Sized>(
         &mut self,
-        rng: &mut R,
-    ) -> std::result::Result<E::Observation, E::Error> {
-        let first = self.env.reset(rng)?;
+        _first: &mut E::Observation,
+        _rng: &mut R,
+    ) -> std::result::Result<(), E::Error> {
         self.elapsed = 0;
-        Ok(first)
+        Ok(())
     }
 
-    fn step<R: Rng + ?Sized>(
+    fn after_step<R: Rng + ?Sized>(
         &mut self,
-        action: ActionId,
-        rng: &mut R,
-    ) -> std::result::Result<Step<E::Observation>, E::Error> {
-        let mut step = self.env.step(action, rng)?;
+        _executed: ActionId,
+        step: &mut Step<E::Observation>,
+        _rng: &mut R,
+    ) -> std::result::Result<(), E::Error> {
         self.elapsed = self.elapsed.saturating_add(1);
         step.truncated |= self.elapsed >= self.max_steps;
-        Ok(step)
+        Ok(())
     }
 }
