@@ -144,6 +144,30 @@ impl<E, P, U, S> AgentBuilder<E, P, U, S> {
     }
 }
 
+impl<E, P, U, S> AgentBuilder<E, P, U, S> {
+    /// The parts given so far, unchecked (the update rule aside): for
+    /// [`SoftAgentBuilder`](crate::SoftAgentBuilder), which collects its parts in this builder
+    /// and checks them its own way.
+    #[allow(clippy::type_complexity)]
+    pub(crate) fn into_parts(
+        self,
+    ) -> (
+        Option<E>,
+        Option<P>,
+        Option<StepSize<S>>,
+        Option<f64>,
+        Option<QTable>,
+    ) {
+        (
+            self.encoder,
+            self.policy,
+            self.step_size,
+            self.gamma,
+            self.table,
+        )
+    }
+}
+
 impl<E, P, U: UpdateRule, S: Schedule> AgentBuilder<E, P, U, S> {
     /// The agent, once every part is checked.
     ///

@@ -5,7 +5,7 @@ use crate::episode::{Actor, Episode, Rewards, check_run, run_actor};
 use crate::error::{Error, Result};
 use crate::table::max_of;
 use crate::update::{check_discount, check_update};
-use crate::{QTable, StepSize};
+use crate::{AgentBuilder, QLearning, QTable, StepSize};
 use rand::Rng;
 use somrl_traits::{
     __private::try_filled, ActionId, AnySchedule, Environment, InvalidParameter, NonFinite, Policy,
@@ -95,11 +95,7 @@ impl SoftAgent<(), ()> {
     /// The builder of a soft agent, one method per part (see [`SoftAgentBuilder`]).
     pub fn builder() -> SoftAgentBuilder {
         SoftAgentBuilder {
-            quantizer: None,
-            policy: None,
-            step_size: None,
-            gamma: None,
-            table: None,
+            parts: AgentBuilder::default(),
         }
     }
 }
@@ -290,58 +286,46 @@ where
 #[derive(Debug, Clone)]
 #[must_use = "a builder does nothing until `build()`"]
 pub struct SoftAgentBuilder<Q = (), P = (), S = AnySchedule> {
-    quantizer: Option<Q>,
-    policy: Option<P>,
-    step_size: Option<StepSize<S>>,
-    gamma: Option<f64>,
-    table: Option<QTable>,
+    /// The parts given so far, collected as an [`AgentBuilder`] collects an agent's (the
+    /// quantizer in the encoder's place; the update rule is not used).
+    parts: AgentBuilder<Q, P, QLearning, S>,
 }
 
 impl<Q, P, S> SoftAgentBuilder<Q, P, S> {
     /// The soft state encoder: any [`SoftQuantizer`] (`som_core::SoftSom`). Required.
     pub fn quantizer<Q2>(self, quantizer: Q2) -> SoftAgentBuilder<Q2, P, S> {
         SoftAgentBuilder {
-            quantizer: Some(quantizer),
-            policy: self.policy,
-            step_size: self.step_size,
-            gamma: self.gamma,
-            table: self.table,
+            parts: self.parts.encoder(quantizer),
         }
     }
 
     /// The behaviour policy, choosing from the blended values Q(x, .). Required.
     pub fn policy<P2>(self, policy: P2) -> SoftAgentBuilder<Q, P2, S> {
         SoftAgentBuilder {
-            quantizer: self.quantizer,
-            policy: Some(policy),
-            step_size: self.step_size,
-            gamma: self.gamma,
-            table: self.table,
+            parts: self.parts.policy(policy),
         }
     }
 
     /// The step size alpha: a [`StepSize::Global`] schedule. Required.
     pub fn step_size<S2>(self, step_size: StepSize<S2>) -> SoftAgentBuilder<Q, P, S2> {
         SoftAgentBuilder {
-            quantizer: self.quantizer,
-            policy: self.policy,
-            step_size: Some(step_size),
-            gamma: self.gamma,
-            table: self.table,
+            parts: self.parts.step_size(step_size),
         }
     }
 
     /// The discount gamma, in [0, 1]. Required.
-    pub fn gamma(mut self, gamma: f64) -> Self {
-        self.gamma = Some(gamma);
-        self
+    pub fn gamma(self, gamma: f64) -> Self {
+        Self {
+            parts: self.parts.gamma(gamma),
+        }
     }
 
     /// The table to learn into (its actions and initial value; it grows to the quantizer's
     /// states). Required.
-    pub fn table(mut self, table: QTable) -> Self {
-        self.table = Some(table);
-        self
+    pub fn table(self, table: QTable) -> Self {
+        Self {
+            parts: self.parts.table(table),
+        }
     }
 
     /// The agent, once every part is checked.
@@ -356,12 +340,13 @@ impl<Q, P, S> SoftAgentBuilder<Q, P, S> {
     where
         S: Schedule,
     {
+        let (quantizer, policy, step_size, gamma, table) = self.parts.into_parts();
         let missing = |part| Error::MissingPart { part };
-        let quantizer = self.quantizer.ok_or(missing("quantizer"))?;
-        let policy = self.policy.ok_or(missing("policy"))?;
-        let step_size = self.step_size.ok_or(missing("step_size"))?;
-        let gamma = check_discount(self.gamma.ok_or(missing("gamma"))?)?;
-        let table = self.table.ok_or(missing("table"))?;
+        let quantizer = quantizer.ok_or(missing("quantizer"))?;
+        let policy = policy.ok_or(missing("policy"))?;
+        let step_size = step_size.ok_or(missing("step_size"))?;
+        let gamma = check_discount(gamma.ok_or(missing("gamma"))?)?;
+        let table = table.ok_or(missing("table"))?;
         step_size.check()?;
         if let StepSize::VisitCount { exponent } = step_size {
             let msg = "a global schedule (visit counts are not defined for soft states)";
