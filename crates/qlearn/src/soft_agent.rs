@@ -3,7 +3,7 @@
 
 use crate::episode::{Actor, Episode, Rewards, check_run, run_actor};
 use crate::error::{Error, Result};
-use crate::table::max_of;
+use crate::table::{max_of, reserve_to};
 use crate::update::{check_discount, check_update};
 use crate::{AgentBuilder, QLearning, QTable, StepSize};
 use rand::Rng;
@@ -183,11 +183,8 @@ where
                 "the soft quantizer has fewer states than before",
             ));
         }
-        let extra = n - self.mu_next.len();
         for buffer in [&mut self.mu, &mut self.mu_next] {
-            buffer
-                .try_reserve_exact(extra)
-                .map_err(|_| Error::TooManyStates)?;
+            reserve_to(buffer, n)?;
         }
         self.table.ensure_states(n)?;
         self.mu.resize(n, 0.0);

@@ -183,12 +183,8 @@ impl QTable {
         if n_states <= self.n_states() {
             return Ok(());
         }
-        let len = n_states
-            .checked_mul(self.n_actions)
-            .ok_or(Error::TooManyStates)?;
-        self.values
-            .try_reserve_exact(len - self.values.len())
-            .map_err(|_| Error::TooManyStates)?;
+        let len = pairs(n_states, self.n_actions)?;
+        reserve_to(&mut self.values, len)?;
         self.values.resize(len, self.initial);
         self.n_states = n_states;
         Ok(())
@@ -197,12 +193,7 @@ impl QTable {
     /// Reserves the memory of `n_states` states without growing the table, so that
     /// [`ensure_states`](Self::ensure_states) to at most `n_states` cannot fail afterwards.
     pub(crate) fn reserve_states(&mut self, n_states: usize) -> Result<()> {
-        let len = n_states
-            .checked_mul(self.n_actions)
-            .ok_or(Error::TooManyStates)?;
-        self.values
-            .try_reserve_exact(len.saturating_sub(self.values.len()))
-            .map_err(|_| Error::TooManyStates)
+        reserve_to(&mut self.values, pairs(n_states, self.n_actions)?)
     }
 
     #[inline]
@@ -338,6 +329,29 @@ pub(crate) fn argmax(row: &[f64]) -> usize {
         }
     }
     best
+}
+
+/// The number of pairs (s, a) of `n_states` states and `n_actions` actions: the length of a
+/// table's values, or of a rule's statistics kept per pair.
+///
+/// # Errors
+///
+/// [`Error::TooManyStates`] when it overflows `usize`.
+#[inline]
+pub(crate) fn pairs(n_states: usize, n_actions: usize) -> Result<usize> {
+    n_states.checked_mul(n_actions).ok_or(Error::TooManyStates)
+}
+
+/// Reserves the memory for `v` to hold `len` elements (nothing when it holds as many), so that
+/// growing several vectors together can reserve all of them before it grows any.
+///
+/// # Errors
+///
+/// [`Error::TooManyStates`] when the memory cannot be had; `v` is then unchanged.
+#[inline]
+pub(crate) fn reserve_to<T>(v: &mut Vec<T>, len: usize) -> Result<()> {
+    v.try_reserve_exact(len.saturating_sub(v.len()))
+        .map_err(|_| Error::TooManyStates)
 }
 
 impl ActionValues for QTable {

@@ -1,6 +1,7 @@
 use super::{UpdateRule, bootstrap, move_toward};
 use crate::QTable;
 use crate::error::{Error, Result};
+use crate::table::reserve_to;
 use rand::{Rng, RngExt};
 use somrl_traits::{ActionId, Transition, param};
 
@@ -70,9 +71,7 @@ impl MaxminQLearningBuilder {
     pub fn build(self, table: &QTable) -> Result<MaxminQLearning> {
         check_estimates(self.estimates)?;
         let mut others = Vec::new();
-        others
-            .try_reserve_exact(self.estimates - 1)
-            .map_err(|_| Error::TooManyStates)?;
+        reserve_to(&mut others, self.estimates - 1)?;
         for _ in 1..self.estimates {
             others.push(table.try_clone()?);
         }

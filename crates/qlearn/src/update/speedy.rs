@@ -1,7 +1,7 @@
 use super::{UpdateRule, check_update};
 use crate::QTable;
 use crate::error::{Error, Result};
-use crate::table::max_of;
+use crate::table::{max_of, pairs, reserve_to};
 use rand::Rng;
 use somrl_traits::{ActionId, Transition};
 
@@ -200,19 +200,13 @@ impl UpdateRule for SpeedyQLearning {
     }
 
     fn ensure_states(&mut self, n_states: usize) -> Result<()> {
-        let len = n_states
-            .checked_mul(self.n_actions)
-            .ok_or(Error::TooManyStates)?;
+        let len = pairs(n_states, self.n_actions)?;
         if len > self.updates.len() {
             let per_entry = self.previous_kind == SpeedyPrevious::PerEntry;
             // Both reserved before either grows: a failure leaves them as they were.
-            self.updates
-                .try_reserve_exact(len - self.updates.len())
-                .map_err(|_| Error::TooManyStates)?;
+            reserve_to(&mut self.updates, len)?;
             if per_entry {
-                self.before
-                    .try_reserve_exact(len.saturating_sub(self.before.len()))
-                    .map_err(|_| Error::TooManyStates)?;
+                reserve_to(&mut self.before, len)?;
                 self.before.resize(len, self.initial);
             }
             self.updates.resize(len, 0);

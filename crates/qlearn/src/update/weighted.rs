@@ -1,6 +1,7 @@
 use super::{UpdateRule, bootstrap, toward};
 use crate::QTable;
 use crate::error::{Error, Result};
+use crate::table::{pairs, reserve_to};
 use rand::{Rng, RngExt};
 use somrl_traits::{ActionId, Transition, param};
 
@@ -314,13 +315,9 @@ impl UpdateRule for WeightedQLearning {
     }
 
     fn ensure_states(&mut self, n_states: usize) -> Result<()> {
-        let len = n_states
-            .checked_mul(self.n_actions)
-            .ok_or(Error::TooManyStates)?;
+        let len = pairs(n_states, self.n_actions)?;
         if len > self.stats.len() {
-            self.stats
-                .try_reserve_exact(len - self.stats.len())
-                .map_err(|_| Error::TooManyStates)?;
+            reserve_to(&mut self.stats, len)?;
             self.stats.resize(len, PairStats::default());
         }
         Ok(())
