@@ -766,16 +766,36 @@ fn cell_text(s: Option<Summary>, decimals: usize) -> String {
     s.map_or_else(|| "-".into(), |s| s.mean_ci(decimals))
 }
 
+/// The head of a Markdown table: `lead`, the `n_lead` first cells ("| a | b |"), then the cells
+/// `column` writes for each of `items` (`per_item` cells each, " x | y |"), and the separator
+/// line under them all.
+fn table_head<T>(
+    lead: &str,
+    n_lead: usize,
+    items: &[T],
+    per_item: usize,
+    column: impl Fn(&T) -> String,
+) -> String {
+    let mut out = String::from(lead);
+    for item in items {
+        out.push_str(&column(item));
+    }
+    out.push_str("\n|");
+    out.push_str(&"---|".repeat(n_lead + per_item * items.len()));
+    out.push('\n');
+    out
+}
+
 /// The pollution question's total rewards: a line per controller and SOM schedule, a column
 /// per motor weight, mean [95% interval].
 pub fn pollution_table(study: &OpenStudy) -> String {
-    let mut out = String::from("| controller | SOM learning rate (Q side if not the study's) |");
-    for w in MOTOR_WEIGHTS {
-        out.push_str(&format!(" motors x{w} |"));
-    }
-    out.push_str("\n|---|---|");
-    out.push_str(&"---|".repeat(MOTOR_WEIGHTS.len()));
-    out.push('\n');
+    let mut out = table_head(
+        "| controller | SOM learning rate (Q side if not the study's) |",
+        2,
+        &MOTOR_WEIGHTS,
+        1,
+        |w| format!(" motors x{w} |"),
+    );
     for chunk in study.pollution.chunks(MOTOR_WEIGHTS.len()) {
         // pollution_rows: the weights vary fastest.
         let (row, _) = &chunk[0];
@@ -927,13 +947,9 @@ pub fn correlation_table(study: &OpenStudy) -> String {
 /// The scalability question: a line per row, for each sonar count the mean total reward and
 /// the mean states used (of the states the row has), mean [95% interval].
 pub fn scaling_table(study: &OpenStudy) -> String {
-    let mut out = String::from("| controller |");
-    for n in SONAR_COUNTS {
-        out.push_str(&format!(" {n} sonar(s): total | states used / states |"));
-    }
-    out.push_str("\n|---|");
-    out.push_str(&"---|---|".repeat(SONAR_COUNTS.len()));
-    out.push('\n');
+    let mut out = table_head("| controller |", 1, &SONAR_COUNTS, 2, |n| {
+        format!(" {n} sonar(s): total | states used / states |")
+    });
     for chunk in study.scaling.chunks(SONAR_COUNTS.len()) {
         out.push_str(&format!("| {} |", chunk[0].row));
         for cell in chunk {
@@ -1059,6 +1075,17 @@ mod tests {
                 .is_some_and(|c| (0.0..=1.0).contains(&c))
         );
         assert!(run.states_used >= 1 && run.states_used <= 36);
+    }
+
+    #[test]
+    fn a_table_head_has_its_cells_and_one_rule_cell_each() {
+        let head = table_head("| row |", 1, &[1, 3], 2, |n| format!(" {n}: a | {n}: b |"));
+        assert_eq!(
+            head,
+            "| row | 1: a | 1: b | 3: a | 3: b |\n|---|---|---|---|---|\n"
+        );
+        let head = table_head("| a | b |", 2, &[0.5], 1, |w| format!(" x{w} |"));
+        assert_eq!(head, "| a | b | x0.5 |\n|---|---|---|\n");
     }
 
     #[test]
