@@ -1,6 +1,7 @@
-use super::{UpdateRule, move_toward};
+use super::{UpdateRule, bootstrap, move_toward};
 use crate::QTable;
 use crate::error::{Error, Result};
+use crate::table::reserve_to;
 use rand::{Rng, RngExt};
 use somrl_traits::{ActionId, Transition, param};
 
@@ -73,9 +74,7 @@ impl MaxminQLearningBuilder {
     pub fn build(self, table: &QTable) -> Result<MaxminQLearning> {
         check_estimates(self.estimates)?;
         let mut others = Vec::new();
-        others
-            .try_reserve_exact(self.estimates - 1)
-            .map_err(|_| Error::TooManyStates)?;
+        reserve_to(&mut others, self.estimates - 1)?;
         for _ in 1..self.estimates {
             others.push(table.try_clone()?);
         }
@@ -172,10 +171,7 @@ impl UpdateRule for MaxminQLearning {
         rng: &mut R,
     ) -> Result<f64> {
         self.check_shape(q)?;
-        let target = if t.terminated {
-            t.reward
-        } else {
-            let s2 = t.next_state.index();
+        let target = bootstrap(t, gamma, |s2| {
             let mut best = f64::NEG_INFINITY;
             for (b, v) in q.row_unchecked(s2).iter().enumerate() {
                 let min = self
@@ -187,8 +183,8 @@ impl UpdateRule for MaxminQLearning {
                     best = min;
                 }
             }
-            t.reward + gamma * best
-        };
+            best
+        });
         // No draw for a single estimate: N = 1 leaves the rng as Q-learning leaves it.
         let i = if self.others.is_empty() {
             0

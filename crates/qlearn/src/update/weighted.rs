@@ -1,6 +1,7 @@
-use super::{UpdateRule, check_update};
+use super::{UpdateRule, bootstrap, toward};
 use crate::QTable;
 use crate::error::{Error, Result};
+use crate::table::{pairs, reserve_to};
 use rand::{Rng, RngExt};
 use somrl_traits::{ActionId, Transition, param};
 
@@ -314,13 +315,9 @@ impl UpdateRule for WeightedQLearning {
     }
 
     fn ensure_states(&mut self, n_states: usize) -> Result<()> {
-        let len = n_states
-            .checked_mul(self.n_actions)
-            .ok_or(Error::TooManyStates)?;
+        let len = pairs(n_states, self.n_actions)?;
         if len > self.stats.len() {
-            self.stats
-                .try_reserve_exact(len - self.stats.len())
-                .map_err(|_| Error::TooManyStates)?;
+            reserve_to(&mut self.stats, len)?;
             self.stats.resize(len, PairStats::default());
         }
         Ok(())
@@ -342,17 +339,10 @@ impl UpdateRule for WeightedQLearning {
         rng: &mut R,
     ) -> Result<f64> {
         self.check_shape(q)?;
-        let target = if t.terminated {
-            t.reward
-        } else {
-            t.reward + gamma * self.weighted_value(q, t.next_state.index(), rng)
-        };
+        let target = bootstrap(t, gamma, |s2| self.weighted_value(q, s2, rng));
         let (s, a) = (t.state.index(), t.action.index());
         let i = s * self.n_actions + a;
-        let e = q.row_unchecked(s)[a];
-        let td = target - e;
-        let new = e + alpha * td;
-        check_update(target, td, new)?;
+        let (td, new) = toward(q.row_unchecked(s)[a], target, alpha)?;
         let p = self.stats[i];
         let sd = (1.0 - alpha).sqrt() * p.sd.hypot(alpha.sqrt() * td);
         if !sd.is_finite() {
