@@ -216,12 +216,16 @@ fn shift_for(m: f64) -> i32 {
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct BatchAccumulator {
-    units: usize,
-    dim: usize,
+    pub(crate) units: usize,
+    pub(crate) dim: usize,
     scale: FixedPointScale,
-    multipliers: Vec<f64>,
-    sums: Vec<i128>,
-    counts: Vec<u64>,
+    pub(crate) multipliers: Vec<f64>,
+    pub(crate) sums: Vec<i128>,
+    pub(crate) counts: Vec<u64>,
+    /// Empty, or (once samples with missing components have been accumulated, see
+    /// [`BatchAccumulator::accumulate_masked`]) units x dim counts: how many of the samples
+    /// each unit won have each component present.
+    pub(crate) component_counts: Vec<u64>,
 }
 
 impl BatchAccumulator {
@@ -245,6 +249,7 @@ impl BatchAccumulator {
             multipliers,
             sums: vec![0; som.n_units() * som.dim()],
             counts: vec![0; som.n_units()],
+            component_counts: Vec::new(),
         })
     }
 
@@ -252,6 +257,28 @@ impl BatchAccumulator {
     pub fn clear(&mut self) {
         self.sums.fill(0);
         self.counts.fill(0);
+        self.component_counts.clear();
+    }
+
+    /// For each unit and component (units x dim values), how many of the samples the unit won
+    /// have that component present; `None` until a sample with missing components has been
+    /// accumulated (every component of every sample is present: [`counts`](Self::counts)
+    /// says it all).
+    pub fn component_counts(&self) -> Option<&[u64]> {
+        (!self.component_counts.is_empty()).then_some(&self.component_counts[..])
+    }
+
+    /// The component counts, made explicit (each unit's count for every component) if none
+    /// were kept.
+    pub(crate) fn expanded_component_counts(&self) -> Vec<u64> {
+        if self.component_counts.is_empty() {
+            self.counts
+                .iter()
+                .flat_map(|c| std::iter::repeat_n(*c, self.dim))
+                .collect()
+        } else {
+            self.component_counts.clone()
+        }
     }
 
     /// How many samples each unit won.
@@ -281,7 +308,7 @@ impl BatchAccumulator {
         &self.scale
     }
 
-    fn check_som<T: Float, N>(&self, som: &Som<T, N>) -> Result<()> {
+    pub(crate) fn check_som<T: Float, N>(&self, som: &Som<T, N>) -> Result<()> {
         if som.n_units() != self.units {
             return Err(Error::AccumulatorMismatch(
                 "the map has a different number of units than the accumulator",
@@ -330,10 +357,7 @@ impl BatchAccumulator {
         let flat = data.as_flat();
         // Contiguous pieces, one per thread: integer sums make the result the same for any
         // number of pieces, and few pieces keep the merging cheap.
-        #[cfg(feature = "parallel")]
-        let pieces = rayon::current_num_threads().clamp(1, data.n_samples().div_ceil(CHUNK));
-        #[cfg(not(feature = "parallel"))]
-        let pieces = 1;
+        let pieces = pieces(data.n_samples());
         let per_piece = data.n_samples().div_ceil(pieces).div_ceil(CHUNK) * CHUNK * self.dim;
         let run = |piece: &[T]| {
             let mut p = Partial::zeros(self.units, self.dim);
@@ -351,13 +375,24 @@ impl BatchAccumulator {
         let partials: Vec<Partial<T>> = flat.chunks(per_piece).map(run).collect();
         for p in &partials {
             add_exactly(&mut self.sums, &mut self.counts, &p.sums, &p.counts)?;
+            if !self.component_counts.is_empty() {
+                // Every component of these samples is present. No overflow: a component's
+                // count is at most its unit's, which `add_exactly` showed fits.
+                for (cc, n) in self
+                    .component_counts
+                    .chunks_exact_mut(self.dim)
+                    .zip(&p.counts)
+                {
+                    cc.iter_mut().for_each(|c| *c += n);
+                }
+            }
         }
         Ok(())
     }
 
     /// Checks, once per call, that every value of `data` fits the fixed-point grid, so that the
     /// conversions in the accumulation loop cannot overflow.
-    fn check_range<T: Float>(&self, data: &Dataset<'_, T>) -> Result<()> {
+    pub(crate) fn check_range<T: Float>(&self, data: &Dataset<'_, T>) -> Result<()> {
         let mut max_abs = vec![0.0f64; self.dim];
         for x in data.samples() {
             for (m, v) in max_abs.iter_mut().zip(x) {
@@ -398,7 +433,17 @@ impl BatchAccumulator {
                 "the accumulators use different fixed-point scales: build both from one merged scale",
             ));
         }
-        add_exactly(&mut self.sums, &mut self.counts, &other.sums, &other.counts)
+        if self.component_counts.is_empty() && other.component_counts.is_empty() {
+            return add_exactly(&mut self.sums, &mut self.counts, &other.sums, &other.counts);
+        }
+        let mut components = self.expanded_component_counts();
+        add_exactly(&mut self.sums, &mut self.counts, &other.sums, &other.counts)?;
+        // No overflow: each component count is at most its unit's count, which fits.
+        for (a, b) in components.iter_mut().zip(other.expanded_component_counts()) {
+            *a += b;
+        }
+        self.component_counts = components;
+        Ok(())
     }
 
     /// The fixed-point sums themselves, unit after unit (units x dim values): dimension d of
@@ -463,9 +508,34 @@ impl BatchAccumulator {
     }
 }
 
+/// How many contiguous pieces to accumulate `n` samples in: one per rayon thread (feature
+/// `parallel`), at most one per block of samples; integer sums make the result the same for any
+/// number of pieces, and few pieces keep the merging cheap.
+pub(crate) fn pieces(n: usize) -> usize {
+    #[cfg(feature = "parallel")]
+    return rayon::current_num_threads().clamp(1, n.div_ceil(CHUNK));
+    #[cfg(not(feature = "parallel"))]
+    {
+        let _ = n;
+        1
+    }
+}
+
+/// sums += x scaled to the fixed-point grid (`mult`: 2^shift per dimension), for a sample that
+/// the accumulator's `check_range` has accepted.
+#[inline(always)]
+pub(crate) fn add_scaled<T: Float>(sums: &mut [i128], x: &[T], mult: &[f64]) {
+    for ((s, v), m) in sums.iter_mut().zip(x).zip(mult) {
+        let scaled = v.as_f64() * m;
+        // SAFETY: `check_range` showed |scaled| < 2^63 for every value of the data, and
+        // the values are finite (a `Dataset` holds no NaN or infinity).
+        *s += unsafe { scaled.to_int_unchecked::<i64>() } as i128;
+    }
+}
+
 /// sums += more_sums and counts += more_counts, element by element, or an error (and no change)
 /// if a sum or count would overflow.
-fn add_exactly(
+pub(crate) fn add_exactly(
     sums: &mut [i128],
     counts: &mut [u64],
     more_sums: &[i128],
@@ -518,13 +588,7 @@ impl<T: Float> Partial<T> {
         let dim = mult.len();
         codebook.winners(chunk, &mut self.block, &mut self.winners);
         for (x, &c) in chunk.chunks_exact(dim).zip(&self.winners) {
-            let sums = &mut self.sums[c * dim..(c + 1) * dim];
-            for ((s, v), m) in sums.iter_mut().zip(x).zip(mult) {
-                let scaled = v.as_f64() * m;
-                // SAFETY: `check_range` showed |scaled| < 2^63 for every value of the data, and
-                // the values are finite (a `Dataset` holds no NaN or infinity).
-                *s += unsafe { scaled.to_int_unchecked::<i64>() } as i128;
-            }
+            add_scaled(&mut self.sums[c * dim..(c + 1) * dim], x, mult);
             self.counts[c] += 1;
         }
     }
@@ -612,25 +676,39 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
             }
         }
         // A: |hit| x units, A[i, j] = h between winner hit[i] and unit j.
+        // The denominators: one per unit, or one per unit and component when samples with
+        // missing components were accumulated (each component averages the samples that have
+        // it; with every component present both give the same bits).
+        let masked = !acc.component_counts.is_empty();
+        let per_unit = if masked { dim } else { 1 };
         let mut a = nalgebra::DMatrix::<f64>::zeros(hit.len(), units);
-        let mut den = vec![0.0; units];
+        let mut den = vec![0.0; units * per_unit];
         {
             let pair = self.neighborhood_pairs(step);
             for j in 0..units {
                 for (i, &k) in hit.iter().enumerate() {
                     let h = pair.h(k, j);
                     a[(i, j)] = h;
-                    den[j] += h * acc.counts[k] as f64;
+                    if masked {
+                        let counts = &acc.component_counts[k * dim..(k + 1) * dim];
+                        for (dj, n) in den[j * dim..(j + 1) * dim].iter_mut().zip(counts) {
+                            *dj += h * *n as f64;
+                        }
+                    } else {
+                        den[j] += h * acc.counts[k] as f64;
+                    }
                 }
             }
         }
+        let den_of = |j: usize, k: usize| den[j * per_unit + k % per_unit];
         let mut num = &s * &a;
         // The new weights, checked before any is written: sums given through
         // `from_raw_parts`, or a neighbourhood's h, can make a mean overflow the float type.
         for (j, mut col) in num.column_iter_mut().enumerate() {
-            if den[j] > 0.0 {
-                for (k, v) in col.iter_mut().enumerate() {
-                    let w = T::of(*v / den[j]);
+            for (k, v) in col.iter_mut().enumerate() {
+                let d = den_of(j, k);
+                if d > 0.0 {
+                    let w = T::of(*v / d);
                     if !w.is_finite_value() {
                         return Err(Error::NonFiniteUpdate {
                             unit: j,
@@ -643,8 +721,8 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
             }
         }
         for (j, w) in self.weights.rows_mut().enumerate() {
-            if den[j] > 0.0 {
-                for (wk, n) in w.iter_mut().zip(num.column(j).iter()) {
+            for (k, (wk, n)) in w.iter_mut().zip(num.column(j).iter()).enumerate() {
+                if den_of(j, k) > 0.0 {
                     *wk = T::of(*n);
                 }
             }

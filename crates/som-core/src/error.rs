@@ -154,6 +154,30 @@ pub enum Error {
         /// The value it would have got.
         value: f64,
     },
+    /// A mask of presence whose length is not that of the values it marks.
+    #[error("a mask of {mask} flags for {values} values: expected one flag per value")]
+    MaskShape {
+        /// The number of values.
+        values: usize,
+        /// The number of flags.
+        mask: usize,
+    },
+    /// A sample with more missing components than the fraction allowed (kohonen's
+    /// `maxNA.fraction`).
+    #[error(
+        "sample {sample} misses {missing} of its {dim} components: expected at most a fraction \
+         {max_fraction} missing (the data set's max_missing_fraction)"
+    )]
+    TooManyMissing {
+        /// The sample's index (0 for a single sample).
+        sample: usize,
+        /// How many of its components are missing.
+        missing: usize,
+        /// The dimension.
+        dim: usize,
+        /// The largest fraction allowed.
+        max_fraction: f64,
+    },
     /// Any other error of a schedule or of somrl-traits (a schedule's parameter errors become
     /// [`Error::InvalidParameter`], see the `From` impl).
     #[error(transparent)]

@@ -12,6 +12,7 @@ mod gemm_winners;
 mod init;
 mod kernels;
 mod lattice;
+mod missing;
 pub mod neighborhood;
 mod quality;
 mod quantizer;
@@ -26,6 +27,7 @@ pub use distance::Distance;
 pub use error::{Error, Result};
 pub use float::Float;
 pub use lattice::{Boundary, Lattice, Topology};
+pub use missing::{MaskedDataset, MaskedSample};
 pub use neighborhood::{
     AnyNeighborhood, Bubble, Cutoff, Gaussian, Linear, MexicanHat, Neighborhood, Touzet,
 };

@@ -94,7 +94,7 @@ impl<T: Float> Scratch<T> {
 
 /// The largest |v| of `values`, as `f64` (0 for none; a NaN is passed over). Eight running
 /// maxima by compare-and-select, so that it vectorizes: a step calls it on every sample.
-fn max_abs<T: Float>(values: &[T]) -> f64 {
+pub(crate) fn max_abs<T: Float>(values: &[T]) -> f64 {
     let mut m = [T::zero(); 8];
     let chunks = values.chunks_exact(8);
     let rest = chunks.remainder();
@@ -567,6 +567,11 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
     /// so the answer depends only on the weights, never on the history of the bound.
     fn update_is_safe(&mut self, slot: usize) -> bool {
         let x_max = max_abs(self.scratch.samples.row(slot));
+        self.update_is_safe_for(x_max)
+    }
+
+    /// [`Self::update_is_safe`] for a sample whose largest |component| is `x_max`.
+    pub(crate) fn update_is_safe_for(&mut self, x_max: f64) -> bool {
         // Over every unit, moving or not (a negligible h only loosens the bound by nothing
         // measurable; `f64::max` passes over a NaN h, which the update skips too): the largest
         // and smallest h, two reductions without branches.
@@ -601,6 +606,33 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
         let stride = copy.stride();
         let Scratch { h, samples, .. } = &self.scratch;
         kernels::move_toward_all(copy.padded_mut(), stride, samples.padded_row(slot), h);
+        self.commit_checked(copy)
+    }
+
+    /// An update by `apply(weights, stride, h)` with the neighbourhood row that
+    /// [`Som::neighborhood_row`] last computed, for a sample whose largest |component| is
+    /// `x_max`: in place when [`Self::update_is_safe_for`] shows it stays finite, else on a
+    /// checked copy (the map unchanged if a weight would not be finite).
+    pub(crate) fn update_with(
+        &mut self,
+        x_max: f64,
+        apply: impl Fn(&mut [T], usize, &[f64]),
+    ) -> Result<()> {
+        if self.update_is_safe_for(x_max) {
+            let stride = self.weights.stride();
+            apply(self.weights.padded_mut(), stride, &self.scratch.h);
+            Ok(())
+        } else {
+            let mut copy = self.weights.clone();
+            let stride = copy.stride();
+            apply(copy.padded_mut(), stride, &self.scratch.h);
+            self.commit_checked(copy)
+        }
+    }
+
+    /// Replaces the codebook by `copy` (an updated copy of it) if every weight is finite, else
+    /// leaves the map unchanged and names the first non-finite weight.
+    fn commit_checked(&mut self, copy: Codebook<T>) -> Result<()> {
         for (unit, row) in copy.rows().enumerate() {
             if let Some(index) = row.iter().position(|v| !v.is_finite_value()) {
                 return Err(Error::NonFiniteUpdate {
@@ -730,19 +762,9 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
         steps: u64,
         rng: &mut R,
     ) -> Result<u64> {
-        use rand::seq::SliceRandom;
         self.check_data(data)?;
         let end = end_step("steps", start, steps)?;
-        let mut order: Vec<usize> = (0..data.n_samples()).collect();
-        let mut next = order.len();
-        let sequence = (start..end).map(|_| {
-            if next == order.len() {
-                order.shuffle(rng);
-                next = 0;
-            }
-            next += 1;
-            order[next - 1]
-        });
+        let sequence = shuffled_passes(data.n_samples(), start, end, rng);
         self.train_sequence(data, start, sequence)?;
         Ok(end)
     }
@@ -787,6 +809,28 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
         }
         Ok(())
     }
+}
+
+/// The sample indices of steps `start..end` of shuffled online training over `n` samples:
+/// passes that each visit every sample once, in a fresh Fisher-Yates order drawn from `rng`
+/// when the pass begins.
+pub(crate) fn shuffled_passes<R: rand::Rng + ?Sized>(
+    n: usize,
+    start: u64,
+    end: u64,
+    rng: &mut R,
+) -> impl Iterator<Item = usize> + '_ {
+    use rand::seq::SliceRandom;
+    let mut order: Vec<usize> = (0..n).collect();
+    let mut next = order.len();
+    (start..end).map(move |_| {
+        if next == order.len() {
+            order.shuffle(rng);
+            next = 0;
+        }
+        next += 1;
+        order[next - 1]
+    })
 }
 
 /// The step after a run of `steps` steps from `start`: `start + steps`, if it fits in `u64`

@@ -16,6 +16,9 @@ use crate::Float;
 
 #[cfg(test)]
 mod forced;
+mod masked;
+
+pub(crate) use masked::{masked_move_toward_all, masked_nearest, masked_squared_euclidean};
 
 /// Lanes of a distance: one AVX-512 register of `f32`s, one 64-byte cache line.
 const LANES: usize = 16;
