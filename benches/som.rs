@@ -3,7 +3,7 @@
 //! `cargo bench -p somrl-benches --bench som` (the `floor_160kb` group: the memory floors of a step)
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
-use som_core::{Dataset, Gaussian, Lattice, Som};
+use som_core::{Dataset, Gaussian, Lattice, MaskedDataset, Som};
 use std::hint::black_box;
 
 const ROWS: usize = 20;
@@ -42,6 +42,22 @@ fn benches(c: &mut Criterion) {
         b.iter(|| {
             t += 1;
             black_box(s.step(data.sample(t as usize % N), t % 10_000).unwrap())
+        })
+    });
+    // The same step on samples with 10% of their components missing (at random, the same
+    // mask for a sample every time): the masked winner search and update.
+    let mut rng = <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(7);
+    let present: Vec<bool> = (0..N * DIM)
+        .map(|_| rand::RngExt::random::<f64>(&mut rng) >= 0.1)
+        .collect();
+    let masked = MaskedDataset::new(&flat, &present, DIM, 0.5).unwrap();
+    g.bench_function("online_step_masked_10pct_missing", |b| {
+        let mut s = som.clone();
+        let mut t = 0u64;
+        b.iter(|| {
+            t += 1;
+            let x = masked.sample(t as usize % N);
+            black_box(s.step_masked(&x, t % 10_000).unwrap())
         })
     });
     // Online training, where each update is fused with the next sample's winner search: the

@@ -12,6 +12,7 @@ mod gemm_winners;
 mod init;
 mod kernels;
 mod lattice;
+mod layers;
 mod missing;
 pub mod neighborhood;
 mod quality;
@@ -27,6 +28,7 @@ pub use distance::Distance;
 pub use error::{Error, Result};
 pub use float::Float;
 pub use lattice::{Boundary, Lattice, Topology};
+pub use layers::{BlockDistance, Layer, Layers, UnitDistance};
 pub use missing::{MaskedDataset, MaskedSample};
 pub use neighborhood::{
     AnyNeighborhood, Bubble, Cutoff, Gaussian, Linear, MexicanHat, Neighborhood, Touzet,
