@@ -55,21 +55,23 @@ pub struct Som<T: Float, N = AnyNeighborhood> {
     /// grown by each step's bound), so that a step can show cheaply that its update cannot
     /// overflow; see [`Som::step`].
     weight_bound: f64,
-    scratch: Scratch<T>,
+    pub(crate) scratch: Scratch<T>,
 }
 
 /// Buffers reused by every online step, so that a step allocates nothing.
 #[derive(Clone)]
-struct Scratch<T> {
-    h: Vec<f64>,
+pub(crate) struct Scratch<T> {
+    pub(crate) h: Vec<f64>,
     rows: Vec<f64>,
     cols: Vec<f64>,
     /// Lattice offsets and distinct exponentials for [`separable_gaussian_axes`].
     offsets: Vec<usize>,
     table: Vec<f64>,
     /// Two samples laid out as codebook rows (aligned, zero-padded), so that the kernels read
-    /// them whole, chunk for chunk with the rows: the current sample and the next one.
-    samples: Codebook<T>,
+    /// them whole, chunk for chunk with the rows: the current sample and the next one (a
+    /// masked step keeps its sample with zeros for the missing components in the first, and
+    /// its mask as 1 or 0 in the second).
+    pub(crate) samples: Codebook<T>,
 }
 
 impl<T> std::fmt::Debug for Scratch<T> {
@@ -609,23 +611,23 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
         self.commit_checked(copy)
     }
 
-    /// An update by `apply(weights, stride, h)` with the neighbourhood row that
-    /// [`Som::neighborhood_row`] last computed, for a sample whose largest |component| is
-    /// `x_max`: in place when [`Self::update_is_safe_for`] shows it stays finite, else on a
-    /// checked copy (the map unchanged if a weight would not be finite).
+    /// An update by `apply(weights, stride, scratch)` with the neighbourhood row that
+    /// [`Som::neighborhood_row`] last computed in `scratch.h`, for a sample whose largest
+    /// |component| is `x_max`: in place when [`Self::update_is_safe_for`] shows it stays
+    /// finite, else on a checked copy (the map unchanged if a weight would not be finite).
     pub(crate) fn update_with(
         &mut self,
         x_max: f64,
-        apply: impl Fn(&mut [T], usize, &[f64]),
+        apply: impl Fn(&mut [T], usize, &Scratch<T>),
     ) -> Result<()> {
         if self.update_is_safe_for(x_max) {
             let stride = self.weights.stride();
-            apply(self.weights.padded_mut(), stride, &self.scratch.h);
+            apply(self.weights.padded_mut(), stride, &self.scratch);
             Ok(())
         } else {
             let mut copy = self.weights.clone();
             let stride = copy.stride();
-            apply(copy.padded_mut(), stride, &self.scratch.h);
+            apply(copy.padded_mut(), stride, &self.scratch);
             self.commit_checked(copy)
         }
     }

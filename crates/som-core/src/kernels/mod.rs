@@ -18,7 +18,9 @@ use crate::Float;
 mod forced;
 mod masked;
 
-pub(crate) use masked::{masked_move_toward_all, masked_nearest, masked_squared_euclidean};
+pub(crate) use masked::{
+    load_masked, masked_move_toward_all, masked_nearest, masked_squared_euclidean,
+};
 
 /// Lanes of a distance: one AVX-512 register of `f32`s, one 64-byte cache line.
 const LANES: usize = 16;

@@ -73,9 +73,10 @@ impl BatchAccumulator {
                 counts: vec![0; units],
                 component_counts: vec![0; units * dim],
             };
+            let (mut xm, mut m) = (vec![T::zero(); dim], vec![T::zero(); dim]);
             for i in p * n / parts..(p + 1) * n / parts {
                 let x = data.sample(i);
-                let c = som.masked_winner_unchecked(&x);
+                let c = som.masked_winner_in(&x, &mut xm, &mut m);
                 // The filled values: a missing one is 0 and adds nothing to the sum.
                 add_scaled(&mut part.sums[c * dim..(c + 1) * dim], x.values(), mult);
                 part.counts[c] += 1;

@@ -177,17 +177,6 @@ impl<'a, T: Float> MaskedSample<'a, T> {
     pub fn dim(&self) -> usize {
         self.values.len()
     }
-
-    /// The largest |present component|, as `f64`: the bound an update's safety check needs.
-    fn max_abs_present(&self) -> f64 {
-        self.values
-            .iter()
-            .zip(self.present.iter())
-            .fold(
-                0.0f64,
-                |m, (v, p)| if *p { m.max(v.as_f64().abs()) } else { m },
-            )
-    }
 }
 
 /// Samples with missing components: a [`Dataset`] whose missing values are stored as 0 (see
@@ -394,16 +383,37 @@ impl<T: Float, N> Som<T, N> {
     }
 
     /// The winner of a checked masked sample: the plain winner when nothing is missing.
+    /// Allocates the sample's masked form; [`Self::masked_winner_in`] reuses buffers.
     pub(crate) fn masked_winner_unchecked(&self, x: &MaskedSample<'_, T>) -> usize {
+        if x.missing == 0 {
+            return self.winner_unchecked(x.values);
+        }
+        let (mut xm, mut m) = (vec![T::zero(); self.dim], vec![T::zero(); self.dim]);
+        self.masked_winner_in(x, &mut xm, &mut m)
+    }
+
+    /// [`Self::masked_winner_unchecked`] with buffers of `dim` values for the masked form.
+    pub(crate) fn masked_winner_in(
+        &self,
+        x: &MaskedSample<'_, T>,
+        xm: &mut [T],
+        m: &mut [T],
+    ) -> usize {
         if x.missing == 0 {
             return self.winner_unchecked(x.values);
         }
         let book = &self.weights;
         if self.distance == Distance::Euclidean {
-            return kernels::masked_nearest(book.padded(), book.stride(), x.values, &x.present);
+            kernels::load_masked(x.values, &x.present, xm, m);
+            return kernels::masked_nearest(book.padded(), book.stride(), xm, m);
         }
+        self.masked_rank_winner(x)
+    }
+
+    /// The masked winner by a distance other than the Euclidean one, directly.
+    fn masked_rank_winner(&self, x: &MaskedSample<'_, T>) -> usize {
         let (mut best, mut bd) = (0, f64::INFINITY);
-        for (j, w) in book.rows().enumerate() {
+        for (j, w) in self.weights.rows().enumerate() {
             let d = masked_rank(self.distance, x.values, w, &x.present);
             if d < bd {
                 (best, bd) = (j, d);
@@ -580,11 +590,28 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
         if x.missing == 0 {
             return self.step(x.values, t);
         }
-        let c = self.masked_winner_unchecked(x);
+        // The sample with zeros for its missing components in scratch slot 0, the mask as
+        // 1 or 0 in slot 1: padded rows, read whole like the codebook's.
+        {
+            let mut rows = self.scratch.samples.rows_mut();
+            let (xm, m) = (
+                rows.next().expect("two slots"),
+                rows.next().expect("two slots"),
+            );
+            kernels::load_masked(x.values, &x.present, xm, m);
+        }
+        let c = if self.distance == Distance::Euclidean {
+            let samples = &self.scratch.samples;
+            let (xm, m) = (samples.padded_row(0), samples.padded_row(1));
+            kernels::masked_nearest(self.weights.padded(), self.weights.stride(), xm, m)
+        } else {
+            self.masked_rank_winner(x)
+        };
         self.neighborhood_row(c, t);
-        let (values, present) = (x.values, &*x.present);
-        self.update_with(x.max_abs_present(), |w, stride, h| {
-            kernels::masked_move_toward_all(w, stride, values, present, h)
+        let x_max = crate::som::max_abs(self.scratch.samples.row(0));
+        self.update_with(x_max, |w, stride, scratch| {
+            let (xm, m) = (scratch.samples.padded_row(0), scratch.samples.padded_row(1));
+            kernels::masked_move_toward_all(w, stride, xm, m, &scratch.h)
         })?;
         Ok(c)
     }

@@ -321,3 +321,38 @@ fn a_map_trained_with_gaps_is_nearly_as_good_and_imputes_well() {
         assert!(som / mean <= 0.5, "seed {seed}: map {som} vs mean {mean}");
     }
 }
+
+#[test]
+fn a_masked_step_is_the_plain_update_on_the_present_components() {
+    // Dimension 40: padded rows (stride 48), the masked form read whole from scratch.
+    let mut rng = StdRng::seed_from_u64(6);
+    let dim = 40;
+    let flat: Vec<f32> = (0..50 * dim).map(|_| 1e4 + rng.random::<f32>()).collect();
+    let data = Dataset::new(&flat, dim).unwrap();
+    let g = Gaussian::minisom(1.5, 0.5, 100).unwrap();
+    let mut som = Som::<f32>::new(Lattice::hexagonal(4, 5).unwrap(), dim, g.into()).unwrap();
+    som.init_pca(&data).unwrap();
+    for t in 0..30u64 {
+        let x = data.sample(t as usize);
+        let present: Vec<bool> = (0..dim).map(|_| rng.random::<f64>() > 0.25).collect();
+        let Ok(s) = MaskedSample::new(x, &present, 0.9) else {
+            continue;
+        };
+        let c = som.best_matching_unit_masked(&s).unwrap();
+        let mut plain = som.clone();
+        plain.update(x, c, t).unwrap();
+        let before = som.clone();
+        assert_eq!(som.step_masked(&s, t).unwrap(), c);
+        for j in 0..som.n_units() {
+            let (got, upd, old) = (
+                som.unit_weights(j).unwrap(),
+                plain.unit_weights(j).unwrap(),
+                before.unit_weights(j).unwrap(),
+            );
+            for k in 0..dim {
+                let want = if present[k] { upd[k] } else { old[k] };
+                assert_eq!(got[k].to_bits(), want.to_bits(), "unit {j} component {k}");
+            }
+        }
+    }
+}
