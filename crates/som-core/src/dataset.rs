@@ -109,6 +109,14 @@ impl<'a, T: Float> Dataset<'a, T> {
         check_finite("data", values)
     }
 
+    /// An owned copy (already checked).
+    pub(crate) fn to_owned_data(&self) -> Dataset<'static, T> {
+        Dataset {
+            values: Cow::Owned(self.values.to_vec()),
+            dim: self.dim,
+        }
+    }
+
     /// The number of samples.
     pub fn n_samples(&self) -> usize {
         self.values.len() / self.dim

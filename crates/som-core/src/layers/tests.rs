@@ -5,6 +5,9 @@ use crate::{Distance, Gaussian, Lattice};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 
+/// A block distance of the reference computation.
+type Dist = fn(&[f64], &[f64]) -> f64;
+
 fn som(units: usize, dim: usize, weights: &[f64]) -> Som<f64> {
     let g = Gaussian::minisom(1.0, 0.5, 100).unwrap();
     Som::with_weights(
@@ -60,7 +63,7 @@ fn the_winner_is_the_weighted_sum_computed_by_hand() {
 fn kohonen_weights(
     user: &[f64],
     codes: &[Vec<Vec<f64>>],
-    dist: &[fn(&[f64], &[f64]) -> f64],
+    dist: &[Dist],
 ) -> Vec<f64> {
     let us: f64 = user.iter().sum();
     let user: Vec<f64> = user.iter().map(|u| u / us).collect();
@@ -105,7 +108,7 @@ fn normalized_layers_follow_kohonens_definition() {
     fn man(a: &[f64], b: &[f64]) -> f64 {
         a.iter().zip(b).map(|(x, y)| (x - y).abs()).sum()
     }
-    let dists: [fn(&[f64], &[f64]) -> f64; 3] = [sos, euc, man];
+    let dists: [Dist; 3] = [sos, euc, man];
     let mut layers = Layers::new(vec![
         Layer::<f64>::new("sonar", 3, BlockDistance::SumOfSquares).weight(user[0]),
         Layer::new("bumpers", 2, BlockDistance::Euclidean).weight(user[1]),

@@ -267,8 +267,7 @@ impl<T: Float> MaskedDataset<T> {
     /// `data` with every value present (a copy; `max_missing_fraction` 0).
     pub fn from_dataset(data: &Dataset<'_, T>) -> Self {
         Self {
-            filled: Dataset::from_vec(data.as_flat().to_vec(), data.dim())
-                .expect("a Dataset is already valid"),
+            filled: data.to_owned_data(),
             present: vec![true; data.as_flat().len()],
             missing: vec![0; data.n_samples()],
             max_missing_fraction: 0.0,
@@ -593,12 +592,9 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
         // The sample with zeros for its missing components in scratch slot 0, the mask as
         // 1 or 0 in slot 1: padded rows, read whole like the codebook's.
         {
-            let mut rows = self.scratch.samples.rows_mut();
-            let (xm, m) = (
-                rows.next().expect("two slots"),
-                rows.next().expect("two slots"),
-            );
-            kernels::load_masked(x.values, &x.present, xm, m);
+            let (dim, stride) = (self.dim, self.weights.stride());
+            let (xm, m) = self.scratch.samples.padded_mut().split_at_mut(stride);
+            kernels::load_masked(x.values, &x.present, &mut xm[..dim], &mut m[..dim]);
         }
         let c = if self.distance == Distance::Euclidean {
             let samples = &self.scratch.samples;
