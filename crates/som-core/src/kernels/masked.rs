@@ -9,7 +9,7 @@
 //! for AVX-512 or AVX2 where the CPU has them (chosen at run time, as the plain kernels are),
 //! with only subtractions, multiplications, additions and selects, so every copy rounds alike.
 
-use super::{BLOCK, LANES, moves, reduce};
+use super::{BLOCK, LANES, Portable, Vector, lanes, moves, reduce};
 use crate::Float;
 
 /// sum over present k of (w_k - x_k)^2, lane k taking components k, k + 16, ..., as
@@ -41,45 +41,68 @@ fn masked_squared_body<T: Float>(w: &[T], x: &[T], present: &[bool]) -> T {
     reduce(&acc)
 }
 
-/// The squared distances over the present components from `xm` (the sample with 0 in its
-/// missing components) to the `BLOCK` rows of `w` (`stride` apart), `m` the mask as 1 or 0 per
-/// component: d_k = w_k m_k - xm_k, which is w_k - x_k exactly for a present component and 0
-/// for a missing one (the weights are finite), in the lanes and order of the plain kernels.
+/// `w` times the mask `m`, lane by lane: w_k where present, 0 where missing.
 #[inline(always)]
-fn masked_block<T: Float>(w: &[T], stride: usize, xm: &[T], m: &[T]) -> [T; BLOCK] {
-    let n = xm.len();
-    let full = n - n % LANES;
-    let mut acc = [[T::zero(); LANES]; BLOCK];
-    for base in (0..full).step_by(LANES) {
-        let xc: &[T; LANES] = xm[base..base + LANES].try_into().expect("a whole chunk");
-        let mc: &[T; LANES] = m[base..base + LANES].try_into().expect("a whole chunk");
-        for (u, a) in acc.iter_mut().enumerate() {
-            let o = u * stride + base;
-            let wc: &[T; LANES] = w[o..o + LANES].try_into().expect("a whole chunk");
-            for k in 0..LANES {
-                let d = wc[k] * mc[k] - xc[k];
-                a[k] += d * d;
-            }
-        }
-    }
-    for (u, a) in acc.iter_mut().enumerate() {
-        for k in 0..n - full {
-            let d = w[u * stride + full + k] * m[full + k] - xm[full + k];
-            a[k] += d * d;
-        }
-    }
-    let mut out = [T::zero(); BLOCK];
-    for (o, a) in out.iter_mut().zip(&acc) {
-        *o = reduce(a);
+fn masked<T: Float>(w: &[T; LANES], m: &[T; LANES]) -> [T; LANES] {
+    let mut out = [T::zero(); LANES];
+    for k in 0..LANES {
+        out[k] = w[k] * m[k];
     }
     out
 }
 
+/// The squared distances over the present components from `xm` (the sample with 0 in its
+/// missing components) to the `BLOCK` rows of `w` (`stride` apart), `m` the mask as 1 or 0 per
+/// component, in the lanes of `S`: the plain kernels' (w_k m_k - xm_k)^2, which is
+/// (w_k - x_k)^2 exactly for a present component and 0 for a missing one (weights are
+/// finite), summed and reduced in the plain kernels' order (as `squared_euclidean_block`).
+#[inline(always)]
+fn masked_block<T: Float, S: Vector<T>>(w: &[T], stride: usize, xm: &[T], m: &[T]) -> [T; BLOCK] {
+    let n = xm.len();
+    let (w0, w1, w2, w3) = (
+        &w[..n],
+        &w[stride..stride + n],
+        &w[2 * stride..2 * stride + n],
+        &w[3 * stride..3 * stride + n],
+    );
+    let mut acc = [S::zero(); BLOCK];
+    let chunks = w0
+        .chunks_exact(LANES)
+        .zip(w1.chunks_exact(LANES))
+        .zip(w2.chunks_exact(LANES))
+        .zip(w3.chunks_exact(LANES))
+        .zip(xm.chunks_exact(LANES).zip(m.chunks_exact(LANES)));
+    for ((((c0, c1), c2), c3), (xc, mc)) in chunks {
+        let (xc, mc) = (lanes(xc), lanes(mc));
+        acc[0] = S::step(acc[0], &masked(lanes(c0), mc), xc);
+        acc[1] = S::step(acc[1], &masked(lanes(c1), mc), xc);
+        acc[2] = S::step(acc[2], &masked(lanes(c2), mc), xc);
+        acc[3] = S::step(acc[3], &masked(lanes(c3), mc), xc);
+    }
+    let full = n - n % LANES;
+    if full < n {
+        let (xt, mt) = (&xm[full..], &m[full..]);
+        for (a, row) in acc.iter_mut().zip([w0, w1, w2, w3]) {
+            let mut wm = [T::zero(); LANES];
+            for ((o, wk), mk) in wm.iter_mut().zip(&row[full..]).zip(mt) {
+                *o = *wk * *mk;
+            }
+            *a = S::step_partial(*a, &wm[..n - full], xt);
+        }
+    }
+    S::reduce4(acc)
+}
+
 /// The unit of `weights` (rows `stride` apart) nearest to the sample `xm` (0 in its missing
 /// components) over the components the mask `m` (1 present, 0 missing) keeps, `BLOCK` units at
-/// a time; ties go to the lower index.
+/// a time in the lanes of `S`; ties go to the lower index.
 #[inline(always)]
-fn masked_nearest_body<T: Float>(weights: &[T], stride: usize, xm: &[T], m: &[T]) -> usize {
+fn masked_nearest_in<T: Float, S: Vector<T>>(
+    weights: &[T],
+    stride: usize,
+    xm: &[T],
+    m: &[T],
+) -> usize {
     let (mut b, mut bd) = (usize::MAX, T::of(f64::INFINITY));
     let mut consider = |j: usize, d: T| {
         // The index check keeps the scan total when distances overflow to infinity.
@@ -91,7 +114,7 @@ fn masked_nearest_body<T: Float>(weights: &[T], stride: usize, xm: &[T], m: &[T]
     let rest = blocks.remainder();
     let mut j = 0;
     for block in blocks {
-        for d in masked_block(block, stride, xm, m) {
+        for d in masked_block::<T, S>(block, stride, xm, m) {
             consider(j, d);
             j += 1;
         }
@@ -113,7 +136,7 @@ fn masked_nearest_body<T: Float>(weights: &[T], stride: usize, xm: &[T], m: &[T]
 /// w_j += h_j (x - w_j) on the present components (`m` 1) of every unit whose h moves it,
 /// last unit first (as `move_toward_all_body`): w += (h (x - w)) m, so a present component
 /// moves by the bits of the plain update and a missing one by 0 (its value unchanged; a weight
-/// of -0 may become +0). `xm` and `m` as in [`masked_nearest_body`].
+/// of -0 may become +0). `xm` and `m` as in [`masked_nearest_in`].
 #[inline(always)]
 fn masked_move_body<T: Float>(weights: &mut [T], stride: usize, xm: &[T], m: &[T], h: &[f64]) {
     let n = xm.len();
@@ -132,26 +155,37 @@ fn masked_move_body<T: Float>(weights: &mut [T], stride: usize, xm: &[T], m: &[T
 
 #[cfg(target_arch = "x86_64")]
 mod x86 {
+    use super::super::x86::{Avx2, Avx512};
     use crate::Float;
 
     #[target_feature(enable = "avx512f")]
-    pub(super) fn nearest_avx512<T: Float>(w: &[T], s: usize, x: &[T], p: &[T]) -> usize {
-        super::masked_nearest_body(w, s, x, p)
+    pub(super) fn nearest_f32_avx512(w: &[f32], s: usize, x: &[f32], m: &[f32]) -> usize {
+        super::masked_nearest_in::<f32, Avx512>(w, s, x, m)
     }
 
     #[target_feature(enable = "avx2")]
-    pub(super) fn nearest_avx2<T: Float>(w: &[T], s: usize, x: &[T], p: &[T]) -> usize {
-        super::masked_nearest_body(w, s, x, p)
+    pub(super) fn nearest_f32_avx2(w: &[f32], s: usize, x: &[f32], m: &[f32]) -> usize {
+        super::masked_nearest_in::<f32, Avx2>(w, s, x, m)
     }
 
     #[target_feature(enable = "avx512f")]
-    pub(super) fn move_avx512<T: Float>(w: &mut [T], s: usize, x: &[T], p: &[T], h: &[f64]) {
-        super::masked_move_body(w, s, x, p, h)
+    pub(super) fn nearest_f64_avx512(w: &[f64], s: usize, x: &[f64], m: &[f64]) -> usize {
+        super::masked_nearest_in::<f64, Avx512>(w, s, x, m)
     }
 
     #[target_feature(enable = "avx2")]
-    pub(super) fn move_avx2<T: Float>(w: &mut [T], s: usize, x: &[T], p: &[T], h: &[f64]) {
-        super::masked_move_body(w, s, x, p, h)
+    pub(super) fn nearest_f64_avx2(w: &[f64], s: usize, x: &[f64], m: &[f64]) -> usize {
+        super::masked_nearest_in::<f64, Avx2>(w, s, x, m)
+    }
+
+    #[target_feature(enable = "avx512f")]
+    pub(super) fn move_avx512<T: Float>(w: &mut [T], s: usize, x: &[T], m: &[T], h: &[f64]) {
+        super::masked_move_body(w, s, x, m, h)
+    }
+
+    #[target_feature(enable = "avx2")]
+    pub(super) fn move_avx2<T: Float>(w: &mut [T], s: usize, x: &[T], m: &[T], h: &[f64]) {
+        super::masked_move_body(w, s, x, m, h)
     }
 }
 
@@ -172,17 +206,43 @@ pub(crate) fn load_masked<T: Float>(x: &[T], present: &[bool], xm: &mut [T], m: 
     }
 }
 
-/// The nearest unit over the present components (see [`masked_nearest_body`]); `xm` and `m`
+/// The nearest unit over the present components (see [`masked_nearest_in`]); `xm` and `m`
 /// from [`load_masked`], `dim` or `stride` long (with zero padding).
 pub(crate) fn masked_nearest<T: Float>(weights: &[T], stride: usize, xm: &[T], m: &[T]) -> usize {
     #[cfg(target_arch = "x86_64")]
-    match super::vector_isa() {
-        // SAFETY: the CPU supports AVX-512F (`true`) or AVX2 (`false`), as `vector_isa` found.
-        Some(true) => return unsafe { x86::nearest_avx512(weights, stride, xm, m) },
-        Some(false) => return unsafe { x86::nearest_avx2(weights, stride, xm, m) },
-        None => {}
+    if let Some(wide) = super::vector_isa() {
+        let f32s = (
+            T::as_f32_slice(weights),
+            T::as_f32_slice(xm),
+            T::as_f32_slice(m),
+        );
+        if let (Some(w), Some(x), Some(m)) = f32s {
+            // SAFETY: the CPU supports AVX-512F (`wide`) or AVX2, as `vector_isa` found.
+            return unsafe {
+                if wide {
+                    x86::nearest_f32_avx512(w, stride, x, m)
+                } else {
+                    x86::nearest_f32_avx2(w, stride, x, m)
+                }
+            };
+        }
+        let f64s = (
+            T::as_f64_slice(weights),
+            T::as_f64_slice(xm),
+            T::as_f64_slice(m),
+        );
+        if let (Some(w), Some(x), Some(m)) = f64s {
+            // SAFETY: as above.
+            return unsafe {
+                if wide {
+                    x86::nearest_f64_avx512(w, stride, x, m)
+                } else {
+                    x86::nearest_f64_avx2(w, stride, x, m)
+                }
+            };
+        }
     }
-    masked_nearest_body(weights, stride, xm, m)
+    masked_nearest_in::<T, Portable>(weights, stride, xm, m)
 }
 
 /// The update of eq. 2 on the present components (see [`masked_move_body`]).

@@ -14,10 +14,10 @@ use crate::Float;
 use core::arch::x86_64::*;
 
 /// AVX2: 256-bit registers.
-struct Avx2;
+pub(super) struct Avx2;
 
 /// AVX-512F: 512-bit registers.
-struct Avx512;
+pub(super) struct Avx512;
 
 // SAFETY (every `unsafe` block in the impls and helpers below): the intrinsics only touch the
 // arrays and slices they are given (partial chunks through masked loads and stores, which do

@@ -60,11 +60,7 @@ fn the_winner_is_the_weighted_sum_computed_by_hand() {
 /// kohonen 3.0's supersom, written out from its documentation and R source for this test:
 /// user.weights / sum, distance.weights = 1 / mean object distance of each layer over the
 /// initial codes, weights = user * distance / sum; the winner minimises sum_l weights_l d_l.
-fn kohonen_weights(
-    user: &[f64],
-    codes: &[Vec<Vec<f64>>],
-    dist: &[Dist],
-) -> Vec<f64> {
+fn kohonen_weights(user: &[f64], codes: &[Vec<Vec<f64>>], dist: &[Dist]) -> Vec<f64> {
     let us: f64 = user.iter().sum();
     let user: Vec<f64> = user.iter().map(|u| u / us).collect();
     let dw: Vec<f64> = codes

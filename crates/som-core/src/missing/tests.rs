@@ -356,3 +356,47 @@ fn a_masked_step_is_the_plain_update_on_the_present_components() {
         }
     }
 }
+
+/// The cost of a masked online step with 10% of the components missing against a plain
+/// step, interleaved in blocks of 20 steps so that a shared machine's load falls on both alike
+/// (the reference workload of benches/som.rs: 20 x 20 map, dimension 100, f32). A timing, so
+/// release-only and ignored: `cargo test --release -p som-core --lib masked_step_cost --
+/// --ignored --nocapture`.
+#[test]
+#[ignore = "a timing: run in release with --ignored"]
+fn masked_step_cost_against_plain_step() {
+    let mut rng = StdRng::seed_from_u64(42);
+    let (n, dim) = (2000, 100);
+    let flat: Vec<f32> = (0..n * dim).map(|_| rng.random::<f32>()).collect();
+    let data = Dataset::new(&flat, dim).unwrap();
+    let present: Vec<bool> = (0..n * dim).map(|_| rng.random::<f64>() >= 0.1).collect();
+    let masked = MaskedDataset::new(&flat, &present, dim, 0.5).unwrap();
+    let g = Gaussian::minisom(3.0, 0.5, 10_000).unwrap();
+    let mut a = Som::<f32>::new(Lattice::rectangular(20, 20).unwrap(), dim, g.into()).unwrap();
+    a.init_pca(&data).unwrap();
+    let mut b = a.clone();
+    let (mut ta, mut tb) = (Vec::new(), Vec::new());
+    for r in 0..400u64 {
+        let t0 = std::time::Instant::now();
+        for t in r * 20..(r + 1) * 20 {
+            std::hint::black_box(a.step(data.sample(t as usize % n), t % 10_000).unwrap());
+        }
+        let t1 = std::time::Instant::now();
+        for t in r * 20..(r + 1) * 20 {
+            let x = masked.sample(t as usize % n);
+            std::hint::black_box(b.step_masked(&x, t % 10_000).unwrap());
+        }
+        let t2 = std::time::Instant::now();
+        ta.push((t1 - t0).as_secs_f64() / 20.0);
+        tb.push((t2 - t1).as_secs_f64() / 20.0);
+    }
+    ta.sort_by(f64::total_cmp);
+    tb.sort_by(f64::total_cmp);
+    let ratio = tb[200] / ta[200];
+    println!(
+        "median step: plain {:.2} us, masked (10% missing) {:.2} us, ratio {ratio:.3}",
+        ta[200] * 1e6,
+        tb[200] * 1e6
+    );
+    assert!(ratio <= 1.5, "a masked step costs {ratio:.2} plain steps");
+}
