@@ -1,25 +1,6 @@
 //! Several sensors in one map: named blocks (layers) of the input, each with its own weight and
 //! distance, per-dimension weights inside a block, and any user-supplied distance through
-//! [`UnitDistance`].
-//!
-//! The winner is the unit minimising the weighted sum of the blocks' distances,
-//!
-//! D(x, w) = sum_l W_l d_l(x_l, w_l),
-//!
-//! as in the R package kohonen's `supersom` (3.0: `FindBestMatchingUnit` sums
-//! `weights[l] * distance_l` over the layers). Its weights W_l follow kohonen's definition:
-//! the user's weights u_l divided by their sum, and, with `normalizeDataLayers = TRUE` (its
-//! default), times distance weights that put the layers on one scale,
-//!
-//! W_l = u_l c_l / sum_m u_m c_m, with c_l = 1 / (mean distance d_l between the rows of the
-//! initial codebook),
-//!
-//! which [`Layers::normalize_on`] computes ([`Layers::new`] leaves c_l = 1, kohonen's
-//! `normalizeDataLayers = FALSE`). kohonen's default block distance is the sum of squares
-//! ([`BlockDistance::SumOfSquares`]), not its root. Training moves every component by eq. 2
-//! with the winner so found, as kohonen's online and batch supersom do; the map's own
-//! [`Distance`](crate::Distance) plays no part in these methods, and the plain methods
-//! (`step`, `train_*`, `best_matching_unit`) keep their own code and speed.
+//! [`UnitDistance`]. The definitions are on [`Layers`].
 
 use crate::error::{Error, Result};
 use crate::{BatchAccumulator, Dataset, FixedPointScale, Float, Neighborhood, Som};
@@ -223,8 +204,28 @@ impl<T> Layer<T> {
     }
 }
 
-/// The blocks of a map's input, one after another, and the weights W_l of their distances
-/// (see the [module documentation](crate::Layers) for kohonen's definition).
+/// Several sensors in one map: the blocks of the input and the weights of their distances.
+///
+/// The winner is the unit minimising the weighted sum of the blocks' distances,
+///
+/// D(x, w) = sum_l W_l d_l(x_l, w_l),
+///
+/// as in the R package kohonen's `supersom` (3.0: `FindBestMatchingUnit` sums
+/// `weights[l] * distance_l` over the layers). Its weights W_l follow kohonen's definition:
+/// the user's weights u_l divided by their sum, and, with `normalizeDataLayers = TRUE` (its
+/// default), times distance weights that put the layers on one scale,
+///
+/// W_l = u_l c_l / sum_m u_m c_m, with c_l = 1 / (mean distance d_l between the rows of the
+/// initial codebook),
+///
+/// which [`Layers::normalize_on`] computes ([`Layers::new`] leaves c_l = 1, kohonen's
+/// `normalizeDataLayers = FALSE`). kohonen's default block distance is the sum of squares
+/// ([`BlockDistance::SumOfSquares`]), not its root. Training moves every component by eq. 2
+/// with the winner so found, as kohonen's online and batch supersom do; the map's own
+/// [`Distance`](crate::Distance) plays no part in these methods, and the plain methods
+/// (`step`, `train_*`, `best_matching_unit`) keep their own code and speed.
+///
+/// The blocks are in input order; [`Layers::weights`] gives the W_l.
 ///
 /// ```
 /// use som_core::{BlockDistance, Layer, Layers, UnitDistance};

@@ -1,29 +1,5 @@
 //! Missing values, explicit: samples and data sets that carry which components are present.
-//!
-//! A NaN stays an error everywhere a plain sample or [`Dataset`] is taken. A sonar that hears
-//! no echo or a dead sensor is declared missing by building a [`MaskedSample`] or a
-//! [`MaskedDataset`], either from values and a mask of presence or from values in which NaN
-//! (and only NaN: an infinity is still an error) marks a missing component. Then, following
-//! the R package kohonen (3.0, `supersom` with `maxNA.fraction`):
-//!
-//! - the winner is the unit nearest over the present components only. The distance is
-//!   rescaled by the fraction present, as kohonen's `EuclideanDistanceNaN` does: with n
-//!   components of which p are present, d(x, w) = sqrt( (n / p) sum_{k present} (x_k - w_k)^2 )
-//!   (Manhattan: (n / p) sum_{k present} |x_k - w_k|; Chebyshev and cosine, which kohonen
-//!   lacks, over the present components without rescaling: a maximum and an angle do not grow
-//!   with the number of terms). The factor n / p is the same for every unit, so the winner is
-//!   the unit of least unscaled sum (ties to the lowest index), found without the factor's
-//!   rounding;
-//! - online and batch training move only the present components: eq. 2 on them, and in a
-//!   batch epoch each component of a unit goes to the neighbourhood-weighted mean of the
-//!   samples that have it (the accumulator counts samples per unit and component);
-//! - a sample with more than a fraction `max_missing_fraction` of its components missing is
-//!   refused with [`Error::TooManyMissing`] when the sample or data set is built (kohonen
-//!   removes such rows, with the same rule: missing / n > maxNA.fraction). The fraction is in
-//!   [0, 1), so every accepted sample has a present component;
-//! - [`Som::impute`] fills the missing components from the winner's weights.
-//!
-//! A sample with no missing component takes the plain path and gives its bits exactly.
+//! The conventions (kohonen's) are on [`MaskedSample`].
 
 mod batch;
 
@@ -94,9 +70,36 @@ fn presence_of_nan<T: Float>(values: &[T]) -> Vec<bool> {
     values.iter().map(|v| !v.as_f64().is_nan()).collect()
 }
 
-/// One sample and which of its components are present.
+/// One sample with missing components, and the conventions of every masked method.
 ///
-/// The values of missing components are never read (they may be anything, NaN included);
+/// A NaN stays an error everywhere a plain sample or [`Dataset`] is taken. A sonar that hears
+/// no echo or a dead sensor is declared missing by building a [`MaskedSample`] or a
+/// [`MaskedDataset`], either from values and a mask of presence or from values in which NaN
+/// (and only NaN: an infinity is still an error) marks a missing component. Then, following
+/// the R package kohonen (3.0, `supersom` with `maxNA.fraction`):
+///
+/// - the winner is the unit nearest over the present components only. The distance is
+///   rescaled by the fraction present, as kohonen's `EuclideanDistanceNaN` does: with n
+///   components of which p are present, d(x, w) = sqrt( (n / p) sum_{k present} (x_k - w_k)^2 )
+///   (Manhattan: (n / p) sum_{k present} |x_k - w_k|; Chebyshev and cosine, which kohonen
+///   lacks, over the present components without rescaling: a maximum and an angle do not grow
+///   with the number of terms). The factor n / p is the same for every unit, so the winner is
+///   the unit of least unscaled sum (ties to the lowest index), found without the factor's
+///   rounding;
+/// - online and batch training move only the present components: eq. 2 on them, and in a
+///   batch epoch each component of a unit goes to the neighbourhood-weighted mean of the
+///   samples that have it (the accumulator counts samples per unit and component);
+/// - a sample with more than a fraction `max_missing_fraction` of its components missing is
+///   refused with [`Error::TooManyMissing`] when the sample or data set is built (kohonen
+///   removes such rows, with the same rule: missing / n > maxNA.fraction). The fraction is in
+///   [0, 1), so every accepted sample has a present component;
+/// - [`Som::impute`] fills the missing components from the winner's weights.
+///
+/// A sample with no missing component takes the plain path and gives its bits exactly.
+///
+/// This type: one sample and which of its components are present.
+///
+/// The values of missing components are never used (they may be anything, NaN included);
 /// present ones must be finite.
 ///
 /// ```
@@ -446,7 +449,7 @@ impl<T: Float, N> Som<T, N> {
 
     /// The distance between a sample with missing components and unit `unit`'s weights, over
     /// the present components and rescaled by the fraction present as kohonen does (see the
-    /// [module documentation](crate::MaskedSample)): sqrt((n / p) sum_present (x_k - w_k)^2)
+    /// conventions of [`MaskedSample`]): sqrt((n / p) sum_present (x_k - w_k)^2)
     /// for the Euclidean distance. [`Distance::between`] when nothing is missing.
     ///
     /// ```

@@ -357,6 +357,34 @@ fn a_masked_step_is_the_plain_update_on_the_present_components() {
     }
 }
 
+/// [`gaps_experiment`] over 20 seeds, with means and 95% intervals (Student's t, 19 degrees
+/// of freedom): `cargo test --release -p som-core --lib gaps_over_seeds -- --ignored
+/// --nocapture`.
+#[test]
+#[ignore = "20 trainings: run in release with --ignored"]
+fn gaps_over_seeds() {
+    let runs = gaps_experiment(20);
+    let stat = |f: &dyn Fn(&(f64, f64, f64)) -> f64| {
+        let v: Vec<f64> = runs.iter().map(f).collect();
+        let n = v.len() as f64;
+        let mean = v.iter().sum::<f64>() / n;
+        let sd = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+        (
+            mean,
+            2.093 * sd / n.sqrt(),
+            v.iter().copied().fold(f64::MIN, f64::max),
+        )
+    };
+    let (q, qh, qmax) = stat(&|r| r.0);
+    let (s, sh, _) = stat(&|r| r.1);
+    let (m, mh, _) = stat(&|r| r.2);
+    let (ratio, rh, rmax) = stat(&|r| r.1 / r.2);
+    println!("QE ratio {q:.4} +- {qh:.4} (max {qmax:.4})");
+    println!("imputation RMSE: map {s:.4} +- {sh:.4}, column mean {m:.4} +- {mh:.4}");
+    println!("RMSE ratio map / column mean {ratio:.3} +- {rh:.3} (max {rmax:.3})");
+    assert!(qmax <= 1.10 && rmax <= 0.5);
+}
+
 /// The cost of a masked online step with 10% of the components missing against a plain
 /// step, interleaved in blocks of 20 steps so that a shared machine's load falls on both alike
 /// (the reference workload of benches/som.rs: 20 x 20 map, dimension 100, f32). A timing, so
