@@ -24,6 +24,18 @@ use std::sync::Arc;
 pub trait UnitDistance<T> {
     /// The distance between `x` and `w` (equally long).
     fn distance(&self, x: &[T], w: &[T]) -> f64;
+
+    /// Checks that the distance can compare vectors of dimension `dim` (every map method
+    /// taking a distance calls it first). Any dimension by default.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::DimensionMismatch`] if the distance is for another dimension ([`Layers`]:
+    /// the sum of its blocks' lengths).
+    fn check_dim(&self, dim: usize) -> Result<()> {
+        let _ = dim;
+        Ok(())
+    }
 }
 
 impl<T: Float> UnitDistance<T> for crate::Distance {
@@ -436,26 +448,52 @@ impl<T: Float> Layers<T> {
         x.get(o..o + self.layers[i].len)
     }
 
-    /// Each block's distance d_l(x_l, w_l), unweighted, in block order (`x` and `w` of the
-    /// layers' dimension).
-    pub fn block_distances(&self, x: &[T], w: &[T]) -> Vec<f64> {
-        self.layers
+    /// Each block's distance d_l(x_l, w_l), unweighted, in block order.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::DimensionMismatch`] unless `x` and `w` are of the layers' dimension.
+    pub fn block_distances(&self, x: &[T], w: &[T]) -> Result<Vec<f64>> {
+        for v in [x, w] {
+            if v.len() != self.dim {
+                return Err(Error::DimensionMismatch {
+                    expected: self.dim,
+                    found: v.len(),
+                });
+            }
+        }
+        Ok(self
+            .layers
             .iter()
             .zip(&self.offsets)
             .map(|(l, &o)| l.block_distance(&x[o..o + l.len], &w[o..o + l.len]))
-            .collect()
+            .collect())
     }
 }
 
 impl<T: Float> UnitDistance<T> for Layers<T> {
-    /// sum_l W_l d_l(x_l, w_l).
+    /// sum_l W_l d_l(x_l, w_l); NaN unless `x` and `w` are of the layers' dimension.
     fn distance(&self, x: &[T], w: &[T]) -> f64 {
+        if x.len() != self.dim || w.len() != self.dim {
+            return f64::NAN;
+        }
         self.layers
             .iter()
             .zip(&self.offsets)
             .zip(&self.weights)
             .map(|((l, &o), wl)| wl * l.block_distance(&x[o..o + l.len], &w[o..o + l.len]))
             .sum()
+    }
+
+    fn check_dim(&self, dim: usize) -> Result<()> {
+        if dim == self.dim {
+            Ok(())
+        } else {
+            Err(Error::DimensionMismatch {
+                expected: dim,
+                found: self.dim,
+            })
+        }
     }
 }
 
@@ -498,13 +536,16 @@ impl<T: Float, N> Som<T, N> {
     ///
     /// # Errors
     ///
-    /// As [`best_matching_unit`](Self::best_matching_unit).
+    /// As [`best_matching_unit`](Self::best_matching_unit), and those of
+    /// [`UnitDistance::check_dim`] (a [`Layers`] of another dimension; so for every method
+    /// taking a distance).
     pub fn best_matching_unit_by<D: UnitDistance<T> + ?Sized>(
         &self,
         x: &[T],
         distance: &D,
     ) -> Result<usize> {
         self.check_sample(x)?;
+        distance.check_dim(self.dim)?;
         Ok(self.winner_by(x, distance))
     }
 
@@ -519,6 +560,7 @@ impl<T: Float, N> Som<T, N> {
         distance: &D,
     ) -> Result<Vec<usize>> {
         self.check_data(data)?;
+        distance.check_dim(self.dim)?;
         Ok(data
             .samples()
             .map(|x| self.winner_by(x, distance))
@@ -540,6 +582,7 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
         distance: &D,
     ) -> Result<usize> {
         self.check_sample(x)?;
+        distance.check_dim(self.dim)?;
         let c = self.winner_by(x, distance);
         self.update(x, c, t)?;
         Ok(c)
@@ -586,6 +629,7 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
         distance: &D,
     ) -> Result<()> {
         self.check_data(data)?;
+        distance.check_dim(self.dim)?;
         let n = data.n_samples() as u64;
         for t in 0..steps {
             let x = data.sample((t % n) as usize);
@@ -609,6 +653,7 @@ impl<T: Float, N: Neighborhood> Som<T, N> {
         distance: &D,
     ) -> Result<()> {
         self.check_data(data)?;
+        distance.check_dim(self.dim)?;
         for (t, i) in (0..steps).zip(crate::som::shuffled_passes(data.n_samples(), 0, steps, rng)) {
             let x = data.sample(i);
             let c = self.winner_by(x, distance);
@@ -633,6 +678,7 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         distance: &D,
     ) -> Result<()> {
         self.check_data(data)?;
+        distance.check_dim(self.dim)?;
         let mut acc = BatchAccumulator::new(self, FixedPointScale::from_data(data))?;
         acc.check_range(data)?;
         for e in 0..epochs {

@@ -43,7 +43,12 @@ fn the_winner_is_the_weighted_sum_computed_by_hand() {
     let x = [1.5, 0.0, 0.5];
     // unit 0: 0.25 * 2.25 + 0.75 * 1.5 = 1.6875; unit 1: 0.25 * 1.25 + 0.75 * 0.5 = 0.6875;
     // unit 2: 0.25 * 2.25 + 0.75 * 0.5 = 0.9375.
-    assert_eq!(layers.block_distances(&x, &w[3..6]), vec![1.25, 0.5]);
+    assert_eq!(
+        layers.block_distances(&x, &w[3..6]).unwrap(),
+        vec![1.25, 0.5]
+    );
+    assert!(layers.block_distances(&x, &w[3..5]).is_err());
+    assert!(layers.distance(&x, &w[3..5]).is_nan());
     assert_eq!(m.best_matching_unit_by(&x, &layers).unwrap(), 1);
     // Per-dimension weights: the sonar's second beam counts 10 times: unit 2 wins
     // (0.25 * 2.25 + 0.75 * 0.5) against unit 1 (0.25 * (0.25 + 10) + 0.75 * 0.5).
@@ -253,4 +258,18 @@ fn bad_layers_are_refused() {
         m.best_matching_unit_by(&[0.0; 2], &l),
         Err(Error::DimensionMismatch { .. })
     ));
+    // Layers of dimension 2 on a map of dimension 3: an error, not a slice out of range.
+    assert!(matches!(
+        m.best_matching_unit_by(&[0.0; 3], &l),
+        Err(Error::DimensionMismatch {
+            expected: 3,
+            found: 2
+        })
+    ));
+    let data = Dataset::new(&[0.0; 6], 3).unwrap();
+    let mut m2 = m.clone();
+    assert!(m2.train_ordered_by(&data, 3, &l).is_err());
+    assert!(m2.train_batch_by(&data, 1, &l).is_err());
+    assert!(m2.step_by(&[0.0; 3], 0, &l).is_err());
+    assert!(m.quantize_all_by(&data, &l).is_err());
 }
