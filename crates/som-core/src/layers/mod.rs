@@ -238,6 +238,9 @@ impl<T> Layer<T> {
 /// (`step`, `train_*`, `best_matching_unit`) keep their own code and speed.
 ///
 /// The blocks are in input order; [`Layers::weights`] gives the W_l.
+/// With feature `serde`, layers whose blocks use built-in distances save and load (a loaded
+/// file is checked as [`Layers::new`] checks, its distance weights finite and > 0); saving a
+/// custom distance is an error.
 ///
 /// ```
 /// use som_core::{BlockDistance, Layer, Layers, UnitDistance};
@@ -715,3 +718,6 @@ impl BatchAccumulator {
 
 #[cfg(test)]
 mod tests;
+
+#[cfg(feature = "serde")]
+mod serde_impl;
