@@ -16,6 +16,8 @@ mod init;
 mod kernels;
 mod labels;
 mod lattice;
+mod layers;
+mod missing;
 pub mod neighborhood;
 mod quality;
 mod quantizer;
@@ -34,6 +36,8 @@ pub use float::Float;
 pub use groups::InputGroups;
 pub use labels::{LabelMap, Vote};
 pub use lattice::{Boundary, Lattice, Topology};
+pub use layers::{BlockDistance, Layer, Layers, UnitDistance};
+pub use missing::{MaskedDataset, MaskedSample};
 pub use neighborhood::{
     AnyNeighborhood, Bubble, Cutoff, Gaussian, Linear, MexicanHat, Neighborhood, Touzet,
 };
