@@ -9,6 +9,7 @@
 pub mod cli;
 pub mod figures;
 pub mod ko_exp;
+pub mod nxt_agents;
 pub mod nxt_exp;
 pub mod plot;
 pub mod stats;

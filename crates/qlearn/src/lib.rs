@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 #![cfg_attr(docsrs, feature(doc_cfg))]
 
+mod action_map;
 mod agent;
 mod agent_builder;
 mod bounds;
@@ -16,6 +17,7 @@ mod table_builder;
 mod trainer;
 pub mod update;
 
+pub use action_map::{ActionMapAgent, ActionMapAgentBuilder};
 pub use agent::{Adaptive, Agent, Encoder, Fixed};
 pub use agent_builder::AgentBuilder;
 pub use discretize::{Bins, Product, Tabular};

@@ -9,6 +9,7 @@ mod map_input;
 mod memory;
 pub mod param;
 mod policy;
+mod prototypes;
 mod quantizer;
 pub mod save;
 pub mod schedule;
@@ -24,6 +25,7 @@ pub use ids::{ActionId, StateId};
 pub use map_input::{MapInput, MapInputRef, QuantizerExt};
 pub use param::{InvalidParameter, NonFinite, ParamGuard};
 pub use policy::Policy;
+pub use prototypes::PrototypeMap;
 pub use quantizer::{AdaptiveQuantizer, Quantizer};
 pub use schedule::{
     AnySchedule, Constant, Exponential, InverseTime, LinearDecay, Scaled, Schedule,

@@ -4,9 +4,11 @@
 mod compiled;
 mod dyna;
 mod error;
+mod goal_directed;
 mod greedy;
 mod map;
 mod model;
+mod move_map;
 mod prioritized;
 mod record;
 mod replay;
@@ -18,9 +20,11 @@ mod value_iteration;
 
 pub use dyna::{DynaOutcome, DynaQ, DynaQBuilder, dyna_q};
 pub use error::{Error, Result};
+pub use goal_directed::{GoalDirected, GoalDirectedBuilder};
 pub use greedy::{RecordedGreedy, greedy_recorded};
 pub use map::{StateActionMap, Successor};
 pub use model::{ExplicitModel, Outcome, TransitionModel};
+pub use move_map::MoveMap;
 pub use prioritized::{PrioritizedSweeping, PrioritizedSweepingBuilder, prioritized_sweeping};
 pub use record::{record_random, record_random_observed};
 pub use replay::{

@@ -2,7 +2,7 @@ use super::placement::random_pose;
 use crate::actions::ActionSet;
 use crate::arena::Arena;
 use crate::body::Body;
-use crate::drive::DiffDrive;
+use crate::drive::{DiffDrive, MotorCommand};
 use crate::error::{Error, Result};
 use crate::geometry::Polygon;
 use crate::pose::Pose;
@@ -323,6 +323,42 @@ impl Environment for NxtWorld {
         rng: &mut R,
     ) -> Result<Step<NxtObservation>> {
         let cmd = self.config.actions.command(action)?;
+        self.step_command(cmd, rng)
+    }
+}
+
+impl NxtWorld {
+    /// One iteration with a continuous motor command instead of one of the three actions (Smith's
+    /// continuous action space): each motor at its part of `cmd` times the full speed, so
+    /// `MotorCommand::new(0.3, 0.8)` turns the left motor at 0.3 x 900 deg/s. The reward is the
+    /// study's ([`NxtWorld::reward`]: 1.0 needs both motors forward, at any speed). An
+    /// [`Environment::step`] is this with the action's command: the three actions give the same
+    /// bits either way.
+    ///
+    /// ```
+    /// use robot_model::{MotorCommand, NxtConfig, NxtWorld};
+    /// use somrl_traits::{ActionId, Environment};
+    /// use rand::SeedableRng;
+    /// let (mut a, mut b) = (NxtWorld::new(NxtConfig::paper()?)?, NxtWorld::new(NxtConfig::paper()?)?);
+    /// let (mut ra, mut rb) = (rand::rngs::StdRng::seed_from_u64(5), rand::rngs::StdRng::seed_from_u64(5));
+    /// a.reset(&mut ra)?;
+    /// b.reset(&mut rb)?;
+    /// let by_action = a.step(ActionId::new(0), &mut ra)?;   // both motors forward
+    /// let by_command = b.step_command(MotorCommand::new(1.0, 1.0)?, &mut rb)?;
+    /// assert_eq!(by_action.observation, by_command.observation);
+    /// let slow = b.step_command(MotorCommand::new(0.25, 0.5)?, &mut rb)?;
+    /// assert_eq!(slow.observation.motor_speeds, [225.0, 450.0]);
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// [`Error::NotReset`] before a reset.
+    pub fn step_command<R: Rng + ?Sized>(
+        &mut self,
+        cmd: MotorCommand,
+        rng: &mut R,
+    ) -> Result<Step<NxtObservation>> {
         let mut body = self.body.ok_or(Error::NotReset)?;
         let c = &self.config;
         body.drive(&c.arena, &c.drive, cmd, c.dt, rng)?;

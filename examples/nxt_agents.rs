@@ -1,0 +1,144 @@
+//! Beyond the NXT study (issue 21): Touzet's goal-directed agent (no reward, a goal input) and
+//! Smith's continuous action map, in the study's NXT world, against the six controllers, scored
+//! by the study's total reward over 800 iterations (mean and 95% interval over the seeds).
+//!
+//! `cargo run --release --example nxt_agents -- --help`
+
+use clap::Parser;
+use somrl_examples::cli;
+use somrl_examples::nxt_agents::{self, ActionMapInit, SituationMap};
+use somrl_examples::nxt_exp::{self, NxtSettings};
+use std::process::ExitCode;
+
+/// Touzet's goal-directed agent and Smith's continuous actions in the simulated NXT world.
+#[derive(Debug, Parser)]
+#[command(version, about)]
+struct Args {
+    #[command(flatten)]
+    common: cli::Common,
+    /// Runs per controller (at least 2; --quick makes it 3).
+    #[arg(long, default_value_t = 30)]
+    runs: usize,
+    /// Iterations per run (the paper's 800; --quick makes it 200).
+    #[arg(long, default_value_t = 800)]
+    iterations: u64,
+}
+
+fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
+    let c = &args.common;
+    let (runs, iterations) = if c.quick {
+        (3, 200)
+    } else {
+        (args.runs, args.iterations)
+    };
+    if runs < 2 || iterations == 0 {
+        return Err("--runs must be at least 2 and --iterations at least 1".into());
+    }
+    let start = std::time::Instant::now();
+    let settings = NxtSettings::paper();
+    let maps = [SituationMap::Smith, SituationMap::Touzet];
+    let inits = [ActionMapInit::Three, ActionMapInit::Nine];
+    let bar = c.progress((runs * (6 + maps.len() + inits.len())) as u64, "NXT agents");
+    let six = nxt_exp::run_all_with(&settings, runs, iterations, c.seed, || bar.inc(1))?;
+    let mut rows: Vec<(String, Vec<nxt_exp::NxtRun>)> = six
+        .into_iter()
+        .map(|(k, rs)| (k.name().to_string(), rs))
+        .collect();
+    for map in maps {
+        let rs = nxt_agents::runs_of(
+            runs,
+            c.seed,
+            || bar.inc(1),
+            |seed| nxt_agents::run_goal_directed(&settings, map, iterations, seed),
+        )?;
+        rows.push((map.name().to_string(), rs));
+    }
+    let mut speeds = Vec::new();
+    for init in inits {
+        let rs = (0..runs as u64)
+            .map(|i| {
+                let r =
+                    nxt_agents::run_continuous(&settings, init, iterations, c.seed.wrapping_add(i));
+                bar.inc(1);
+                r
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let n = rs.len() as f64;
+        speeds.push((
+            init.name(),
+            rs.iter().map(|r| r.mean_forward).sum::<f64>() / n,
+            rs.iter().map(|r| r.both_forward).sum::<f64>() / n,
+        ));
+        rows.push((
+            init.name().to_string(),
+            rs.into_iter().map(|r| r.run).collect(),
+        ));
+    }
+    bar.finish_and_clear();
+    println!(
+        "NXT world, {runs} runs per controller, {iterations} iterations, seeds {}..{}; {} ({:.1} s)\n",
+        c.seed,
+        c.seed.wrapping_add(runs as u64 - 1),
+        nxt_exp::settings_line(&settings),
+        start.elapsed().as_secs_f64()
+    );
+    println!("{}", nxt_agents::table(&rows, iterations));
+    let totals = |name: &str| -> Vec<f64> {
+        rows.iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, rs)| rs.iter().map(|r| r.total).collect())
+            .unwrap_or_default()
+    };
+    let mut welch = Vec::new();
+    for (a, b) in [
+        (SituationMap::Smith.name(), "QSOMb"),
+        (SituationMap::Touzet.name(), "QTb"),
+        (SituationMap::Smith.name(), "Qa"),
+        (ActionMapInit::Three.name(), "QSOMb"),
+        (ActionMapInit::Nine.name(), "QSOMb"),
+    ] {
+        if let Some(w) = somrl_examples::stats::welch(&totals(a), &totals(b)) {
+            println!(
+                "{a} against {b}, Welch's t-test: t = {:.2}, df = {:.1}, p = {:.4}",
+                w.t, w.df, w.p
+            );
+            welch.push(serde_json::json!({"a": a, "b": b, "t": w.t, "df": w.df, "p": w.p}));
+        }
+    }
+    println!("\nSmith's agents' commands (means over the runs of the per-run means):\n");
+    println!(
+        "| | mean (left + right) / 2, of full speed | iterations with both motors forward |\n|---|---|---|"
+    );
+    for (name, fwd, both) in &speeds {
+        println!("| {name} | {fwd:.3} | {both:.3} |");
+    }
+    let _ = c.out_dir("nxt_agents")?;
+    if let Some(path) = &c.json {
+        let json: serde_json::Map<String, serde_json::Value> = rows
+            .iter()
+            .map(|(name, rs)| {
+                let totals: Vec<f64> = rs.iter().map(|r| r.total).collect();
+                (
+                    name.clone(),
+                    serde_json::json!({
+                        "summary": nxt_exp::NxtRow::of(rs, iterations),
+                        "totals": totals,
+                    }),
+                )
+            })
+            .collect();
+        cli::write_json(
+            path,
+            &serde_json::json!({
+                "runs": runs, "iterations": iterations, "seed": c.seed,
+                "settings": settings, "rows": json, "welch": welch,
+                "smith_commands": speeds.iter().map(|(n, f, b)| serde_json::json!({"name": n, "mean_forward": f, "both_forward": b})).collect::<Vec<_>>(),
+            }),
+        )?;
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    cli::exit_code("nxt_agents", run(&Args::parse()))
+}

@@ -1,0 +1,273 @@
+//! Beyond the NXT study (issue 21): Touzet's goal-directed agent, without a reward, and Smith's
+//! continuous action map, in the study's NXT world, scored by the study's total reward (which
+//! the goal-directed agent never sees).
+
+use crate::nxt_exp::{NxtRun, NxtSettings};
+use qlearn::{ActionMapAgent, Adaptive, EpsilonProportional, QTable};
+use rand::SeedableRng;
+use robot_model::{MotorCommand, NxtObservation, NxtWorld};
+use som_core::{Gaussian, Lattice, Som, Touzet};
+use somrl_traits::{AnySchedule, Environment, InverseTime, QuantizerExt};
+use vsam::GoalDirected;
+
+/// The goal of the goal-directed agent, in the study's scaled (b) input [sonar, left bumper,
+/// right bumper]: far from obstacles (the sonar at its 255 cm, 100%), no bumper pressed.
+pub const FAR_AND_FREE: [f64; 3] = [100.0, 0.0, 0.0];
+
+/// The first map of the goal-directed agent: one of the study's two SOM rules, over the (b)
+/// input, 36 units starting at 0.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum SituationMap {
+    /// QSOMb's map: Smith's Gaussian neighbourhood, lr = 1/(1 + t/100), radius 3 lr.
+    Smith,
+    /// QTb's map: Touzet's winner 0.9, Manhattan neighbours 0.4.
+    Touzet,
+}
+
+impl SituationMap {
+    /// The row's name in the tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            SituationMap::Smith => "Goal (Smith SOM)",
+            SituationMap::Touzet => "Goal (Touzet SOM)",
+        }
+    }
+
+    fn som(self) -> Result<Som<f64>, Box<dyn std::error::Error>> {
+        let neighborhood: som_core::AnyNeighborhood = match self {
+            SituationMap::Touzet => Touzet::default().into(),
+            SituationMap::Smith => {
+                let lr: AnySchedule = InverseTime::new(1.0, 100.0)?.into();
+                Gaussian::new(lr.clone(), lr.scaled(3.0)?).into()
+            }
+        };
+        Ok(Som::<f64>::new(
+            Lattice::rectangular(6, 6)?,
+            3,
+            neighborhood,
+        )?)
+    }
+}
+
+/// One run of Touzet's goal-directed agent (goal [`FAR_AND_FREE`], the defaults of
+/// [`vsam::GoalDirectedBuilder`]: epsilon 0.25/(1 + t/100) as the study's lr/4, untried actions
+/// first, one-step lookahead) for `iterations` iterations of the study's world from `seed`.
+/// The world's reward is summed for the score; the agent sees only the inputs.
+pub fn run_goal_directed(
+    settings: &NxtSettings,
+    map: SituationMap,
+    iterations: u64,
+    seed: u64,
+) -> Result<NxtRun, Box<dyn std::error::Error>> {
+    let mut world = NxtWorld::new(settings.config(iterations)?)?;
+    let mut agent =
+        GoalDirected::builder(FAR_AND_FREE.to_vec(), world.n_actions()).build(map.som()?)?;
+    let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
+    let mut obs: NxtObservation = world.reset(&mut rng)?;
+    let (mut rewards, mut sonar) = (Vec::new(), Vec::new());
+    for _ in 0..iterations {
+        let action = agent.step(&obs.scaled(false), &mut rng)?;
+        let step = world.step(action, &mut rng)?;
+        rewards.push(step.reward);
+        sonar.push(step.observation.sonar);
+        obs = step.observation;
+        if step.terminated || step.truncated {
+            break;
+        }
+    }
+    let codebook = agent
+        .situations()
+        .weights_flat()
+        .chunks(3)
+        .map(<[f64]>::to_vec)
+        .collect();
+    Ok(NxtRun {
+        total: rewards.iter().sum(),
+        rewards,
+        codebook: Some(codebook),
+        sonar,
+    })
+}
+
+/// The action map of Smith's agent: a SOM over motor commands [left, right] in [-1, 1]^2.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum ActionMapInit {
+    /// Three units (a 1 x 3 lattice) starting at the study's three commands (forward; left
+    /// backward; right backward), free to move in the continuous space.
+    Three,
+    /// Nine units (3 x 3) starting at every command of {-1, 0, 1}^2.
+    Nine,
+}
+
+impl ActionMapInit {
+    /// The row's name in the tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            ActionMapInit::Three => "Smith actions (3 units)",
+            ActionMapInit::Nine => "Smith actions (9 units)",
+        }
+    }
+
+    fn som(self, lr: &AnySchedule) -> Result<Som<f64>, Box<dyn std::error::Error>> {
+        let (lattice, weights): (Lattice, Vec<f64>) = match self {
+            ActionMapInit::Three => (
+                Lattice::rectangular(1, 3)?,
+                vec![1.0, 1.0, -1.0, 0.0, 0.0, -1.0],
+            ),
+            ActionMapInit::Nine => (
+                Lattice::rectangular(3, 3)?,
+                [-1.0, 0.0, 1.0]
+                    .iter()
+                    .flat_map(|&l| [-1.0, 0.0, 1.0].map(|r| [l, r]))
+                    .flatten()
+                    .collect(),
+            ),
+        };
+        let rule = Gaussian::new(lr.clone(), lr.clone().scaled(3.0)?);
+        Ok(Som::with_weights(lattice, 2, rule.into(), &weights)?)
+    }
+}
+
+/// A run of Smith's agent: the run, and how fast it drove.
+#[derive(Debug, Clone)]
+pub struct ContinuousRun {
+    /// The run (the codebook is the action map's, [left, right] per unit).
+    pub run: NxtRun,
+    /// The mean over the iterations of (left + right) / 2, the commands in [-1, 1].
+    pub mean_forward: f64,
+    /// The fraction of iterations with both motors forward (the reward's 1.0 needs it).
+    pub both_forward: f64,
+}
+
+/// One run of Smith's agent with continuous motor commands ([`NxtWorld::step_command`]):
+/// QSOMb's input map (Smith's Gaussian SOM, 36 units at 0, the (b) input) and its Q-learning
+/// parameters (lr = 1/(1 + t/100) for Q and both maps, radius 3 lr, epsilon lr/4 with the
+/// reward-proportional choice, gamma 0.5, Q at 0.5), an action map of `init`, and the
+/// perturbation's half-width 0.5/(1 + t/100) (the default of [`qlearn::ActionMapAgentBuilder`]).
+pub fn run_continuous(
+    settings: &NxtSettings,
+    init: ActionMapInit,
+    iterations: u64,
+    seed: u64,
+) -> Result<ContinuousRun, Box<dyn std::error::Error>> {
+    let mut world = NxtWorld::new(settings.config(iterations)?)?;
+    let lr: AnySchedule = InverseTime::new(1.0, 100.0)?.into();
+    let states = SituationMap::Smith
+        .som()?
+        .map_input(|o: &NxtObservation| o.scaled(false));
+    let actions = init.som(&lr)?;
+    let n_units = actions.n_units();
+    let mut agent = ActionMapAgent::builder()
+        .encoder(Adaptive(states))
+        .action_map(actions)
+        .policy(EpsilonProportional::new(lr.clone().scaled(0.25)?)?)
+        .table(QTable::new(36, n_units, 0.5)?)
+        .step_size(lr)
+        .gamma(0.5)
+        .build()?;
+    let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
+    let obs = world.reset(&mut rng)?;
+    let mut cmd = agent.start(&obs, &mut rng)?.to_vec();
+    let (mut rewards, mut sonar) = (Vec::new(), Vec::new());
+    let (mut forward, mut both) = (0.0, 0usize);
+    for _ in 0..iterations {
+        let step = world.step_command(MotorCommand::new(cmd[0], cmd[1])?, &mut rng)?;
+        forward += (cmd[0] + cmd[1]) / 2.0;
+        both += usize::from(cmd[0] > 0.0 && cmd[1] > 0.0);
+        rewards.push(step.reward);
+        sonar.push(step.observation.sonar);
+        match agent.step(step.reward, &step.observation, step.terminated, &mut rng)? {
+            Some(next) if !step.truncated => cmd = next.to_vec(),
+            _ => break,
+        }
+    }
+    let n = rewards.len().max(1) as f64;
+    let codebook = agent
+        .action_map()
+        .weights_flat()
+        .chunks(2)
+        .map(<[f64]>::to_vec)
+        .collect();
+    Ok(ContinuousRun {
+        run: NxtRun {
+            total: rewards.iter().sum(),
+            rewards,
+            codebook: Some(codebook),
+            sonar,
+        },
+        mean_forward: forward / n,
+        both_forward: both as f64 / n,
+    })
+}
+
+/// `runs` runs of `f` from seeds `seed`, `seed + 1`, ..., calling `tick` after each.
+pub fn runs_of(
+    runs: usize,
+    seed: u64,
+    mut tick: impl FnMut(),
+    mut f: impl FnMut(u64) -> Result<NxtRun, Box<dyn std::error::Error>>,
+) -> Result<Vec<NxtRun>, Box<dyn std::error::Error>> {
+    (0..runs as u64)
+        .map(|i| {
+            let r = f(seed.wrapping_add(i));
+            tick();
+            r
+        })
+        .collect()
+}
+
+/// A results table in the study's form (mean, its 95% interval, sd, median, min, max, mean per
+/// iteration) for named rows of runs.
+pub fn table(rows: &[(String, Vec<NxtRun>)], iterations: u64) -> String {
+    let mut out = String::from(
+        "| | mean | 95% CI of mean | sd | median | min | max | mean/iter. | runs |\n|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for (name, rs) in rows {
+        let r = crate::nxt_exp::NxtRow::of(rs, iterations);
+        let t = r.totals;
+        out.push_str(&format!(
+            "| {name} | {:.2} | {:.2} - {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.3} | {} |\n",
+            t.mean,
+            t.mean - t.ci95,
+            t.mean + t.ci95,
+            t.sd,
+            t.median,
+            t.min,
+            t.max,
+            r.mean_per_iter,
+            t.n
+        ));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_goal_directed_run_is_deterministic_and_scored_within_the_rewards_bounds() {
+        let s = NxtSettings::paper();
+        let a = run_goal_directed(&s, SituationMap::Smith, 150, 4).unwrap();
+        let b = run_goal_directed(&s, SituationMap::Smith, 150, 4).unwrap();
+        assert_eq!(a.rewards, b.rewards);
+        assert_eq!(a.rewards.len(), 150);
+        assert!((0.0..=150.0).contains(&a.total));
+        let t = run_goal_directed(&s, SituationMap::Touzet, 150, 4).unwrap();
+        assert_eq!(t.rewards.len(), 150);
+    }
+
+    #[test]
+    fn a_continuous_run_is_deterministic_and_its_commands_within_bounds() {
+        let s = NxtSettings::paper();
+        for init in [ActionMapInit::Three, ActionMapInit::Nine] {
+            let a = run_continuous(&s, init, 150, 2).unwrap();
+            let b = run_continuous(&s, init, 150, 2).unwrap();
+            assert_eq!(a.run.rewards, b.run.rewards);
+            assert_eq!(a.run.rewards.len(), 150);
+            assert!((-1.0..=1.0).contains(&a.mean_forward));
+            let cb = a.run.codebook.unwrap();
+            assert!(cb.iter().flatten().all(|w| (-1.0..=1.0).contains(w)));
+        }
+    }
+}
