@@ -6,7 +6,7 @@
 
 use clap::Parser;
 use somrl_examples::cli;
-use somrl_examples::nxt_agents::{self, ActionMapInit, SituationMap};
+use somrl_examples::nxt_agents::{self, ActionMapInit, Goal, SituationMap};
 use somrl_examples::nxt_exp::{self, NxtSettings};
 use std::process::ExitCode;
 
@@ -36,43 +36,63 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     }
     let start = std::time::Instant::now();
     let settings = NxtSettings::paper();
-    let maps = [SituationMap::Smith, SituationMap::Touzet];
-    let inits = [ActionMapInit::Three, ActionMapInit::Nine];
-    let bar = c.progress((runs * (6 + maps.len() + inits.len())) as u64, "NXT agents");
+    let goals = [
+        (SituationMap::Smith, Goal::FarAndFree),
+        (SituationMap::Touzet, Goal::FarAndFree),
+        (SituationMap::Smith, Goal::FarFreeForward),
+        (SituationMap::Touzet, Goal::FarFreeForward),
+    ];
+    let inits = [
+        (ActionMapInit::Three, 3.0),
+        (ActionMapInit::Three, 0.5),
+        (ActionMapInit::Nine, 3.0),
+        (ActionMapInit::Nine, 0.5),
+    ];
+    let bar = c.progress(
+        (runs * (6 + goals.len() + inits.len())) as u64,
+        "NXT agents",
+    );
     let six = nxt_exp::run_all_with(&settings, runs, iterations, c.seed, || bar.inc(1))?;
     let mut rows: Vec<(String, Vec<nxt_exp::NxtRun>)> = six
         .into_iter()
         .map(|(k, rs)| (k.name().to_string(), rs))
         .collect();
-    for map in maps {
+    for (map, goal) in goals {
         let rs = nxt_agents::runs_of(
             runs,
             c.seed,
             || bar.inc(1),
-            |seed| nxt_agents::run_goal_directed(&settings, map, iterations, seed),
+            |seed| nxt_agents::run_goal_directed(&settings, map, goal, iterations, seed),
         )?;
-        rows.push((map.name().to_string(), rs));
+        rows.push((format!("{}, {}", map.name(), goal.name()), rs));
     }
     let mut speeds = Vec::new();
-    for init in inits {
+    for (init, radius) in inits {
+        let name = format!("{}, radius {radius} lr", init.name());
         let rs = (0..runs as u64)
             .map(|i| {
-                let r =
-                    nxt_agents::run_continuous(&settings, init, iterations, c.seed.wrapping_add(i));
+                let r = nxt_agents::run_continuous(
+                    &settings,
+                    init,
+                    radius,
+                    iterations,
+                    c.seed.wrapping_add(i),
+                );
                 bar.inc(1);
                 r
             })
             .collect::<Result<Vec<_>, _>>()?;
         let n = rs.len() as f64;
         speeds.push((
-            init.name(),
+            name.clone(),
             rs.iter().map(|r| r.mean_forward).sum::<f64>() / n,
             rs.iter().map(|r| r.both_forward).sum::<f64>() / n,
+            rs.iter()
+                .map(|r| r.run.codebook.as_deref().map_or(0.0, nxt_agents::spread))
+                .sum::<f64>()
+                / n,
         ));
-        rows.push((
-            init.name().to_string(),
-            rs.into_iter().map(|r| r.run).collect(),
-        ));
+        rows.push((name, rs.into_iter().map(|r| r.run).collect()));
     }
     bar.finish_and_clear();
     println!(
@@ -90,13 +110,19 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
             .unwrap_or_default()
     };
     let mut welch = Vec::new();
-    for (a, b) in [
-        (SituationMap::Smith.name(), "QSOMb"),
-        (SituationMap::Touzet.name(), "QTb"),
-        (SituationMap::Smith.name(), "Qa"),
-        (ActionMapInit::Three.name(), "QSOMb"),
-        (ActionMapInit::Nine.name(), "QSOMb"),
-    ] {
+    for (a, b) in goals
+        .iter()
+        .flat_map(|(m, g)| {
+            let name = format!("{}, {}", m.name(), g.name());
+            let same_map = match m {
+                SituationMap::Smith => "QSOMb",
+                SituationMap::Touzet => "QTb",
+            };
+            [(name.clone(), same_map), (name, "Qa")]
+        })
+        .chain(speeds.iter().map(|(n, ..)| (n.clone(), "QSOMb")))
+    {
+        let a = a.as_str();
         if let Some(w) = somrl_examples::stats::welch(&totals(a), &totals(b)) {
             println!(
                 "{a} against {b}, Welch's t-test: t = {:.2}, df = {:.1}, p = {:.4}",
@@ -132,7 +158,7 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
             &serde_json::json!({
                 "runs": runs, "iterations": iterations, "seed": c.seed,
                 "settings": settings, "rows": json, "welch": welch,
-                "smith_commands": speeds.iter().map(|(n, f, b)| serde_json::json!({"name": n, "mean_forward": f, "both_forward": b})).collect::<Vec<_>>(),
+                "smith_commands": speeds.iter().map(|(n, f, b, sp)| serde_json::json!({"name": n, "mean_forward": f, "both_forward": b, "action_spread": sp})).collect::<Vec<_>>(),
             }),
         )?;
     }

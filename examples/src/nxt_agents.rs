@@ -5,7 +5,7 @@
 use crate::nxt_exp::{NxtRun, NxtSettings};
 use qlearn::{ActionMapAgent, Adaptive, EpsilonProportional, QTable};
 use rand::SeedableRng;
-use robot_model::{MotorCommand, NxtObservation, NxtWorld};
+use robot_model::{MotorCommand, MotorEncoding, NxtObservation, NxtWorld};
 use som_core::{Gaussian, Lattice, Som, Touzet};
 use somrl_traits::{AnySchedule, Environment, InverseTime, QuantizerExt};
 use vsam::GoalDirected;
@@ -13,6 +13,44 @@ use vsam::GoalDirected;
 /// The goal of the goal-directed agent, in the study's scaled (b) input [sonar, left bumper,
 /// right bumper]: far from obstacles (the sonar at its 255 cm, 100%), no bumper pressed.
 pub const FAR_AND_FREE: [f64; 3] = [100.0, 0.0, 0.0];
+
+/// The goal of the goal-directed agent and the input it is stated in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum Goal {
+    /// [`FAR_AND_FREE`] in the (b) input: the goal.
+    FarAndFree,
+    /// [`FAR_FREE_FORWARD`] in the (a) input with the motor speeds' magnitudes: the goal also
+    /// asks for both motors at full speed (the study's reward pays 1.0 only going forward).
+    FarFreeForward,
+}
+
+/// [`FAR_AND_FREE`] with both motors at full speed, in the (a) input [sonar, left bumper, right
+/// bumper, |left motor|, |right motor|] (magnitude encoding: 900 deg/s is 50).
+pub const FAR_FREE_FORWARD: [f64; 5] = [100.0, 0.0, 0.0, 50.0, 50.0];
+
+impl Goal {
+    /// The row's name in the tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            Goal::FarAndFree => "goal far + free",
+            Goal::FarFreeForward => "goal far + free + forward",
+        }
+    }
+
+    fn input(self) -> &'static [f64] {
+        match self {
+            Goal::FarAndFree => &FAR_AND_FREE,
+            Goal::FarFreeForward => &FAR_FREE_FORWARD,
+        }
+    }
+
+    fn encode(self, o: &NxtObservation) -> Vec<f64> {
+        match self {
+            Goal::FarAndFree => o.scaled(false),
+            Goal::FarFreeForward => o.scaled_as(true, MotorEncoding::Magnitude),
+        }
+    }
+}
 
 /// The first map of the goal-directed agent: one of the study's two SOM rules, over the (b)
 /// input, 36 units starting at 0.
@@ -28,12 +66,12 @@ impl SituationMap {
     /// The row's name in the tables.
     pub fn name(self) -> &'static str {
         match self {
-            SituationMap::Smith => "Goal (Smith SOM)",
-            SituationMap::Touzet => "Goal (Touzet SOM)",
+            SituationMap::Smith => "Goal-directed (Smith SOM)",
+            SituationMap::Touzet => "Goal-directed (Touzet SOM)",
         }
     }
 
-    fn som(self) -> Result<Som<f64>, Box<dyn std::error::Error>> {
+    fn som(self, dim: usize) -> Result<Som<f64>, Box<dyn std::error::Error>> {
         let neighborhood: som_core::AnyNeighborhood = match self {
             SituationMap::Touzet => Touzet::default().into(),
             SituationMap::Smith => {
@@ -43,30 +81,32 @@ impl SituationMap {
         };
         Ok(Som::<f64>::new(
             Lattice::rectangular(6, 6)?,
-            3,
+            dim,
             neighborhood,
         )?)
     }
 }
 
-/// One run of Touzet's goal-directed agent (goal [`FAR_AND_FREE`], the defaults of
+/// One run of Touzet's goal-directed agent (goal `goal`, the defaults of
 /// [`vsam::GoalDirectedBuilder`]: epsilon 0.25/(1 + t/100) as the study's lr/4, untried actions
 /// first, one-step lookahead) for `iterations` iterations of the study's world from `seed`.
 /// The world's reward is summed for the score; the agent sees only the inputs.
 pub fn run_goal_directed(
     settings: &NxtSettings,
     map: SituationMap,
+    goal: Goal,
     iterations: u64,
     seed: u64,
 ) -> Result<NxtRun, Box<dyn std::error::Error>> {
     let mut world = NxtWorld::new(settings.config(iterations)?)?;
+    let dim = goal.input().len();
     let mut agent =
-        GoalDirected::builder(FAR_AND_FREE.to_vec(), world.n_actions()).build(map.som()?)?;
+        GoalDirected::builder(goal.input().to_vec(), world.n_actions()).build(map.som(dim)?)?;
     let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
     let mut obs: NxtObservation = world.reset(&mut rng)?;
     let (mut rewards, mut sonar) = (Vec::new(), Vec::new());
     for _ in 0..iterations {
-        let action = agent.step(&obs.scaled(false), &mut rng)?;
+        let action = agent.step(&goal.encode(&obs), &mut rng)?;
         let step = world.step(action, &mut rng)?;
         rewards.push(step.reward);
         sonar.push(step.observation.sonar);
@@ -78,7 +118,7 @@ pub fn run_goal_directed(
     let codebook = agent
         .situations()
         .weights_flat()
-        .chunks(3)
+        .chunks(dim)
         .map(<[f64]>::to_vec)
         .collect();
     Ok(NxtRun {
@@ -108,7 +148,7 @@ impl ActionMapInit {
         }
     }
 
-    fn som(self, lr: &AnySchedule) -> Result<Som<f64>, Box<dyn std::error::Error>> {
+    fn som(self, lr: &AnySchedule, radius: f64) -> Result<Som<f64>, Box<dyn std::error::Error>> {
         let (lattice, weights): (Lattice, Vec<f64>) = match self {
             ActionMapInit::Three => (
                 Lattice::rectangular(1, 3)?,
@@ -123,7 +163,7 @@ impl ActionMapInit {
                     .collect(),
             ),
         };
-        let rule = Gaussian::new(lr.clone(), lr.clone().scaled(3.0)?);
+        let rule = Gaussian::new(lr.clone(), lr.clone().scaled(radius)?);
         Ok(Som::with_weights(lattice, 2, rule.into(), &weights)?)
     }
 }
@@ -142,20 +182,22 @@ pub struct ContinuousRun {
 /// One run of Smith's agent with continuous motor commands ([`NxtWorld::step_command`]):
 /// QSOMb's input map (Smith's Gaussian SOM, 36 units at 0, the (b) input) and its Q-learning
 /// parameters (lr = 1/(1 + t/100) for Q and both maps, radius 3 lr, epsilon lr/4 with the
-/// reward-proportional choice, gamma 0.5, Q at 0.5), an action map of `init`, and the
+/// reward-proportional choice, gamma 0.5, Q at 0.5), an action map of `init` whose Gaussian
+/// neighbourhood has the radius `radius` lr (the study's input maps: 3 lr), and the
 /// perturbation's half-width 0.5/(1 + t/100) (the default of [`qlearn::ActionMapAgentBuilder`]).
 pub fn run_continuous(
     settings: &NxtSettings,
     init: ActionMapInit,
+    radius: f64,
     iterations: u64,
     seed: u64,
 ) -> Result<ContinuousRun, Box<dyn std::error::Error>> {
     let mut world = NxtWorld::new(settings.config(iterations)?)?;
     let lr: AnySchedule = InverseTime::new(1.0, 100.0)?.into();
     let states = SituationMap::Smith
-        .som()?
+        .som(3)?
         .map_input(|o: &NxtObservation| o.scaled(false));
-    let actions = init.som(&lr)?;
+    let actions = init.som(&lr, radius)?;
     let n_units = actions.n_units();
     let mut agent = ActionMapAgent::builder()
         .encoder(Adaptive(states))
@@ -198,6 +240,19 @@ pub fn run_continuous(
         mean_forward: forward / n,
         both_forward: both as f64 / n,
     })
+}
+
+/// The largest Euclidean distance between two units of a codebook (0 for fewer than two):
+/// how far Smith's action units stayed apart.
+pub fn spread(codebook: &[Vec<f64>]) -> f64 {
+    let mut best: f64 = 0.0;
+    for (i, a) in codebook.iter().enumerate() {
+        for b in &codebook[i + 1..] {
+            let d: f64 = a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum();
+            best = best.max(d.sqrt());
+        }
+    }
+    best
 }
 
 /// `runs` runs of `f` from seeds `seed`, `seed + 1`, ..., calling `tick` after each.
@@ -248,21 +303,29 @@ mod tests {
     #[test]
     fn a_goal_directed_run_is_deterministic_and_scored_within_the_rewards_bounds() {
         let s = NxtSettings::paper();
-        let a = run_goal_directed(&s, SituationMap::Smith, 150, 4).unwrap();
-        let b = run_goal_directed(&s, SituationMap::Smith, 150, 4).unwrap();
+        let a = run_goal_directed(&s, SituationMap::Smith, Goal::FarAndFree, 150, 4).unwrap();
+        let b = run_goal_directed(&s, SituationMap::Smith, Goal::FarAndFree, 150, 4).unwrap();
         assert_eq!(a.rewards, b.rewards);
         assert_eq!(a.rewards.len(), 150);
         assert!((0.0..=150.0).contains(&a.total));
-        let t = run_goal_directed(&s, SituationMap::Touzet, 150, 4).unwrap();
+        let t = run_goal_directed(&s, SituationMap::Touzet, Goal::FarFreeForward, 150, 4).unwrap();
         assert_eq!(t.rewards.len(), 150);
+    }
+
+    #[test]
+    fn spread_is_the_largest_distance_between_units() {
+        assert_eq!(spread(&[]), 0.0);
+        assert_eq!(spread(&[vec![1.0, 1.0]]), 0.0);
+        let cb = [vec![0.0, 0.0], vec![3.0, 4.0], vec![1.0, 0.0]];
+        assert_eq!(spread(&cb), 5.0);
     }
 
     #[test]
     fn a_continuous_run_is_deterministic_and_its_commands_within_bounds() {
         let s = NxtSettings::paper();
         for init in [ActionMapInit::Three, ActionMapInit::Nine] {
-            let a = run_continuous(&s, init, 150, 2).unwrap();
-            let b = run_continuous(&s, init, 150, 2).unwrap();
+            let a = run_continuous(&s, init, 3.0, 150, 2).unwrap();
+            let b = run_continuous(&s, init, 3.0, 150, 2).unwrap();
             assert_eq!(a.run.rewards, b.run.rewards);
             assert_eq!(a.run.rewards.len(), 150);
             assert!((-1.0..=1.0).contains(&a.mean_forward));
