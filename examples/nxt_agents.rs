@@ -133,10 +133,10 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     }
     println!("\nSmith's agents' commands (means over the runs of the per-run means):\n");
     println!(
-        "| | mean (left + right) / 2, of full speed | iterations with both motors forward |\n|---|---|---|"
+        "| | mean (left + right) / 2, of full speed | iterations with both motors forward | final action units' spread |\n|---|---|---|---|"
     );
-    for (name, fwd, both) in &speeds {
-        println!("| {name} | {fwd:.3} | {both:.3} |");
+    for (name, fwd, both, spread) in &speeds {
+        println!("| {name} | {fwd:.3} | {both:.3} | {spread:.3} |");
     }
     let _ = c.out_dir("nxt_agents")?;
     if let Some(path) = &c.json {
