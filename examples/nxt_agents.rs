@@ -131,6 +131,23 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
             welch.push(serde_json::json!({"a": a, "b": b, "t": w.t, "df": w.df, "p": w.p}));
         }
     }
+    // What the rewards say about the behaviour: 1.0 only driving forward with the sonar beyond
+    // 20 cm, 0.5 only otherwise (turning, backing) beyond 20 cm, 0 only on a bump.
+    println!(
+        "\niterations by reward (fractions of all iterations of all runs):\n\n| | 1.0 (forward, clear) | 0.5 (not forward, clear) | 0 (bumper pressed) | other (within 20 cm) |\n|---|---|---|---|---|"
+    );
+    let mut by_reward = Vec::new();
+    for (name, rs) in &rows {
+        let all: Vec<f64> = rs.iter().flat_map(|r| r.rewards.iter().copied()).collect();
+        let n = all.len().max(1) as f64;
+        let frac = |v: f64| all.iter().filter(|&&r| r == v).count() as f64 / n;
+        let (one, half, zero) = (frac(1.0), frac(0.5), frac(0.0));
+        println!(
+            "| {name} | {one:.3} | {half:.3} | {zero:.3} | {:.3} |",
+            1.0 - one - half - zero
+        );
+        by_reward.push(serde_json::json!({"name": name, "one": one, "half": half, "zero": zero}));
+    }
     println!("\nSmith's agents' commands (means over the runs of the per-run means):\n");
     println!(
         "| | mean (left + right) / 2, of full speed | iterations with both motors forward | final action units' spread |\n|---|---|---|---|"
@@ -157,7 +174,7 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
             path,
             &serde_json::json!({
                 "runs": runs, "iterations": iterations, "seed": c.seed,
-                "settings": settings, "rows": json, "welch": welch,
+                "settings": settings, "rows": json, "welch": welch, "by_reward": by_reward,
                 "smith_commands": speeds.iter().map(|(n, f, b, sp)| serde_json::json!({"name": n, "mean_forward": f, "both_forward": b, "action_spread": sp})).collect::<Vec<_>>(),
             }),
         )?;
