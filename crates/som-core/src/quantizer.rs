@@ -39,7 +39,7 @@ quantizer_for!([T; K], [const K: usize], x => x.as_slice());
 /// use som_core::{Gaussian, Lattice, Som};
 /// use somrl_traits::{Constant, PrototypeMap};
 /// let rule = Gaussian::new(Constant::new(0.5)?, Constant::new(0.1)?);
-/// let mut m = Som::<f64>::new(Lattice::rectangular(1, 3)?, 2, rule)?;
+/// let mut m = Som::<f64, _>::new(Lattice::rectangular(1, 3)?, 2, rule)?;
 /// m.pull(&[1.0, -1.0], 2, 0)?;
 /// assert_eq!(m.prototype(2), Some(&[0.5, -0.5][..])); // the unit chosen, not the nearest
 /// assert!(m.pull(&[1.0], 2, 0).is_err());
