@@ -31,7 +31,7 @@ use somrl_traits::{
 /// 0.25 / (1 + t/100) (its lr / 4), so that the agent explores as the study's Q-learners do.
 ///
 /// ```
-/// use somrl_traits::{ActionId, Constant, Quantizer, StateId};
+/// use somrl_traits::{ActionId, AdaptiveQuantizer, Constant, Quantizer, StateId};
 /// use vsam::GoalDirected;
 ///
 /// // Situations: ten cells of a corridor, read from a position in [0, 100).
@@ -42,6 +42,9 @@ use somrl_traits::{
 ///     fn quantize(&self, x: &[f64]) -> Result<StateId, Self::Error> {
 ///         Ok(StateId::new((x[0] / 10.0).clamp(0.0, 9.0) as usize))
 ///     }
+/// }
+/// impl AdaptiveQuantizer<[f64]> for Cells {
+///     fn adapt(&mut self, x: &[f64], _: u64) -> Result<StateId, Self::Error> { self.quantize(x) }
 /// }
 ///
 /// // Goal: the corridor's far end. Action 0 steps left, 1 steps right.
@@ -114,7 +117,7 @@ impl GoalDirectedBuilder {
     }
 
     /// Whether each step adapts the first map (`true`, Touzet's online SOM) or only quantizes
-    /// with it (`false`: a map trained beforehand, or a fixed discretizer).
+    /// with it (`false`: a map trained beforehand, kept as it is).
     pub fn adapt_situations(mut self, adapt: bool) -> Self {
         self.adapt = adapt;
         self
