@@ -177,7 +177,8 @@ impl<E, A, P> ActionMapAgentBuilder<E, A, P> {
         self
     }
 
-    /// The perturbation's half-width sigma(t) (every value finite and >= 0).
+    /// The perturbation's half-width sigma(t) (every value finite and >= 0; a value beyond half
+    /// the bounds' width draws as that half-width).
     pub fn perturbation(mut self, sigma: impl Into<AnySchedule>) -> Self {
         self.sigma = Some(sigma.into());
         self
@@ -220,8 +221,8 @@ impl<E, A, P> ActionMapAgentBuilder<E, A, P> {
         param::check(
             "bounds",
             high - low,
-            low.is_finite() && high.is_finite() && low < high,
-            "finite bounds with low < high",
+            (high - low).is_finite() && low < high,
+            "finite bounds with low < high and high - low finite",
         )?;
         let n = actions.n_units();
         param::nonzero("action_map", n)?;
@@ -379,7 +380,11 @@ where
             .policy
             .choose(self.table.row(s)?, self.step, rng)
             .map_err(|e| Error::Policy(Box::new(e)))?;
-        let sigma = param::non_negative("perturbation", self.sigma.value(self.step))?;
+        let (low, high) = self.bounds;
+        // Beyond half the bounds' width a wider draw only clamps more often; capping it keeps
+        // the draw's range finite (a range of width inf would be refused by `rand`).
+        let sigma = param::non_negative("perturbation", self.sigma.value(self.step))?
+            .min((high - low) / 2.0);
         let proto = self
             .actions
             .prototype(u.index())
@@ -387,7 +392,6 @@ where
                 action: u.index(),
                 n_actions: self.actions.n_units(),
             })?;
-        let (low, high) = self.bounds;
         for (a, &p) in self.action.iter_mut().zip(proto) {
             let noise = if sigma > 0.0 {
                 rng.random_range(-sigma..=sigma)
@@ -537,6 +541,21 @@ mod tests {
         }
         assert!(a.table().values().iter().all(|v| v.is_finite()));
         assert_eq!(a.step(0.5, &StateId::new(0), true, &mut rng).unwrap(), None);
+        // A huge perturbation over the widest bounds: actions drawn, finite and within them.
+        let mut wide = base()
+            .bounds(-f64::MAX / 2.0, f64::MAX / 2.0)
+            .perturbation(Constant::new(f64::MAX).unwrap())
+            .build()
+            .unwrap();
+        let mut x = wide.start(&StateId::new(0), &mut rng).unwrap()[0];
+        for _ in 0..20 {
+            assert!(x.is_finite() && x.abs() <= f64::MAX / 2.0);
+            x = wide
+                .step(0.0, &StateId::new(1), false, &mut rng)
+                .unwrap()
+                .unwrap()[0];
+        }
+        assert!(base().bounds(-f64::MAX, f64::MAX).build().is_err());
         assert_eq!(a.current(), None);
     }
 }

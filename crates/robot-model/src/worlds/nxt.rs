@@ -378,3 +378,37 @@ impl NxtWorld {
         ))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    #[test]
+    fn a_step_is_a_step_command_with_the_actions_command_bit_for_bit() {
+        let config = || NxtConfig::paper().unwrap();
+        let (mut a, mut b) = (
+            NxtWorld::new(config()).unwrap(),
+            NxtWorld::new(config()).unwrap(),
+        );
+        let mut ra = rand::rngs::StdRng::seed_from_u64(11);
+        let mut rb = rand::rngs::StdRng::seed_from_u64(11);
+        assert_eq!(a.reset(&mut ra).unwrap(), b.reset(&mut rb).unwrap());
+        for i in 0..300 {
+            let action = ActionId::new((i * 7 / 5) % 3);
+            let cmd = a.config().actions.command(action).unwrap();
+            let (x, y) = (
+                a.step(action, &mut ra).unwrap(),
+                b.step_command(cmd, &mut rb).unwrap(),
+            );
+            assert_eq!(x, y);
+            assert_eq!(x.reward.to_bits(), y.reward.to_bits());
+        }
+        assert_eq!(a.pose(), b.pose());
+        let mut fresh = NxtWorld::new(config()).unwrap();
+        assert!(matches!(
+            fresh.step_command(MotorCommand::new(0.5, 0.5).unwrap(), &mut ra),
+            Err(Error::NotReset)
+        ));
+    }
+}
