@@ -5,9 +5,9 @@
 //! `cargo run --release --example nxt_agents -- --help`
 
 use clap::Parser;
-use somrl_examples::cli;
 use somrl_examples::nxt_agents::{self, ActionMapInit, Goal, SituationMap};
 use somrl_examples::nxt_exp::{self, NxtSettings};
+use somrl_examples::{cli, figures, plot};
 use std::process::ExitCode;
 
 /// Touzet's goal-directed agent and Smith's continuous actions in the simulated NXT world.
@@ -155,7 +155,39 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
     for (name, fwd, both, spread) in &speeds {
         println!("| {name} | {fwd:.3} | {both:.3} | {spread:.3} |");
     }
-    let _ = c.out_dir("nxt_agents")?;
+    let dir = c.out_dir("nxt_agents")?;
+    let curves = |pick: &dyn Fn(&str) -> bool| -> Vec<plot::Series<'_>> {
+        rows.iter()
+            .filter(|(n, _)| pick(n))
+            .map(|(n, rs)| figures::reward_curve(n, rs))
+            .collect()
+    };
+    let mut files = Vec::new();
+    for (file, pick) in [
+        (
+            "nxt_goal_directed_curves.png",
+            &(|n: &str| n == "QSOMb" || n == "QTb" || n.starts_with("Goal-directed"))
+                as &dyn Fn(&str) -> bool,
+        ),
+        (
+            "nxt_action_map_curves.png",
+            &(|n: &str| n == "QSOMb" || n.starts_with("Smith")) as &dyn Fn(&str) -> bool,
+        ),
+    ] {
+        let p = dir.join(file);
+        plot::line_chart(
+            &p,
+            "Reward per iteration (mean and one s.d. over runs, 25-iteration window)",
+            "iteration",
+            "reward per iteration",
+            &curves(pick),
+        )?;
+        files.push(p);
+    }
+    println!("\nfigures:");
+    for f in &files {
+        println!("  {}", f.display());
+    }
     if let Some(path) = &c.json {
         let json: serde_json::Map<String, serde_json::Value> = rows
             .iter()
@@ -174,7 +206,7 @@ fn run(args: &Args) -> Result<(), Box<dyn std::error::Error>> {
             path,
             &serde_json::json!({
                 "runs": runs, "iterations": iterations, "seed": c.seed,
-                "settings": settings, "rows": json, "welch": welch, "by_reward": by_reward,
+                "settings": settings, "rows": json, "welch": welch, "figures": files, "by_reward": by_reward,
                 "smith_commands": speeds.iter().map(|(n, f, b, sp)| serde_json::json!({"name": n, "mean_forward": f, "both_forward": b, "action_spread": sp})).collect::<Vec<_>>(),
             }),
         )?;

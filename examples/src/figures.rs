@@ -1,7 +1,7 @@
 //! The papers' figures, drawn from the experiments' outcomes.
 
 use crate::ko_exp::{KoOutcome, KoStudy};
-use crate::nxt_exp::{Controller, ControllerRuns};
+use crate::nxt_exp::{Controller, ControllerRuns, NxtRun};
 use crate::plot::{self, Series};
 use crate::vsam_exp::VsamOutcome;
 use robot_model::{KoConfig, TopDown, VsamConfig};
@@ -184,6 +184,30 @@ pub fn vsam_exploration(
     Ok(files)
 }
 
+/// The reward per iteration of a set of runs as a curve: the mean over the runs of each run's
+/// mean reward over a 25-iteration window, every 5 iterations, with a band of one s.d. over the
+/// runs.
+pub fn reward_curve<'a>(name: &'a str, rs: &[NxtRun]) -> Series<'a> {
+    let window = 25usize;
+    let iters = rs.iter().map(|r| r.rewards.len()).min().unwrap_or(0);
+    let mut points = Vec::new();
+    let mut band = Vec::new();
+    for t in (window..=iters).step_by(5) {
+        let per_run: Vec<f64> = rs
+            .iter()
+            .map(|r| r.rewards[t - window..t].iter().sum::<f64>() / window as f64)
+            .collect();
+        let s = crate::stats::Summary::of(&per_run);
+        points.push((t as f64, s.mean));
+        band.push((t as f64, s.mean - s.sd, s.mean + s.sd));
+    }
+    Series {
+        name,
+        points,
+        band: Some(band),
+    }
+}
+
 /// Writes the NXT figures: learning curves (mean and a band of one standard deviation over the
 /// runs, in a moving window of 25 iterations) and the codebooks of a QSOMa and a QSOMb run.
 pub fn nxt(
@@ -191,28 +215,9 @@ pub fn nxt(
     dir: &Path,
 ) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
     let mut files = Vec::new();
-    let window = 25usize;
     let series: Vec<Series<'_>> = runs
         .iter()
-        .map(|(c, rs)| {
-            let iters = rs[0].rewards.len();
-            let mut points = Vec::new();
-            let mut band = Vec::new();
-            for t in (window..=iters).step_by(5) {
-                let per_run: Vec<f64> = rs
-                    .iter()
-                    .map(|r| r.rewards[t - window..t].iter().sum::<f64>() / window as f64)
-                    .collect();
-                let s = crate::stats::Summary::of(&per_run);
-                points.push((t as f64, s.mean));
-                band.push((t as f64, s.mean - s.sd, s.mean + s.sd));
-            }
-            Series {
-                name: c.name(),
-                points,
-                band: Some(band),
-            }
-        })
+        .map(|(c, rs)| reward_curve(c.name(), rs))
         .collect();
     for (pair, name) in [
         ([0usize, 1], "nxt_curves_q.png"),
