@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 #![cfg_attr(docsrs, feature(doc_cfg))]
 
+mod action_map;
 mod agent;
 mod agent_builder;
 mod bounds;
@@ -19,6 +20,7 @@ pub mod traces;
 mod trainer;
 pub mod update;
 
+pub use action_map::{ActionMapAgent, ActionMapAgentBuilder};
 pub use agent::{Adaptive, Agent, Encoder, Fixed};
 pub use agent_builder::AgentBuilder;
 pub use discretize::{Bins, Product, Tabular};

@@ -12,6 +12,7 @@ mod memory;
 mod outcome;
 pub mod param;
 mod policy;
+mod prototypes;
 mod quantizer;
 pub mod save;
 pub mod schedule;
@@ -31,6 +32,7 @@ pub use map_input::{MapInput, MapInputRef, QuantizerExt};
 pub use outcome::Outcome;
 pub use param::{InvalidParameter, NonFinite, ParamGuard};
 pub use policy::Policy;
+pub use prototypes::PrototypeMap;
 pub use quantizer::{AdaptiveQuantizer, Quantizer};
 pub use schedule::{
     AnySchedule, Constant, Exponential, InverseTime, LinearDecay, Scaled, Schedule,

@@ -5,9 +5,11 @@ mod compiled;
 mod dyna;
 mod dyna_planner;
 mod error;
+mod goal_directed;
 mod greedy;
 mod map;
 mod model;
+mod move_map;
 mod policy_iteration;
 mod prioritized;
 mod record;
@@ -22,9 +24,11 @@ mod value_iteration;
 pub use dyna::{DynaOutcome, DynaQ, DynaQBuilder, dyna_q};
 pub use dyna_planner::{DynaQPlanner, DynaQPlannerBuilder, DynaSampling};
 pub use error::{Error, Result};
+pub use goal_directed::{GoalDirected, GoalDirectedBuilder};
 pub use greedy::{RecordedGreedy, greedy_recorded};
 pub use map::{StateActionMap, Successor};
 pub use model::{ExplicitModel, Outcome, TransitionModel};
+pub use move_map::MoveMap;
 pub use policy_iteration::{
     ModifiedPolicyIteration, ModifiedPolicyIterationBuilder, PolicyIteration,
     PolicyIterationBuilder,

@@ -2,7 +2,7 @@ use super::placement::random_pose;
 use crate::actions::ActionSet;
 use crate::arena::Arena;
 use crate::body::Body;
-use crate::drive::DiffDrive;
+use crate::drive::{DiffDrive, MotorCommand};
 use crate::error::{Error, Result};
 use crate::geometry::Polygon;
 use crate::pose::Pose;
@@ -438,6 +438,42 @@ impl Environment for NxtWorld {
         rng: &mut R,
     ) -> Result<Step<NxtObservation>> {
         let cmd = self.config.actions.command(action)?;
+        self.step_command(cmd, rng)
+    }
+}
+
+impl NxtWorld {
+    /// One iteration with a continuous motor command instead of one of the three actions (Smith's
+    /// continuous action space): each motor at its part of `cmd` times the full speed, so
+    /// `MotorCommand::new(0.3, 0.8)` turns the left motor at 0.3 x 900 deg/s. The reward is the
+    /// study's ([`NxtWorld::reward`]: 1.0 needs both motors forward, at any speed). An
+    /// [`Environment::step`] is this with the action's command: the three actions give the same
+    /// bits either way.
+    ///
+    /// ```
+    /// use robot_model::{MotorCommand, NxtConfig, NxtWorld};
+    /// use somrl_traits::{ActionId, Environment};
+    /// use rand::SeedableRng;
+    /// let (mut a, mut b) = (NxtWorld::new(NxtConfig::paper()?)?, NxtWorld::new(NxtConfig::paper()?)?);
+    /// let (mut ra, mut rb) = (rand::rngs::StdRng::seed_from_u64(5), rand::rngs::StdRng::seed_from_u64(5));
+    /// a.reset(&mut ra)?;
+    /// b.reset(&mut rb)?;
+    /// let by_action = a.step(ActionId::new(0), &mut ra)?;   // both motors forward
+    /// let by_command = b.step_command(MotorCommand::new(1.0, 1.0)?, &mut rb)?;
+    /// assert_eq!(by_action.observation, by_command.observation);
+    /// let slow = b.step_command(MotorCommand::new(0.25, 0.5)?, &mut rb)?;
+    /// assert_eq!(slow.observation.motor_speeds, [225.0, 450.0]);
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// [`Error::NotReset`] before a reset.
+    pub fn step_command<R: Rng + ?Sized>(
+        &mut self,
+        cmd: MotorCommand,
+        rng: &mut R,
+    ) -> Result<Step<NxtObservation>> {
         let mut body = self.body.ok_or(Error::NotReset)?;
         let c = &self.config;
         body.drive(&c.arena, &c.drive, cmd, c.dt, rng)?;
@@ -455,5 +491,39 @@ impl Environment for NxtWorld {
             false,
             self.steps >= self.config.iterations,
         ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    #[test]
+    fn a_step_is_a_step_command_with_the_actions_command_bit_for_bit() {
+        let config = || NxtConfig::paper().unwrap();
+        let (mut a, mut b) = (
+            NxtWorld::new(config()).unwrap(),
+            NxtWorld::new(config()).unwrap(),
+        );
+        let mut ra = rand::rngs::StdRng::seed_from_u64(11);
+        let mut rb = rand::rngs::StdRng::seed_from_u64(11);
+        assert_eq!(a.reset(&mut ra).unwrap(), b.reset(&mut rb).unwrap());
+        for i in 0..300 {
+            let action = ActionId::new((i * 7 / 5) % 3);
+            let cmd = a.config().actions.command(action).unwrap();
+            let (x, y) = (
+                a.step(action, &mut ra).unwrap(),
+                b.step_command(cmd, &mut rb).unwrap(),
+            );
+            assert_eq!(x, y);
+            assert_eq!(x.reward.to_bits(), y.reward.to_bits());
+        }
+        assert_eq!(a.pose(), b.pose());
+        let mut fresh = NxtWorld::new(config()).unwrap();
+        assert!(matches!(
+            fresh.step_command(MotorCommand::new(0.5, 0.5).unwrap(), &mut ra),
+            Err(Error::NotReset)
+        ));
     }
 }
