@@ -2,8 +2,8 @@
 //!
 //! `cargo run --release --example reproduce -- --json r.json`
 //!
-//! `--open-questions` runs the NXT study's open questions instead
-//! (docs/reproductions/nxt-open-questions.md).
+//! `--open-questions` runs the NXT study's open questions instead, the two agents beyond it
+//! among them (docs/reproductions/nxt-open-questions.md).
 
 use clap::Parser;
 use somrl_examples::nxt_exp::{self, Controller, NxtRow};
@@ -21,9 +21,10 @@ struct Args {
     #[arg(long)]
     vsam_curve: bool,
     /// Run the NXT study's open questions instead of the three papers: why motor speeds
-    /// pollute QSOMa's map and why QTa is poor, and how the approach scales with 1, 3 and 5
-    /// sonars (docs/reproductions/nxt-open-questions.md; 30 runs per cell, a few minutes in
-    /// release; with --quick 2 runs per cell).
+    /// pollute QSOMa's map and why QTa is poor, how the approach scales with 1, 3 and 5
+    /// sonars, Touzet's goal-directed agent and Smith's continuous actions
+    /// (docs/reproductions/nxt-open-questions.md; 30 runs per cell, about half a minute in
+    /// release; with --quick 3 runs per cell).
     #[arg(long)]
     open_questions: bool,
 }
@@ -67,9 +68,14 @@ fn open_questions(c: &cli::Common) -> Result<(), Box<dyn std::error::Error>> {
     for f in &files {
         println!("  {}", f.display());
     }
+    // The two agents beyond the study (Touzet's goal-directed agent, Smith's action map), with
+    // as many runs per row and the study's 800 iterations.
+    println!("\nTouzet's goal-directed agent and Smith's continuous actions\n");
+    let agents = somrl_examples::nxt_agents::study(c, runs, 800)?;
     if let Some(path) = &c.json {
         let mut v = nxt_open::json(&study);
         v["figures"] = serde_json::json!(files);
+        v["agents"] = agents;
         cli::write_json(path, &v)?;
     }
     Ok(())
