@@ -263,9 +263,10 @@ impl qlearn::Planner for PrioritizedSweepingPlanner {
         _rng: &mut R,
     ) -> qlearn::Result<()> {
         let na = self.map.n_actions();
-        let p = real.state.index() * na + real.action.index();
         let known = self.map.successors(real.state, real.action).len();
         self.map.record(real).map_err(planner_error)?;
+        // After the record, which checked the pair: a state beyond the model would overflow.
+        let p = real.state.index() * na + real.action.index();
         if self.map.successors(real.state, real.action).len() > known {
             // A new successor: (S, A) now leads to S' (in range: the map took it).
             let list = &mut self.preds[real.next_state.index()];

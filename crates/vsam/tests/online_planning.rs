@@ -466,3 +466,18 @@ fn qlearn_argmax(row: &[f64]) -> usize {
     }
     best
 }
+
+#[test]
+fn a_state_far_beyond_the_model_is_an_error_not_an_overflow() {
+    // The pair's flat index was computed before the model checked the pair: a state near
+    // usize::MAX overflowed (a panic in debug builds).
+    let mut q = QTable::new(4, 2, 0.0).unwrap();
+    let mut rng = StdRng::seed_from_u64(0);
+    let far = StateId::new(usize::MAX / 2 + 7);
+    let t = Transition::new(far, ActionId::new(1), 1.0, StateId::new(0), false);
+    let mut ps = PrioritizedSweepingPlanner::builder(4, 2).build().unwrap();
+    assert!(ps.plan(&mut q, &t, &mut rng).is_err());
+    let mut dyna = DynaQPlanner::builder(4, 2).build().unwrap();
+    assert!(dyna.plan(&mut q, &t, &mut rng).is_err());
+    assert_eq!(q, QTable::new(4, 2, 0.0).unwrap());
+}
