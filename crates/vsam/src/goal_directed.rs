@@ -199,7 +199,8 @@ impl<Q> GoalDirected<Q> {
     }
 
     /// The action of step 3 of [`GoalDirected`] from `state`, drawing from `rng` for the
-    /// exploration at the current step.
+    /// exploration at the current step. Predictions whose squared distances both overflow are
+    /// compared on the inputs scaled by 2^-600, so the nearer still wins.
     ///
     /// # Errors
     ///
@@ -216,11 +217,34 @@ impl<Q> GoalDirected<Q> {
         for a in 0..n {
             match self.predicted_distance(state, ActionId::new(a))? {
                 None => return Ok(ActionId::new(a)),
-                Some(d) if best.is_none_or(|(_, b)| d < b) => best = Some((a, d)),
+                Some(d) if best.is_none_or(|(b, bd)| d < bd || self.closer(state, a, b, d, bd)) => {
+                    best = Some((a, d))
+                }
                 Some(_) => {}
             }
         }
         Ok(ActionId::new(best.map_or(0, |(a, _)| a)))
+    }
+
+    /// Whether action `a`'s prediction is nearer the goal than `b`'s when both squared
+    /// distances overflowed (`d`, `bd` infinite): compared on the inputs scaled by 2^-600, exact
+    /// (a power of 2) and unable to overflow, so that inputs near f64::MAX still choose the
+    /// nearer prediction rather than the lowest action.
+    fn closer(&self, state: StateId, a: usize, b: usize, d: f64, bd: f64) -> bool {
+        if d != f64::INFINITY || bd != f64::INFINITY {
+            return false;
+        }
+        let scaled = |a: usize| -> f64 {
+            const S: f64 = 2.409919865102884e-181; // 2^-600
+            let p = self.moves.predict(state, ActionId::new(a));
+            p.ok().flatten().map_or(f64::INFINITY, |p| {
+                p.iter()
+                    .zip(&self.goal)
+                    .map(|(x, g)| (x * S - g * S) * (x * S - g * S))
+                    .sum()
+            })
+        };
+        scaled(a) < scaled(b)
     }
 }
 
@@ -364,5 +388,37 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn the_nearer_prediction_wins_when_the_squared_distances_overflow() {
+        // Goal 1e300; action 0 led to -1e300 (distance 2e300), action 1 to 0 (1e300): both
+        // squared distances are inf, and the lowest action won before the scaled comparison.
+        let mut agent = GoalDirected::builder(vec![1e300], 2)
+            .epsilon(Constant::new(0.0).unwrap().into())
+            .adapt_situations(false)
+            .build(Cells)
+            .unwrap();
+        let (s, far, near) = (StateId::new(0), ActionId::new(0), ActionId::new(1));
+        agent.moves.learn(s, far, &[-1e300]).unwrap();
+        agent.moves.learn(s, near, &[0.0]).unwrap();
+        assert_eq!(
+            agent.predicted_distance(s, far).unwrap(),
+            Some(f64::INFINITY)
+        );
+        assert_eq!(
+            agent.predicted_distance(s, near).unwrap(),
+            Some(f64::INFINITY)
+        );
+        let mut rng = rand::rngs::StdRng::seed_from_u64(0);
+        assert_eq!(agent.choose(s, &mut rng).unwrap(), near);
+        // At f64::MAX too.
+        let mut agent = GoalDirected::builder(vec![f64::MAX], 2)
+            .epsilon(Constant::new(0.0).unwrap().into())
+            .build(Cells)
+            .unwrap();
+        agent.moves.learn(s, far, &[-f64::MAX]).unwrap();
+        agent.moves.learn(s, near, &[-1e300]).unwrap();
+        assert_eq!(agent.choose(s, &mut rng).unwrap(), near);
     }
 }
