@@ -340,6 +340,15 @@ impl<T: Float> Layers<T> {
             .map(|(l, c)| l.weight * c)
             .collect();
         let total: f64 = raw.iter().sum();
+        if total == f64::INFINITY && raw.iter().all(|r| r.is_finite()) {
+            // Finite weights whose sum overflows: only their ratios matter, so sum them
+            // relative to the largest (only here, so that other weights keep their bits).
+            let top = raw.iter().fold(0.0f64, |m, r| m.max(*r));
+            let rel: Vec<f64> = raw.iter().map(|r| r / top).collect();
+            let rel_total: f64 = rel.iter().sum();
+            self.weights = rel.iter().map(|r| r / rel_total).collect();
+            return Ok(());
+        }
         if !(total.is_finite() && total > 0.0) {
             return Err(invalid(
                 "layer weight",

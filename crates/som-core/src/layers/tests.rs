@@ -273,3 +273,15 @@ fn bad_layers_are_refused() {
     assert!(m2.step_by(&[0.0; 3], 0, &l).is_err());
     assert!(m.quantize_all_by(&data, &l).is_err());
 }
+
+/// Regression (review): two valid weights whose sum overflows (each finite and > 0, as the
+/// docs ask) were refused as "weights whose sum is finite"; only their ratios matter.
+#[test]
+fn huge_layer_weights_are_relative() {
+    let layers = Layers::<f64>::new(vec![
+        Layer::new("a", 1, BlockDistance::Euclidean).weight(f64::MAX),
+        Layer::new("b", 1, BlockDistance::Euclidean).weight(f64::MAX / 4.0),
+    ])
+    .unwrap();
+    assert_eq!(layers.weights(), &[0.8, 0.2]);
+}

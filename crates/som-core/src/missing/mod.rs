@@ -349,10 +349,19 @@ fn masked_rank<T: Float>(distance: Distance, x: &[T], w: &[T], present: &[bool])
                 nx += a * a;
                 nw += b * b;
             }
-            if nx == 0.0 || nw == 0.0 {
-                1.0
-            } else {
+            if nx.is_normal() && nw.is_normal() && dot.is_finite() {
                 1.0 - dot / (nx.sqrt() * nw.sqrt())
+            } else {
+                // Sums that overflow or underflow (magnitudes near 1e300 or 1e-160): the plain
+                // cosine of the present components, which rescales them (allocates, rarely).
+                let (xs, ws): (Vec<T>, Vec<T>) = x
+                    .iter()
+                    .zip(w)
+                    .zip(present)
+                    .filter(|(_, p)| **p)
+                    .map(|((a, b), _)| (*a, *b))
+                    .unzip();
+                Distance::Cosine.between(&xs, &ws)
             }
         }
     }

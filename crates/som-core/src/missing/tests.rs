@@ -428,3 +428,31 @@ fn masked_step_cost_against_plain_step() {
     );
     assert!(ratio <= 1.5, "a masked step costs {ratio:.2} plain steps");
 }
+
+/// Regression (review): the masked cosine summed the squares directly, so weights near 1e200
+/// or beyond gave NaN (inf / inf) for every unit, and the winner was unit 0 whatever the
+/// sample; it must be the plain cosine of the present components, which rescales them.
+#[test]
+fn masked_cosine_at_extreme_magnitudes_is_that_of_the_present_components() {
+    use crate::{Distance, Touzet};
+    let dirs = [1.0, 0.0, 5.0, 0.0, 1.0, 5.0, -1.0, 0.0, 5.0];
+    for scale in [1.0, 1e-200, 1e200, 1e300, f64::MAX / 5.0] {
+        let w: Vec<f64> = dirs.iter().map(|v| v * scale).collect();
+        let som = Som::<f64>::with_weights(
+            Lattice::rectangular(1, 3).unwrap(),
+            3,
+            Touzet::default().into(),
+            &w,
+        )
+        .unwrap()
+        .with_distance(Distance::Cosine);
+        let values = [0.0, scale, f64::NAN];
+        let x = MaskedSample::from_nan(&values, 0.5).unwrap();
+        assert_eq!(som.best_matching_unit_masked(&x).unwrap(), 1, "scale {scale:e}");
+        for j in 0..3 {
+            let d = som.masked_distance(&x, j).unwrap();
+            let present = Distance::Cosine.between(&values[..2], &w[3 * j..3 * j + 2]);
+            assert!((d - present).abs() <= 1e-12, "scale {scale:e} unit {j}: {d} vs {present}");
+        }
+    }
+}
