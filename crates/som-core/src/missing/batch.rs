@@ -1,6 +1,8 @@
 //! Kohonen's batch map on samples with missing components: the Voronoi sums of the present
 //! values, and counts per unit and component, in the exact fixed-point [`BatchAccumulator`], so
-//! that any split of the data over threads or machines gives the same bits.
+//! that any split of the data over threads or machines gives the same bits (an accumulator
+//! moved between machines carries its component counts: see
+//! [`BatchAccumulator::with_component_counts`]).
 
 use super::MaskedDataset;
 use crate::batch::{add_exactly, add_scaled, pieces};
@@ -54,6 +56,47 @@ impl BatchAccumulator {
         som.check_data(data.filled())?;
         self.check_range(data.filled())?;
         self.accumulate_masked_in_range(som, data)
+    }
+
+    /// This accumulator with the counts per unit and component of masked samples, units x dim
+    /// values as [`component_counts`](Self::component_counts) gives them: what an accumulator
+    /// rebuilt on another machine by [`from_raw_parts`](Self::from_raw_parts) needs to apply
+    /// a masked epoch (without them each component would be averaged over all the unit's
+    /// samples, missing ones counted as 0).
+    ///
+    /// ```
+    /// use som_core::{BatchAccumulator, FixedPointScale, Gaussian, Lattice, MaskedDataset, Som};
+    /// use somrl_traits::Constant;
+    ///
+    /// let data = MaskedDataset::from_nan(&[1.0, 2.0, f64::NAN, 4.0], 2, 0.5)?;
+    /// let g = Gaussian::new(Constant::new(1.0)?, Constant::new(1.0)?);
+    /// let som = Som::new(Lattice::rectangular(1, 1)?, 2, g)?;
+    /// let scale = FixedPointScale::from_data(data.filled());
+    /// let mut acc = BatchAccumulator::new(&som, scale.clone())?;
+    /// acc.accumulate_masked(&som, &data)?;
+    /// let copy = BatchAccumulator::from_raw_parts(&som, scale, acc.raw_sums().to_vec(), acc.counts().to_vec())?
+    ///     .with_component_counts(acc.component_counts().unwrap().to_vec())?;
+    /// assert_eq!(copy, acc);
+    /// # Ok::<(), som_core::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// [`Error::AccumulatorMismatch`](crate::Error::AccumulatorMismatch) unless there are
+    /// units x dim counts, each at most its unit's count.
+    pub fn with_component_counts(mut self, counts: Vec<u64>) -> Result<Self> {
+        let fits = counts.len() == self.units * self.dim
+            && counts
+                .chunks_exact(self.dim)
+                .zip(&self.counts)
+                .all(|(cc, n)| cc.iter().all(|c| c <= n));
+        if !fits {
+            return Err(crate::Error::AccumulatorMismatch(
+                "component counts must be units x dim values, each at most its unit's count",
+            ));
+        }
+        self.component_counts = counts;
+        Ok(self)
     }
 
     /// [`accumulate_masked`](Self::accumulate_masked) once its checks have passed.

@@ -448,11 +448,78 @@ fn masked_cosine_at_extreme_magnitudes_is_that_of_the_present_components() {
         .with_distance(Distance::Cosine);
         let values = [0.0, scale, f64::NAN];
         let x = MaskedSample::from_nan(&values, 0.5).unwrap();
-        assert_eq!(som.best_matching_unit_masked(&x).unwrap(), 1, "scale {scale:e}");
+        assert_eq!(
+            som.best_matching_unit_masked(&x).unwrap(),
+            1,
+            "scale {scale:e}"
+        );
         for j in 0..3 {
             let d = som.masked_distance(&x, j).unwrap();
             let present = Distance::Cosine.between(&values[..2], &w[3 * j..3 * j + 2]);
-            assert!((d - present).abs() <= 1e-12, "scale {scale:e} unit {j}: {d} vs {present}");
+            assert!(
+                (d - present).abs() <= 1e-12,
+                "scale {scale:e} unit {j}: {d} vs {present}"
+            );
         }
     }
+}
+
+/// Regression (review): a masked accumulator rebuilt from its raw parts (another machine's
+/// sums) lost its component counts, so its epoch averaged each component over all the unit's
+/// samples, the missing ones as 0; with the counts restored it gives the same weights.
+#[test]
+fn a_masked_accumulator_rebuilt_from_raw_parts_gives_the_same_epoch() {
+    use crate::{BatchAccumulator, FixedPointScale};
+    let nan = f64::NAN;
+    let data = MaskedDataset::from_nan(&[1.0, 2.0, nan, 4.0, 3.0, nan, 5.0, 8.0], 2, 0.5).unwrap();
+    let g = Gaussian::new(
+        somrl_traits::Constant::new(1.0).unwrap(),
+        somrl_traits::Constant::new(1.0).unwrap(),
+    );
+    let som = Som::with_weights(
+        Lattice::rectangular(1, 2).unwrap(),
+        2,
+        g,
+        &[0.0, 0.0, 6.0, 6.0],
+    )
+    .unwrap();
+    let scale = FixedPointScale::from_data(data.filled());
+    let mut acc = BatchAccumulator::new(&som, scale.clone()).unwrap();
+    acc.accumulate_masked(&som, &data).unwrap();
+    let raw = || {
+        BatchAccumulator::from_raw_parts(
+            &som,
+            scale.clone(),
+            acc.raw_sums().to_vec(),
+            acc.counts().to_vec(),
+        )
+        .unwrap()
+    };
+    assert_ne!(
+        raw(),
+        acc,
+        "the raw parts alone do not carry the component counts"
+    );
+    let counts = acc.component_counts().unwrap().to_vec();
+    let copy = raw().with_component_counts(counts.clone()).unwrap();
+    assert_eq!(copy, acc);
+    let (mut a, mut b) = (som.clone(), som.clone());
+    a.apply_batch(&acc, 0).unwrap();
+    b.apply_batch(&copy, 0).unwrap();
+    assert_eq!(a.weights_flat(), b.weights_flat());
+    let mut c = som.clone();
+    c.apply_batch(&raw(), 0).unwrap();
+    assert_ne!(
+        a.weights_flat(),
+        c.weights_flat(),
+        "missing values averaged as 0"
+    );
+    // Wrong counts are refused.
+    assert!(raw().with_component_counts(counts[1..].to_vec()).is_err());
+    let mut too_many = counts;
+    too_many[0] = acc.counts()[0] + 1;
+    assert!(matches!(
+        raw().with_component_counts(too_many),
+        Err(Error::AccumulatorMismatch(_))
+    ));
 }
