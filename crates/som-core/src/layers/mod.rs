@@ -281,7 +281,9 @@ impl<T: Float> Layers<T> {
     /// 0 ("layer length"), two blocks of one name ("layer names", the index of the second),
     /// a user weight that is not finite and > 0 ("layer weight"), dimension weights that are
     /// not `len` finite values >= 0 or that are given to a custom distance ("dimension
-    /// weights"); [`Error::MapTooLarge`] if the lengths overflow.
+    /// weights"); the error of a custom distance's [`UnitDistance::check_dim`] for its
+    /// block's length (a nested [`Layers`] of another dimension: [`Error::DimensionMismatch`]);
+    /// [`Error::MapTooLarge`] if the lengths overflow.
     pub fn new(layers: Vec<Layer<T>>) -> Result<Self> {
         if layers.is_empty() {
             return Err(Error::EmptyData { needed: 1 });
@@ -313,6 +315,11 @@ impl<T: Float> Layers<T> {
                     v.len() as f64,
                     "one finite weight >= 0 per component of the block",
                 ));
+            }
+            if let Kind::Custom(d) = &l.kind {
+                // A custom distance made for another length (a nested `Layers`) would
+                // return NaN for every unit: refused here, as the map's methods refuse it.
+                d.check_dim(l.len)?;
             }
             offsets.push(dim);
             dim = dim.checked_add(l.len).ok_or(Error::MapTooLarge {

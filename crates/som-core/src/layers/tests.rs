@@ -285,3 +285,18 @@ fn huge_layer_weights_are_relative() {
     .unwrap();
     assert_eq!(layers.weights(), &[0.8, 0.2]);
 }
+
+/// Regression (review): a custom block distance made for another length (a nested `Layers` of
+/// dimension 3 on a block of 2) was accepted, and then every distance was NaN and the winner
+/// unit 0 whatever the sample; it is refused when the layers are built.
+#[test]
+fn a_custom_block_distance_of_another_dimension_is_refused() {
+    let inner = Layers::<f64>::new(vec![Layer::new("i", 3, BlockDistance::Euclidean)]).unwrap();
+    let outer = Layers::new(vec![
+        Layer::custom("nested", 2, inner.clone()),
+        Layer::new("b", 1, BlockDistance::Euclidean),
+    ]);
+    assert!(matches!(outer, Err(Error::DimensionMismatch { .. })));
+    let ok = Layers::new(vec![Layer::custom("nested", 3, inner)]).unwrap();
+    assert_eq!(ok.distance(&[0.0, 0.0, 0.0], &[3.0, 0.0, 4.0]), 5.0);
+}
