@@ -290,6 +290,7 @@ impl<T: Float> Layers<T> {
         }
         let mut offsets = Vec::with_capacity(layers.len());
         let mut dim = 0usize;
+        let mut names = std::collections::HashSet::with_capacity(layers.len());
         for (i, l) in layers.iter().enumerate() {
             if l.misused {
                 return Err(invalid(
@@ -301,7 +302,9 @@ impl<T: Float> Layers<T> {
             if l.len == 0 {
                 return Err(invalid("layer length", 0.0, "at least 1 component"));
             }
-            if layers[..i].iter().any(|m| m.name == l.name) {
+            // A set, not a scan of the earlier names: a crafted file of many blocks stays
+            // linear.
+            if !names.insert(l.name.as_str()) {
                 return Err(invalid("layer names", i as f64, "distinct names"));
             }
             if !(l.weight.is_finite() && l.weight > 0.0) {

@@ -300,3 +300,16 @@ fn a_custom_block_distance_of_another_dimension_is_refused() {
     let ok = Layers::new(vec![Layer::custom("nested", 3, inner)]).unwrap();
     assert_eq!(ok.distance(&[0.0, 0.0, 0.0], &[3.0, 0.0, 4.0]), 5.0);
 }
+
+/// Regression (review): the check for distinct names compared each block's with every earlier
+/// one, so 100,000 blocks (a crafted file) took 20.7 s; with a set it takes about 20 ms (both
+/// measured in this test profile). The bound leaves a wide margin for a loaded machine.
+#[test]
+fn many_blocks_are_checked_in_linear_time() {
+    let start = std::time::Instant::now();
+    let blocks: Vec<Layer<f64>> = (0..100_000)
+        .map(|i| Layer::new(format!("block {i}"), 1, BlockDistance::Euclidean))
+        .collect();
+    assert_eq!(Layers::new(blocks).unwrap().dim(), 100_000);
+    assert!(start.elapsed() < std::time::Duration::from_secs(5));
+}
