@@ -81,14 +81,22 @@ impl Distance {
 /// underflow, which the direct sums of [`Distance::rank`] would read as NaN or as a zero vector.
 #[cold]
 fn cosine_scaled<T: Float>(x: &[T], w: &[T]) -> f64 {
-    let top = |v: &[T]| v.iter().fold(0.0f64, |m, a| m.max(a.as_f64().abs()));
-    let (sx, sw) = (top(x), top(w));
+    cosine_scaled_pairs(x.iter().zip(w).map(|(a, b)| (a.as_f64(), b.as_f64())))
+}
+
+/// [`cosine_scaled`] of the vectors whose components `pairs` gives, (x_k, w_k) (the masked
+/// cosine passes the present components only).
+#[cold]
+pub(crate) fn cosine_scaled_pairs(pairs: impl Iterator<Item = (f64, f64)> + Clone) -> f64 {
+    let (sx, sw) = pairs.clone().fold((0.0f64, 0.0f64), |(mx, mw), (a, b)| {
+        (mx.max(a.abs()), mw.max(b.abs()))
+    });
     if sx == 0.0 || sw == 0.0 {
         return 1.0;
     }
     let (mut dot, mut nx, mut nw) = (0.0, 0.0, 0.0);
-    for (a, b) in x.iter().zip(w) {
-        let (a, b) = (a.as_f64() / sx, b.as_f64() / sw);
+    for (a, b) in pairs {
+        let (a, b) = (a / sx, b / sw);
         dot += a * b;
         nx += a * a;
         nw += b * b;

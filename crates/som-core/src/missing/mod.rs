@@ -353,15 +353,8 @@ fn masked_rank<T: Float>(distance: Distance, x: &[T], w: &[T], present: &[bool])
                 1.0 - dot / (nx.sqrt() * nw.sqrt())
             } else {
                 // Sums that overflow or underflow (magnitudes near 1e300 or 1e-160): the plain
-                // cosine of the present components, which rescales them (allocates, rarely).
-                let (xs, ws): (Vec<T>, Vec<T>) = x
-                    .iter()
-                    .zip(w)
-                    .zip(present)
-                    .filter(|(_, p)| **p)
-                    .map(|((a, b), _)| (*a, *b))
-                    .unzip();
-                Distance::Cosine.between(&xs, &ws)
+                // cosine of the present components, which rescales them.
+                crate::distance::cosine_scaled_pairs(pairs())
             }
         }
     }
