@@ -45,7 +45,13 @@ impl<T: Float, N> Som<T, N> {
             .map(|x| {
                 let c = self.winner_unchecked(x);
                 let w = self.weights.row(c);
-                kernels::squared_euclidean(x, w).as_f64().sqrt()
+                let direct = kernels::squared_euclidean(x, w).as_f64();
+                if direct.is_finite() && direct >= T::MIN_POSITIVE {
+                    direct.sqrt()
+                } else {
+                    // A sum of squares beyond the float type's range: recomputed scaled.
+                    euclidean_scaled(x.iter().zip(w).map(|(a, b)| (a.as_f64(), b.as_f64())))
+                }
             })
             .sum();
         Ok(total / data.n_samples() as f64)
@@ -186,14 +192,20 @@ impl<T: Float, N> Som<T, N> {
         if direct.is_finite() && direct >= T::MIN_POSITIVE {
             return direct.sqrt();
         }
-        let pairs = a.iter().zip(b).map(|(x, y)| (x.as_f64(), y.as_f64()));
-        let scale = pairs
-            .clone()
-            .fold(0.0f64, |m, (x, y)| m.max(x.abs()).max(y.abs()));
-        if scale == 0.0 {
-            return 0.0;
-        }
-        let scaled: f64 = pairs.map(|(x, y)| (x / scale - y / scale).powi(2)).sum();
-        scale * scaled.sqrt()
+        euclidean_scaled(a.iter().zip(b).map(|(x, y)| (x.as_f64(), y.as_f64())))
     }
+}
+
+/// The Euclidean distance between the vectors whose components `pairs` gives, computed from
+/// them divided by their largest magnitude: for sums of squares that overflow or underflow.
+#[cold]
+pub(crate) fn euclidean_scaled(pairs: impl Iterator<Item = (f64, f64)> + Clone) -> f64 {
+    let scale = pairs
+        .clone()
+        .fold(0.0f64, |m, (x, y)| m.max(x.abs()).max(y.abs()));
+    if scale == 0.0 {
+        return 0.0;
+    }
+    let scaled: f64 = pairs.map(|(x, y)| (x / scale - y / scale).powi(2)).sum();
+    scale * scaled.sqrt()
 }

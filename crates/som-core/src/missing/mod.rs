@@ -371,6 +371,23 @@ fn rescale(distance: Distance, rank: f64, dim: usize, missing: usize) -> f64 {
     }
 }
 
+/// kohonen's rescaled Euclidean distance over the present components; a sum of squares that
+/// overflows or underflows is recomputed scaled, so that finite values give a finite distance.
+fn masked_euclidean<T: Float>(x: &[T], w: &[T], present: &[bool], missing: usize) -> f64 {
+    let rank = kernels::masked_squared_euclidean(w, x, present).as_f64();
+    if rank.is_finite() && rank >= T::MIN_POSITIVE {
+        return rescale(Distance::Euclidean, rank, x.len(), missing);
+    }
+    let pairs = x
+        .iter()
+        .zip(w)
+        .zip(present)
+        .filter(|(_, p)| **p)
+        .map(|((a, b), _)| (a.as_f64(), b.as_f64()));
+    let factor = x.len() as f64 / (x.len() - missing) as f64;
+    factor.sqrt() * crate::quality::euclidean_scaled(pairs)
+}
+
 impl<T: Float, N> Som<T, N> {
     fn check_masked_sample(&self, x: &MaskedSample<'_, T>) -> Result<()> {
         if x.dim() != self.dim {
@@ -474,6 +491,9 @@ impl<T: Float, N> Som<T, N> {
         if x.missing == 0 {
             return Ok(self.distance.between(x.values, w));
         }
+        if self.distance == Distance::Euclidean {
+            return Ok(masked_euclidean(x.values, w, &x.present, x.missing));
+        }
         let rank = masked_rank(self.distance, x.values, w, &x.present);
         Ok(rescale(self.distance, rank, self.dim, x.missing))
     }
@@ -504,8 +524,7 @@ impl<T: Float, N> Som<T, N> {
             .samples()
             .map(|x| {
                 let w = self.weights.row(self.masked_winner_unchecked(&x));
-                let rank = kernels::masked_squared_euclidean(w, x.values, &x.present).as_f64();
-                rescale(Distance::Euclidean, rank, self.dim, x.missing)
+                masked_euclidean(x.values, w, &x.present, x.missing)
             })
             .sum();
         Ok(total / data.n_samples() as f64)

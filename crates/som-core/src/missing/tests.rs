@@ -523,3 +523,40 @@ fn a_masked_accumulator_rebuilt_from_raw_parts_gives_the_same_epoch() {
         Err(Error::AccumulatorMismatch(_))
     ));
 }
+
+/// Regression (review): the masked Euclidean distance and quantization error summed the
+/// squares directly, so finite values of 1e300 gave inf; a sum beyond the float type's range is
+/// recomputed scaled (the plain quantization error too, which the masked one equals when
+/// nothing is missing).
+#[test]
+fn masked_euclidean_distances_of_huge_values_are_finite() {
+    use crate::Touzet;
+    for scale in [1e300, f64::MAX / 4.0, 1e-300] {
+        let w = [0.0, 0.0, 0.0, scale, scale, scale];
+        let som = Som::<f64>::with_weights(
+            Lattice::rectangular(1, 2).unwrap(),
+            3,
+            Touzet::default().into(),
+            &w,
+        )
+        .unwrap();
+        let values = [-scale, f64::NAN, 0.0];
+        let x = MaskedSample::from_nan(&values, 0.5).unwrap();
+        // Present: (-s, 0) against (0, 0): sqrt(3 / 2 * s^2).
+        let d = som.masked_distance(&x, 0).unwrap();
+        assert!(
+            (d / scale - 1.5f64.sqrt()).abs() < 1e-15,
+            "scale {scale:e}: {d}"
+        );
+        let data = MaskedDataset::from_nan(&values, 3, 0.5).unwrap();
+        let q = som.quantization_error_masked(&data).unwrap();
+        assert!(
+            (q / scale - 1.5f64.sqrt()).abs() < 1e-15,
+            "scale {scale:e}: {q}"
+        );
+        let full = MaskedDataset::from_nan(&[-scale, 0.0, 0.0], 3, 0.5).unwrap();
+        let plain = som.quantization_error(full.filled()).unwrap();
+        assert_eq!(som.quantization_error_masked(&full).unwrap(), plain);
+        assert_eq!(plain, scale, "scale {scale:e}");
+    }
+}
