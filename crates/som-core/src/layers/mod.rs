@@ -281,13 +281,16 @@ impl<T: Float> Layers<T> {
     /// 0 ("layer length"), two blocks of one name ("layer names", the index of the second),
     /// a user weight that is not finite and > 0 ("layer weight"), dimension weights that are
     /// not `len` finite values >= 0 or that are given to a custom distance ("dimension
-    /// weights"); [`Error::MapTooLarge`] if the lengths overflow.
+    /// weights"); the error of a custom distance's [`UnitDistance::check_dim`] for its
+    /// block's length (a nested [`Layers`] of another dimension: [`Error::DimensionMismatch`]);
+    /// [`Error::MapTooLarge`] if the lengths overflow.
     pub fn new(layers: Vec<Layer<T>>) -> Result<Self> {
         if layers.is_empty() {
             return Err(Error::EmptyData { needed: 1 });
         }
         let mut offsets = Vec::with_capacity(layers.len());
         let mut dim = 0usize;
+        let mut names = std::collections::HashSet::with_capacity(layers.len());
         for (i, l) in layers.iter().enumerate() {
             if l.misused {
                 return Err(invalid(
@@ -299,7 +302,9 @@ impl<T: Float> Layers<T> {
             if l.len == 0 {
                 return Err(invalid("layer length", 0.0, "at least 1 component"));
             }
-            if layers[..i].iter().any(|m| m.name == l.name) {
+            // A set, not a scan of the earlier names: a crafted file of many blocks stays
+            // linear.
+            if !names.insert(l.name.as_str()) {
                 return Err(invalid("layer names", i as f64, "distinct names"));
             }
             if !(l.weight.is_finite() && l.weight > 0.0) {
@@ -313,6 +318,11 @@ impl<T: Float> Layers<T> {
                     v.len() as f64,
                     "one finite weight >= 0 per component of the block",
                 ));
+            }
+            if let Kind::Custom(d) = &l.kind {
+                // A custom distance made for another length (a nested `Layers`) would
+                // return NaN for every unit: refused here, as the map's methods refuse it.
+                d.check_dim(l.len)?;
             }
             offsets.push(dim);
             dim = dim.checked_add(l.len).ok_or(Error::MapTooLarge {
@@ -340,6 +350,15 @@ impl<T: Float> Layers<T> {
             .map(|(l, c)| l.weight * c)
             .collect();
         let total: f64 = raw.iter().sum();
+        if total == f64::INFINITY && raw.iter().all(|r| r.is_finite()) {
+            // Finite weights whose sum overflows: only their ratios matter, so sum them
+            // relative to the largest (only here, so that other weights keep their bits).
+            let top = raw.iter().fold(0.0f64, |m, r| m.max(*r));
+            let rel: Vec<f64> = raw.iter().map(|r| r / top).collect();
+            let rel_total: f64 = rel.iter().sum();
+            self.weights = rel.iter().map(|r| r / rel_total).collect();
+            return Ok(());
+        }
         if !(total.is_finite() && total > 0.0) {
             return Err(invalid(
                 "layer weight",

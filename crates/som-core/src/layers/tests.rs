@@ -273,3 +273,43 @@ fn bad_layers_are_refused() {
     assert!(m2.step_by(&[0.0; 3], 0, &l).is_err());
     assert!(m.quantize_all_by(&data, &l).is_err());
 }
+
+/// Regression (review): two valid weights whose sum overflows (each finite and > 0, as the
+/// docs ask) were refused as "weights whose sum is finite"; only their ratios matter.
+#[test]
+fn huge_layer_weights_are_relative() {
+    let layers = Layers::<f64>::new(vec![
+        Layer::new("a", 1, BlockDistance::Euclidean).weight(f64::MAX),
+        Layer::new("b", 1, BlockDistance::Euclidean).weight(f64::MAX / 4.0),
+    ])
+    .unwrap();
+    assert_eq!(layers.weights(), &[0.8, 0.2]);
+}
+
+/// Regression (review): a custom block distance made for another length (a nested `Layers` of
+/// dimension 3 on a block of 2) was accepted, and then every distance was NaN and the winner
+/// unit 0 whatever the sample; it is refused when the layers are built.
+#[test]
+fn a_custom_block_distance_of_another_dimension_is_refused() {
+    let inner = Layers::<f64>::new(vec![Layer::new("i", 3, BlockDistance::Euclidean)]).unwrap();
+    let outer = Layers::new(vec![
+        Layer::custom("nested", 2, inner.clone()),
+        Layer::new("b", 1, BlockDistance::Euclidean),
+    ]);
+    assert!(matches!(outer, Err(Error::DimensionMismatch { .. })));
+    let ok = Layers::new(vec![Layer::custom("nested", 3, inner)]).unwrap();
+    assert_eq!(ok.distance(&[0.0, 0.0, 0.0], &[3.0, 0.0, 4.0]), 5.0);
+}
+
+/// Regression (review): the check for distinct names compared each block's with every earlier
+/// one, so 100,000 blocks (a crafted file) took 20.7 s; with a set it takes about 20 ms (both
+/// measured in this test profile). The bound leaves a wide margin for a loaded machine.
+#[test]
+fn many_blocks_are_checked_in_linear_time() {
+    let start = std::time::Instant::now();
+    let blocks: Vec<Layer<f64>> = (0..100_000)
+        .map(|i| Layer::new(format!("block {i}"), 1, BlockDistance::Euclidean))
+        .collect();
+    assert_eq!(Layers::new(blocks).unwrap().dim(), 100_000);
+    assert!(start.elapsed() < std::time::Duration::from_secs(5));
+}

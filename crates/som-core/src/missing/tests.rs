@@ -428,3 +428,135 @@ fn masked_step_cost_against_plain_step() {
     );
     assert!(ratio <= 1.5, "a masked step costs {ratio:.2} plain steps");
 }
+
+/// Regression (review): the masked cosine summed the squares directly, so weights near 1e200
+/// or beyond gave NaN (inf / inf) for every unit, and the winner was unit 0 whatever the
+/// sample; it must be the plain cosine of the present components, which rescales them.
+#[test]
+fn masked_cosine_at_extreme_magnitudes_is_that_of_the_present_components() {
+    use crate::{Distance, Touzet};
+    let dirs = [1.0, 0.0, 5.0, 0.0, 1.0, 5.0, -1.0, 0.0, 5.0];
+    for scale in [1.0, 1e-200, 1e200, 1e300, f64::MAX / 5.0] {
+        let w: Vec<f64> = dirs.iter().map(|v| v * scale).collect();
+        let som = Som::<f64>::with_weights(
+            Lattice::rectangular(1, 3).unwrap(),
+            3,
+            Touzet::default().into(),
+            &w,
+        )
+        .unwrap()
+        .with_distance(Distance::Cosine);
+        let values = [0.0, scale, f64::NAN];
+        let x = MaskedSample::from_nan(&values, 0.5).unwrap();
+        assert_eq!(
+            som.best_matching_unit_masked(&x).unwrap(),
+            1,
+            "scale {scale:e}"
+        );
+        for j in 0..3 {
+            let d = som.masked_distance(&x, j).unwrap();
+            let present = Distance::Cosine.between(&values[..2], &w[3 * j..3 * j + 2]);
+            assert!(
+                (d - present).abs() <= 1e-12,
+                "scale {scale:e} unit {j}: {d} vs {present}"
+            );
+        }
+    }
+}
+
+/// Regression (review): a masked accumulator rebuilt from its raw parts (another machine's
+/// sums) lost its component counts, so its epoch averaged each component over all the unit's
+/// samples, the missing ones as 0; with the counts restored it gives the same weights.
+#[test]
+fn a_masked_accumulator_rebuilt_from_raw_parts_gives_the_same_epoch() {
+    use crate::{BatchAccumulator, FixedPointScale};
+    let nan = f64::NAN;
+    let data = MaskedDataset::from_nan(&[1.0, 2.0, nan, 4.0, 3.0, nan, 5.0, 8.0], 2, 0.5).unwrap();
+    let g = Gaussian::new(
+        somrl_traits::Constant::new(1.0).unwrap(),
+        somrl_traits::Constant::new(1.0).unwrap(),
+    );
+    let som = Som::with_weights(
+        Lattice::rectangular(1, 2).unwrap(),
+        2,
+        g,
+        &[0.0, 0.0, 6.0, 6.0],
+    )
+    .unwrap();
+    let scale = FixedPointScale::from_data(data.filled());
+    let mut acc = BatchAccumulator::new(&som, scale.clone()).unwrap();
+    acc.accumulate_masked(&som, &data).unwrap();
+    let raw = || {
+        BatchAccumulator::from_raw_parts(
+            &som,
+            scale.clone(),
+            acc.raw_sums().to_vec(),
+            acc.counts().to_vec(),
+        )
+        .unwrap()
+    };
+    assert_ne!(
+        raw(),
+        acc,
+        "the raw parts alone do not carry the component counts"
+    );
+    let counts = acc.component_counts().unwrap().to_vec();
+    let copy = raw().with_component_counts(counts.clone()).unwrap();
+    assert_eq!(copy, acc);
+    let (mut a, mut b) = (som.clone(), som.clone());
+    a.apply_batch(&acc, 0).unwrap();
+    b.apply_batch(&copy, 0).unwrap();
+    assert_eq!(a.weights_flat(), b.weights_flat());
+    let mut c = som.clone();
+    c.apply_batch(&raw(), 0).unwrap();
+    assert_ne!(
+        a.weights_flat(),
+        c.weights_flat(),
+        "missing values averaged as 0"
+    );
+    // Wrong counts are refused.
+    assert!(raw().with_component_counts(counts[1..].to_vec()).is_err());
+    let mut too_many = counts;
+    too_many[0] = acc.counts()[0] + 1;
+    assert!(matches!(
+        raw().with_component_counts(too_many),
+        Err(Error::AccumulatorMismatch(_))
+    ));
+}
+
+/// Regression (review): the masked Euclidean distance and quantization error summed the
+/// squares directly, so finite values of 1e300 gave inf; a sum beyond the float type's range is
+/// recomputed scaled (the plain quantization error too, which the masked one equals when
+/// nothing is missing).
+#[test]
+fn masked_euclidean_distances_of_huge_values_are_finite() {
+    use crate::Touzet;
+    for scale in [1e300, f64::MAX / 4.0, 1e-300] {
+        let w = [0.0, 0.0, 0.0, scale, scale, scale];
+        let som = Som::<f64>::with_weights(
+            Lattice::rectangular(1, 2).unwrap(),
+            3,
+            Touzet::default().into(),
+            &w,
+        )
+        .unwrap();
+        let values = [-scale, f64::NAN, 0.0];
+        let x = MaskedSample::from_nan(&values, 0.5).unwrap();
+        // Present: (-s, 0) against (0, 0): sqrt(3 / 2 * s^2).
+        let d = som.masked_distance(&x, 0).unwrap();
+        assert!(
+            (d / scale - 1.5f64.sqrt()).abs() < 1e-15,
+            "scale {scale:e}: {d}"
+        );
+        let data = MaskedDataset::from_nan(&values, 3, 0.5).unwrap();
+        let q = som.quantization_error_masked(&data).unwrap();
+        assert!(
+            (q / scale - 1.5f64.sqrt()).abs() < 1e-15,
+            "scale {scale:e}: {q}"
+        );
+        let full = MaskedDataset::from_nan(&[-scale, 0.0, 0.0], 3, 0.5).unwrap();
+        let plain = som.quantization_error(full.filled()).unwrap();
+        assert_eq!(som.quantization_error_masked(&full).unwrap(), plain);
+        assert_eq!(plain, scale, "scale {scale:e}");
+    }
+}
