@@ -19,34 +19,9 @@
 //! grid keeps 62 bits below the largest value of each dimension, more than an `f64` holds.
 
 use crate::error::{Error, Result};
-use crate::gemm_winners::{Block, CHUNK, GemmWinners};
-use crate::neighborhood::separable_gaussian_axes;
-use crate::{Dataset, Float, Neighborhood, Som};
-
-/// h(k, j) between two units, either from per-axis Gaussian factors or from the kernel.
-struct PairKernel<'a, K> {
-    lattice: &'a crate::Lattice,
-    separable: Option<(f64, Vec<f64>, Vec<f64>)>,
-    kernel: K,
-    r2: f64,
-}
-
-impl<K: Fn(f64) -> f64> PairKernel<'_, K> {
-    #[inline]
-    fn h(&self, k: usize, j: usize) -> f64 {
-        match &self.separable {
-            Some((alpha, rows, cols)) => {
-                let c = self.lattice.cols();
-                let (dr, dc) = ((k / c).abs_diff(j / c), (k % c).abs_diff(j % c));
-                (rows[dr] * cols[dc]) * alpha
-            }
-            None => {
-                let d2 = self.lattice.squared_distance(k, j);
-                if d2 > self.r2 { 0.0 } else { (self.kernel)(d2) }
-            }
-        }
-    }
-}
+use crate::gemm_winners::{self, Block, CHUNK, GemmWinners};
+use crate::smoothing::Smoothing;
+use crate::{Dataset, Float, Neighborhood, Som, kernels};
 
 /// Bits kept below the largest magnitude: values are scaled to below 2^62 before truncation.
 const TOP_BIT: i32 = 62;
@@ -343,17 +318,19 @@ impl BatchAccumulator {
         self.check_som(som)?;
         som.check_data(data)?;
         self.check_range(data)?;
-        self.accumulate_in_range(som, data)
+        self.accumulate_in_range(som, data, &data_mean(som, data))
     }
 
     /// [`accumulate`](Self::accumulate) once its checks have passed for this map's shape, this
-    /// data and this scale: the conversions below rely on `check_range`.
+    /// data and this scale (the conversions below rely on `check_range`), with the data's
+    /// [`data_mean`].
     fn accumulate_in_range<T: Float, N: Sync>(
         &mut self,
         som: &Som<T, N>,
         data: &Dataset<'_, T>,
+        mean: &[f64],
     ) -> Result<()> {
-        let codebook = Codebook::new(som, data);
+        let codebook = Codebook::new(som, mean);
         let flat = data.as_flat();
         // Contiguous pieces, one per thread: integer sums make the result the same for any
         // number of pieces, and few pieces keep the merging cheap.
@@ -374,7 +351,7 @@ impl BatchAccumulator {
         #[cfg(not(feature = "parallel"))]
         let partials: Vec<Partial<T>> = flat.chunks(per_piece).map(run).collect();
         for p in &partials {
-            add_exactly(&mut self.sums, &mut self.counts, &p.sums, &p.counts)?;
+            p.add_to(&mut self.sums, &mut self.counts)?;
             if !self.component_counts.is_empty() {
                 // Every component of these samples is present. No overflow: a component's
                 // count is at most its unit's, which `add_exactly` showed fits.
@@ -541,6 +518,17 @@ pub(crate) fn add_exactly(
     more_sums: &[i128],
     more_counts: &[u64],
 ) -> Result<()> {
+    add_exactly_from(sums, counts, |i| more_sums[i], more_counts)
+}
+
+/// [`add_exactly`] with the added sums given element by element (`more(i)` for i below
+/// `sums.len()`), so that they need not be stored as `i128`s.
+fn add_exactly_from(
+    sums: &mut [i128],
+    counts: &mut [u64],
+    more: impl Fn(usize) -> i128,
+    more_counts: &[u64],
+) -> Result<()> {
     // The total count too must fit, so that `n_samples` cannot overflow.
     let total = counts
         .iter()
@@ -549,15 +537,15 @@ pub(crate) fn add_exactly(
     let overflow = total.is_none()
         || sums
             .iter()
-            .zip(more_sums)
-            .any(|(a, b)| a.checked_add(*b).is_none());
+            .enumerate()
+            .any(|(i, a)| a.checked_add(more(i)).is_none());
     if overflow {
         return Err(Error::AccumulatorMismatch(
             "the merged sums or counts would overflow their 128-bit or 64-bit integers",
         ));
     }
-    for (a, b) in sums.iter_mut().zip(more_sums) {
-        *a += b;
+    for (i, a) in sums.iter_mut().enumerate() {
+        *a += more(i);
     }
     for (a, b) in counts.iter_mut().zip(more_counts) {
         *a += b;
@@ -565,9 +553,80 @@ pub(crate) fn add_exactly(
     Ok(())
 }
 
+/// Samples a piece may add to its [`SplitSums`] before they are folded into `i128`s: below it
+/// neither half can overflow (|v >> 32| <= 2^31 and v & (2^32 - 1) < 2^32 for |v| < 2^63, so
+/// 2^30 of them stay below 2^61 and 2^62).
+const FOLD_EVERY: u64 = 1 << 30;
+
+/// The exact fixed-point sums of a piece of the data, each value's kept as two `i64` halves
+/// (hi = sum of v >> 32, lo = sum of v & (2^32 - 1)) that vector units add, where an `i128` add
+/// is a scalar add-with-carry per value; the sum is hi 2^32 + lo exactly. Every
+/// [`FOLD_EVERY`] samples the halves are folded into `i128`s (allocated then, so in practice
+/// never).
+struct SplitSums {
+    hi: Vec<i64>,
+    lo: Vec<i64>,
+    added: u64,
+    /// [`FOLD_EVERY`], smaller in tests.
+    fold_every: u64,
+    folded: Vec<i128>,
+}
+
+impl SplitSums {
+    fn zeros(len: usize) -> Self {
+        Self {
+            hi: vec![0; len],
+            lo: vec![0; len],
+            added: 0,
+            fold_every: FOLD_EVERY,
+            folded: Vec::new(),
+        }
+    }
+
+    /// Adds `x` on the grid `mult` to the values `at`.
+    ///
+    /// # Safety
+    ///
+    /// Every |x_i * mult_i| < 2^63 and every x_i finite (the accumulator's `check_range`).
+    #[inline]
+    unsafe fn add<T: Float>(&mut self, at: std::ops::Range<usize>, x: &[T], mult: &[f64]) {
+        if self.added == self.fold_every {
+            self.fold();
+        }
+        self.added += 1;
+        // SAFETY: the caller vouches for the values.
+        unsafe { kernels::add_split(&mut self.hi[at.clone()], &mut self.lo[at], x, mult) }
+    }
+
+    /// Moves the halves into the `i128` sums. No overflow: a piece holds fewer than 2^64
+    /// samples, each value below 2^63 in magnitude.
+    fn fold(&mut self) {
+        if self.folded.is_empty() {
+            self.folded = vec![0; self.hi.len()];
+        }
+        for i in 0..self.hi.len() {
+            self.folded[i] += self.halves(i);
+            (self.hi[i], self.lo[i]) = (0, 0);
+        }
+        self.added = 0;
+    }
+
+    /// Value i of the sums not yet folded.
+    #[inline]
+    fn halves(&self, i: usize) -> i128 {
+        ((self.hi[i] as i128) << 32) + self.lo[i] as i128
+    }
+
+    /// Value i of the sums.
+    #[inline]
+    fn get(&self, i: usize) -> i128 {
+        self.halves(i) + self.folded.get(i).copied().unwrap_or(0)
+    }
+}
+
 /// Sums and counts of a piece of the data, before they join an accumulator.
 struct Partial<T: Float> {
-    sums: Vec<i128>,
+    sums: SplitSums,
     counts: Vec<u64>,
     winners: Vec<usize>,
     block: Block<T>,
@@ -576,7 +635,7 @@ struct Partial<T: Float> {
 impl<T: Float> Partial<T> {
     fn zeros(units: usize, dim: usize) -> Self {
         Self {
-            sums: vec![0; units * dim],
+            sums: SplitSums::zeros(units * dim),
             counts: vec![0; units],
             winners: Vec::with_capacity(CHUNK),
             block: Block::default(),
@@ -588,10 +647,26 @@ impl<T: Float> Partial<T> {
         let dim = mult.len();
         codebook.winners(chunk, &mut self.block, &mut self.winners);
         for (x, &c) in chunk.chunks_exact(dim).zip(&self.winners) {
-            add_scaled(&mut self.sums[c * dim..(c + 1) * dim], x, mult);
+            // SAFETY: the chunk is part of data that `check_range` accepted on this grid, and a
+            // `Dataset` holds no NaN or infinity.
+            unsafe { self.sums.add(c * dim..(c + 1) * dim, x, mult) };
             self.counts[c] += 1;
         }
     }
+
+    /// Adds these sums and counts to `sums` and `counts` (see [`add_exactly`]).
+    fn add_to(&self, sums: &mut [i128], counts: &mut [u64]) -> Result<()> {
+        add_exactly_from(sums, counts, |i| self.sums.get(i), &self.counts)
+    }
+}
+
+/// The centre of the Euclidean filter for `som` ([`gemm_winners::centre`]), empty for any
+/// other distance.
+fn data_mean<T: Float, N>(som: &Som<T, N>, data: &Dataset<'_, T>) -> Vec<f64> {
+    if som.distance() != crate::Distance::Euclidean {
+        return Vec::new();
+    }
+    gemm_winners::centre(data)
 }
 
 /// What finding winners needs of a map: for the Euclidean distance, the exact GEMM filter
@@ -602,25 +677,18 @@ struct Codebook<'a, T: Float, N> {
 }
 
 impl<'a, T: Float, N> Codebook<'a, T, N> {
-    /// The codebook of `som`, centred (for the Euclidean filter) on the mean of `data`.
-    fn new(som: &'a Som<T, N>, data: &Dataset<'_, T>) -> Self {
+    /// The codebook of `som`, centred (for the Euclidean filter) on `mean`, the mean of the
+    /// data ([`data_mean`]; any centre gives the exact winners, the mean keeps the rechecks
+    /// rare).
+    fn new(som: &'a Som<T, N>, mean: &[f64]) -> Self {
         let euclidean = (som.distance() == crate::Distance::Euclidean).then(|| {
-            let inv = 1.0 / data.n_samples() as f64;
-            let mut mean = vec![0.0f64; som.dim()];
-            // Sum x / n rather than x, then divide: no overflow for data near f64::MAX. (Any
-            // centre gives the exact winners; the mean only keeps the rechecks rare.)
-            for x in data.samples() {
-                for (m, v) in mean.iter_mut().zip(x) {
-                    *m += v.as_f64() * inv;
-                }
-            }
             let book = &som.weights;
             GemmWinners::new(
                 book.rows().collect(),
                 book.padded(),
                 book.stride(),
                 som.dim(),
-                &mean,
+                mean,
             )
         });
         Self { som, euclidean }
@@ -649,9 +717,14 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
     ///
     /// Batch training has no learning rate: unit j goes to sum_k h_kj S_k / sum_k h_kj n_k, so
     /// a factor common to every h, such as the learning rate alpha(t) of a [`Gaussian`] or
-    /// [`Linear`](crate::Linear) neighbourhood, cancels (exactly when it is a power of two, to rounding otherwise) and only
-    /// the neighbourhood's shape and radius count. A unit whose weighted count is 0 (every h
-    /// 0, as with a learning rate of 0) keeps its weights.
+    /// [`Linear`](crate::Linear) neighbourhood, cancels and only the neighbourhood's shape and
+    /// radius count (exactly for a Gaussian on a rectangular lattice, whose alpha is left out
+    /// of the sums; to rounding otherwise). A unit whose weighted count is 0 (every h 0, as
+    /// with a learning rate of 0) keeps its weights.
+    ///
+    /// The neighbourhood sums cost units x (rows + cols) x dim multiply-adds for a Gaussian on
+    /// a rectangular lattice (they factorize along the axes) and units x (units that won
+    /// something) x dim otherwise, spread over the threads with the `parallel` feature.
     ///
     /// [`Gaussian`]: crate::Gaussian
     ///
@@ -667,48 +740,44 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         if hit.is_empty() {
             return Ok(());
         }
-        // S: dim x |hit|, the sums of the units that won something, in f64.
-        let mut s = nalgebra::DMatrix::<f64>::zeros(dim, hit.len());
-        for (i, &k) in hit.iter().enumerate() {
-            let src = &acc.sums[k * dim..(k + 1) * dim];
-            for (d, (v, m)) in src.iter().zip(&acc.multipliers).enumerate() {
-                s[(d, i)] = *v as f64 / m;
-            }
-        }
-        // A: |hit| x units, A[i, j] = h between winner hit[i] and unit j.
-        // The denominators: one per unit, or one per unit and component when samples with
-        // missing components were accumulated (each component averages the samples that have
-        // it; with every component present both give the same bits).
+        // V: one row per unit, its sum S_k in f64, then its count n_k, or its per-component
+        // counts when samples with missing components were accumulated (each component
+        // averages the samples that have it; with every component present both give the same
+        // bits). Rows of units that won nothing stay 0.
         let masked = !acc.component_counts.is_empty();
         let per_unit = if masked { dim } else { 1 };
-        let mut a = nalgebra::DMatrix::<f64>::zeros(hit.len(), units);
-        let mut den = vec![0.0; units * per_unit];
-        {
-            let pair = self.neighborhood_pairs(step);
-            for j in 0..units {
-                for (i, &k) in hit.iter().enumerate() {
-                    let h = pair.h(k, j);
-                    a[(i, j)] = h;
-                    if masked {
-                        let counts = &acc.component_counts[k * dim..(k + 1) * dim];
-                        for (dj, n) in den[j * dim..(j + 1) * dim].iter_mut().zip(counts) {
-                            *dj += h * *n as f64;
-                        }
-                    } else {
-                        den[j] += h * acc.counts[k] as f64;
-                    }
-                }
+        let width = dim + per_unit;
+        let mut v = vec![0.0f64; units * width];
+        for &k in &hit {
+            let row = &mut v[k * width..(k + 1) * width];
+            let (s, n) = row.split_at_mut(dim);
+            let src = &acc.sums[k * dim..(k + 1) * dim];
+            for ((o, x), m) in s.iter_mut().zip(src).zip(&acc.multipliers) {
+                *o = *x as f64 / m;
+            }
+            if masked {
+                let counts = &acc.component_counts[k * dim..(k + 1) * dim];
+                n.iter_mut().zip(counts).for_each(|(o, c)| *o = *c as f64);
+            } else {
+                n[0] = acc.counts[k] as f64;
             }
         }
-        let den_of = |j: usize, k: usize| den[j * per_unit + k % per_unit];
-        let mut num = &s * &a;
+        let smoothing = Smoothing::new(&self.lattice, &self.neighborhood, step, &hit);
+        // A factor common to every h (a learning rate) cancels; if it is not positive, every
+        // weighted count is 0 or less and no unit moves.
+        let factor = smoothing.common_factor();
+        if factor.is_nan() || factor <= 0.0 {
+            return Ok(());
+        }
+        let mut out = smoothing.apply(&v, width, &hit);
         // The new weights, checked before any is written: sums given through
         // `from_raw_parts`, or a neighbourhood's h, can make a mean overflow the float type.
-        for (j, mut col) in num.column_iter_mut().enumerate() {
-            for (k, v) in col.iter_mut().enumerate() {
-                let d = den_of(j, k);
+        for (j, row) in out.chunks_exact_mut(width).enumerate() {
+            let (num, den) = row.split_at_mut(dim);
+            for (k, x) in num.iter_mut().enumerate() {
+                let d = den[k % per_unit];
                 if d > 0.0 {
-                    let w = T::of(*v / d);
+                    let w = T::of(*x / d);
                     if !w.is_finite_value() {
                         return Err(Error::NonFiniteUpdate {
                             unit: j,
@@ -716,50 +785,20 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
                             value: w.as_f64(),
                         });
                     }
-                    *v = w.as_f64();
+                    *x = w.as_f64();
                 }
             }
         }
-        for (j, w) in self.weights.rows_mut().enumerate() {
-            for (k, (wk, n)) in w.iter_mut().zip(num.column(j).iter()).enumerate() {
-                if den_of(j, k) > 0.0 {
-                    *wk = T::of(*n);
+        for (w, row) in self.weights.rows_mut().zip(out.chunks_exact(width)) {
+            let (num, den) = row.split_at(dim);
+            for (k, (wk, x)) in w.iter_mut().zip(num).enumerate() {
+                if den[k % per_unit] > 0.0 {
+                    *wk = T::of(*x);
                 }
             }
         }
         self.refresh_weight_bound();
         Ok(())
-    }
-
-    /// h between any two units at `step`, evaluated the way an online step evaluates it (the
-    /// separable product for a Gaussian on a rectangular lattice), so that both agree.
-    fn neighborhood_pairs(&self, step: u64) -> PairKernel<'_, impl Fn(f64) -> f64 + '_> {
-        let l = &self.lattice;
-        if let Some((alpha, sigma)) = self.neighborhood.separable_gaussian(step) {
-            let (mut rows, mut cols) = (vec![0.0; l.rows()], vec![0.0; l.cols()]);
-            let mut offsets = vec![0; l.rows() + l.cols()];
-            let mut table = vec![0.0; l.rows().max(l.cols())];
-            // Offsets from unit 0 to row (col) i are those between any two rows (cols) i apart,
-            // wrapped or not.
-            let scratch = (&mut offsets[..], &mut table[..]);
-            if separable_gaussian_axes(l, 0, sigma, scratch, &mut rows, &mut cols) {
-                return PairKernel {
-                    lattice: l,
-                    separable: Some((alpha, rows, cols)),
-                    kernel: self.neighborhood.kernel(step),
-                    r2: f64::INFINITY,
-                };
-            }
-        }
-        PairKernel {
-            lattice: l,
-            separable: None,
-            kernel: self.neighborhood.kernel(step),
-            r2: self
-                .neighborhood
-                .support(step)
-                .map_or(f64::INFINITY, |r| r * r),
-        }
     }
 
     /// One batch epoch over `data` at step `step`: accumulate, then [`apply_batch`](Self::apply_batch)
@@ -825,13 +864,47 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         self.check_data(data)?;
         let end = crate::som::end_step("epochs", start, epochs)?;
         let mut acc = BatchAccumulator::new(self, FixedPointScale::from_data(data))?;
-        // Once: the map's shape, the data and the scale are the same in every epoch.
+        // Once: the map's shape, the data, its mean and the scale are the same in every epoch.
         acc.check_range(data)?;
+        let mean = data_mean(self, data);
         for e in start..end {
             acc.clear();
-            acc.accumulate_in_range(self, data)?;
+            acc.accumulate_in_range(self, data, &mean)?;
             self.apply_batch(&acc, e)?;
         }
         Ok(end)
+    }
+}
+
+#[cfg(test)]
+mod split_sums_tests {
+    use super::*;
+
+    /// Values at the edge of the grid (|v| just below 2^63), folded every 3 samples, against
+    /// `i128` sums of the same truncated values.
+    #[test]
+    fn halves_and_folds_give_the_exact_i128_sums() {
+        let mult = [2f64.powi(62), 2f64.powi(62), 1.0, 2f64.powi(40)];
+        let rows: [[f64; 4]; 5] = [
+            [1.999_999_999, -1.999_999_999, 0.0, 3.5],
+            [-1.999_999_999, 1.999_999_999, -1.0, -7.25],
+            [1.5, 1.999_999_999, 12345.0, 1e-6],
+            [-0.000_1, -1.999_999_999, -0.5, 8.0],
+            [1.999_999_999, 1.999_999_999, 9.0e15, -1e-12],
+        ];
+        for fold_every in [1, 2, 3, 100] {
+            let mut split = SplitSums::zeros(8);
+            split.fold_every = fold_every;
+            let mut direct = vec![0i128; 8];
+            for (i, row) in rows.iter().cycle().take(23).enumerate() {
+                let unit = i % 2;
+                let at = unit * 4..unit * 4 + 4;
+                // SAFETY: every |x m| < 2^63 above.
+                unsafe { split.add(at.clone(), row, &mult) };
+                add_scaled(&mut direct[at], row, &mult);
+            }
+            let got: Vec<i128> = (0..8).map(|i| split.get(i)).collect();
+            assert_eq!(got, direct, "fold every {fold_every}");
+        }
     }
 }

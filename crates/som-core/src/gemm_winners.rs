@@ -27,7 +27,8 @@
 //! evaluated in the float type (values so large that the centred norms overflow) the sample's
 //! winner comes from the direct scan.
 
-use crate::{Float, kernels};
+use crate::codebook::Codebook;
+use crate::{Dataset, Float, kernels};
 
 /// ||v||^2 in eight independent sums (any order of the n additions has the bound gamma_n the
 /// filter assumes), so that it is not one chain of dependent additions.
@@ -219,4 +220,54 @@ impl<'a, T: Float> GemmWinners<'a, T> {
         }
         best.0
     }
+}
+
+/// The mean of `data`, per dimension: the centre that keeps the centred norms, hence the
+/// bounds and the rechecks, small (any centre gives the exact winners). A sum of x / n rather
+/// than of x, so that data near `f64::MAX` cannot overflow it.
+pub(crate) fn centre<T: Float>(data: &Dataset<'_, T>) -> Vec<f64> {
+    let inv = 1.0 / data.n_samples() as f64;
+    let mut mean = vec![0.0f64; data.dim()];
+    for x in data.samples() {
+        for (m, v) in mean.iter_mut().zip(x) {
+            *m += v.as_f64() * inv;
+        }
+    }
+    mean
+}
+
+/// The exact Euclidean winner of every sample of `data` (of the codebook's dimension) on
+/// `book`: blocks of [`CHUNK`] samples, spread over the threads with the `parallel` feature
+/// (each block's winners are exact, so the answer does not depend on the split).
+pub(crate) fn all_winners<T: Float>(book: &Codebook<T>, data: &Dataset<'_, T>) -> Vec<usize> {
+    let dim = data.dim();
+    let filter = GemmWinners::new(
+        book.rows().collect(),
+        book.padded(),
+        book.stride(),
+        dim,
+        &centre(data),
+    );
+    let mut out = vec![0usize; data.n_samples()];
+    let flat = data.as_flat();
+    let run = |(block, winners): &mut (Block<T>, Vec<usize>), (o, chunk): (&mut [usize], &[T])| {
+        filter.winners(chunk, block, winners);
+        o.copy_from_slice(winners);
+    };
+    let init = || (Block::default(), Vec::with_capacity(CHUNK));
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        out.par_chunks_mut(CHUNK)
+            .zip(flat.par_chunks(CHUNK * dim))
+            .for_each_init(init, run);
+    }
+    #[cfg(not(feature = "parallel"))]
+    {
+        let mut state = init();
+        out.chunks_mut(CHUNK)
+            .zip(flat.chunks(CHUNK * dim))
+            .for_each(|pair| run(&mut state, pair));
+    }
+    out
 }

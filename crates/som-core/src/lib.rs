@@ -23,6 +23,7 @@ mod quality;
 mod quantizer;
 #[cfg(feature = "serde")]
 mod serde_impl;
+mod smoothing;
 mod soft;
 mod som;
 

@@ -440,13 +440,35 @@ impl<T: Float, N> Som<T, N> {
         Ok(self.best_two_unchecked(x))
     }
 
-    /// The best-matching unit of every sample.
+    /// The best-matching unit of every sample: for each, exactly the unit
+    /// [`best_matching_unit`](Self::best_matching_unit) gives.
+    ///
+    /// For the Euclidean distance the winners come from one matrix product per block of 256
+    /// samples (data and codebook centred on the data's mean), with every unit within the
+    /// product's rounding bound of the best rechecked by the direct distance, as a batch epoch
+    /// finds them; the blocks are spread over rayon's threads with the `parallel` feature.
+    /// Cost: samples x units x dim multiply-adds, plus the rechecks (rare unless units are
+    /// nearly equidistant from a sample); memory: one block of 256 x units scores per thread
+    /// and a centred copy of the codebook. Other distances scan each sample directly, on one
+    /// thread.
+    ///
+    /// ```
+    /// use som_core::{Dataset, Lattice, Som, Touzet};
+    /// let weights = [0.0f32, 0.0, 10.0, 10.0];
+    /// let som = Som::<f32>::with_weights(Lattice::rectangular(1, 2)?, 2, Touzet::default().into(), &weights)?;
+    /// let data = Dataset::new(&[1.0f32, 2.0, 9.0, 8.0, 6.0, 5.0], 2)?;
+    /// assert_eq!(som.quantize_all(&data)?, [0, 1, 1]);
+    /// # Ok::<(), som_core::Error>(())
+    /// ```
     ///
     /// # Errors
     ///
     /// [`Error::DimensionMismatch`] if `data`'s dimension is not the map's.
     pub fn quantize_all(&self, data: &Dataset<'_, T>) -> Result<Vec<usize>> {
         self.check_data(data)?;
+        if self.distance == Distance::Euclidean {
+            return Ok(crate::gemm_winners::all_winners(&self.weights, data));
+        }
         Ok(data.samples().map(|x| self.winner_unchecked(x)).collect())
     }
 }

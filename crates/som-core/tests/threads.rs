@@ -33,3 +33,54 @@ fn batch_training_is_bit_identical_for_1_2_and_4_threads() {
     assert_eq!(one, train(2));
     assert_eq!(one, train(4));
 }
+
+/// The rectangular lattices take the separable neighbourhood sums (spread over threads by
+/// lattice row) and `quantize_all` spreads blocks of samples: neither may depend on the number
+/// of threads. The data sits at an offset of 1e4, so the winners need the exact recheck.
+#[test]
+fn separable_batch_and_quantize_all_are_bit_identical_for_1_2_and_4_threads() {
+    let flat: Vec<f32> = (0..2100 * 5)
+        .map(|i| 1e4 + ((i as f32 * 0.618).fract() - 0.5) * 3.0)
+        .collect();
+    let data = Dataset::new(&flat, 5).unwrap();
+    for torus in [false, true] {
+        let run = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| {
+                let boundary = if torus {
+                    som_core::Boundary::Toroidal
+                } else {
+                    som_core::Boundary::Planar
+                };
+                let lattice =
+                    Lattice::new(7, 9, som_core::Topology::Rectangular, boundary).unwrap();
+                let mut som =
+                    Som::<f32>::new(lattice, 5, Gaussian::minisom(3.0, 0.5, 4).unwrap().into())
+                        .unwrap();
+                som.init_pca(&data).unwrap();
+                som.train_batch(&data, 4).unwrap();
+                let bits: Vec<u32> = som.weights_flat().iter().map(|v| v.to_bits()).collect();
+                (bits, som.quantize_all(&data).unwrap())
+            })
+        };
+        let one = run(1);
+        assert_eq!(one, run(2), "torus {torus}");
+        assert_eq!(one, run(4), "torus {torus}");
+        let som_direct = {
+            // The winners are the direct ones, sample by sample.
+            let lattice = Lattice::rectangular(7, 9).unwrap();
+            let mut som =
+                Som::<f32>::new(lattice, 5, Gaussian::minisom(3.0, 0.5, 4).unwrap().into())
+                    .unwrap();
+            som.init_pca(&data).unwrap();
+            som
+        };
+        let fast = som_direct.quantize_all(&data).unwrap();
+        for (i, c) in fast.iter().enumerate() {
+            assert_eq!(*c, som_direct.best_matching_unit(data.sample(i)).unwrap());
+        }
+    }
+}

@@ -283,6 +283,17 @@ scan_copies! {
     nearest_f64, nearest_f64_avx512, nearest_f64_avx2: nearest_scan::<f64> -> usize;
 }
 
+/// [`super::add_split_body`] compiled for AVX-512: the compiler vectorizes the conversions
+/// and the 64-bit adds. Integer arithmetic, so the same values as the portable loop.
+///
+/// # Safety
+///
+/// As [`super::add_split`].
+#[target_feature(enable = "avx512f,avx512dq")]
+pub(super) unsafe fn add_split<T: Float>(hi: &mut [i64], lo: &mut [i64], x: &[T], mult: &[f64]) {
+    super::add_split_body(hi, lo, x, mult)
+}
+
 #[target_feature(enable = "avx2")]
 pub(super) fn count_at_most<T: Float>(low: &[T], g: &[T], cross: &[T], rho: T, limit: T) -> usize {
     super::count_at_most_body(low, g, cross, rho, limit)

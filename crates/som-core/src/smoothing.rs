@@ -1,0 +1,242 @@
+//! The neighbourhood sums of a batch epoch: for every unit j, O_j = sum_k h_kj V_k, where the
+//! row V_k holds what unit k accumulated (its Voronoi sum S_k, then its count n_k or its
+//! per-component counts).
+//!
+//! Written out this is a units x units product, units^2 x width operations per epoch, and it was
+//! the serial part of a batch epoch: a 30 x 30 map of 784-d data spends 635 M multiply-adds on
+//! it. A Gaussian on a rectangular lattice factorizes, h_kj = alpha g(dr) g(dc) with dr and dc
+//! the row and column offsets (wrapped on a torus), so the sum runs in two passes along the
+//! axes,
+//!
+//! T(r_k, c_j) = sum over c_k of g(|c_j - c_k|) V(r_k, c_k), then
+//! O(r_j, c_j) = sum over r_k of g(|r_j - r_k|) T(r_k, c_j),
+//!
+//! units x (rows + cols) x width operations (42 M for that map). The factor alpha is the same
+//! in every h, numerator and denominator alike, so it is left out and cancels exactly. Every
+//! other neighbourhood (and every hexagonal lattice) sums h_kj V_k directly over the units that
+//! won something.
+//!
+//! A term whose factor is 0 is skipped, not added (0 x an infinite sum would be NaN). Each
+//! output is summed in one fixed order; threads (feature `parallel`) split the outputs, never a
+//! sum, so the bits do not depend on the thread count.
+
+use crate::neighborhood::separable_gaussian_axes;
+use crate::{Lattice, Neighborhood};
+
+/// The neighbourhood of one batch epoch, between every pair of units.
+pub(crate) enum Smoothing<'a> {
+    /// h_kj = alpha rows[|r_j - r_k|] cols[|c_j - c_k|] (offsets wrapped on a torus).
+    Separable {
+        lattice: &'a Lattice,
+        alpha: f64,
+        rows: Vec<f64>,
+        cols: Vec<f64>,
+    },
+    /// h_kj for every unit j (row) and every unit k that won something (column), units x hits.
+    Pairs { h: Vec<f64> },
+}
+
+impl<'a> Smoothing<'a> {
+    /// The neighbourhood `n` at `step` on `lattice`, evaluated the way an online step evaluates
+    /// it (the separable product for a Gaussian on a rectangular lattice), so that both agree.
+    /// `hit` lists the units that won something, in increasing order.
+    pub(crate) fn new<N: Neighborhood>(
+        lattice: &'a Lattice,
+        n: &N,
+        step: u64,
+        hit: &[usize],
+    ) -> Self {
+        if let Some((alpha, sigma)) = n.separable_gaussian(step) {
+            let (mut rows, mut cols) = (vec![0.0; lattice.rows()], vec![0.0; lattice.cols()]);
+            let mut offsets = vec![0; lattice.rows() + lattice.cols()];
+            let mut table = vec![0.0; lattice.rows().max(lattice.cols())];
+            // Offsets from unit 0 to row (col) i are those between any two rows (cols) i apart,
+            // wrapped or not.
+            let scratch = (&mut offsets[..], &mut table[..]);
+            if separable_gaussian_axes(lattice, 0, sigma, scratch, &mut rows, &mut cols) {
+                return Self::Separable {
+                    lattice,
+                    alpha,
+                    rows,
+                    cols,
+                };
+            }
+        }
+        let kernel = n.kernel(step);
+        let r2 = n.support(step).map_or(f64::INFINITY, |r| r * r);
+        let mut h = Vec::with_capacity(lattice.n_units() * hit.len());
+        for j in 0..lattice.n_units() {
+            h.extend(hit.iter().map(|&k| {
+                let d2 = lattice.squared_distance(k, j);
+                if d2 > r2 { 0.0 } else { kernel(d2) }
+            }));
+        }
+        Self::Pairs { h }
+    }
+
+    /// The factor left out of every h (alpha for the separable form, else 1): a unit's
+    /// weighted count is positive only if this is.
+    pub(crate) fn common_factor(&self) -> f64 {
+        match self {
+            Self::Separable { alpha, .. } => *alpha,
+            Self::Pairs { .. } => 1.0,
+        }
+    }
+
+    /// O = sum_k h_kj V_k / common factor, for `v` of units x `width` values (row k all zeros
+    /// unless k is in `hit`, the units that won something, in increasing order).
+    pub(crate) fn apply(&self, v: &[f64], width: usize, hit: &[usize]) -> Vec<f64> {
+        let mut out = vec![0.0; v.len()];
+        if width == 0 {
+            return out;
+        }
+        match self {
+            Self::Separable {
+                lattice,
+                rows,
+                cols,
+                ..
+            } => {
+                let (nr, nc) = (lattice.rows(), lattice.cols());
+                let line = nc * width;
+                // Rows of the lattice that hold a winner: the others' T is 0.
+                let mut busy = vec![false; nr];
+                hit.iter().for_each(|k| busy[k / nc] = true);
+                let mut t = vec![0.0; v.len()];
+                // Along the columns, lattice row by lattice row.
+                for_each_line(&mut t, line, |r, t_row| {
+                    if busy[r] {
+                        let v_row = &v[r * line..(r + 1) * line];
+                        for (cj, out) in t_row.chunks_exact_mut(width).enumerate() {
+                            for (ck, vk) in v_row.chunks_exact(width).enumerate() {
+                                axpy(out, cols[cj.abs_diff(ck)], vk);
+                            }
+                        }
+                    }
+                });
+                // Along the rows.
+                for_each_line(&mut out, line, |rj, o_row| {
+                    for (rk, t_row) in t.chunks_exact(line).enumerate() {
+                        if busy[rk] {
+                            axpy(o_row, rows[rj.abs_diff(rk)], t_row);
+                        }
+                    }
+                });
+            }
+            Self::Pairs { h } => {
+                let n_hit = hit.len();
+                for_each_line(&mut out, width, |j, o| {
+                    for (&k, &hkj) in hit.iter().zip(&h[j * n_hit..(j + 1) * n_hit]) {
+                        axpy(o, hkj, &v[k * width..(k + 1) * width]);
+                    }
+                });
+            }
+        }
+        out
+    }
+}
+
+/// out += a x, skipped when a is 0.
+#[inline]
+fn axpy(out: &mut [f64], a: f64, x: &[f64]) {
+    if a != 0.0 {
+        for (o, v) in out.iter_mut().zip(x) {
+            *o += a * *v;
+        }
+    }
+}
+
+/// Calls `f(i, line_i)` for every `len`-long line of `out`, the lines spread over threads.
+fn for_each_line<F: Fn(usize, &mut [f64]) + Sync + Send>(out: &mut [f64], len: usize, f: F) {
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        out.par_chunks_mut(len)
+            .enumerate()
+            .for_each(|(i, line)| f(i, line));
+    }
+    #[cfg(not(feature = "parallel"))]
+    out.chunks_mut(len)
+        .enumerate()
+        .for_each(|(i, line)| f(i, line));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lattice::{Boundary, Topology};
+    use crate::{Gaussian, Neighborhood};
+    use somrl_traits::Constant;
+
+    /// sum_k h_kj V_k written out with the online step's h, against both paths.
+    #[test]
+    fn the_axis_passes_equal_the_pairwise_sums() {
+        for (rows, cols) in [(1usize, 1usize), (1, 7), (5, 1), (4, 6), (7, 7)] {
+            for boundary in [Boundary::Planar, Boundary::Toroidal] {
+                for sigma in [0.0, 0.3, 1.0, 2.5, 40.0] {
+                    let lattice =
+                        Lattice::new(rows, cols, Topology::Rectangular, boundary).unwrap();
+                    let n = lattice.n_units();
+                    let g =
+                        Gaussian::new(Constant::new(0.7).unwrap(), Constant::new(sigma).unwrap());
+                    let width = 3;
+                    // Every third unit won nothing (a zero row).
+                    let hit: Vec<usize> = (0..n).filter(|k| k % 3 != 1).collect();
+                    let mut v = vec![0.0; n * width];
+                    for &k in &hit {
+                        for d in 0..width {
+                            v[k * width + d] =
+                                ((k * 7 + d * 13) % 17) as f64 - 8.0 + 0.25 * d as f64;
+                        }
+                    }
+                    let s = Smoothing::new(&lattice, &g, 0, &hit);
+                    assert!(matches!(s, Smoothing::Separable { .. }));
+                    let got = s.apply(&v, width, &hit);
+                    let kernel = g.kernel(0);
+                    for j in 0..n {
+                        for d in 0..width {
+                            let want: f64 = hit
+                                .iter()
+                                .map(|&k| kernel(lattice.squared_distance(k, j)) * v[k * width + d])
+                                .sum();
+                            let have = got[j * width + d] * s.common_factor();
+                            let scale: f64 = hit.iter().map(|&k| v[k * width + d].abs()).sum();
+                            assert!(
+                                (have - want).abs() <= 1e-13 * scale,
+                                "{rows}x{cols} {boundary:?} sigma {sigma}: unit {j} dim {d}: {have} vs {want}"
+                            );
+                        }
+                    }
+                    // The same sums by the pairwise path.
+                    let hex = Lattice::new(rows, cols, Topology::Hexagonal, boundary);
+                    if let Ok(hex) = hex {
+                        let p = Smoothing::new(&hex, &g, 0, &hit);
+                        assert!(matches!(p, Smoothing::Pairs { .. }));
+                        let got = p.apply(&v, width, &hit);
+                        for j in 0..n {
+                            let want: f64 = hit
+                                .iter()
+                                .map(|&k| kernel(hex.squared_distance(k, j)) * v[k * width])
+                                .sum();
+                            assert_eq!(got[j * width], want, "hexagonal, unit {j}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// An infinite sum far from a unit whose h is 0 does not reach it as NaN.
+    #[test]
+    fn zero_factors_are_skipped() {
+        let lattice = Lattice::rectangular(1, 40).unwrap();
+        let g = Gaussian::new(Constant::new(1.0).unwrap(), Constant::new(0.5).unwrap());
+        let mut v = vec![0.0; 40];
+        v[0] = f64::INFINITY;
+        v[39] = 1.0;
+        let s = Smoothing::new(&lattice, &g, 0, &[0, 39]);
+        let out = s.apply(&v, 1, &[0, 39]);
+        assert_eq!(out[39], 1.0);
+        assert!(out[0].is_infinite());
+    }
+}
