@@ -19,8 +19,9 @@
 //! grid keeps 62 bits below the largest value of each dimension, more than an `f64` holds.
 
 use crate::error::{Error, Result};
-use crate::gemm_winners::{self, Block, CHUNK, GemmWinners};
+use crate::gemm_winners::{Block, CHUNK, GemmWinners};
 use crate::smoothing::Smoothing;
+use crate::summary::Summary;
 use crate::{Dataset, Float, Neighborhood, Som, kernels};
 
 /// Bits kept below the largest magnitude: values are scaled to below 2^62 before truncation.
@@ -90,14 +91,13 @@ impl TryFrom<RawScale> for FixedPointScale {
 impl FixedPointScale {
     /// The scale for `data`.
     pub fn from_data<T: Float>(data: &Dataset<'_, T>) -> Self {
-        let mut max_abs = vec![0.0f64; data.dim()];
-        for x in data.samples() {
-            for (m, v) in max_abs.iter_mut().zip(x) {
-                *m = m.max(v.as_f64().abs());
-            }
-        }
+        Self::from_summary(&Summary::of(data))
+    }
+
+    /// The scale for data with this summary.
+    fn from_summary(summary: &Summary) -> Self {
         Self {
-            shifts: max_abs.iter().map(|m| shift_for(*m)).collect(),
+            shifts: summary.max_abs.iter().map(|m| shift_for(*m)).collect(),
         }
     }
 
@@ -317,8 +317,9 @@ impl BatchAccumulator {
     ) -> Result<()> {
         self.check_som(som)?;
         som.check_data(data)?;
-        self.check_range(data)?;
-        self.accumulate_in_range(som, data, &data_mean(som, data))
+        let summary = Summary::of(data);
+        self.check_range_of(data, &summary.max_abs)?;
+        self.accumulate_in_range(som, data, &summary.mean)
     }
 
     /// [`accumulate`](Self::accumulate) once its checks have passed for this map's shape, this
@@ -370,12 +371,12 @@ impl BatchAccumulator {
     /// Checks, once per call, that every value of `data` fits the fixed-point grid, so that the
     /// conversions in the accumulation loop cannot overflow.
     pub(crate) fn check_range<T: Float>(&self, data: &Dataset<'_, T>) -> Result<()> {
-        let mut max_abs = vec![0.0f64; self.dim];
-        for x in data.samples() {
-            for (m, v) in max_abs.iter_mut().zip(x) {
-                *m = m.max(v.as_f64().abs());
-            }
-        }
+        self.check_range_of(data, &Summary::of(data).max_abs)
+    }
+
+    /// [`check_range`](Self::check_range) with `data`'s per-dimension largest magnitudes
+    /// already known.
+    fn check_range_of<T: Float>(&self, data: &Dataset<'_, T>, max_abs: &[f64]) -> Result<()> {
         for (dim, (m, mult)) in max_abs.iter().zip(&self.multipliers).enumerate() {
             if m * mult >= I64_LIMIT {
                 let value = data
@@ -660,15 +661,6 @@ impl<T: Float> Partial<T> {
     }
 }
 
-/// The centre of the Euclidean filter for `som` ([`gemm_winners::centre`]), empty for any
-/// other distance.
-fn data_mean<T: Float, N>(som: &Som<T, N>, data: &Dataset<'_, T>) -> Vec<f64> {
-    if som.distance() != crate::Distance::Euclidean {
-        return Vec::new();
-    }
-    gemm_winners::centre(data)
-}
-
 /// What finding winners needs of a map: for the Euclidean distance, the exact GEMM filter
 /// ([`GemmWinners`]) built once per accumulation.
 struct Codebook<'a, T: Float, N> {
@@ -810,8 +802,11 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
     /// [`apply_batch`](Self::apply_batch).
     pub fn batch_epoch(&mut self, data: &Dataset<'_, T>, step: u64) -> Result<()> {
         self.check_data(data)?;
-        let mut acc = BatchAccumulator::new(self, FixedPointScale::from_data(data))?;
-        acc.accumulate(self, data)?;
+        // One pass over the data for the scale and the centre; a scale made from the data
+        // holds it (every value below 2^62 on its grid), so no range check is needed.
+        let summary = Summary::of(data);
+        let mut acc = BatchAccumulator::new(self, FixedPointScale::from_summary(&summary))?;
+        acc.accumulate_in_range(self, data, &summary.mean)?;
         self.apply_batch(&acc, step)
     }
 
@@ -863,13 +858,13 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
     ) -> Result<u64> {
         self.check_data(data)?;
         let end = crate::som::end_step("epochs", start, epochs)?;
-        let mut acc = BatchAccumulator::new(self, FixedPointScale::from_data(data))?;
-        // Once: the map's shape, the data, its mean and the scale are the same in every epoch.
-        acc.check_range(data)?;
-        let mean = data_mean(self, data);
+        // Once: the scale, and the centre, are the same in every epoch; a scale made from the
+        // data holds it, so no range check is needed.
+        let summary = Summary::of(data);
+        let mut acc = BatchAccumulator::new(self, FixedPointScale::from_summary(&summary))?;
         for e in start..end {
             acc.clear();
-            acc.accumulate_in_range(self, data, &mean)?;
+            acc.accumulate_in_range(self, data, &summary.mean)?;
             self.apply_batch(&acc, e)?;
         }
         Ok(end)

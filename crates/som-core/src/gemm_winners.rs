@@ -222,20 +222,6 @@ impl<'a, T: Float> GemmWinners<'a, T> {
     }
 }
 
-/// The mean of `data`, per dimension: the centre that keeps the centred norms, hence the
-/// bounds and the rechecks, small (any centre gives the exact winners). A sum of x / n rather
-/// than of x, so that data near `f64::MAX` cannot overflow it.
-pub(crate) fn centre<T: Float>(data: &Dataset<'_, T>) -> Vec<f64> {
-    let inv = 1.0 / data.n_samples() as f64;
-    let mut mean = vec![0.0f64; data.dim()];
-    for x in data.samples() {
-        for (m, v) in mean.iter_mut().zip(x) {
-            *m += v.as_f64() * inv;
-        }
-    }
-    mean
-}
-
 /// The exact Euclidean winner of every sample of `data` (of the codebook's dimension) on
 /// `book`: blocks of [`CHUNK`] samples, spread over the threads with the `parallel` feature
 /// (each block's winners are exact, so the answer does not depend on the split).
@@ -246,28 +232,32 @@ pub(crate) fn all_winners<T: Float>(book: &Codebook<T>, data: &Dataset<'_, T>) -
         book.padded(),
         book.stride(),
         dim,
-        &centre(data),
+        // The data's mean keeps the centred norms, hence the bounds and the rechecks, small
+        // (any centre gives the exact winners).
+        &crate::summary::Summary::of(data).mean,
     );
-    let mut out = vec![0usize; data.n_samples()];
-    let flat = data.as_flat();
-    let run = |(block, winners): &mut (Block<T>, Vec<usize>), (o, chunk): (&mut [usize], &[T])| {
-        filter.winners(chunk, block, winners);
-        o.copy_from_slice(winners);
+    let n = data.n_samples();
+    let mut out = vec![0usize; n];
+    // Contiguous pieces, one per thread, each with its own block of scores.
+    let per_piece = n.div_ceil(crate::batch::pieces(n)).div_ceil(CHUNK) * CHUNK;
+    let run = |(o, piece): (&mut [usize], &[T])| {
+        let (mut block, mut winners) = (Block::default(), Vec::with_capacity(CHUNK));
+        for (o, chunk) in o.chunks_mut(CHUNK).zip(piece.chunks(CHUNK * dim)) {
+            filter.winners(chunk, &mut block, &mut winners);
+            o.copy_from_slice(&winners);
+        }
     };
-    let init = || (Block::default(), Vec::with_capacity(CHUNK));
+    let flat = data.as_flat();
     #[cfg(feature = "parallel")]
     {
         use rayon::prelude::*;
-        out.par_chunks_mut(CHUNK)
-            .zip(flat.par_chunks(CHUNK * dim))
-            .for_each_init(init, run);
+        out.par_chunks_mut(per_piece)
+            .zip(flat.par_chunks(per_piece * dim))
+            .for_each(run);
     }
     #[cfg(not(feature = "parallel"))]
-    {
-        let mut state = init();
-        out.chunks_mut(CHUNK)
-            .zip(flat.chunks(CHUNK * dim))
-            .for_each(|pair| run(&mut state, pair));
-    }
+    out.chunks_mut(per_piece)
+        .zip(flat.chunks(per_piece * dim))
+        .for_each(run);
     out
 }

@@ -26,6 +26,7 @@ mod serde_impl;
 mod smoothing;
 mod soft;
 mod som;
+mod summary;
 
 pub use batch::{BatchAccumulator, FixedPointScale};
 pub use builder::SomBuilder;
