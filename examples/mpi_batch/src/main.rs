@@ -3,58 +3,36 @@
 //! Every rank holds only its part of the samples. Per epoch each rank accumulates its part
 //! (`BatchAccumulator::accumulate`), one `MPI_Allreduce` sums the accumulators of all ranks, and
 //! every rank applies the same update, so all ranks hold the same codebook for the next epoch.
-//! The sums are 128-bit fixed-point integers; MPI has no 128-bit type, so each travels as four
-//! 32-bit limbs in 64-bit words, which MPI's built-in integer sum adds exactly (it cannot
-//! overflow below 2^32 ranks); the limbs' totals are then recombined modulo 2^128. Integer sums
-//! do not depend on the order MPI adds them in, so the trained map is the same, bit for bit, for
-//! any number of ranks, and the same as training on the whole data set in one process, which
-//! `--check` verifies on rank 0.
+//! The sums are 128-bit fixed-point integers; MPI has no 128-bit type, so each travels as
+//! integer limbs in 64-bit words that MPI's built-in sum adds exactly (see `limbs`: two words a
+//! sum when the number of samples allows, four with `--wide`), and the limbs' totals are
+//! recombined. Integer sums do not depend on the order MPI adds them in, so the trained map is
+//! the same, bit for bit, for any number of ranks, and the same as training on the whole data
+//! set in one process, which `--check` verifies on rank 0.
 //!
 //! ```text
-//! mpirun -n 4 examples/mpi_batch/target/release/mpi_batch [--samples N] [--epochs E] [--check]
+//! mpirun -n 4 examples/mpi_batch/target/release/mpi_batch [--workload clusters|mnist]
+//!     [--samples N] [--epochs E] [--wide] [--check]
 //! ```
+//!
+//! Rank 0 prints each epoch's time split into accumulate (this rank's compute, and the slowest
+//! rank's), wait (a barrier: the other ranks finishing their accumulation), allreduce (the
+//! communication, with its bytes) and apply (the update, which every rank repeats).
 
+mod limbs;
+mod workload;
+
+use limbs::Limbs;
 use mpi::collective::SystemOperation;
 use mpi::traits::*;
 use rand::{RngExt, SeedableRng, rngs::StdRng};
-use som_core::{BatchAccumulator, Dataset, FixedPointScale, Gaussian, Lattice, Som};
-use somrl_traits::{Constant, LinearDecay};
-
-const DIM: usize = 16;
-const CLUSTERS: u64 = 8;
-const SEED: u64 = 2026;
-
-/// Sample `i` of the global data set: one of eight Gaussian-ish clusters in 16 dimensions. A
-/// function of (seed, i) only, so each rank makes just its own part, and rank 0 can remake the
-/// whole for `--check`.
-fn sample(i: u64, out: &mut [f32]) {
-    let mut centre = StdRng::seed_from_u64(SEED ^ (i % CLUSTERS));
-    let mut noise = StdRng::seed_from_u64(SEED.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ i);
-    for v in out.iter_mut() {
-        let c = centre.random_range(-5.0f32..5.0);
-        let e: f32 = (0..4).map(|_| noise.random_range(-0.5f32..0.5)).sum();
-        *v = c + e;
-    }
-}
-
-/// Samples `from..to` of the global data set, row by row.
-fn part(from: u64, to: u64) -> Vec<f32> {
-    let mut flat = vec![0.0; (to - from) as usize * DIM];
-    for (i, row) in (from..to).zip(flat.chunks_exact_mut(DIM)) {
-        sample(i, row);
-    }
-    flat
-}
-
-/// A map whose neighbourhood radius shrinks from 3 to 0.5 over `epochs` epochs.
-fn map(epochs: u64) -> Result<Som<f32, Gaussian<Constant, LinearDecay>>, som_core::Error> {
-    let g = Gaussian::new(Constant::new(1.0)?, LinearDecay::new(3.0, 0.5, epochs)?);
-    Som::new(Lattice::hexagonal(10, 10)?, DIM, g)
-}
+use som_core::{BatchAccumulator, Dataset, FixedPointScale};
+use std::time::Instant;
+use workload::Workload;
 
 /// The largest magnitude of each dimension of `data`.
 fn max_abs(data: &Dataset<'_, f32>) -> Vec<f64> {
-    let mut m = vec![0.0f64; DIM];
+    let mut m = vec![0.0f64; data.dim()];
     for x in data.samples() {
         for (m, v) in m.iter_mut().zip(x) {
             *m = m.max(f64::from(v.abs()));
@@ -63,64 +41,80 @@ fn max_abs(data: &Dataset<'_, f32>) -> Vec<f64> {
     m
 }
 
-/// Each i128 as four 32-bit limbs (least significant first), each in a u64.
-fn to_limbs(sums: &[i128]) -> Vec<u64> {
-    sums.iter()
-        .flat_map(|s| {
-            let u = *s as u128;
-            [0, 32, 64, 96].map(|k| ((u >> k) as u32) as u64)
-        })
-        .collect()
-}
-
-/// The inverse of [`to_limbs`] for sums of limbs: sum_k limb_k 2^(32 k), modulo 2^128.
-fn from_limbs(limbs: &[u64]) -> Vec<i128> {
-    limbs
-        .chunks_exact(4)
-        .map(|l| {
-            l.iter()
-                .zip([0, 32, 64, 96])
-                .fold(0u128, |acc, (v, k)| acc.wrapping_add(u128::from(*v) << k))
-                as i128
-        })
-        .collect()
-}
-
 struct Args {
+    workload: Workload,
     samples: u64,
     epochs: u64,
+    wide: bool,
     check: bool,
 }
 
+const USAGE: &str = "usage: mpirun -n P mpi_batch [--workload clusters|mnist] [--samples N] \
+[--epochs E] [--wide] [--check]
+  --workload  clusters: 16-d data on a 10 x 10 hexagonal map (default, 40,000 samples);
+              mnist: 784-d MNIST-shaped data on a 30 x 30 rectangular map (60,000 samples)
+  --wide      send each sum as four 32-bit limbs (32 bytes) instead of the fewest words
+  --check     rank 0 also trains in one process on all the data and compares bit for bit";
+
 fn args() -> Result<Args, String> {
-    let mut a = Args {
-        samples: 40_000,
-        epochs: 10,
-        check: false,
-    };
+    let mut workload = Workload::Clusters;
+    let (mut samples, mut epochs, mut wide, mut check) = (None, 10, false, false);
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
-        let mut number = |name: &str| -> Result<u64, String> {
-            it.next()
-                .and_then(|v| v.parse().ok())
-                .ok_or(format!("{name} needs a whole number"))
+        let mut value = |name: &str| it.next().ok_or(format!("{name} needs a value"));
+        let number = |name: &str, v: String| {
+            v.parse::<u64>()
+                .map_err(|_| format!("{name} needs a whole number, not {v:?}"))
         };
         match flag.as_str() {
-            "--samples" => a.samples = number("--samples")?,
-            "--epochs" => a.epochs = number("--epochs")?,
-            "--check" => a.check = true,
-            "--help" | "-h" => {
-                return Err(
-                    "usage: mpirun -n P mpi_batch [--samples N] [--epochs E] [--check]".into(),
-                );
-            }
+            "--workload" => workload = Workload::parse(&value("--workload")?)?,
+            "--samples" => samples = Some(number("--samples", value("--samples")?)?),
+            "--epochs" => epochs = number("--epochs", value("--epochs")?)?,
+            "--wide" => wide = true,
+            "--check" => check = true,
+            "--help" | "-h" => return Err(USAGE.into()),
             other => return Err(format!("unknown argument {other:?} (try --help)")),
         }
     }
-    if a.samples == 0 || a.epochs == 0 {
+    let samples = samples.unwrap_or(workload.default_samples());
+    if samples == 0 || epochs == 0 {
         return Err("--samples and --epochs must be at least 1".into());
     }
-    Ok(a)
+    // Each rank's part is allocated whole; keep it addressable.
+    if samples
+        .checked_mul(workload.dim() as u64 * 4)
+        .is_none_or(|b| b > 1 << 40)
+    {
+        return Err(format!(
+            "--samples {samples} is more data than this example makes (1 TiB)"
+        ));
+    }
+    Ok(Args {
+        workload,
+        samples,
+        epochs,
+        wide,
+        check,
+    })
+}
+
+/// One epoch's times on this rank, in seconds.
+#[derive(Clone, Copy, Default)]
+struct EpochTimes {
+    accumulate: f64,
+    wait: f64,
+    allreduce: f64,
+    apply: f64,
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -129,63 +123,127 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let world = universe.world();
     let (rank, size) = (world.rank() as u64, world.size() as u64);
     let root = world.process_at_rank(0);
+    let w = args.workload;
+    let dim = w.dim();
 
     // This rank's contiguous share of the samples.
     let (from, to) = (args.samples * rank / size, args.samples * (rank + 1) / size);
-    let flat = part(from, to);
-    let local = Dataset::new(&flat, DIM)?;
+    let flat = w.part(from, to);
+    let local = Dataset::new(&flat, dim)?;
 
     // The same initial codebook everywhere, whatever the number of ranks: rank 0 draws units
     // from the whole data set (samples are a function of their index) and sends them.
-    let mut som = map(args.epochs)?;
-    let mut w = vec![0.0f32; som.weights_flat().len()];
+    let mut som = w.map(args.epochs)?;
+    let mut weights = vec![0.0f32; som.weights_flat().len()];
     if rank == 0 {
-        let mut rng = StdRng::seed_from_u64(SEED);
-        for unit in w.chunks_exact_mut(DIM) {
-            sample(rng.random_range(0..args.samples), unit);
+        let mut rng = StdRng::seed_from_u64(2026);
+        for unit in weights.chunks_exact_mut(dim) {
+            w.sample(rng.random_range(0..args.samples), unit);
         }
     }
-    root.broadcast_into(&mut w[..]);
-    som.set_weights(&w)?;
-    let initial = w;
+    root.broadcast_into(&mut weights[..]);
+    som.set_weights(&weights)?;
+    let initial = weights;
 
     // One fixed-point grid for all ranks, from the largest magnitude per dimension (max is exact).
-    let mut global_max = vec![0.0f64; DIM];
+    let mut global_max = vec![0.0f64; dim];
     world.all_reduce_into(
         &max_abs(&local)[..],
         &mut global_max[..],
         SystemOperation::max(),
     );
     let scale = FixedPointScale::from_max_abs(&global_max)?;
+    let limbs = if args.wide {
+        Limbs::wide()
+    } else {
+        Limbs::narrow(args.samples, size)?
+    };
+    let units = som.n_units();
+    // The sums' limbs, then the counts, in one allreduce.
+    let payload = units * dim * limbs.words() + units;
+    let mut send = Vec::with_capacity(payload);
+    let mut received = vec![0u64; payload];
 
-    let start = std::time::Instant::now();
-    for epoch in 0..args.epochs {
+    let mut times = vec![EpochTimes::default(); args.epochs as usize];
+    let start = Instant::now();
+    for (epoch, t) in (0..args.epochs).zip(times.iter_mut()) {
+        let clock = Instant::now();
         let mut acc = BatchAccumulator::new(&som, scale.clone())?;
         acc.accumulate(&som, &local)?;
-        let limbs = to_limbs(acc.raw_sums());
-        let mut limb_sums = vec![0u64; limbs.len()];
-        world.all_reduce_into(&limbs[..], &mut limb_sums[..], SystemOperation::sum());
-        let mut counts = vec![0u64; acc.counts().len()];
-        world.all_reduce_into(acc.counts(), &mut counts[..], SystemOperation::sum());
-        let merged =
-            BatchAccumulator::from_raw_parts(&som, scale.clone(), from_limbs(&limb_sums), counts)?;
+        t.accumulate = clock.elapsed().as_secs_f64();
+
+        let clock = Instant::now();
+        world.barrier();
+        t.wait = clock.elapsed().as_secs_f64();
+
+        let clock = Instant::now();
+        send.clear();
+        limbs.encode(acc.raw_sums(), &mut send);
+        send.extend_from_slice(acc.counts());
+        world.all_reduce_into(&send[..], &mut received[..], SystemOperation::sum());
+        let (sums, counts) = received.split_at(units * dim * limbs.words());
+        let merged = BatchAccumulator::from_raw_parts(
+            &som,
+            scale.clone(),
+            limbs.decode(sums),
+            counts.to_vec(),
+        )?;
+        t.allreduce = clock.elapsed().as_secs_f64();
+
+        let clock = Instant::now();
         som.apply_batch(&merged, epoch)?;
+        t.apply = clock.elapsed().as_secs_f64();
     }
     let elapsed = start.elapsed();
+    // The slowest rank's accumulation in each epoch (after the timed loop).
+    let mine: Vec<f64> = times.iter().map(|t| t.accumulate).collect();
+    let mut slowest = vec![0.0f64; mine.len()];
+    world.all_reduce_into(&mine[..], &mut slowest[..], SystemOperation::max());
 
     if rank == 0 {
+        let (rows, cols, hexagonal) = w.lattice();
+        let shape = if hexagonal {
+            "hexagonal"
+        } else {
+            "rectangular"
+        };
         println!(
-            "{} ranks, {} samples ({} on rank 0), {} epochs of a 10 x 10 map: {:.1} ms",
-            size,
+            "{size} ranks, {} samples of {dim} values ({} on rank 0), {} epochs of a {rows} x {cols} {shape} map: {:.1} ms",
             args.samples,
             to - from,
             args.epochs,
             elapsed.as_secs_f64() * 1e3
         );
+        let bytes = payload * 8;
+        println!(
+            "allreduce payload {bytes} bytes a rank an epoch ({} words a sum, and the counts); a ring allreduce sends 2 (k - 1) / k of it",
+            limbs.words()
+        );
+        println!("epoch  accumulate ms (slowest rank)  wait ms  allreduce ms  apply ms");
+        for (e, (t, s)) in times.iter().zip(&slowest).enumerate() {
+            println!(
+                "{e:5}  {:10.1} ({:10.1})  {:11.1}  {:12.1}  {:8.1}",
+                t.accumulate * 1e3,
+                s * 1e3,
+                t.wait * 1e3,
+                t.allreduce * 1e3,
+                t.apply * 1e3
+            );
+        }
+        let med = |f: fn(&EpochTimes) -> f64| median(times.iter().map(f).collect()) * 1e3;
+        println!(
+            "median  accumulate {:.1} ms (slowest rank {:.1}), wait {:.1} ms, allreduce {:.1} ms ({:.2} GB/s of payload), apply {:.1} ms",
+            med(|t| t.accumulate),
+            median(slowest.clone()) * 1e3,
+            med(|t| t.wait),
+            med(|t| t.allreduce),
+            bytes as f64 / med(|t| t.allreduce) / 1e6,
+            med(|t| t.apply)
+        );
         if args.check {
-            let all = part(0, args.samples);
-            let data = Dataset::new(&all, DIM)?;
-            let mut alone = map(args.epochs)?;
+            let all = w.part(0, args.samples);
+            let data = Dataset::new(&all, dim)?;
+            let mut alone = w.map(args.epochs)?;
             alone.set_weights(&initial)?;
             alone.train_batch(&data, args.epochs)?;
             let same = alone.weights_flat() == som.weights_flat();
@@ -200,19 +258,4 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn limbs_add_like_i128() {
-        let a = [i128::MAX / 3, -7, i128::MIN / 5, 0, 1 << 100];
-        let b = [12345, -(1 << 90), 99, -1, -(1 << 100)];
-        let (la, lb) = (to_limbs(&a), to_limbs(&b));
-        let sum: Vec<u64> = la.iter().zip(&lb).map(|(x, y)| x + y).collect();
-        let want: Vec<i128> = a.iter().zip(&b).map(|(x, y)| x + y).collect();
-        assert_eq!(from_limbs(&sum), want);
-    }
 }
