@@ -16,8 +16,9 @@
 //! ```
 //!
 //! Rank 0 prints each epoch's time split into accumulate (this rank's compute, and the slowest
-//! rank's), wait (a barrier: the other ranks finishing their accumulation), allreduce (the
-//! communication, with its bytes) and apply (the update, which every rank repeats).
+//! rank's; wall clock and this thread's CPU time), wait (a barrier: the other ranks finishing
+//! their accumulation), pack (the sums into limbs and back), allreduce (the communication, with
+//! its bytes) and apply (the update, which every rank repeats; wall and CPU).
 
 mod limbs;
 mod workload;
@@ -98,13 +99,49 @@ fn args() -> Result<Args, String> {
     })
 }
 
+/// The CPU time this thread has used, in seconds: unlike the wall clock, it does not count the
+/// time the thread waited for a core that other processes held.
+fn thread_cpu_seconds() -> f64 {
+    let mut t = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `t` is a valid timespec to write; CLOCK_THREAD_CPUTIME_ID exists on Linux.
+    let ok = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) } == 0;
+    if ok {
+        t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9
+    } else {
+        f64::NAN
+    }
+}
+
+/// A wall clock and a CPU clock started together.
+struct Clocks(Instant, f64);
+
+impl Clocks {
+    fn start() -> Self {
+        Self(Instant::now(), thread_cpu_seconds())
+    }
+    /// (wall, cpu) seconds since the start.
+    fn read(&self) -> (f64, f64) {
+        (
+            self.0.elapsed().as_secs_f64(),
+            thread_cpu_seconds() - self.1,
+        )
+    }
+}
+
 /// One epoch's times on this rank, in seconds.
 #[derive(Clone, Copy, Default)]
 struct EpochTimes {
     accumulate: f64,
+    accumulate_cpu: f64,
     wait: f64,
+    /// Encoding the sums into limbs and decoding the totals.
+    pack: f64,
     allreduce: f64,
     apply: f64,
+    apply_cpu: f64,
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -167,10 +204,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut times = vec![EpochTimes::default(); args.epochs as usize];
     let start = Instant::now();
     for (epoch, t) in (0..args.epochs).zip(times.iter_mut()) {
-        let clock = Instant::now();
+        let clock = Clocks::start();
         let mut acc = BatchAccumulator::new(&som, scale.clone())?;
         acc.accumulate(&som, &local)?;
-        t.accumulate = clock.elapsed().as_secs_f64();
+        (t.accumulate, t.accumulate_cpu) = clock.read();
 
         let clock = Instant::now();
         world.barrier();
@@ -180,19 +217,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         send.clear();
         limbs.encode(acc.raw_sums(), &mut send);
         send.extend_from_slice(acc.counts());
+        t.pack = clock.elapsed().as_secs_f64();
+
+        let clock = Instant::now();
         world.all_reduce_into(&send[..], &mut received[..], SystemOperation::sum());
-        let (sums, counts) = received.split_at(units * dim * limbs.words());
-        let merged = BatchAccumulator::from_raw_parts(
-            &som,
-            scale.clone(),
-            limbs.decode(sums),
-            counts.to_vec(),
-        )?;
         t.allreduce = clock.elapsed().as_secs_f64();
 
         let clock = Instant::now();
+        let (sums, counts) = received.split_at(units * dim * limbs.words());
+        let sums = limbs.decode(sums);
+        let merged = BatchAccumulator::from_raw_parts(&som, scale.clone(), sums, counts.to_vec())?;
+        t.pack += clock.elapsed().as_secs_f64();
+
+        let clock = Clocks::start();
         som.apply_batch(&merged, epoch)?;
-        t.apply = clock.elapsed().as_secs_f64();
+        (t.apply, t.apply_cpu) = clock.read();
     }
     let elapsed = start.elapsed();
     // The slowest rank's accumulation in each epoch (after the timed loop).
@@ -219,26 +258,34 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "allreduce payload {bytes} bytes a rank an epoch ({} words a sum, and the counts); a ring allreduce sends 2 (k - 1) / k of it",
             limbs.words()
         );
-        println!("epoch  accumulate ms (slowest rank)  wait ms  allreduce ms  apply ms");
+        println!(
+            "epoch  accumulate ms: wall (cpu) slowest rank's wall  wait ms  pack ms  allreduce ms  apply ms: wall (cpu)"
+        );
         for (e, (t, s)) in times.iter().zip(&slowest).enumerate() {
             println!(
-                "{e:5}  {:10.1} ({:10.1})  {:11.1}  {:12.1}  {:8.1}",
+                "{e:5}  {:8.1} ({:8.1}) {:8.1}  {:9.1}  {:7.1}  {:12.1}  {:8.1} ({:6.1})",
                 t.accumulate * 1e3,
+                t.accumulate_cpu * 1e3,
                 s * 1e3,
                 t.wait * 1e3,
+                t.pack * 1e3,
                 t.allreduce * 1e3,
-                t.apply * 1e3
+                t.apply * 1e3,
+                t.apply_cpu * 1e3
             );
         }
         let med = |f: fn(&EpochTimes) -> f64| median(times.iter().map(f).collect()) * 1e3;
         println!(
-            "median  accumulate {:.1} ms (slowest rank {:.1}), wait {:.1} ms, allreduce {:.1} ms ({:.2} GB/s of payload), apply {:.1} ms",
+            "median  accumulate {:.1} ms (cpu {:.1}, slowest rank {:.1}), wait {:.1} ms, pack {:.1} ms, allreduce {:.1} ms ({:.2} GB/s of payload), apply {:.1} ms (cpu {:.1})",
             med(|t| t.accumulate),
+            med(|t| t.accumulate_cpu),
             median(slowest.clone()) * 1e3,
             med(|t| t.wait),
+            med(|t| t.pack),
             med(|t| t.allreduce),
             bytes as f64 / med(|t| t.allreduce) / 1e6,
-            med(|t| t.apply)
+            med(|t| t.apply),
+            med(|t| t.apply_cpu)
         );
         if args.check {
             let all = w.part(0, args.samples);
