@@ -276,7 +276,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         let med = |f: fn(&EpochTimes) -> f64| median(times.iter().map(f).collect()) * 1e3;
         println!(
-            "median  accumulate {:.1} ms (cpu {:.1}, slowest rank {:.1}), wait {:.1} ms, pack {:.1} ms, allreduce {:.1} ms ({:.2} GB/s of payload), apply {:.1} ms (cpu {:.1})",
+            "median  accumulate {:.1} ms (cpu {:.1}, slowest rank {:.1}), wait {:.1} ms, pack {:.1} ms, allreduce {:.3} ms ({:.2} GB/s of payload), apply {:.1} ms (cpu {:.1})",
             med(|t| t.accumulate),
             med(|t| t.accumulate_cpu),
             median(slowest.clone()) * 1e3,
