@@ -253,6 +253,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             args.epochs,
             elapsed.as_secs_f64() * 1e3
         );
+        let zeros = flat.iter().filter(|v| **v == 0.0).count() as f64 / flat.len() as f64;
+        let mean = flat.iter().map(|v| f64::from(*v)).sum::<f64>() / flat.len() as f64;
+        println!(
+            "rank 0's samples: {:.1}% of the values zero, mean {mean:.4}",
+            zeros * 100.0
+        );
         let bytes = payload * 8;
         println!(
             "allreduce payload {bytes} bytes a rank an epoch ({} words a sum, and the counts); a ring allreduce sends 2 (k - 1) / k of it",
