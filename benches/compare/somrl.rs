@@ -9,12 +9,15 @@ use som_core::{Dataset, Gaussian, Lattice, Som};
 use std::io::Write;
 use std::time::Instant;
 
+mod vsam_loop;
+
 const DIM: usize = 100;
 
 fn usage() -> ! {
     eprintln!(
         "usage: compare_somrl write-data DIR | som-online DIR STEPS REPS | som-batch DIR EPOCHS REPS THREADS \
-         | qlearn UPDATES REPS | camera FRAMES REPS | sweep DIR"
+         | qlearn UPDATES REPS | camera FRAMES REPS | sweep DIR \
+         | vsam-write DIR | vsam-loop DIR STEPS REPS | vsam-check DIR STEPS"
     );
     std::process::exit(2)
 }
@@ -195,6 +198,9 @@ fn main() {
                 })
                 .collect();
             println!("[{}]", rows.join(", "));
+        }
+        Some("vsam-write" | "vsam-loop" | "vsam-check") if args.len() >= 2 => {
+            vsam_loop::main(&args).unwrap_or_else(|e| panic!("{}: {e}", args[0]))
         }
         _ => usage(),
     }
