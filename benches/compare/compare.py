@@ -19,6 +19,7 @@ SOMRL = os.path.join(ROOT, "target", "release-lto", "compare_somrl")
 RUREL = os.path.join(ROOT, "benches", "compare", "rurel-bench", "target", "release", "rurel-bench")
 PY = sys.executable
 ANCHORS = os.path.join(ROOT, "benches", "compare", "anchors.py")
+ANCHORS_VSAM = os.path.join(ROOT, "benches", "compare", "anchors_vsam.py")
 # Older OpenBLAS builds need these on some CPUs; they slow a current NumPy, so the anchors run
 # without them (and only the anchors: nothing else here uses OpenBLAS).
 PY_ENV = {k: v for k, v in os.environ.items() if k not in ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE")}
@@ -28,6 +29,10 @@ EPOCHS = 10
 UPDATES = 10_000_000
 GYM_UPDATES = 200_000
 FRAMES = 20_000
+VSAM_STEPS = 20_000
+VSAM_PY_STEPS = 2_000
+# Steps of the VSAM loop whose frames, features and winners both sides write and compare.
+VSAM_CHECK_STEPS = "1000"
 # Each command runs its workload twice in one process and only the second run counts: the first
 # warms caches, branch predictors and the core's clock alike for every implementation (on this
 # shared VM a cold first run of a 50 ms workload measured up to a third slower).
@@ -61,6 +66,10 @@ WORKLOADS = {
     "camera": {
         "somrl": ([SOMRL, "camera", str(FRAMES), REPS], "per_s", None),
     },
+    "vsam_loop": {
+        "somrl": ([SOMRL, "vsam-loop", DATA, str(VSAM_STEPS), REPS], "median_s", None),
+        "numpy_minisom": ([PY, ANCHORS_VSAM, "loop", DATA, str(VSAM_PY_STEPS), REPS], "median_s", PY_ENV),
+    },
 }
 
 
@@ -68,6 +77,12 @@ def main():
     reps = int(sys.argv[1]) if len(sys.argv) > 1 else 9
     os.makedirs(OUT, exist_ok=True)
     run([SOMRL, "write-data", DATA])
+    run([SOMRL, "vsam-write", DATA])
+    run([SOMRL, "vsam-check", DATA, VSAM_CHECK_STEPS])
+    vsam_agreement = run([PY, ANCHORS_VSAM, "check", DATA, VSAM_CHECK_STEPS], PY_ENV)
+    print(f"  vsam_loop agreement (somrl vs NumPy + MiniSom): {json.dumps(vsam_agreement)}", flush=True)
+    if vsam_agreement["winners_equal"] != vsam_agreement["winners_compared"] or not vsam_agreement["transition_counts_equal"]:
+        print("  WARNING: the two VSAM loops disagree (see the agreement above)", flush=True)
     results = {}
     for name, impls in WORKLOADS.items():
         runs = {k: [] for k in impls}
@@ -102,7 +117,7 @@ def main():
         machine = f"{model}, {os.cpu_count()} cores, {platform.platform()}"
     except (OSError, StopIteration):
         pass
-    doc = {"machine": machine, "reps": reps, "workloads": results, "sweep": json.loads(sweep)}
+    doc = {"machine": machine, "reps": reps, "workloads": results, "sweep": json.loads(sweep), "vsam_agreement": vsam_agreement}
     with open(os.path.join(OUT, "results.json"), "w") as f:
         json.dump(doc, f, indent=2)
     print(f"\nmachine: {machine}; {reps} alternating rounds; medians\n")
