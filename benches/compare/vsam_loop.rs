@@ -13,7 +13,9 @@
 //!   winners, and the map's counts n(s, a, s'), as files for anchors_vsam.py to compare.
 
 use rand::SeedableRng;
-use robot_model::{ActionSet, Arena, Body, Camera, DiffDrive, GrayImage, Pose, Preprocessor, Scene};
+use robot_model::{
+    ActionSet, Arena, Body, Camera, DiffDrive, GrayImage, Pose, Preprocessor, Scene,
+};
 use som_core::{Dataset, Lattice, Linear, Som};
 use somrl_traits::{ActionId, StateId, Transition};
 use std::path::Path;
@@ -201,8 +203,13 @@ pub fn main(args: &[String]) -> Res<()> {
         "vsam-check" => {
             let steps = num(2)?;
             let mut lp = Loop::new(&weights(dir))?;
-            let (mut poses, mut actions, mut frames, mut features, mut winners) =
-                (Vec::new(), Vec::new(), Vec::new(), Vec::new(), vec![lp.state as u32]);
+            let (mut poses, mut actions, mut frames, mut features, mut winners) = (
+                Vec::new(),
+                Vec::new(),
+                Vec::new(),
+                Vec::new(),
+                vec![lp.state as u32],
+            );
             for _ in 0..steps {
                 let (a, x, s) = lp.step()?;
                 let p = lp.robot.body.pose();
@@ -216,7 +223,8 @@ pub fn main(args: &[String]) -> Res<()> {
             for s in 0..UNITS {
                 for a in 0..ACTIONS {
                     for x in lp.map.successors(StateId::new(s), ActionId::new(a)) {
-                        counts[(s * ACTIONS + a) * UNITS + x.next.index()] = u32::try_from(x.count)?;
+                        counts[(s * ACTIONS + a) * UNITS + x.next.index()] =
+                            u32::try_from(x.count)?;
                     }
                 }
             }
