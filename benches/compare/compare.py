@@ -29,7 +29,7 @@ EPOCHS = 10
 UPDATES = 10_000_000
 GYM_UPDATES = 200_000
 FRAMES = 20_000
-VSAM_STEPS = 20_000
+VSAM_STEPS = 10_000
 VSAM_PY_STEPS = 2_000
 # Steps of the VSAM loop whose frames, features and winners both sides write and compare.
 VSAM_CHECK_STEPS = "1000"
