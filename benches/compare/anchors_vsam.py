@@ -166,7 +166,7 @@ class Preprocessor:
     The counts are two products with 0/1 membership matrices (exact in f32: at most 196 per
     cell), and "a set cell within Chebyshev distance k" two products with band matrices
     (|i - j| <= k): on arrays this small the fastest NumPy idioms (np.add.reduceat and
-    sliding-window maxima took 4x and 40x longer here)."""
+    sliding-window maxima took 4x and 20x longer here)."""
 
     def __init__(self):
         ys = np.arange(HEIGHT) * ROWS // HEIGHT
