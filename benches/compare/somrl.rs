@@ -3,6 +3,9 @@
 //! other libraries train on exactly the same.
 //!
 //! `cargo run --release -p somrl-benches --bin compare_somrl -- WORKLOAD ARGS...`
+//!
+//! With `SOMRL_COMPARE_DEBUG=1`, `som-online` prints one JSON object a round to stderr: the
+//! buffers' addresses, the scheduler's counters and two probes of the core (see probe.rs).
 
 use rand::SeedableRng;
 use som_core::{Dataset, Gaussian, Lattice, Som};
@@ -14,7 +17,7 @@ const DIM: usize = 100;
 fn usage() -> ! {
     eprintln!(
         "usage: compare_somrl write-data DIR | som-online DIR STEPS REPS | som-batch DIR EPOCHS REPS THREADS \
-         | qlearn UPDATES REPS | camera FRAMES REPS | sweep DIR"
+         | qlearn UPDATES REPS | camera FRAMES REPS | sweep DIR | core-probe"
     );
     std::process::exit(2)
 }
@@ -90,12 +93,24 @@ fn main() {
                 read_f32(&d.join("weights.f32")),
             );
             let data = Dataset::new(&flat, DIM).expect("valid data");
+            let debug = std::env::var_os("SOMRL_COMPARE_DEBUG").is_some();
             let runs: Vec<f64> = (0..reps)
-                .map(|_| {
+                .map(|round| {
                     let mut som = map(&w, steps);
+                    let before = debug.then(probe::Snapshot::take);
                     let t = Instant::now();
                     som.train_ordered(&data, steps).expect("training");
-                    t.elapsed().as_secs_f64() / steps as f64
+                    let s = t.elapsed().as_secs_f64() / steps as f64;
+                    if let Some(before) = before {
+                        let codebook = som.weights().as_ptr() as usize;
+                        let data_at = flat.as_ptr() as usize;
+                        eprintln!(
+                            "{{\"round\": {round}, \"step_s\": {s}, \"codebook\": {codebook}, \"data\": {data_at}, \"stack\": {}, {}}}",
+                            probe::stack_address(),
+                            before.since()
+                        );
+                    }
+                    s
                 })
                 .collect();
             print("median_s", &runs);
@@ -161,6 +176,11 @@ fn main() {
                 .collect();
             print("per_s", &runs);
         }
+        Some("core-probe") => {
+            // The best of three 2 ms probes: what this core gives a thread now (see probe.rs).
+            let best = (0..3).map(|_| probe::adds_per_ns(19)).fold(0.0, f64::max);
+            println!("{{\"adds_per_ns\": {best}}}");
+        }
         Some("sweep") => {
             // Batch epoch time against samples (20 x 20 map) and against units (10,000 samples),
             // with 1 and 2 threads, and the BLAS-style floor is measured on the Python side.
@@ -199,6 +219,8 @@ fn main() {
         _ => usage(),
     }
 }
+
+mod probe;
 
 fn rayon_pool(threads: usize) -> rayon::ThreadPool {
     rayon::ThreadPoolBuilder::new()
