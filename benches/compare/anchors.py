@@ -8,7 +8,9 @@ once or a few times, and prints its timing as JSON: {"median_s": ..., "runs": [.
     python anchors.py WORKLOAD DIR ARGS...
 """
 import json
+import os
 import statistics
+import subprocess
 import sys
 import time
 
@@ -25,17 +27,50 @@ def out(key, runs):
     print(json.dumps({key: statistics.median(runs), "runs": runs}))
 
 
+def core_probe():
+    """`compare_somrl core-probe` (SOMRL_CORE_PROBE names it) on this process's CPU."""
+    res = subprocess.run([os.environ["SOMRL_CORE_PROBE"], "core-probe"], capture_output=True, text=True, check=True)
+    return json.loads(res.stdout)["adds_per_ns"]
+
+
+def gated(round_s, reps):
+    """`round_s()` `reps` times; with SOMRL_CORE_GATE set (compare.py sets it), as the somrl side
+    does: a round counts only if the core probe reads at least that just before and just after
+    it, else it runs again, at most GATE_ATTEMPTS times (the last kept)."""
+    gate = os.environ.get("SOMRL_CORE_GATE")
+    if not gate:
+        return {"runs": [round_s() for _ in range(reps)]}
+    gate = float(gate)
+    runs, attempts, probes = [], [], []
+    for _ in range(reps):
+        for attempt in range(1, GATE_ATTEMPTS + 1):
+            before = core_probe()
+            s = round_s()
+            after = core_probe()
+            if (before >= gate and after >= gate) or attempt == GATE_ATTEMPTS:
+                break
+        runs.append(s)
+        attempts.append(attempt)
+        probes.append([before, after])
+    return {"runs": runs, "attempts": attempts, "probes": probes}
+
+
+GATE_ATTEMPTS = 5
+
+
 def minisom_online(d, steps, reps):
     import minisom
     data, w0 = load(d)
-    runs = []
-    for _ in range(reps):
+
+    def round_s():
         som = minisom.MiniSom(20, 20, 100, sigma=3.0, learning_rate=0.5, random_seed=1)
         som._weights = w0.astype(np.float64).copy()
         t = time.perf_counter()
         som.train(data, steps, random_order=False)
-        runs.append((time.perf_counter() - t) / steps)
-    out("median_s", runs)
+        return (time.perf_counter() - t) / steps
+
+    res = gated(round_s, reps)
+    print(json.dumps({"median_s": statistics.median(res["runs"]), **res}))
 
 
 def somoclu_batch(d, epochs, reps):

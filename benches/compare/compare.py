@@ -11,6 +11,7 @@ import platform
 import statistics
 import subprocess
 import sys
+import time
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 OUT = os.path.join(ROOT, "target", "compare")
@@ -34,8 +35,65 @@ FRAMES = 20_000
 REPS = "2"
 
 
-def run(cmd, env=None):
-    res = subprocess.run(cmd, capture_output=True, text=True, env=env)
+# The online workloads run on a core the host is not sharing. On this VM an online round took
+# either about 3.8 us a step or about 6 us, for somrl and MiniSom alike: the host puts other
+# work on the hyperthread beside a vCPU for seconds at a time, which halves the rate of a
+# register-only loop on that vCPU while nothing in the guest changes (docs/benchmarks.md, "Why
+# online rounds were bimodal"). So each command of these workloads runs pinned to a vCPU on
+# which `compare_somrl core-probe` reads at least GATE of the best it read this run (waiting
+# up to GATE_WAIT_S for one), and is told that threshold (SOMRL_CORE_GATE): each side then
+# brackets each of its rounds with the probe and runs again a round the host shared (at most
+# 5 times, the last kept). The probes and attempts are written to results.json.
+GATED = {"som_online"}
+GATE = 0.9
+GATE_WAIT_S = 20.0
+
+
+def pinned(cpu):
+    return None if cpu is None else (lambda: os.sched_setaffinity(0, {cpu}))
+
+
+class CoreGate:
+    def __init__(self):
+        self.cpus = sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_setaffinity") else []
+        self.best = 0.0
+        # The best the cores give now, as a reference: 1 s of probes on each vCPU.
+        for _ in range(10):
+            for cpu in self.cpus:
+                self.probe(cpu)
+            time.sleep(0.1)
+
+    def probe(self, cpu):
+        v = run([SOMRL, "core-probe"], cpu=cpu)["adds_per_ns"]
+        self.best = max(self.best, v)
+        return v
+
+    def free_cpu(self):
+        """A vCPU whose core is unshared now (waiting up to GATE_WAIT_S), and the wait."""
+        t0 = time.monotonic()
+        while True:
+            for cpu in self.cpus:
+                if self.probe(cpu) >= GATE * self.best or time.monotonic() - t0 > GATE_WAIT_S:
+                    return cpu, time.monotonic() - t0
+            time.sleep(0.05)
+
+    def run(self, cmd, env):
+        """`run(cmd, env)` gated as above, and what it reported of the core."""
+        if not self.cpus:
+            return run(cmd, env), None
+        cpu, wait = self.free_cpu()
+        gate = GATE * self.best
+        env = dict(env if env is not None else os.environ, SOMRL_CORE_GATE=str(gate), SOMRL_CORE_PROBE=SOMRL)
+        value = run(cmd, env, cpu)
+        probes = value.get("probes", [])
+        self.best = max([self.best] + [p for pair in probes for p in pair])
+        core = {"cpu": cpu, "wait_s": round(wait, 3), "gate": gate,
+                "attempts": value.get("attempts"), "probes": probes}
+        return value, core
+
+
+def run(cmd, env=None, cpu=None):
+    res = subprocess.run(cmd, capture_output=True, text=True, env=env, preexec_fn=pinned(cpu))
     if res.returncode != 0:
         raise SystemExit(f"{' '.join(cmd)} failed:\n{res.stderr}")
     return json.loads(res.stdout.strip().splitlines()[-1])
@@ -69,19 +127,29 @@ def main():
     os.makedirs(OUT, exist_ok=True)
     run([SOMRL, "write-data", DATA])
     results = {}
+    gate = CoreGate()
     for name, impls in WORKLOADS.items():
         runs = {k: [] for k in impls}
+        cores = {k: [] for k in impls}
         for r in range(reps):
             # Alternate: every implementation once per round, so drifts of a shared machine
             # affect all of them alike.
             for impl, (cmd, key, env) in impls.items():
-                value = run(cmd, env)
+                value, core = gate.run(cmd, env) if name in GATED else (run(cmd, env), None)
                 runs[impl].append(value["runs"][-1])
-                print(f"  {name:<12} round {r + 1}/{reps} {impl:<16} {runs[impl][-1]:.6g}", flush=True)
+                note = ""
+                if core is not None:
+                    cores[impl].append(core)
+                    b, a = core["probes"][-1] if core["probes"] else (float("nan"), float("nan"))
+                    note = f"  (cpu {core['cpu']}, attempts {core['attempts']}, core probe {b:.1f}/{a:.1f}, gate {core['gate']:.1f})"
+                print(f"  {name:<12} round {r + 1}/{reps} {impl:<16} {runs[impl][-1]:.6g}{note}", flush=True)
         entry = {}
         key_of = {impl: spec[1] for impl, spec in impls.items()}
         for impl, vals in runs.items():
             entry[impl] = {key_of[impl]: statistics.median(vals), "runs": vals}
+            if cores[impl]:
+                entry[impl]["core_probes"] = cores[impl]
+                entry[impl]["slowest_over_fastest"] = max(vals) / min(vals)
         ratios = {}
         s = entry["somrl"]
         for impl in impls:

@@ -47,6 +47,12 @@ pub fn adds_per_ns(log_iters: u32) -> f64 {
     }
 }
 
+/// What this core gives a thread now: the best of three 2 ms runs of [`adds_per_ns`] (what
+/// `compare_somrl core-probe` prints, and what a gated round is bracketed by).
+pub fn core_probe() -> f64 {
+    (0..3).map(|_| adds_per_ns(19)).fold(0.0, f64::max)
+}
+
 /// The core clock in GHz: 8 x 2^22 dependent multiplications, three cycles each, timed. (The
 /// AVX-512 frequency licence would show here; a busy hyperthread beside it hardly does.)
 fn clock_ghz() -> f64 {

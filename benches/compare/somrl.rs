@@ -14,6 +14,9 @@ use std::time::Instant;
 
 const DIM: usize = 100;
 
+/// How many times a gated online round runs at most (SOMRL_CORE_GATE).
+const GATE_ATTEMPTS: usize = 5;
+
 fn usage() -> ! {
     eprintln!(
         "usage: compare_somrl write-data DIR | som-online DIR STEPS REPS | som-batch DIR EPOCHS REPS THREADS \
@@ -94,26 +97,53 @@ fn main() {
             );
             let data = Dataset::new(&flat, DIM).expect("valid data");
             let debug = std::env::var_os("SOMRL_COMPARE_DEBUG").is_some();
+            // SOMRL_CORE_GATE=ADDS_PER_NS (compare.py sets it): a round counts only if the core
+            // probe reads at least that just before and just after it, else it runs again (at
+            // most GATE_ATTEMPTS times, the last kept): see probe.rs and compare.py.
+            let gate: Option<f64> = std::env::var("SOMRL_CORE_GATE")
+                .ok()
+                .and_then(|v| v.parse().ok());
+            let mut attempts = Vec::new();
+            let mut probes = Vec::new();
             let runs: Vec<f64> = (0..reps)
                 .map(|round| {
-                    let mut som = map(&w, steps);
-                    let before = debug.then(probe::Snapshot::take);
-                    let t = Instant::now();
-                    som.train_ordered(&data, steps).expect("training");
-                    let s = t.elapsed().as_secs_f64() / steps as f64;
-                    if let Some(before) = before {
-                        let codebook = som.weights().as_ptr() as usize;
-                        let data_at = flat.as_ptr() as usize;
-                        eprintln!(
-                            "{{\"round\": {round}, \"step_s\": {s}, \"codebook\": {codebook}, \"data\": {data_at}, \"stack\": {}, {}}}",
-                            probe::stack_address(),
-                            before.since()
-                        );
+                    let mut attempt = 0;
+                    loop {
+                        attempt += 1;
+                        let mut som = map(&w, steps);
+                        let before = gate.map(|_| probe::core_probe());
+                        let snapshot = debug.then(probe::Snapshot::take);
+                        let t = Instant::now();
+                        som.train_ordered(&data, steps).expect("training");
+                        let s = t.elapsed().as_secs_f64() / steps as f64;
+                        let after = gate.map(|_| probe::core_probe());
+                        if let Some(snapshot) = snapshot {
+                            let codebook = som.weights().as_ptr() as usize;
+                            let data_at = flat.as_ptr() as usize;
+                            eprintln!(
+                                "{{\"round\": {round}, \"attempt\": {attempt}, \"step_s\": {s}, \"codebook\": {codebook}, \"data\": {data_at}, \"stack\": {}, {}}}",
+                                probe::stack_address(),
+                                snapshot.since()
+                            );
+                        }
+                        let shared = matches!((gate, before, after),
+                            (Some(g), Some(b), Some(a)) if b < g || a < g);
+                        if !shared || attempt == GATE_ATTEMPTS {
+                            attempts.push(attempt);
+                            probes.push([before.unwrap_or(f64::NAN), after.unwrap_or(f64::NAN)]);
+                            break s;
+                        }
                     }
-                    s
                 })
                 .collect();
-            print("median_s", &runs);
+            if gate.is_some() {
+                let m = median(&runs);
+                println!(
+                    "{{\"median_s\": {m}, \"runs\": {runs:?}, \"attempts\": {attempts:?}, \"probes\": {probes:?}}}"
+                );
+            } else {
+                print("median_s", &runs);
+            }
         }
         Some("som-batch") => {
             let (d, epochs, reps, threads) = (dir(1), num(2), num(3), num(4) as usize);
@@ -177,9 +207,7 @@ fn main() {
             print("per_s", &runs);
         }
         Some("core-probe") => {
-            // The best of three 2 ms probes: what this core gives a thread now (see probe.rs).
-            let best = (0..3).map(|_| probe::adds_per_ns(19)).fold(0.0, f64::max);
-            println!("{{\"adds_per_ns\": {best}}}");
+            println!("{{\"adds_per_ns\": {}}}", probe::core_probe());
         }
         Some("sweep") => {
             // Batch epoch time against samples (20 x 20 map) and against units (10,000 samples),
