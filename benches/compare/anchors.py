@@ -55,7 +55,8 @@ def gated(round_s, reps):
     return {"runs": runs, "attempts": attempts, "probes": probes}
 
 
-GATE_ATTEMPTS = 5
+# Fewer than the somrl side's 5: a MiniSom round takes 1.3-2 s, a somrl round 40 ms.
+GATE_ATTEMPTS = 3
 
 
 def minisom_online(d, steps, reps):

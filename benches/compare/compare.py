@@ -43,10 +43,17 @@ REPS = "2"
 # which `compare_somrl core-probe` reads at least GATE of the best it read this run (waiting
 # up to GATE_WAIT_S for one), and is told that threshold (SOMRL_CORE_GATE): each side then
 # brackets each of its rounds with the probe and runs again a round the host shared (at most
-# 5 times, the last kept). The probes and attempts are written to results.json.
+# 5 times, the last kept), and a command whose counted round was still shared runs again (at
+# most COMMAND_ATTEMPTS times; the gate is off after GATE_BUDGET_S). GATE is tight because a partly shared core reads 13.5-13.9
+# adds/ns where an unshared one reads 14.0-14.6 here, and such rounds took 4.2-4.8 us a step
+# against 3.8-4.0. The probes and attempts are written to results.json.
 GATED = {"som_online"}
-GATE = 0.9
+GATE = 0.95
 GATE_WAIT_S = 20.0
+COMMAND_ATTEMPTS = 2
+# After this much time in gated commands the gate is off for the rest of the run (a host busy
+# for minutes would otherwise make the run long); the rounds after it are marked.
+GATE_BUDGET_S = 90.0
 
 
 def pinned(cpu):
@@ -57,6 +64,7 @@ class CoreGate:
     def __init__(self):
         self.cpus = sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_setaffinity") else []
         self.best = 0.0
+        self.spent = 0.0
         # The best the cores give now, as a reference: 1 s of probes on each vCPU.
         for _ in range(10):
             for cpu in self.cpus:
@@ -78,17 +86,27 @@ class CoreGate:
             time.sleep(0.05)
 
     def run(self, cmd, env):
-        """`run(cmd, env)` gated as above, and what it reported of the core."""
-        if not self.cpus:
-            return run(cmd, env), None
-        cpu, wait = self.free_cpu()
-        gate = GATE * self.best
-        env = dict(env if env is not None else os.environ, SOMRL_CORE_GATE=str(gate), SOMRL_CORE_PROBE=SOMRL)
-        value = run(cmd, env, cpu)
-        probes = value.get("probes", [])
-        self.best = max([self.best] + [p for pair in probes for p in pair])
-        core = {"cpu": cpu, "wait_s": round(wait, 3), "gate": gate,
-                "attempts": value.get("attempts"), "probes": probes}
+        """`run(cmd, env)` gated as above, and what it reported of the core. A command whose
+        counted (last) round was still shared after its attempts runs again, at most
+        COMMAND_ATTEMPTS times in all."""
+        if not self.cpus or self.spent > GATE_BUDGET_S:
+            return run(cmd, env), {"gate": None}
+        t0 = time.monotonic()
+        waited = 0.0
+        for command in range(1, COMMAND_ATTEMPTS + 1):
+            cpu, wait = self.free_cpu()
+            waited += wait
+            gate = GATE * self.best
+            value = run(cmd, dict(env if env is not None else os.environ,
+                                  SOMRL_CORE_GATE=str(gate), SOMRL_CORE_PROBE=SOMRL), cpu)
+            probes = value.get("probes", [])
+            self.best = max([self.best] + [p for pair in probes for p in pair])
+            shared = bool(probes) and min(probes[-1]) < gate
+            if not shared:
+                break
+        self.spent += time.monotonic() - t0
+        core = {"cpu": cpu, "wait_s": round(waited, 3), "gate": gate, "commands": command,
+                "attempts": value.get("attempts"), "probes": probes, "shared": shared}
         return value, core
 
 
@@ -138,10 +156,14 @@ def main():
                 value, core = gate.run(cmd, env) if name in GATED else (run(cmd, env), None)
                 runs[impl].append(value["runs"][-1])
                 note = ""
-                if core is not None:
+                if core is not None and core["gate"] is None:
+                    cores[impl].append(core)
+                    note = "  (gate off: its time budget is spent)"
+                elif core is not None:
                     cores[impl].append(core)
                     b, a = core["probes"][-1] if core["probes"] else (float("nan"), float("nan"))
-                    note = f"  (cpu {core['cpu']}, attempts {core['attempts']}, core probe {b:.1f}/{a:.1f}, gate {core['gate']:.1f})"
+                    note = (f"  (cpu {core['cpu']}, attempts {core['attempts']} in {core['commands']} command(s), "
+                            f"core probe {b:.1f}/{a:.1f}, gate {core['gate']:.1f}{', shared' if core['shared'] else ''})")
                 print(f"  {name:<12} round {r + 1}/{reps} {impl:<16} {runs[impl][-1]:.6g}{note}", flush=True)
         entry = {}
         key_of = {impl: spec[1] for impl, spec in impls.items()}
@@ -183,6 +205,12 @@ def main():
             val = f"{v['median_s'] * 1e3:.3f} ms" if "median_s" in v else f"{v['per_s']:,.0f} /s"
             ratio = "" if impl == "somrl" else f"{entry['ratios'][impl]:.1f}x"
             print(f"| {name} | {impl} | {val} | {ratio} |")
+    for name, entry in results.items():
+        for impl, v in entry.items():
+            if impl != "ratios" and "slowest_over_fastest" in v:
+                shared = sum(1 for c in v["core_probes"] if c.get("shared") or c["gate"] is None)
+                print(f"{name} {impl}: slowest round / fastest {v['slowest_over_fastest']:.2f}; "
+                      f"{shared} of {len(v['runs'])} rounds on a shared core or ungated")
     plot(doc)
 
 

@@ -48,9 +48,35 @@ pub fn adds_per_ns(log_iters: u32) -> f64 {
 }
 
 /// What this core gives a thread now: the best of three 2 ms runs of [`adds_per_ns`] (what
-/// `compare_somrl core-probe` prints, and what a gated round is bracketed by).
+/// `compare_somrl core-probe` prints, and what a gated round is bracketed by). The best, not
+/// the slowest: the slowest of three read 12.0-14.4 around rounds of an unshared core, too
+/// noisy to gate on, the best 14.0-14.6.
 pub fn core_probe() -> f64 {
     (0..3).map(|_| adds_per_ns(19)).fold(0.0, f64::max)
+}
+
+/// Keeps this thread busy for `seconds` (what `compare_somrl spin` runs on the other vCPU in
+/// benches/compare/bimodal.sh): `pause` instructions (a hyperthread beside it keeps nearly the
+/// whole core), integer additions, or read-modify-write passes over a buffer of `kb` KB (with
+/// `rmw`: 16 KB stays in L1, 1 MB in L2, 64 MB goes to memory). `None` for an unknown mode.
+pub fn spin(mode: &str, seconds: f64, kb: usize) -> Option<u64> {
+    let t = Instant::now();
+    let mut buf = vec![1.0f32; kb.max(1) * 256];
+    let mut work = 0u64;
+    while t.elapsed().as_secs_f64() < seconds {
+        match mode {
+            "pause" => (0..1000).for_each(|_| std::hint::spin_loop()),
+            "adds" => {
+                std::hint::black_box(adds_per_ns(10));
+            }
+            "rmw" => buf
+                .iter_mut()
+                .for_each(|v| *v = std::hint::black_box(*v) + 1.0),
+            _ => return None,
+        }
+        work += 1;
+    }
+    Some(work)
 }
 
 /// The core clock in GHz: 8 x 2^22 dependent multiplications, three cycles each, timed. (The

@@ -20,7 +20,7 @@ const GATE_ATTEMPTS: usize = 5;
 fn usage() -> ! {
     eprintln!(
         "usage: compare_somrl write-data DIR | som-online DIR STEPS REPS | som-batch DIR EPOCHS REPS THREADS \
-         | qlearn UPDATES REPS | camera FRAMES REPS | sweep DIR | core-probe"
+         | qlearn UPDATES REPS | camera FRAMES REPS | sweep DIR | core-probe | spin pause|adds|rmw SECONDS [KB]"
     );
     std::process::exit(2)
 }
@@ -208,6 +208,16 @@ fn main() {
         }
         Some("core-probe") => {
             println!("{{\"adds_per_ns\": {}}}", probe::core_probe());
+        }
+        Some("spin") => {
+            let seconds = args
+                .get(2)
+                .and_then(|a| a.parse().ok())
+                .unwrap_or_else(|| usage());
+            let kb = args.get(3).and_then(|a| a.parse().ok()).unwrap_or(1024);
+            let mode = args.get(1).map(String::as_str).unwrap_or("");
+            let work = probe::spin(mode, seconds, kb).unwrap_or_else(|| usage());
+            println!("{{\"spin\": \"{mode}\", \"rounds\": {work}}}");
         }
         Some("sweep") => {
             // Batch epoch time against samples (20 x 20 map) and against units (10,000 samples),
