@@ -4,6 +4,7 @@ and writes target/compare/results.json and a table of medians and ratios (benche
 sets up what it needs and calls this).
 
     python compare.py REPS
+    python compare.py gate-check ROUNDS [somrl] [minisom]   (see gate_check)
 """
 import json
 import os
@@ -140,7 +141,30 @@ WORKLOADS = {
 }
 
 
+def gate_check(rounds, impls):
+    """`compare.py gate-check ROUNDS [IMPL...]`: the online workload's commands of `impls`
+    (default all) run ungated and gated in turn, ROUNDS times; prints each side's rounds, spread
+    (slowest / fastest) and the ratios of medians. (The data must exist: run compare.py once.)"""
+    gate = CoreGate()
+    spec = {k: v for k, v in WORKLOADS["som_online"].items() if not impls or k in impls}
+    runs = {(mode, impl): [] for mode in ("ungated", "gated") for impl in spec}
+    for _ in range(rounds):
+        for mode in ("ungated", "gated"):
+            for impl, (cmd, _, env) in spec.items():
+                value = gate.run(cmd, env)[0] if mode == "gated" else run(cmd, env)
+                runs[mode, impl].append(value["runs"][-1])
+    for (mode, impl), vals in runs.items():
+        print(f"{mode:8s} {impl:8s} median {statistics.median(vals) * 1e6:.2f} us, slowest / fastest "
+              f"{max(vals) / min(vals):.2f}: " + " ".join(f"{v * 1e6:.2f}" for v in vals))
+    for mode in ("ungated", "gated"):
+        if (mode, "somrl") in runs and (mode, "minisom") in runs:
+            ratio = statistics.median(runs[mode, "minisom"]) / statistics.median(runs[mode, "somrl"])
+            print(f"{mode}: MiniSom / somrl, medians: {ratio:.1f}x")
+
+
 def main():
+    if len(sys.argv) > 2 and sys.argv[1] == "gate-check":
+        return gate_check(int(sys.argv[2]), sys.argv[3:])
     reps = int(sys.argv[1]) if len(sys.argv) > 1 else 9
     os.makedirs(OUT, exist_ok=True)
     run([SOMRL, "write-data", DATA])
