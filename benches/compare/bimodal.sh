@@ -2,9 +2,9 @@
 # The experiments behind docs/benchmarks.md, "Why online rounds were bimodal": online rounds
 # pinned to cpu0 under SCHED_FIFO (no preemption by the machine's other work) with the
 # harness's probes of the core (SOMRL_COMPARE_DEBUG=1), (1) alone, (2) with cpu1 held by a
-# SCHED_FIFO pause loop or left to other work, alternating, (3) beside co-runners on cpu1.
-# Needs root (chrt) and 2 CPUs; writes JSON lines to OUT_DIR; takes about a minute (it holds
-# one or both CPUs at real-time priority for about half of it).
+# SCHED_FIFO pause loop or left to other work, alternating, (3) beside co-runners on cpu1, and
+# (4) a minute's trace of the probe. Needs root (chrt) and 2 CPUs; writes to OUT_DIR; takes
+# about two minutes (holding one or both CPUs at real-time priority for part of the first).
 #
 #   benches/compare/bimodal.sh OUT_DIR [ROUNDS]
 set -euo pipefail
@@ -20,21 +20,37 @@ rounds() { # TAG: 3 pinned real-time rounds, each line tagged
     | sed "s/^{/{\"tag\": \"$1\", /"
 }
 for i in $(seq "$n"); do rounds alone >> "$out/alone.jsonl"; sleep 0.3; done
+# The pauses keep each CPU's real-time share under the kernel's throttling limit (95% of each
+# second), which would otherwise stop a round for 50 ms.
 for i in $(seq "$n"); do
-  rounds free >> "$out/held_or_free.jsonl"
+  rounds free >> "$out/held_or_free.jsonl"; sleep 0.3
   chrt -f 50 taskset -c 1 "$bin" spin pause 0.6 >/dev/null & sleep 0.02
-  rounds held >> "$out/held_or_free.jsonl"; wait
+  rounds held >> "$out/held_or_free.jsonl"; wait; sleep 0.3
 done
 for i in 1 2 3; do
   for co in "pause 0" "adds 0" "rmw 16" "rmw 1024" "rmw 65536"; do
     set -- $co
     chrt -f 50 taskset -c 1 "$bin" spin "$1" 1.0 "$2" >/dev/null & sleep 0.05
-    rounds "$1-$2" >> "$out/co_runners.jsonl"; wait
+    rounds "$1-$2" >> "$out/co_runners.jsonl"; wait; sleep 0.3
   done
 done
+# (4) A trace: the core probe on cpu0 about every 270 ms for a minute, with the machine's steal
+# ticks and the sectors written to disk, to set the probe against what the guest sees.
+for i in $(seq 240); do
+  echo "$(chrt -f 50 taskset -c 0 "$bin" core-probe | tr -dc '0-9.') $(awk '/^cpu /{print $9}' /proc/stat) $(awk '{w+=$10} END{print w}' /proc/diskstats)"
+  sleep 0.25
+done > "$out/trace.txt"
 python3 - "$out" <<'PY'
 import json, statistics, sys
 d = sys.argv[1]
+rows = [list(map(float, l.split())) for l in open(f"{d}/trace.txt") if len(l.split()) == 3]
+p = [r[0] for r in rows]
+print(f"trace: {len(p)} probes, {min(p):.1f} to {max(p):.1f} additions a ns, median {statistics.median(p):.1f}")
+steps = [(b[0], b[1] - a[1], (b[2] - a[2]) * 512 / 1e6) for a, b in zip(rows, rows[1:])]
+for name, g in (("unshared (>= 13.9)", [x for x in steps if x[0] >= 13.9]), ("shared (< 12)", [x for x in steps if x[0] < 12])):
+    if g:
+        print(f"  {name}: {len(g)} probes; steal {statistics.mean(x[1] for x in g):.2f} ticks, "
+              f"{statistics.mean(x[2] for x in g):.2f} MB written, on average since the probe before")
 for f in ("alone", "held_or_free", "co_runners"):
     rows = [json.loads(l) for l in open(f"{d}/{f}.jsonl")]
     for tag in dict.fromkeys(r["tag"] for r in rows):

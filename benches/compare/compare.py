@@ -153,6 +153,9 @@ def gate_check(rounds, impls):
             for impl, (cmd, _, env) in spec.items():
                 value = gate.run(cmd, env)[0] if mode == "gated" else run(cmd, env)
                 runs[mode, impl].append(value["runs"][-1])
+                # A pause, so that a check run under SCHED_FIFO leaves the kernel the 5% of
+                # each second that its real-time throttling would otherwise take mid-round.
+                time.sleep(0.3)
     for (mode, impl), vals in runs.items():
         print(f"{mode:8s} {impl:8s} median {statistics.median(vals) * 1e6:.2f} us, slowest / fastest "
               f"{max(vals) / min(vals):.2f}: " + " ".join(f"{v * 1e6:.2f}" for v in vals))
