@@ -33,10 +33,21 @@ def core_probe():
     return json.loads(res.stdout)["adds_per_ns"]
 
 
+def wait_for_core(gate):
+    """core_probe() every 20 ms until it reads at least `gate` or 2 s have passed; its last reading."""
+    t = time.monotonic()
+    while True:
+        v = core_probe()
+        if v >= gate or time.monotonic() - t > 2.0:
+            return v
+        time.sleep(0.02)
+
+
 def gated(round_s, reps):
     """`round_s()` `reps` times; with SOMRL_CORE_GATE set (compare.py sets it), as the somrl side
-    does: a round counts only if the core probe reads at least that just before and just after
-    it, else it runs again, at most GATE_ATTEMPTS times (the last kept)."""
+    does: each round starts when the core probe reads at least that (waiting up to 2 s) and
+    counts only if it still does just after it, else it runs again, at most GATE_ATTEMPTS times
+    (the last kept)."""
     gate = os.environ.get("SOMRL_CORE_GATE")
     if not gate:
         return {"runs": [round_s() for _ in range(reps)]}
@@ -44,7 +55,7 @@ def gated(round_s, reps):
     runs, attempts, probes = [], [], []
     for _ in range(reps):
         for attempt in range(1, GATE_ATTEMPTS + 1):
-            before = core_probe()
+            before = wait_for_core(gate)
             s = round_s()
             after = core_probe()
             if (before >= gate and after >= gate) or attempt == GATE_ATTEMPTS:

@@ -38,15 +38,17 @@ REPS = "2"
 
 # The online workloads run on a core the host is not sharing. On this VM an online round took
 # either about 3.8 us a step or about 6 us, for somrl and MiniSom alike: the host puts other
-# work on the hyperthread beside a vCPU for seconds at a time, which halves the rate of a
-# register-only loop on that vCPU while nothing in the guest changes (docs/benchmarks.md, "Why
-# online rounds were bimodal"). So each command of these workloads runs pinned to a vCPU on
-# which `compare_somrl core-probe` reads at least GATE of the best it read this run (waiting
-# up to GATE_WAIT_S for one), and is told that threshold (SOMRL_CORE_GATE): each side then
-# brackets each of its rounds with the probe and runs again a round the host shared (at most
-# 5 times, the last kept), and a command whose counted round was still shared runs again (at
-# most COMMAND_ATTEMPTS times; the gate is off after GATE_BUDGET_S). GATE is tight because a partly shared core reads 13.5-13.9
-# adds/ns where an unshared one reads 14.0-14.6 here, and such rounds took 4.2-4.8 us a step
+# work on the hyperthread beside a vCPU for tens of ms to seconds at a time, which slows a
+# register-only loop on that vCPU by up to half while nothing in the guest changes
+# (docs/benchmarks.md, "Why online rounds were bimodal"). So each command of these workloads
+# runs pinned to a vCPU on which `compare_somrl core-probe` reads at least GATE of the best it
+# read this run (waiting up to GATE_WAIT_S for one), and is told that threshold
+# (SOMRL_CORE_GATE): each side starts each of its rounds when the probe reads at least that
+# (waiting up to 2 s), probes again after it, and runs again a round the host shared (at most
+# 5 times for somrl, 3 for MiniSom, the last kept); a command
+# whose counted round was still shared runs again (at most COMMAND_ATTEMPTS times in all); the
+# gate is off after GATE_BUDGET_S. GATE is tight because a partly shared core read 13.5-13.9
+# additions a ns where an unshared one read 14.0-14.6, and such rounds took 4.2-4.8 us a step
 # against 3.8-4.0. The probes and attempts are written to results.json.
 GATED = {"som_online"}
 GATE = 0.95

@@ -79,6 +79,19 @@ pub fn spin(mode: &str, seconds: f64, kb: usize) -> Option<u64> {
     Some(work)
 }
 
+/// [`core_probe`] every 20 ms until it reads at least `gate` or 2 s have passed; its last
+/// reading.
+pub fn wait_for_core(gate: f64) -> f64 {
+    let t = Instant::now();
+    loop {
+        let v = core_probe();
+        if v >= gate || t.elapsed().as_secs_f64() > 2.0 {
+            return v;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
 /// The core clock in GHz: 8 x 2^22 dependent multiplications, three cycles each, timed. (The
 /// AVX-512 frequency licence would show here; a busy hyperthread beside it hardly does.)
 fn clock_ghz() -> f64 {

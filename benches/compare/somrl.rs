@@ -97,9 +97,10 @@ fn main() {
             );
             let data = Dataset::new(&flat, DIM).expect("valid data");
             let debug = std::env::var_os("SOMRL_COMPARE_DEBUG").is_some();
-            // SOMRL_CORE_GATE=ADDS_PER_NS (compare.py sets it): a round counts only if the core
-            // probe reads at least that just before and just after it, else it runs again (at
-            // most GATE_ATTEMPTS times, the last kept): see probe.rs and compare.py.
+            // SOMRL_CORE_GATE=ADDS_PER_NS (compare.py sets it): each round starts when the core
+            // probe reads at least that (waiting up to 2 s), and counts only if it still does
+            // just after it, else it runs again (at most GATE_ATTEMPTS times, the last kept):
+            // see probe.rs and compare.py.
             let gate: Option<f64> = std::env::var("SOMRL_CORE_GATE")
                 .ok()
                 .and_then(|v| v.parse().ok());
@@ -111,7 +112,7 @@ fn main() {
                     loop {
                         attempt += 1;
                         let mut som = map(&w, steps);
-                        let before = gate.map(|_| probe::core_probe());
+                        let before = gate.map(probe::wait_for_core);
                         let snapshot = debug.then(probe::Snapshot::take);
                         let t = Instant::now();
                         som.train_ordered(&data, steps).expect("training");
