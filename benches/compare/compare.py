@@ -150,17 +150,21 @@ def gate_check(rounds, impls):
     gate = CoreGate()
     spec = {k: v for k, v in WORKLOADS["som_online"].items() if not impls or k in impls}
     runs = {(mode, impl): [] for mode in ("ungated", "gated") for impl in spec}
+    spent = dict.fromkeys(runs, 0.0)
     for _ in range(rounds):
         for mode in ("ungated", "gated"):
             for impl, (cmd, _, env) in spec.items():
+                t = time.monotonic()
                 value = gate.run(cmd, env)[0] if mode == "gated" else run(cmd, env)
+                spent[mode, impl] += time.monotonic() - t
                 runs[mode, impl].append(value["runs"][-1])
                 # A pause, so that a check run under SCHED_FIFO leaves the kernel the 5% of
                 # each second that its real-time throttling would otherwise take mid-round.
                 time.sleep(0.3)
     for (mode, impl), vals in runs.items():
         print(f"{mode:8s} {impl:8s} median {statistics.median(vals) * 1e6:.2f} us, slowest / fastest "
-              f"{max(vals) / min(vals):.2f}: " + " ".join(f"{v * 1e6:.2f}" for v in vals))
+              f"{max(vals) / min(vals):.2f}, {spent[mode, impl] / rounds:.2f} s a command: "
+              + " ".join(f"{v * 1e6:.2f}" for v in vals))
     for mode in ("ungated", "gated"):
         if (mode, "somrl") in runs and (mode, "minisom") in runs:
             ratio = statistics.median(runs[mode, "minisom"]) / statistics.median(runs[mode, "somrl"])
