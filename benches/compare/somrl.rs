@@ -3,6 +3,9 @@
 //! other libraries train on exactly the same.
 //!
 //! `cargo run --release -p somrl-benches --bin compare_somrl -- WORKLOAD ARGS...`
+//!
+//! With `SOMRL_COMPARE_DEBUG=1`, `som-online` prints one JSON object a round to stderr: the
+//! buffers' addresses, the scheduler's counters and two probes of the core (see probe.rs).
 
 use rand::SeedableRng;
 use som_core::{Dataset, Gaussian, Lattice, Som};
@@ -13,11 +16,15 @@ mod vsam_loop;
 
 const DIM: usize = 100;
 
+/// How many times a gated online round runs at most (SOMRL_CORE_GATE).
+const GATE_ATTEMPTS: usize = 5;
+
 fn usage() -> ! {
     eprintln!(
         "usage: compare_somrl write-data DIR | som-online DIR STEPS REPS | som-batch DIR EPOCHS REPS THREADS \
          | qlearn UPDATES REPS | camera FRAMES REPS | sweep DIR \
-         | vsam-write DIR | vsam-loop DIR STEPS REPS | vsam-check DIR STEPS"
+         | vsam-write DIR | vsam-loop DIR STEPS REPS | vsam-check DIR STEPS \
+         | core-probe | spin pause|adds|rmw SECONDS [KB]"
     );
     std::process::exit(2)
 }
@@ -93,15 +100,55 @@ fn main() {
                 read_f32(&d.join("weights.f32")),
             );
             let data = Dataset::new(&flat, DIM).expect("valid data");
+            let debug = std::env::var_os("SOMRL_COMPARE_DEBUG").is_some();
+            // SOMRL_CORE_GATE=ADDS_PER_NS (compare.py sets it): each round starts when the core
+            // probe reads at least that (waiting up to 2 s), and counts only if it still does
+            // just after it, else it runs again (at most GATE_ATTEMPTS times, the last kept):
+            // see probe.rs and compare.py.
+            let gate: Option<f64> = std::env::var("SOMRL_CORE_GATE")
+                .ok()
+                .and_then(|v| v.parse().ok());
+            let mut attempts = Vec::new();
+            let mut probes = Vec::new();
             let runs: Vec<f64> = (0..reps)
-                .map(|_| {
-                    let mut som = map(&w, steps);
-                    let t = Instant::now();
-                    som.train_ordered(&data, steps).expect("training");
-                    t.elapsed().as_secs_f64() / steps as f64
+                .map(|round| {
+                    let mut attempt = 0;
+                    loop {
+                        attempt += 1;
+                        let mut som = map(&w, steps);
+                        let before = gate.map(probe::wait_for_core);
+                        let snapshot = debug.then(probe::Snapshot::take);
+                        let t = Instant::now();
+                        som.train_ordered(&data, steps).expect("training");
+                        let s = t.elapsed().as_secs_f64() / steps as f64;
+                        let after = gate.map(|_| probe::core_probe());
+                        if let Some(snapshot) = snapshot {
+                            let codebook = som.weights().as_ptr() as usize;
+                            let data_at = flat.as_ptr() as usize;
+                            eprintln!(
+                                "{{\"round\": {round}, \"attempt\": {attempt}, \"step_s\": {s}, \"codebook\": {codebook}, \"data\": {data_at}, \"stack\": {}, {}}}",
+                                probe::stack_address(),
+                                snapshot.since()
+                            );
+                        }
+                        let shared = matches!((gate, before, after),
+                            (Some(g), Some(b), Some(a)) if b < g || a < g);
+                        if !shared || attempt == GATE_ATTEMPTS {
+                            attempts.push(attempt);
+                            probes.push([before.unwrap_or(f64::NAN), after.unwrap_or(f64::NAN)]);
+                            break s;
+                        }
+                    }
                 })
                 .collect();
-            print("median_s", &runs);
+            if gate.is_some() {
+                let m = median(&runs);
+                println!(
+                    "{{\"median_s\": {m}, \"runs\": {runs:?}, \"attempts\": {attempts:?}, \"probes\": {probes:?}}}"
+                );
+            } else {
+                print("median_s", &runs);
+            }
         }
         Some("som-batch") => {
             let (d, epochs, reps, threads) = (dir(1), num(2), num(3), num(4) as usize);
@@ -164,6 +211,19 @@ fn main() {
                 .collect();
             print("per_s", &runs);
         }
+        Some("core-probe") => {
+            println!("{{\"adds_per_ns\": {}}}", probe::core_probe());
+        }
+        Some("spin") => {
+            let seconds = args
+                .get(2)
+                .and_then(|a| a.parse().ok())
+                .unwrap_or_else(|| usage());
+            let kb = args.get(3).and_then(|a| a.parse().ok()).unwrap_or(1024);
+            let mode = args.get(1).map(String::as_str).unwrap_or("");
+            let work = probe::spin(mode, seconds, kb).unwrap_or_else(|| usage());
+            println!("{{\"spin\": \"{mode}\", \"rounds\": {work}}}");
+        }
         Some("sweep") => {
             // Batch epoch time against samples (20 x 20 map) and against units (10,000 samples),
             // with 1 and 2 threads, and the BLAS-style floor is measured on the Python side.
@@ -205,6 +265,8 @@ fn main() {
         _ => usage(),
     }
 }
+
+mod probe;
 
 fn rayon_pool(threads: usize) -> rayon::ThreadPool {
     rayon::ThreadPoolBuilder::new()
