@@ -154,3 +154,7 @@ pub fn random_model(
     }
     m
 }
+
+/// The large SOM workload of the comparison: MNIST-shaped synthetic handwriting, `n` images of
+/// 28 x 28 = 784 pixels in [0, 1], f32, row by row; see [`digits::mnist_like`].
+pub mod digits;

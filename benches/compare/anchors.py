@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """The other libraries' side of the comparison (benches/compare/run).
 
-Each workload reads the data and initial weights that `compare_somrl write-data` wrote, runs
-once or a few times, and prints its timing as JSON: {"median_s": ..., "runs": [...]} or
-{"per_s": ..., "runs": [...]}.
+Each workload reads the data and initial weights that `compare_somrl write-data` (or
+`write-large`) wrote, in the shape DIR/meta.json gives, runs once or a few times, and prints its
+timing as JSON: {"median_s": ..., "runs": [...]} or {"per_s": ..., "runs": [...]}. The thread
+count of NumPy's and faiss's BLAS is what the environment sets (compare.py sets
+OPENBLAS_NUM_THREADS and OMP_NUM_THREADS for the nearest-unit search).
 
     python anchors.py WORKLOAD DIR ARGS...
 """
@@ -15,10 +17,17 @@ import time
 import numpy as np
 
 
-def load(d):
-    data = np.fromfile(f"{d}/data.f32", dtype="<f4").reshape(10000, 100)
-    weights = np.fromfile(f"{d}/weights.f32", dtype="<f4").reshape(20, 20, 100)
-    return data, weights
+def meta(d):
+    with open(f"{d}/meta.json") as f:
+        return json.load(f)
+
+
+def load(d, weights="weights.f32"):
+    """The data (samples x dim) and a map's weights (rows x cols x dim) as f32."""
+    m = meta(d)
+    data = np.fromfile(f"{d}/data.f32", dtype="<f4").reshape(m["samples"], m["dim"])
+    w = np.fromfile(f"{d}/{weights}", dtype="<f4").reshape(m["rows"], m["cols"], m["dim"])
+    return data, w
 
 
 def out(key, runs):
@@ -28,9 +37,10 @@ def out(key, runs):
 def minisom_online(d, steps, reps):
     import minisom
     data, w0 = load(d)
+    m = meta(d)
     runs = []
     for _ in range(reps):
-        som = minisom.MiniSom(20, 20, 100, sigma=3.0, learning_rate=0.5, random_seed=1)
+        som = minisom.MiniSom(m["rows"], m["cols"], m["dim"], sigma=m["sigma"], learning_rate=0.5, random_seed=1)
         som._weights = w0.astype(np.float64).copy()
         t = time.perf_counter()
         som.train(data, steps, random_order=False)
@@ -41,11 +51,13 @@ def minisom_online(d, steps, reps):
 def somoclu_batch(d, epochs, reps):
     import somoclu
     data, w0 = load(d)
+    m = meta(d)
+    units = m["rows"] * m["cols"]
     runs = []
     for _ in range(reps):
-        som = somoclu.Somoclu(20, 20, initialcodebook=w0.reshape(400, 100).copy(), compactsupport=False)
+        som = somoclu.Somoclu(m["cols"], m["rows"], initialcodebook=w0.reshape(units, m["dim"]).copy(), compactsupport=False)
         t = time.perf_counter()
-        som.train(data, epochs=epochs, radius0=3, radiusN=1, scale0=0.5, scaleN=0.01)
+        som.train(data, epochs=epochs, radius0=m["sigma"], radiusN=1, scale0=0.5, scaleN=0.01)
         runs.append(time.perf_counter() - t)
     out("median_s", runs)
 
@@ -54,20 +66,22 @@ def numpy_batch(d, epochs, reps):
     """A batch SOM in plain NumPy: BMUs by a matrix product, Voronoi sums, the neighbourhood
     applied once per epoch (the same algorithm as somrl's batch map)."""
     data, w0 = load(d)
+    m = meta(d)
+    units, dim = m["rows"] * m["cols"], m["dim"]
     x = data.astype(np.float32)
-    xx, yy = np.meshgrid(np.arange(20), np.arange(20), indexing="ij")
+    xx, yy = np.meshgrid(np.arange(m["rows"]), np.arange(m["cols"]), indexing="ij")
     pos = np.stack([xx.ravel(), yy.ravel()], axis=1).astype(np.float32)
     d2 = ((pos[:, None, :] - pos[None, :, :]) ** 2).sum(-1)
     runs = []
     for _ in range(reps):
-        w = w0.reshape(400, 100).astype(np.float32).copy()
+        w = w0.reshape(units, dim).astype(np.float32).copy()
         t = time.perf_counter()
         for e in range(epochs):
-            sigma = 3.0 / (1 + e / (epochs / 2))
+            sigma = m["sigma"] / (1 + e / (epochs / 2))
             g = x @ w.T
             bmu = np.argmin((w * w).sum(1)[None, :] - 2 * g, axis=1)
-            counts = np.bincount(bmu, minlength=400).astype(np.float32)
-            sums = np.zeros((400, 100), np.float32)
+            counts = np.bincount(bmu, minlength=units).astype(np.float32)
+            sums = np.zeros((units, dim), np.float32)
             np.add.at(sums, bmu, x)
             h = np.exp(-d2 / (2 * sigma * sigma))
             den = h @ counts
@@ -79,18 +93,100 @@ def numpy_batch(d, epochs, reps):
 
 
 def blas_floor(d, epochs, reps):
-    """The matrix product of the BMU distances alone (10,000 x 100 by 100 x 400, f32), per epoch."""
+    """The matrix product of the BMU distances alone (samples x dim by dim x units, f32: 10,000 x
+    100 by 100 x 400 for the small workload), per epoch."""
     data, w0 = load(d)
     x = data.astype(np.float32)
-    w = w0.reshape(400, 100).astype(np.float32)
+    w = w0.reshape(-1, x.shape[1]).astype(np.float32)
     runs = []
     for _ in range(reps):
         t = time.perf_counter()
         for _ in range(epochs):
             g = x @ w.T
         runs.append(time.perf_counter() - t)
-    assert g.shape == (10000, 400)
+    assert g.shape == (x.shape[0], w.shape[0])
     out("median_s", runs)
+
+
+def numpy_quantize(d, threads, reps):
+    """The nearest unit of every sample in NumPy: argmin over units of ||w||^2 - 2 x.w, the
+    product in blocks of 4,096 samples (a float32 BLAS product, threads from the environment).
+    Writes the winners to DIR/winners_numpy_tTHREADS.u32."""
+    data, w = load(d, "trained.f32")
+    w = np.ascontiguousarray(w.reshape(-1, data.shape[1]))
+    runs = []
+    for _ in range(reps):
+        t = time.perf_counter()
+        ww = (w * w).sum(1)
+        winners = np.empty(data.shape[0], np.int64)
+        for i in range(0, data.shape[0], 4096):
+            g = data[i:i + 4096] @ w.T
+            winners[i:i + 4096] = np.argmin(ww[None, :] - 2 * g, axis=1)
+        runs.append(time.perf_counter() - t)
+    winners.astype("<u4").tofile(f"{d}/winners_numpy_t{threads}.u32")
+    out("median_s", runs)
+
+
+def faiss_quantize(d, threads, reps):
+    """faiss's exact nearest-neighbour search of every sample among the units
+    (`IndexFlatL2`, k = 1) with THREADS OpenMP threads; the time of `search` alone (the index
+    holds a copy of the units, as a map does). Writes the winners to
+    DIR/winners_faiss_tTHREADS.u32."""
+    import faiss
+    faiss.omp_set_num_threads(threads)
+    data, w = load(d, "trained.f32")
+    index = faiss.IndexFlatL2(data.shape[1])
+    index.add(np.ascontiguousarray(w.reshape(-1, data.shape[1])))
+    runs = []
+    for _ in range(reps):
+        t = time.perf_counter()
+        _, winners = index.search(data, 1)
+        runs.append(time.perf_counter() - t)
+    winners[:, 0].astype("<u4").tofile(f"{d}/winners_faiss_t{threads}.u32")
+    out("median_s", runs)
+
+
+def exact_order(x, a, b):
+    """-1, 0 or 1 as the squared distance of x to a is below, equal to or above that to b, in
+    exact arithmetic (every f32 is an integer multiple of 2^-149; scaled by 2^149 in float64,
+    which is exact, they are integers, and Python's integers do not round)."""
+    da = np.square(x.astype(np.float64) - a).sum()
+    db = np.square(x.astype(np.float64) - b).sum()
+    # The float64 sums err by at most dim * 2^-53 relatively (the differences of f32 values are
+    # exact in float64 unless their exponents are far apart, which rounds them as little).
+    if abs(da - db) > 1e-12 * max(da, db):
+        return -1 if da < db else 1
+    s = 2.0 ** 149
+    xi, ai, bi = ([int(v) for v in (u.astype(np.float64) * s)] for u in (x, a, b))
+    ea = sum((p - q) ** 2 for p, q in zip(xi, ai))
+    eb = sum((p - q) ** 2 for p, q in zip(xi, bi))
+    return (ea > eb) - (ea < eb)
+
+
+def check_winners(d, *_):
+    """Compares the winners the sides wrote to DIR/winners_*.u32 with faiss's (one thread):
+    where two disagree, the exact distances tell a tie from a mistake. Prints JSON."""
+    import glob
+    import os
+    data, w = load(d, "trained.f32")
+    w = w.reshape(-1, data.shape[1])
+    ref_path = f"{d}/winners_faiss_t1.u32"
+    ref = np.fromfile(ref_path, dtype="<u4")
+    report = {"samples": int(data.shape[0]), "reference": os.path.basename(ref_path), "sides": {}}
+    for path in sorted(glob.glob(f"{d}/winners_*.u32")):
+        if path == ref_path:
+            continue
+        other = np.fromfile(path, dtype="<u4")
+        diff = np.nonzero(other != ref)[0]
+        counts = {"disagree": int(diff.size), "ties": 0, "side_farther": 0, "faiss_farther": 0}
+        for i in diff:
+            order = exact_order(data[i], w[other[i]], w[ref[i]])
+            key = "ties" if order == 0 else ("side_farther" if order > 0 else "faiss_farther")
+            counts[key] += 1
+        report["sides"][os.path.basename(path)[len("winners_"):-len(".u32")]] = counts
+    one, two = (np.fromfile(f"{d}/winners_somrl_t{t}.u32", dtype="<u4") for t in (1, 2))
+    report["somrl_threads_agree"] = bool(np.array_equal(one, two))
+    print(json.dumps(report))
 
 
 def gym_qlearn(_d, updates, reps):
@@ -152,5 +248,8 @@ if __name__ == "__main__":
         "somoclu-batch": somoclu_batch,
         "numpy-batch": numpy_batch,
         "blas-floor": blas_floor,
+        "numpy-quantize": numpy_quantize,
+        "faiss-quantize": faiss_quantize,
+        "check-winners": check_winners,
         "gym-qlearn": gym_qlearn,
     }[name](d, *args)

@@ -5,16 +5,22 @@ sets up what it needs and calls this).
 
     python compare.py REPS
 """
+import importlib.metadata
 import json
 import os
 import platform
 import statistics
 import subprocess
 import sys
+import time
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 OUT = os.path.join(ROOT, "target", "compare")
 DATA = os.path.join(OUT, "data")
+# The large workload (60,000 MNIST-shaped 784-d images, a 30 x 30 map) and the 100-d data of the
+# nearest-unit search (100,000 samples, the 20 x 20 map): `compare_somrl write-large OUT`.
+LARGE = os.path.join(OUT, "large")
+NN100 = os.path.join(OUT, "nn100")
 SOMRL = os.path.join(ROOT, "target", "release-lto", "compare_somrl")
 RUREL = os.path.join(ROOT, "benches", "compare", "rurel-bench", "target", "release", "rurel-bench")
 PY = sys.executable
@@ -28,10 +34,19 @@ EPOCHS = 10
 UPDATES = 10_000_000
 GYM_UPDATES = 200_000
 FRAMES = 20_000
+# The large workload: one batch epoch (somoclu takes about a minute for it) and 500 online steps
+# (MiniSom takes several ms a step on a 30 x 30 map of 784-d weights).
+LARGE_EPOCHS = 1
+LARGE_ONLINE_STEPS = 500
 # Each command runs its workload twice in one process and only the second run counts: the first
 # warms caches, branch predictors and the core's clock alike for every implementation (on this
 # shared VM a cold first run of a 50 ms workload measured up to a third slower).
 REPS = "2"
+# A large batch epoch runs for seconds (somoclu's for a minute): once, for every side alike.
+REPS_LARGE = "1"
+# The rows of a distance block of the batch winners (CHUNK in crates/som-core/src/gemm_winners.rs):
+# the memory baseline is the data, the codebook and one block of f32 distances.
+DISTANCE_BLOCK_ROWS = 256
 
 
 def run(cmd, env=None):
@@ -41,60 +56,176 @@ def run(cmd, env=None):
     return json.loads(res.stdout.strip().splitlines()[-1])
 
 
-# workload -> implementation -> command (one repetition), value key
-WORKLOADS = {
-    "som_online": {
-        "somrl": ([SOMRL, "som-online", DATA, str(ONLINE_STEPS), REPS], "median_s", None),
-        "minisom": ([PY, ANCHORS, "minisom-online", DATA, str(ONLINE_STEPS), REPS], "median_s", PY_ENV),
-    },
-    "som_batch": {
-        "somrl": ([SOMRL, "som-batch", DATA, str(EPOCHS), REPS, "2"], "median_s", None),
-        "somoclu": ([PY, ANCHORS, "somoclu-batch", DATA, str(EPOCHS), REPS], "median_s", PY_ENV),
-        "numpy_voronoi": ([PY, ANCHORS, "numpy-batch", DATA, str(EPOCHS), REPS], "median_s", PY_ENV),
-        "blas_floor": ([PY, ANCHORS, "blas-floor", DATA, str(EPOCHS), REPS], "median_s", PY_ENV),
-    },
-    "qlearn_grid": {
-        "somrl": ([SOMRL, "qlearn", str(UPDATES), REPS], "per_s", None),
-        "rurel": ([RUREL, str(UPDATES), REPS], "per_s", None),
-        "gymnasium_numpy": ([PY, ANCHORS, "gym-qlearn", DATA, str(GYM_UPDATES), REPS], "per_s", PY_ENV),
-    },
-    "camera": {
-        "somrl": ([SOMRL, "camera", str(FRAMES), REPS], "per_s", None),
-    },
-}
+def threads_env(threads):
+    """The anchors' environment with their BLAS (NumPy's OpenBLAS, faiss's OpenMP) held to
+    `threads` threads: set before the child imports either."""
+    env = dict(PY_ENV)
+    env.update(OPENBLAS_NUM_THREADS=str(threads), OMP_NUM_THREADS=str(threads))
+    return env
+
+
+def at_least(x):
+    return (f">= {x:g}x", lambda r: r >= x)
+
+
+def within_floor(x):
+    # The ratio is the floor's time over somrl's; the target bounds somrl's over the floor's.
+    return (f"within {x:g}x the floor", lambda r: 1 / r <= x)
+
+
+def workloads(reps):
+    """workload -> rounds, and implementation -> command (one repetition), value key, environment;
+    and implementation -> the issue's target for somrl's speed-up over it (text, test)."""
+    large_rounds = max(1, -(-reps // 3))
+    w = {
+        "som_online": (reps, {
+            "somrl": ([SOMRL, "som-online", DATA, str(ONLINE_STEPS), REPS], "median_s", None),
+            "minisom": ([PY, ANCHORS, "minisom-online", DATA, str(ONLINE_STEPS), REPS], "median_s", PY_ENV),
+        }, {"minisom": at_least(30)}),
+        "som_batch": (reps, {
+            "somrl": ([SOMRL, "som-batch", DATA, str(EPOCHS), REPS, "2"], "median_s", None),
+            "somoclu": ([PY, ANCHORS, "somoclu-batch", DATA, str(EPOCHS), REPS], "median_s", PY_ENV),
+            "numpy_voronoi": ([PY, ANCHORS, "numpy-batch", DATA, str(EPOCHS), REPS], "median_s", PY_ENV),
+            "blas_floor": ([PY, ANCHORS, "blas-floor", DATA, str(EPOCHS), REPS], "median_s", PY_ENV),
+        }, {"somoclu": at_least(20), "numpy_voronoi": at_least(2), "blas_floor": within_floor(1.6)}),
+        "qlearn_grid": (reps, {
+            "somrl": ([SOMRL, "qlearn", str(UPDATES), REPS], "per_s", None),
+            "rurel": ([RUREL, str(UPDATES), REPS], "per_s", None),
+            "gymnasium_numpy": ([PY, ANCHORS, "gym-qlearn", DATA, str(GYM_UPDATES), REPS], "per_s", PY_ENV),
+        }, {"rurel": at_least(7), "gymnasium_numpy": at_least(300)}),
+        "camera": (reps, {
+            "somrl": ([SOMRL, "camera", str(FRAMES), REPS], "per_s", None),
+        }, {}),
+        "som_batch_large": (large_rounds, {
+            "somrl": ([SOMRL, "som-batch", LARGE, str(LARGE_EPOCHS), REPS_LARGE, "2"], "median_s", None),
+            "somoclu": ([PY, ANCHORS, "somoclu-batch", LARGE, str(LARGE_EPOCHS), REPS_LARGE], "median_s", PY_ENV),
+            "numpy_voronoi": ([PY, ANCHORS, "numpy-batch", LARGE, str(LARGE_EPOCHS), REPS_LARGE], "median_s", PY_ENV),
+            "blas_floor": ([PY, ANCHORS, "blas-floor", LARGE, str(LARGE_EPOCHS), REPS_LARGE], "median_s", PY_ENV),
+        }, {"somoclu": at_least(20), "numpy_voronoi": at_least(2), "blas_floor": within_floor(1.6)}),
+        "som_online_large": (large_rounds, {
+            "somrl": ([SOMRL, "som-online", LARGE, str(LARGE_ONLINE_STEPS), REPS], "median_s", None),
+            "minisom": ([PY, ANCHORS, "minisom-online", LARGE, str(LARGE_ONLINE_STEPS), REPS], "median_s", PY_ENV),
+        }, {"minisom": at_least(30)}),
+    }
+    # Nearest-unit search: somrl's quantize_all in a rayon pool of t threads, faiss's exact
+    # IndexFlatL2 (k = 1) and NumPy with t BLAS threads.
+    for tag, d, rounds in (("d100", NN100, reps), ("d784", LARGE, large_rounds)):
+        for t in (1, 2):
+            w[f"quantize_{tag}_t{t}"] = (rounds, {
+                "somrl": ([SOMRL, "quantize", d, str(t), REPS], "median_s", None),
+                "faiss": ([PY, ANCHORS, "faiss-quantize", d, str(t), REPS], "median_s", threads_env(t)),
+                "numpy": ([PY, ANCHORS, "numpy-quantize", d, str(t), REPS], "median_s", threads_env(t)),
+            }, {"faiss": at_least(1)})
+    return w
+
+
+def timed(seconds, part, f, *args, **kwargs):
+    """Runs f(*args, **kwargs) and adds its wall time to seconds[part]."""
+    t = time.perf_counter()
+    value = f(*args, **kwargs)
+    seconds[part] = seconds.get(part, 0.0) + time.perf_counter() - t
+    print(f"  [{part}: {seconds[part]:.1f} s]", flush=True)
+    return value
+
+
+def write_large(seconds):
+    """Writes the large data unless the files are newer than the binary that wrote them (the
+    data are the same bits every time from the same program: drawing and training them takes
+    about half a minute)."""
+    metas = [os.path.join(d, "meta.json") for d in (LARGE, NN100)]
+    if all(os.path.exists(m) and os.path.getmtime(m) > os.path.getmtime(SOMRL) for m in metas):
+        print("  large data: up to date", flush=True)
+        return
+    timed(seconds, "write-large", run_plain, [SOMRL, "write-large", OUT])
+
+
+def run_plain(cmd):
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+
+
+def rounds_of(name, rounds, impls):
+    runs = {k: [] for k in impls}
+    for r in range(rounds):
+        # Alternate: every implementation once per round, so drifts of a shared machine
+        # affect all of them alike.
+        for impl, (cmd, key, env) in impls.items():
+            value = run(cmd, env)
+            runs[impl].append(value["runs"][-1])
+            print(f"  {name:<18} round {r + 1}/{rounds} {impl:<16} {runs[impl][-1]:.6g}", flush=True)
+    entry = {}
+    key_of = {impl: spec[1] for impl, spec in impls.items()}
+    for impl, vals in runs.items():
+        entry[impl] = {key_of[impl]: statistics.median(vals), "runs": vals}
+    ratios = {}
+    s = entry["somrl"]
+    for impl in impls:
+        if impl == "somrl":
+            continue
+        a = entry[impl]
+        if "median_s" in s:
+            ratios[impl] = a["median_s"] / s["median_s"]  # anchor time / somrl time
+        else:
+            ratios[impl] = s["per_s"] / a["per_s"]  # somrl throughput / anchor throughput
+    entry["ratios"] = ratios
+    entry["rounds"] = rounds
+    return entry
+
+
+def peak_memory():
+    """somrl's peak resident memory over a whole batch training of the large data (one epoch, 2
+    threads, its own process: VmHWM at the end) against the data, the codebook and one block of
+    the winners' f32 distances."""
+    with open(os.path.join(LARGE, "meta.json")) as f:
+        m = json.load(f)
+    units = m["rows"] * m["cols"]
+    parts = {
+        "data_bytes": m["samples"] * m["dim"] * 4,
+        "codebook_bytes": units * m["dim"] * 4,
+        "distance_block_bytes": DISTANCE_BLOCK_ROWS * units * 4,
+    }
+    value = run([SOMRL, "som-batch", LARGE, str(LARGE_EPOCHS), "1", "2"])
+    baseline = sum(parts.values())
+    peak = value["peak_rss_bytes"]
+    return {**parts, "baseline_bytes": baseline, "peak_rss_bytes": peak, "ratio": peak / baseline,
+            "target": "within 1.3x", "met": peak / baseline <= 1.3}
+
+
+def check_winners():
+    """somrl's winners (and NumPy's) against faiss's, each nearest-unit data set: disagreements,
+    and among them exact ties and true mistakes (the exact distances decide)."""
+    checks = {}
+    for tag, d in (("d100", NN100), ("d784", LARGE)):
+        c = run([PY, ANCHORS, "check-winners", d], PY_ENV)
+        # Same winners for every thread count, and no unit farther than faiss's.
+        somrl = {k: v for k, v in c["sides"].items() if k.startswith("somrl")}
+        c["somrl_mistakes"] = sum(v["side_farther"] for v in somrl.values())
+        c["met"] = c["somrl_mistakes"] == 0 and c["somrl_threads_agree"]
+        checks[tag] = c
+        for side, v in c["sides"].items():
+            print(f"  winners {tag}: {side} against faiss_t1: {v['disagree']} of {c['samples']} differ "
+                  f"({v['ties']} exact ties, {v['side_farther']} {side} farther, {v['faiss_farther']} faiss farther)",
+                  flush=True)
+        print(f"  winners {tag}: somrl the same with 1 and 2 threads: {c['somrl_threads_agree']}", flush=True)
+    return checks
 
 
 def main():
     reps = int(sys.argv[1]) if len(sys.argv) > 1 else 9
     os.makedirs(OUT, exist_ok=True)
-    run([SOMRL, "write-data", DATA])
+    seconds = {}
+    timed(seconds, "write-data", run_plain, [SOMRL, "write-data", DATA])
+    write_large(seconds)
     results = {}
-    for name, impls in WORKLOADS.items():
-        runs = {k: [] for k in impls}
-        for r in range(reps):
-            # Alternate: every implementation once per round, so drifts of a shared machine
-            # affect all of them alike.
-            for impl, (cmd, key, env) in impls.items():
-                value = run(cmd, env)
-                runs[impl].append(value["runs"][-1])
-                print(f"  {name:<12} round {r + 1}/{reps} {impl:<16} {runs[impl][-1]:.6g}", flush=True)
-        entry = {}
-        key_of = {impl: spec[1] for impl, spec in impls.items()}
-        for impl, vals in runs.items():
-            entry[impl] = {key_of[impl]: statistics.median(vals), "runs": vals}
-        ratios = {}
-        s = entry["somrl"]
-        for impl in impls:
-            if impl == "somrl":
-                continue
-            a = entry[impl]
-            if "median_s" in s:
-                ratios[impl] = a["median_s"] / s["median_s"]  # anchor time / somrl time
-            else:
-                ratios[impl] = s["per_s"] / a["per_s"]  # somrl throughput / anchor throughput
-        entry["ratios"] = ratios
-        results[name] = entry
-    sweep = subprocess.run([SOMRL, "sweep", DATA], capture_output=True, text=True, check=True).stdout
+    targets = {}
+    for name, (rounds, impls, target) in workloads(reps).items():
+        results[name] = timed(seconds, name, rounds_of, name, rounds, impls)
+        targets[name] = target
+    memory = timed(seconds, "memory", peak_memory)
+    winners = timed(seconds, "winner checks", check_winners)
+    sweep = timed(seconds, "sweep", subprocess.run, [SOMRL, "sweep", DATA], capture_output=True, text=True, check=True).stdout
+    for name, target in targets.items():
+        for impl, (text, test) in target.items():
+            results[name].setdefault("targets", {})[impl] = {"target": text, "met": bool(test(results[name]["ratios"][impl]))}
     machine = f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores, {platform.platform()}"
     try:
         with open("/proc/cpuinfo") as f:
@@ -102,19 +233,39 @@ def main():
         machine = f"{model}, {os.cpu_count()} cores, {platform.platform()}"
     except (OSError, StopIteration):
         pass
-    doc = {"machine": machine, "reps": reps, "workloads": results, "sweep": json.loads(sweep)}
+    versions = {}
+    for package in ("numpy", "minisom", "somoclu", "faiss-cpu", "gymnasium"):
+        try:
+            versions[package] = importlib.metadata.version(package)
+        except importlib.metadata.PackageNotFoundError:
+            pass
+    doc = {"machine": machine, "versions": versions, "reps": reps, "workloads": results, "peak_memory_large": memory,
+           "winner_checks": winners, "sweep": json.loads(sweep), "seconds": seconds}
     with open(os.path.join(OUT, "results.json"), "w") as f:
         json.dump(doc, f, indent=2)
-    print(f"\nmachine: {machine}; {reps} alternating rounds; medians\n")
-    print("| workload | implementation | median | speed-up of somrl |")
-    print("|---|---|---|---|")
+    print(f"\nmachine: {machine}; {reps} alternating rounds (the large workloads {max(1, -(-reps // 3))}); medians\n")
+    print("| workload | implementation | median | speed-up of somrl | target |")
+    print("|---|---|---|---|---|")
     for name, entry in results.items():
         for impl, v in entry.items():
-            if impl == "ratios":
+            if impl in ("ratios", "targets", "rounds"):
                 continue
             val = f"{v['median_s'] * 1e3:.3f} ms" if "median_s" in v else f"{v['per_s']:,.0f} /s"
-            ratio = "" if impl == "somrl" else f"{entry['ratios'][impl]:.1f}x"
-            print(f"| {name} | {impl} | {val} | {ratio} |")
+            ratio = ""
+            if impl != "somrl":
+                r = entry["ratios"][impl]
+                ratio = f"somrl takes {1 / r:.2f}x the floor" if impl == "blas_floor" else f"{r:.2f}x"
+            t = entry.get("targets", {}).get(impl)
+            status = f"{t['target']}: {'met' if t['met'] else 'not met'}" if t else ""
+            print(f"| {name} | {impl} | {val} | {ratio} | {status} |")
+    mb = 1 << 20
+    print(f"| som_batch_large peak memory | somrl (2 threads) | {memory['peak_rss_bytes'] / mb:.1f} MiB | "
+          f"{memory['ratio']:.2f}x data + codebook + one distance block ({memory['baseline_bytes'] / mb:.1f} MiB) | "
+          f"within 1.3x: {'met' if memory['met'] else 'not met'} |")
+    for tag, c in winners.items():
+        print(f"| quantize_{tag} winners | somrl | {c['somrl_mistakes']} farther than faiss's of {c['samples']} | | "
+              f"no mistakes: {'met' if c['met'] else 'not met'} |")
+    print("\nseconds per part: " + ", ".join(f"{k} {v:.1f}" for k, v in seconds.items()))
     plot(doc)
 
 

@@ -4,46 +4,39 @@
 //!
 //! `cargo run --release -p somrl-benches --bin compare_somrl -- WORKLOAD ARGS...`
 
+mod files;
+mod large;
+
+use files::{Meta, read_f32, write_f32};
+use large::map;
 use rand::SeedableRng;
-use som_core::{Dataset, Gaussian, Lattice, Som};
-use std::io::Write;
+use som_core::Dataset;
 use std::time::Instant;
 
-const DIM: usize = 100;
+/// The small workload: 10,000 samples of 100-d uniform data on a 20 x 20 map.
+const SMALL: Meta = Meta {
+    samples: 10_000,
+    dim: 100,
+    rows: 20,
+    cols: 20,
+    sigma: 3.0,
+};
 
 fn usage() -> ! {
     eprintln!(
-        "usage: compare_somrl write-data DIR | som-online DIR STEPS REPS | som-batch DIR EPOCHS REPS THREADS \
-         | qlearn UPDATES REPS | camera FRAMES REPS | sweep DIR"
+        "usage: compare_somrl write-data DIR | write-large OUT | som-online DIR STEPS REPS \
+         | som-batch DIR EPOCHS REPS THREADS | quantize DIR THREADS REPS | qlearn UPDATES REPS \
+         | camera FRAMES REPS | sweep DIR"
     );
     std::process::exit(2)
 }
 
-fn read_f32(path: &std::path::Path) -> Vec<f32> {
-    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("reading {}: {e}", path.display()));
-    bytes
-        .chunks_exact(4)
-        .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
-        .collect()
-}
-
-fn write_f32(path: &std::path::Path, values: &[f32]) {
-    let mut f =
-        std::fs::File::create(path).unwrap_or_else(|e| panic!("writing {}: {e}", path.display()));
-    for v in values {
-        f.write_all(&v.to_le_bytes()).expect("write");
-    }
-}
-
-/// A 20 x 20 map with the given weights and MiniSom's default Gaussian over `steps` steps.
-fn map(weights: &[f32], steps: u64) -> Som<f32> {
-    Som::<f32>::with_weights(
-        Lattice::rectangular(20, 20).expect("valid"),
-        DIM,
-        Gaussian::minisom(3.0, 0.5, steps).expect("valid").into(),
-        weights,
-    )
-    .expect("400 x 100 weights")
+/// A workload's shape, data and initial weights, as `write-data` / `write-large` wrote them.
+fn load(d: &std::path::Path) -> (Meta, Vec<f32>, Vec<f32>) {
+    let meta = Meta::read(d);
+    let flat = read_f32(&d.join("data.f32"));
+    let w = read_f32(&d.join("weights.f32"));
+    (meta, flat, w)
 }
 
 fn median(runs: &[f64]) -> f64 {
@@ -58,7 +51,7 @@ fn median(runs: &[f64]) -> f64 {
 }
 
 /// The median and the runs in the order they ran (compare.py takes the last, warm one).
-fn print(key: &str, runs: &[f64]) {
+pub(crate) fn print(key: &str, runs: &[f64]) {
     let m = median(runs);
     println!("{{\"{key}\": {m}, \"runs\": {runs:?}}}");
 }
@@ -75,24 +68,25 @@ fn main() {
         Some("write-data") => {
             let d = dir(1);
             std::fs::create_dir_all(&d).expect("create the data directory");
-            let flat = somrl_benches::som_data(10_000, DIM, 42);
-            let data = Dataset::new(&flat, DIM).expect("valid data");
-            let mut som = map(&vec![0.0; 400 * DIM], 1);
-            som.init_pca(&data).expect("PCA");
+            let flat = somrl_benches::som_data(SMALL.samples, SMALL.dim, 42);
+            let data = Dataset::new(&flat, SMALL.dim).expect("valid data");
+            let som = large::pca_map(&SMALL, &data, 1);
             write_f32(&d.join("data.f32"), &flat);
             write_f32(&d.join("weights.f32"), &som.weights_flat());
-            println!("{{\"samples\": 10000, \"dim\": {DIM}, \"units\": 400}}");
+            SMALL.write(&d, "");
+        }
+        Some("write-large") => large::write_large(&dir(1)),
+        Some("quantize") => {
+            let (d, threads, reps) = (dir(1), num(2) as usize, num(3));
+            large::quantize(&d, threads, reps);
         }
         Some("som-online") => {
             let (d, steps, reps) = (dir(1), num(2), num(3));
-            let (flat, w) = (
-                read_f32(&d.join("data.f32")),
-                read_f32(&d.join("weights.f32")),
-            );
-            let data = Dataset::new(&flat, DIM).expect("valid data");
+            let (meta, flat, w) = load(&d);
+            let data = Dataset::new(&flat, meta.dim).expect("valid data");
             let runs: Vec<f64> = (0..reps)
                 .map(|_| {
-                    let mut som = map(&w, steps);
+                    let mut som = map(&meta, &w, steps);
                     let t = Instant::now();
                     som.train_ordered(&data, steps).expect("training");
                     t.elapsed().as_secs_f64() / steps as f64
@@ -102,22 +96,25 @@ fn main() {
         }
         Some("som-batch") => {
             let (d, epochs, reps, threads) = (dir(1), num(2), num(3), num(4) as usize);
-            let (flat, w) = (
-                read_f32(&d.join("data.f32")),
-                read_f32(&d.join("weights.f32")),
-            );
-            let data = Dataset::new(&flat, DIM).expect("valid data");
+            let (meta, flat, w) = load(&d);
+            let data = Dataset::new(&flat, meta.dim).expect("valid data");
             let pool = rayon_pool(threads);
             let runs: Vec<f64> = (0..reps)
                 .map(|_| {
-                    let mut som = map(&w, epochs);
+                    let mut som = map(&meta, &w, epochs);
                     let t = Instant::now();
                     pool.install(|| som.train_batch(&data, epochs))
                         .expect("training");
                     t.elapsed().as_secs_f64()
                 })
                 .collect();
-            print("median_s", &runs);
+            // The peak resident memory of the whole process (the data, the weights read, the
+            // map, training's buffers): what the large workload's memory row reports.
+            let peak = large::peak_rss_bytes().map_or("null".to_string(), |b| b.to_string());
+            println!(
+                "{{\"median_s\": {}, \"runs\": {runs:?}, \"peak_rss_bytes\": {peak}}}",
+                median(&runs)
+            );
         }
         Some("qlearn") => {
             let (updates, reps) = (num(1), num(2));
@@ -165,7 +162,7 @@ fn main() {
             // Batch epoch time against samples (20 x 20 map) and against units (10,000 samples),
             // with 1 and 2 threads, and the BLAS-style floor is measured on the Python side.
             let d = dir(1);
-            let flat = read_f32(&d.join("data.f32"));
+            let (meta, flat, _) = load(&d);
             let mut out = Vec::new();
             let pools = [rayon_pool(1), rayon_pool(2)];
             let mut push = |leg, n, units, times: [f64; 2]| {
@@ -174,11 +171,11 @@ fn main() {
                 }
             };
             for n in [1_000usize, 2_500, 5_000, 10_000] {
-                let data = Dataset::new(&flat[..n * DIM], DIM).expect("valid");
+                let data = Dataset::new(&flat[..n * meta.dim], meta.dim).expect("valid");
                 push("samples", n, 400, epoch_times(&pools, &data, 20));
             }
             for side in [5usize, 10, 15, 20, 30] {
-                let data = Dataset::new(&flat, DIM).expect("valid");
+                let data = Dataset::new(&flat, meta.dim).expect("valid");
                 push(
                     "units",
                     10_000,
@@ -200,7 +197,7 @@ fn main() {
     }
 }
 
-fn rayon_pool(threads: usize) -> rayon::ThreadPool {
+pub(crate) fn rayon_pool(threads: usize) -> rayon::ThreadPool {
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads.max(1))
         .build()
@@ -211,13 +208,12 @@ fn rayon_pool(threads: usize) -> rayon::ThreadPool {
 /// threads, the two alternating (7 times each, each time one warm-up epoch, then the mean of 3),
 /// so that both see the same moments of a shared machine.
 fn epoch_times(pools: &[rayon::ThreadPool; 2], data: &Dataset<'_, f32>, side: usize) -> [f64; 2] {
-    let mut som = Som::<f32>::new(
-        Lattice::rectangular(side, side).expect("valid"),
-        DIM,
-        Gaussian::minisom(3.0, 0.5, 10).expect("valid").into(),
-    )
-    .expect("valid");
-    som.init_pca(data).expect("PCA");
+    let meta = Meta {
+        rows: side,
+        cols: side,
+        ..SMALL
+    };
+    let som = large::pca_map(&meta, data, 10);
     let mut runs = [Vec::new(), Vec::new()];
     for _ in 0..7 {
         for (pool, times) in pools.iter().zip(runs.iter_mut()) {
