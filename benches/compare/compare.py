@@ -21,8 +21,21 @@ DATA = os.path.join(OUT, "data")
 # nearest-unit search (100,000 samples, the 20 x 20 map): `compare_somrl write-large OUT`.
 LARGE = os.path.join(OUT, "large")
 NN100 = os.path.join(OUT, "nn100")
-SOMRL = os.path.join(ROOT, "target", "release-lto", "compare_somrl")
-RUREL = os.path.join(ROOT, "benches", "compare", "rurel-bench", "target", "release", "rurel-bench")
+
+
+def target_dir(manifest):
+    """Where cargo puts the builds of the workspace of `manifest` (CARGO_TARGET_DIR or the
+    workspace's target/, as cargo itself decides)."""
+    res = subprocess.run(["cargo", "metadata", "--format-version", "1", "--no-deps", "--manifest-path", manifest],
+                         capture_output=True, text=True, cwd=ROOT)
+    if res.returncode == 0:
+        return json.loads(res.stdout)["target_directory"]
+    return os.path.join(os.path.dirname(manifest), "target")
+
+
+SOMRL = os.path.join(target_dir(os.path.join(ROOT, "Cargo.toml")), "release-lto", "compare_somrl")
+RUREL_MANIFEST = os.path.join(ROOT, "benches", "compare", "rurel-bench", "Cargo.toml")
+RUREL = os.path.join(target_dir(RUREL_MANIFEST), "release", "rurel-bench")
 PY = sys.executable
 ANCHORS = os.path.join(ROOT, "benches", "compare", "anchors.py")
 # Older OpenBLAS builds need these on some CPUs; they slow a current NumPy, so the anchors run
@@ -44,6 +57,9 @@ LARGE_ONLINE_STEPS = 500
 REPS = "2"
 # A large batch epoch runs for seconds (somoclu's for a minute): once, for every side alike.
 REPS_LARGE = "1"
+# Batch epochs of the memory run: from the second epoch on the peak is about 10 MiB higher than
+# after one (measured: 231 MiB after 1 epoch, 242 MiB after 2, 3 or 5 with 2 threads).
+MEMORY_EPOCHS = 3
 # The rows of a distance block of the batch winners (CHUNK in crates/som-core/src/gemm_winners.rs):
 # the memory baseline is the data, the codebook and one block of f32 distances.
 DISTANCE_BLOCK_ROWS = 256
@@ -107,11 +123,12 @@ def workloads(reps):
             "minisom": ([PY, ANCHORS, "minisom-online", LARGE, str(LARGE_ONLINE_STEPS), REPS], "median_s", PY_ENV),
         }, {"minisom": at_least(30)}),
     }
-    # Nearest-unit search: somrl's quantize_all in a rayon pool of t threads, faiss's exact
+    # Nearest-unit search (as many rounds as the large workloads: 12 processes a round, each
+    # loading its data): somrl's quantize_all in a rayon pool of t threads, faiss's exact
     # IndexFlatL2 (k = 1) and NumPy with t BLAS threads.
-    for tag, d, rounds in (("d100", NN100, reps), ("d784", LARGE, large_rounds)):
+    for tag, d in (("d100", NN100), ("d784", LARGE)):
         for t in (1, 2):
-            w[f"quantize_{tag}_t{t}"] = (rounds, {
+            w[f"quantize_{tag}_t{t}"] = (large_rounds, {
                 "somrl": ([SOMRL, "quantize", d, str(t), REPS], "median_s", None),
                 "faiss": ([PY, ANCHORS, "faiss-quantize", d, str(t), REPS], "median_s", threads_env(t)),
                 "numpy": ([PY, ANCHORS, "numpy-quantize", d, str(t), REPS], "median_s", threads_env(t)),
@@ -172,8 +189,8 @@ def rounds_of(name, rounds, impls):
 
 
 def peak_memory():
-    """somrl's peak resident memory over a whole batch training of the large data (one epoch, 2
-    threads, its own process: VmHWM at the end) against the data, the codebook and one block of
+    """somrl's peak resident memory over a whole batch training of the large data (MEMORY_EPOCHS
+    epochs, 2 threads, its own process: VmHWM at the end) against the data, the codebook and one block of
     the winners' f32 distances."""
     with open(os.path.join(LARGE, "meta.json")) as f:
         m = json.load(f)
@@ -183,10 +200,11 @@ def peak_memory():
         "codebook_bytes": units * m["dim"] * 4,
         "distance_block_bytes": DISTANCE_BLOCK_ROWS * units * 4,
     }
-    value = run([SOMRL, "som-batch", LARGE, str(LARGE_EPOCHS), "1", "2"])
+    value = run([SOMRL, "som-batch", LARGE, str(MEMORY_EPOCHS), "1", "2"])
     baseline = sum(parts.values())
     peak = value["peak_rss_bytes"]
-    return {**parts, "baseline_bytes": baseline, "peak_rss_bytes": peak, "ratio": peak / baseline,
+    return {**parts, "epochs": MEMORY_EPOCHS, "threads": 2, "baseline_bytes": baseline,
+            "peak_rss_bytes": peak, "ratio": peak / baseline,
             "target": "within 1.3x", "met": peak / baseline <= 1.3}
 
 
@@ -212,6 +230,7 @@ def check_winners():
 def main():
     reps = int(sys.argv[1]) if len(sys.argv) > 1 else 9
     os.makedirs(OUT, exist_ok=True)
+    load_before = os.getloadavg()
     seconds = {}
     timed(seconds, "write-data", run_plain, [SOMRL, "write-data", DATA])
     write_large(seconds)
@@ -239,11 +258,13 @@ def main():
             versions[package] = importlib.metadata.version(package)
         except importlib.metadata.PackageNotFoundError:
             pass
-    doc = {"machine": machine, "versions": versions, "reps": reps, "workloads": results, "peak_memory_large": memory,
+    load = {"before": load_before, "after": os.getloadavg()}
+    doc = {"machine": machine, "versions": versions, "load_average_1_5_15_min": load, "reps": reps, "workloads": results, "peak_memory_large": memory,
            "winner_checks": winners, "sweep": json.loads(sweep), "seconds": seconds}
     with open(os.path.join(OUT, "results.json"), "w") as f:
         json.dump(doc, f, indent=2)
-    print(f"\nmachine: {machine}; {reps} alternating rounds (the large workloads {max(1, -(-reps // 3))}); medians\n")
+    print(f"\nload average (1, 5, 15 min) before {load['before']}, after {load['after']}")
+    print(f"machine: {machine}; {reps} alternating rounds (the large workloads {max(1, -(-reps // 3))}); medians\n")
     print("| workload | implementation | median | speed-up of somrl | target |")
     print("|---|---|---|---|---|")
     for name, entry in results.items():

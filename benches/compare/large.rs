@@ -27,14 +27,16 @@ pub const NN100: Meta = Meta {
 };
 
 /// Samples the PCA initialization of the large map looks at: the exact PCA forms the
-/// covariance in O(n dim^2), 18 G multiply-adds for all 60,000 images, against 3 G for these.
-const PCA_SAMPLES: usize = 10_000;
+/// covariance in O(n dim^2), 18 G multiply-adds for all 60,000 images, against 0.6 G for these
+/// (about 200 of each class; 4.7 s with the eigenvectors, against 20 s for 10,000 samples, on
+/// the loaded 2-core VM).
+const PCA_SAMPLES: usize = 2_000;
 
 /// Batch epochs that train the codebooks the nearest-unit search quantizes against (a trained
 /// map is what a quantizer uses; the winners of a map on the PCA plane are not typical): the
-/// small workload's 10, and 5 for the large map (an epoch takes seconds there).
+/// small workload's 10, and 3 for the large map (an epoch takes seconds there).
 const TRAIN_EPOCHS: u64 = 10;
-const TRAIN_EPOCHS_LARGE: u64 = 5;
+const TRAIN_EPOCHS_LARGE: u64 = 3;
 
 /// A map of `meta`'s shape with the given weights and MiniSom's Gaussian over `steps` steps.
 pub fn map(meta: &Meta, weights: &[f32], steps: u64) -> Som<f32> {
