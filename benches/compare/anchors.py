@@ -178,11 +178,14 @@ def check_winners(d, *_):
             continue
         other = np.fromfile(path, dtype="<u4")
         diff = np.nonzero(other != ref)[0]
-        counts = {"disagree": int(diff.size), "ties": 0, "side_farther": 0, "faiss_farther": 0}
+        counts = {"disagree": int(diff.size), "ties": 0, "side_farther": 0, "faiss_farther": 0, "first": []}
         for i in diff:
             order = exact_order(data[i], w[other[i]], w[ref[i]])
             key = "ties" if order == 0 else ("side_farther" if order > 0 else "faiss_farther")
             counts[key] += 1
+            if len(counts["first"]) < 20:
+                # sample, the side's unit, faiss's unit, which is nearer in exact arithmetic
+                counts["first"].append([int(i), int(other[i]), int(ref[i]), key])
         report["sides"][os.path.basename(path)[len("winners_"):-len(".u32")]] = counts
     one, two = (np.fromfile(f"{d}/winners_somrl_t{t}.u32", dtype="<u4") for t in (1, 2))
     report["somrl_threads_agree"] = bool(np.array_equal(one, two))

@@ -105,3 +105,35 @@ fn write_words<T: Copy>(path: &Path, values: &[T], bytes: impl Fn(T) -> [u8; 4])
         f.write_all(&buf).unwrap_or_else(|e| fail(e));
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn files_round_trip_and_meta_reads_what_it_wrote() {
+        let dir = std::env::temp_dir().join(format!("somrl-compare-files-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        // More than one read buffer's worth, with values whose bytes differ in every position.
+        let values: Vec<f32> = (0..40_000).map(|i| i as f32 * 1.25e-3 - 7.0).collect();
+        let path = dir.join("v.f32");
+        write_f32(&path, &values);
+        assert_eq!(std::fs::metadata(&path).unwrap().len(), 160_000);
+        assert_eq!(read_f32(&path), values);
+        let meta = Meta {
+            samples: 60_000,
+            dim: 784,
+            rows: 30,
+            cols: 20,
+            sigma: 4.5,
+        };
+        meta.write(&dir, ", \"extra\": 3");
+        let back = Meta::read(&dir);
+        assert_eq!(
+            (back.samples, back.dim, back.rows, back.cols, back.sigma),
+            (60_000, 784, 30, 20, 4.5)
+        );
+        assert_eq!(back.units(), 600);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
