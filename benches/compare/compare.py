@@ -148,7 +148,7 @@ def timed(seconds, part, f, *args, **kwargs):
 def write_large(seconds):
     """Writes the large data unless the files are newer than the binary that wrote them (the
     data are the same bits every time from the same program: drawing, the PCA and training
-    took 5.8 s at a load average of 3.5, over a minute at 6)."""
+    took 5.8 s at a load average of 3.5 on the 2-core VM)."""
     metas = [os.path.join(d, "meta.json") for d in (LARGE, NN100)]
     if all(os.path.exists(m) and os.path.getmtime(m) > os.path.getmtime(SOMRL) for m in metas):
         print("  large data: up to date", flush=True)
