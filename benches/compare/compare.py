@@ -6,6 +6,7 @@ sets up what it needs and calls this).
     python compare.py REPS
     python compare.py gate-check ROUNDS [somrl] [minisom]   (see gate_check)
 """
+import importlib.metadata
 import json
 import os
 import platform
@@ -17,8 +18,25 @@ import time
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 OUT = os.path.join(ROOT, "target", "compare")
 DATA = os.path.join(OUT, "data")
-SOMRL = os.path.join(ROOT, "target", "release-lto", "compare_somrl")
-RUREL = os.path.join(ROOT, "benches", "compare", "rurel-bench", "target", "release", "rurel-bench")
+# The large workload (60,000 MNIST-shaped 784-d images, a 30 x 30 map) and the 100-d data of the
+# nearest-unit search (100,000 samples, the 20 x 20 map): `compare_somrl write-large OUT`.
+LARGE = os.path.join(OUT, "large")
+NN100 = os.path.join(OUT, "nn100")
+
+
+def target_dir(manifest):
+    """Where cargo puts the builds of the workspace of `manifest` (CARGO_TARGET_DIR or the
+    workspace's target/, as cargo itself decides)."""
+    res = subprocess.run(["cargo", "metadata", "--format-version", "1", "--no-deps", "--manifest-path", manifest],
+                         capture_output=True, text=True, cwd=ROOT)
+    if res.returncode == 0:
+        return json.loads(res.stdout)["target_directory"]
+    return os.path.join(os.path.dirname(manifest), "target")
+
+
+SOMRL = os.path.join(target_dir(os.path.join(ROOT, "Cargo.toml")), "release-lto", "compare_somrl")
+RUREL_MANIFEST = os.path.join(ROOT, "benches", "compare", "rurel-bench", "Cargo.toml")
+RUREL = os.path.join(target_dir(RUREL_MANIFEST), "release", "rurel-bench")
 PY = sys.executable
 ANCHORS = os.path.join(ROOT, "benches", "compare", "anchors.py")
 ANCHORS_VSAM = os.path.join(ROOT, "benches", "compare", "anchors_vsam.py")
@@ -35,10 +53,22 @@ VSAM_STEPS = 10_000
 VSAM_PY_STEPS = 2_000
 # Steps of the VSAM loop whose frames, features and winners both sides write and compare.
 VSAM_CHECK_STEPS = "1000"
+# The large workload: one batch epoch (somoclu takes about a minute for it) and 500 online steps
+# (MiniSom takes several ms a step on a 30 x 30 map of 784-d weights).
+LARGE_EPOCHS = 1
+LARGE_ONLINE_STEPS = 500
 # Each command runs its workload twice in one process and only the second run counts: the first
 # warms caches, branch predictors and the core's clock alike for every implementation (on this
 # shared VM a cold first run of a 50 ms workload measured up to a third slower).
 REPS = "2"
+# A large batch epoch runs for seconds (somoclu's for a minute): once, for every side alike.
+REPS_LARGE = "1"
+# Batch epochs of the memory run: from the second epoch on the peak is about 10 MiB higher than
+# after one (measured: 231 MiB after 1 epoch, 242 MiB after 2, 3 or 5 with 2 threads).
+MEMORY_EPOCHS = 3
+# The rows of a distance block of the batch winners (CHUNK in crates/som-core/src/gemm_winners.rs):
+# the memory baseline is the data, the codebook and one block of f32 distances.
+DISTANCE_BLOCK_ROWS = 256
 
 
 # The online workloads run on a core the host is not sharing. On this VM an online round took
@@ -125,31 +155,176 @@ def run(cmd, env=None, cpu=None):
     return json.loads(res.stdout.strip().splitlines()[-1])
 
 
-# workload -> implementation -> command (one repetition), value key
-WORKLOADS = {
-    "som_online": {
-        "somrl": ([SOMRL, "som-online", DATA, str(ONLINE_STEPS), REPS], "median_s", None),
-        "minisom": ([PY, ANCHORS, "minisom-online", DATA, str(ONLINE_STEPS), REPS], "median_s", PY_ENV),
-    },
-    "som_batch": {
-        "somrl": ([SOMRL, "som-batch", DATA, str(EPOCHS), REPS, "2"], "median_s", None),
-        "somoclu": ([PY, ANCHORS, "somoclu-batch", DATA, str(EPOCHS), REPS], "median_s", PY_ENV),
-        "numpy_voronoi": ([PY, ANCHORS, "numpy-batch", DATA, str(EPOCHS), REPS], "median_s", PY_ENV),
-        "blas_floor": ([PY, ANCHORS, "blas-floor", DATA, str(EPOCHS), REPS], "median_s", PY_ENV),
-    },
-    "qlearn_grid": {
-        "somrl": ([SOMRL, "qlearn", str(UPDATES), REPS], "per_s", None),
-        "rurel": ([RUREL, str(UPDATES), REPS], "per_s", None),
-        "gymnasium_numpy": ([PY, ANCHORS, "gym-qlearn", DATA, str(GYM_UPDATES), REPS], "per_s", PY_ENV),
-    },
-    "camera": {
-        "somrl": ([SOMRL, "camera", str(FRAMES), REPS], "per_s", None),
-    },
-    "vsam_loop": {
-        "somrl": ([SOMRL, "vsam-loop", DATA, str(VSAM_STEPS), REPS], "median_s", None),
-        "numpy_minisom": ([PY, ANCHORS_VSAM, "loop", DATA, str(VSAM_PY_STEPS), REPS], "median_s", PY_ENV),
-    },
-}
+def threads_env(threads):
+    """The anchors' environment with their BLAS (NumPy's OpenBLAS, faiss's OpenMP) held to
+    `threads` threads: set before the child imports either."""
+    env = dict(PY_ENV)
+    env.update(OPENBLAS_NUM_THREADS=str(threads), OMP_NUM_THREADS=str(threads))
+    return env
+
+
+def at_least(x):
+    return (f">= {x:g}x", lambda r: r >= x)
+
+
+def within_floor(x):
+    # The ratio is the floor's time over somrl's; the target bounds somrl's over the floor's.
+    return (f"within {x:g}x the floor", lambda r: 1 / r <= x)
+
+
+def workloads(reps):
+    """workload -> rounds, and implementation -> command (one repetition), value key, environment;
+    and implementation -> the issue's target for somrl's speed-up over it (text, test)."""
+    large_rounds = max(1, -(-reps // 3))
+    w = {
+        "som_online": (reps, {
+            "somrl": ([SOMRL, "som-online", DATA, str(ONLINE_STEPS), REPS], "median_s", None),
+            "minisom": ([PY, ANCHORS, "minisom-online", DATA, str(ONLINE_STEPS), REPS], "median_s", PY_ENV),
+        }, {"minisom": at_least(30)}),
+        "som_batch": (reps, {
+            "somrl": ([SOMRL, "som-batch", DATA, str(EPOCHS), REPS, "2"], "median_s", None),
+            "somoclu": ([PY, ANCHORS, "somoclu-batch", DATA, str(EPOCHS), REPS], "median_s", PY_ENV),
+            "numpy_voronoi": ([PY, ANCHORS, "numpy-batch", DATA, str(EPOCHS), REPS], "median_s", PY_ENV),
+            "blas_floor": ([PY, ANCHORS, "blas-floor", DATA, str(EPOCHS), REPS], "median_s", PY_ENV),
+        }, {"somoclu": at_least(20), "numpy_voronoi": at_least(2), "blas_floor": within_floor(1.6)}),
+        "qlearn_grid": (reps, {
+            "somrl": ([SOMRL, "qlearn", str(UPDATES), REPS], "per_s", None),
+            "rurel": ([RUREL, str(UPDATES), REPS], "per_s", None),
+            "gymnasium_numpy": ([PY, ANCHORS, "gym-qlearn", DATA, str(GYM_UPDATES), REPS], "per_s", PY_ENV),
+        }, {"rurel": at_least(7), "gymnasium_numpy": at_least(300)}),
+        "camera": (reps, {
+            "somrl": ([SOMRL, "camera", str(FRAMES), REPS], "per_s", None),
+        }, {}),
+        "vsam_loop": (reps, {
+            "somrl": ([SOMRL, "vsam-loop", DATA, str(VSAM_STEPS), REPS], "median_s", None),
+            "numpy_minisom": ([PY, ANCHORS_VSAM, "loop", DATA, str(VSAM_PY_STEPS), REPS], "median_s", PY_ENV),
+        }, {"numpy_minisom": at_least(50)}),
+        "som_batch_large": (large_rounds, {
+            "somrl": ([SOMRL, "som-batch", LARGE, str(LARGE_EPOCHS), REPS_LARGE, "2"], "median_s", None),
+            "somoclu": ([PY, ANCHORS, "somoclu-batch", LARGE, str(LARGE_EPOCHS), REPS_LARGE], "median_s", PY_ENV),
+            "numpy_voronoi": ([PY, ANCHORS, "numpy-batch", LARGE, str(LARGE_EPOCHS), REPS_LARGE], "median_s", PY_ENV),
+            "blas_floor": ([PY, ANCHORS, "blas-floor", LARGE, str(LARGE_EPOCHS), REPS_LARGE], "median_s", PY_ENV),
+        }, {"somoclu": at_least(20), "numpy_voronoi": at_least(2), "blas_floor": within_floor(1.6)}),
+        "som_online_large": (large_rounds, {
+            "somrl": ([SOMRL, "som-online", LARGE, str(LARGE_ONLINE_STEPS), REPS], "median_s", None),
+            "minisom": ([PY, ANCHORS, "minisom-online", LARGE, str(LARGE_ONLINE_STEPS), REPS], "median_s", PY_ENV),
+        }, {"minisom": at_least(30)}),
+    }
+    # Nearest-unit search (as many rounds as the large workloads: 12 processes a round, each
+    # loading its data): somrl's quantize_all in a rayon pool of t threads, faiss's exact
+    # IndexFlatL2 (k = 1) and NumPy with t BLAS threads.
+    for tag, d in (("d100", NN100), ("d784", LARGE)):
+        for t in (1, 2):
+            w[f"quantize_{tag}_t{t}"] = (large_rounds, {
+                "somrl": ([SOMRL, "quantize", d, str(t), REPS], "median_s", None),
+                "faiss": ([PY, ANCHORS, "faiss-quantize", d, str(t), REPS], "median_s", threads_env(t)),
+                "numpy": ([PY, ANCHORS, "numpy-quantize", d, str(t), REPS], "median_s", threads_env(t)),
+            }, {"faiss": at_least(1)})
+    return w
+
+
+def timed(seconds, part, f, *args, **kwargs):
+    """Runs f(*args, **kwargs) and adds its wall time to seconds[part]."""
+    t = time.perf_counter()
+    value = f(*args, **kwargs)
+    seconds[part] = seconds.get(part, 0.0) + time.perf_counter() - t
+    print(f"  [{part}: {seconds[part]:.1f} s]", flush=True)
+    return value
+
+
+def write_large(seconds):
+    """Writes the large data unless the files are newer than the binary that wrote them (the
+    data are the same bits every time from the same program: drawing, the PCA and training
+    took 5.8 s at a load average of 3.5 on the 2-core VM)."""
+    metas = [os.path.join(d, "meta.json") for d in (LARGE, NN100)]
+    if all(os.path.exists(m) and os.path.getmtime(m) > os.path.getmtime(SOMRL) for m in metas):
+        print("  large data: up to date", flush=True)
+        return
+    timed(seconds, "write-large", run_plain, [SOMRL, "write-large", OUT])
+
+
+def run_plain(cmd):
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+
+
+def rounds_of(name, rounds, impls, gate):
+    runs = {k: [] for k in impls}
+    cores = {k: [] for k in impls}
+    for r in range(rounds):
+        # Alternate: every implementation once per round, so drifts of a shared machine
+        # affect all of them alike.
+        for impl, (cmd, key, env) in impls.items():
+            value, core = gate().run(cmd, env) if name in GATED else (run(cmd, env), None)
+            runs[impl].append(value["runs"][-1])
+            note = ""
+            if core is not None and core["gate"] is None:
+                cores[impl].append(core)
+                note = "  (gate off: its time budget is spent)"
+            elif core is not None:
+                cores[impl].append(core)
+                b, a = core["probes"][-1] if core["probes"] else (float("nan"), float("nan"))
+                note = (f"  (cpu {core['cpu']}, attempts {core['attempts']} in {core['commands']} command(s), "
+                        f"core probe {b:.1f}/{a:.1f}, gate {core['gate']:.1f}{', shared' if core['shared'] else ''})")
+            print(f"  {name:<18} round {r + 1}/{rounds} {impl:<16} {runs[impl][-1]:.6g}{note}", flush=True)
+    entry = {}
+    key_of = {impl: spec[1] for impl, spec in impls.items()}
+    for impl, vals in runs.items():
+        entry[impl] = {key_of[impl]: statistics.median(vals), "runs": vals}
+        if cores[impl]:
+            entry[impl]["core_probes"] = cores[impl]
+        entry[impl]["slowest_over_fastest"] = max(vals) / min(vals)
+    ratios = {}
+    s = entry["somrl"]
+    for impl in impls:
+        if impl == "somrl":
+            continue
+        a = entry[impl]
+        if "median_s" in s:
+            ratios[impl] = a["median_s"] / s["median_s"]  # anchor time / somrl time
+        else:
+            ratios[impl] = s["per_s"] / a["per_s"]  # somrl throughput / anchor throughput
+    entry["ratios"] = ratios
+    entry["rounds"] = rounds
+    return entry
+
+
+def peak_memory():
+    """somrl's peak resident memory over a whole batch training of the large data (MEMORY_EPOCHS
+    epochs, 2 threads, its own process: VmHWM at the end) against the data, the codebook and one block of
+    the winners' f32 distances."""
+    with open(os.path.join(LARGE, "meta.json")) as f:
+        m = json.load(f)
+    units = m["rows"] * m["cols"]
+    parts = {
+        "data_bytes": m["samples"] * m["dim"] * 4,
+        "codebook_bytes": units * m["dim"] * 4,
+        "distance_block_bytes": DISTANCE_BLOCK_ROWS * units * 4,
+    }
+    value = run([SOMRL, "som-batch", LARGE, str(MEMORY_EPOCHS), "1", "2"])
+    baseline = sum(parts.values())
+    peak = value["peak_rss_bytes"]
+    return {**parts, "epochs": MEMORY_EPOCHS, "threads": 2, "baseline_bytes": baseline,
+            "peak_rss_bytes": peak, "ratio": peak / baseline,
+            "target": "within 1.3x", "met": peak / baseline <= 1.3}
+
+
+def check_winners():
+    """somrl's winners (and NumPy's) against faiss's, each nearest-unit data set: disagreements,
+    and among them exact ties and true mistakes (the exact distances decide)."""
+    checks = {}
+    for tag, d in (("d100", NN100), ("d784", LARGE)):
+        c = run([PY, ANCHORS, "check-winners", d], PY_ENV)
+        # Same winners for every thread count, and no unit farther than faiss's.
+        somrl = {k: v for k, v in c["sides"].items() if k.startswith("somrl")}
+        c["somrl_mistakes"] = sum(v["side_farther"] for v in somrl.values())
+        c["met"] = c["somrl_mistakes"] == 0 and c["somrl_threads_agree"]
+        checks[tag] = c
+        for side, v in c["sides"].items():
+            print(f"  winners {tag}: {side} against faiss_t1: {v['disagree']} of {c['samples']} differ "
+                  f"({v['ties']} exact ties, {v['side_farther']} {side} farther, {v['faiss_farther']} faiss farther)",
+                  flush=True)
+        print(f"  winners {tag}: somrl the same with 1 and 2 threads: {c['somrl_threads_agree']}", flush=True)
+    return checks
 
 
 def gate_check(rounds, impls):
@@ -157,7 +332,7 @@ def gate_check(rounds, impls):
     (default all) run ungated and gated in turn, ROUNDS times; prints each side's rounds, spread
     (slowest / fastest) and the ratios of medians. (The data must exist: run compare.py once.)"""
     gate = CoreGate()
-    spec = {k: v for k, v in WORKLOADS["som_online"].items() if not impls or k in impls}
+    spec = {k: v for k, v in workloads(1)["som_online"][1].items() if not impls or k in impls}
     runs = {(mode, impl): [] for mode in ("ungated", "gated") for impl in spec}
     spent = dict.fromkeys(runs, 0.0)
     for _ in range(rounds):
@@ -181,58 +356,38 @@ def gate_check(rounds, impls):
 
 
 def main():
-    if len(sys.argv) > 2 and sys.argv[1] == "gate-check":
-        return gate_check(int(sys.argv[2]), sys.argv[3:])
     reps = int(sys.argv[1]) if len(sys.argv) > 1 else 9
     os.makedirs(OUT, exist_ok=True)
-    run([SOMRL, "write-data", DATA])
-    run([SOMRL, "vsam-write", DATA])
-    run([SOMRL, "vsam-check", DATA, VSAM_CHECK_STEPS])
-    vsam_agreement = run([PY, ANCHORS_VSAM, "check", DATA, VSAM_CHECK_STEPS], PY_ENV)
+    load_before = os.getloadavg()
+    seconds = {}
+    timed(seconds, "write-data", run_plain, [SOMRL, "write-data", DATA])
+    write_large(seconds)
+    timed(seconds, "vsam-write", run_plain, [SOMRL, "vsam-write", DATA])
+    timed(seconds, "vsam-check", run_plain, [SOMRL, "vsam-check", DATA, VSAM_CHECK_STEPS])
+    vsam_agreement = timed(seconds, "vsam-check", run, [PY, ANCHORS_VSAM, "check", DATA, VSAM_CHECK_STEPS], PY_ENV)
     print(f"  vsam_loop agreement (somrl vs NumPy + MiniSom): {json.dumps(vsam_agreement)}", flush=True)
     if vsam_agreement["winners_equal"] != vsam_agreement["winners_compared"] or not vsam_agreement["transition_counts_equal"]:
         print("  WARNING: the two VSAM loops disagree (see the agreement above)", flush=True)
     results = {}
-    gate = CoreGate()
-    for name, impls in WORKLOADS.items():
-        runs = {k: [] for k in impls}
-        cores = {k: [] for k in impls}
-        for r in range(reps):
-            # Alternate: every implementation once per round, so drifts of a shared machine
-            # affect all of them alike.
-            for impl, (cmd, key, env) in impls.items():
-                value, core = gate.run(cmd, env) if name in GATED else (run(cmd, env), None)
-                runs[impl].append(value["runs"][-1])
-                note = ""
-                if core is not None and core["gate"] is None:
-                    cores[impl].append(core)
-                    note = "  (gate off: its time budget is spent)"
-                elif core is not None:
-                    cores[impl].append(core)
-                    b, a = core["probes"][-1] if core["probes"] else (float("nan"), float("nan"))
-                    note = (f"  (cpu {core['cpu']}, attempts {core['attempts']} in {core['commands']} command(s), "
-                            f"core probe {b:.1f}/{a:.1f}, gate {core['gate']:.1f}{', shared' if core['shared'] else ''})")
-                print(f"  {name:<12} round {r + 1}/{reps} {impl:<16} {runs[impl][-1]:.6g}{note}", flush=True)
-        entry = {}
-        key_of = {impl: spec[1] for impl, spec in impls.items()}
-        for impl, vals in runs.items():
-            entry[impl] = {key_of[impl]: statistics.median(vals), "runs": vals}
-            if cores[impl]:
-                entry[impl]["core_probes"] = cores[impl]
-                entry[impl]["slowest_over_fastest"] = max(vals) / min(vals)
-        ratios = {}
-        s = entry["somrl"]
-        for impl in impls:
-            if impl == "somrl":
-                continue
-            a = entry[impl]
-            if "median_s" in s:
-                ratios[impl] = a["median_s"] / s["median_s"]  # anchor time / somrl time
-            else:
-                ratios[impl] = s["per_s"] / a["per_s"]  # somrl throughput / anchor throughput
-        entry["ratios"] = ratios
-        results[name] = entry
-    sweep = subprocess.run([SOMRL, "sweep", DATA], capture_output=True, text=True, check=True).stdout
+    targets = {}
+    core_gate = []
+
+    def gate():
+        # Made on first use: its calibration takes about a second of probes.
+        if not core_gate:
+            core_gate.append(CoreGate())
+        return core_gate[0]
+
+    for name, (rounds, impls, target) in workloads(reps).items():
+        results[name] = timed(seconds, name, rounds_of, name, rounds, impls, gate)
+        targets[name] = target
+    memory = timed(seconds, "memory", peak_memory)
+    winners = timed(seconds, "winner checks", check_winners)
+    sweep = timed(seconds, "sweep", subprocess.run, [SOMRL, "sweep", DATA], capture_output=True, text=True, check=True).stdout
+    size_sweep = timed(seconds, "size sweep", subprocess.run, [SOMRL, "size-sweep"], capture_output=True, text=True, check=True).stdout
+    for name, target in targets.items():
+        for impl, (text, test) in target.items():
+            results[name].setdefault("targets", {})[impl] = {"target": text, "met": bool(test(results[name]["ratios"][impl]))}
     machine = f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores, {platform.platform()}"
     try:
         with open("/proc/cpuinfo") as f:
@@ -240,25 +395,47 @@ def main():
         machine = f"{model}, {os.cpu_count()} cores, {platform.platform()}"
     except (OSError, StopIteration):
         pass
-    doc = {"machine": machine, "reps": reps, "workloads": results, "sweep": json.loads(sweep), "vsam_agreement": vsam_agreement}
+    versions = {}
+    for package in ("numpy", "minisom", "somoclu", "faiss-cpu", "gymnasium"):
+        try:
+            versions[package] = importlib.metadata.version(package)
+        except importlib.metadata.PackageNotFoundError:
+            pass
+    load = {"before": load_before, "after": os.getloadavg()}
+    doc = {"machine": machine, "versions": versions, "load_average_1_5_15_min": load, "reps": reps, "workloads": results, "peak_memory_large": memory,
+           "winner_checks": winners, "sweep": json.loads(sweep), "size_sweep": json.loads(size_sweep), "seconds": seconds, "vsam_agreement": vsam_agreement}
     with open(os.path.join(OUT, "results.json"), "w") as f:
         json.dump(doc, f, indent=2)
-    print(f"\nmachine: {machine}; {reps} alternating rounds; medians\n")
-    print("| workload | implementation | median | speed-up of somrl |")
-    print("|---|---|---|---|")
+    print(f"\nload average (1, 5, 15 min) before {load['before']}, after {load['after']}")
+    print(f"machine: {machine}; {reps} alternating rounds (the large workloads {max(1, -(-reps // 3))}); medians\n")
+    print("| workload | implementation | median | speed-up of somrl | target |")
+    print("|---|---|---|---|---|")
     for name, entry in results.items():
         for impl, v in entry.items():
-            if impl == "ratios":
+            if impl in ("ratios", "targets", "rounds"):
                 continue
             val = f"{v['median_s'] * 1e3:.3f} ms" if "median_s" in v else f"{v['per_s']:,.0f} /s"
-            ratio = "" if impl == "somrl" else f"{entry['ratios'][impl]:.1f}x"
-            print(f"| {name} | {impl} | {val} | {ratio} |")
+            ratio = ""
+            if impl != "somrl":
+                r = entry["ratios"][impl]
+                ratio = f"somrl takes {1 / r:.2f}x the floor" if impl == "blas_floor" else f"{r:.2f}x"
+            t = entry.get("targets", {}).get(impl)
+            status = f"{t['target']}: {'met' if t['met'] else 'not met'}" if t else ""
+            print(f"| {name} | {impl} | {val} | {ratio} | {status} |")
+    mb = 1 << 20
+    print(f"| som_batch_large peak memory | somrl (2 threads) | {memory['peak_rss_bytes'] / mb:.1f} MiB | "
+          f"{memory['ratio']:.2f}x data + codebook + one distance block ({memory['baseline_bytes'] / mb:.1f} MiB) | "
+          f"within 1.3x: {'met' if memory['met'] else 'not met'} |")
+    for tag, c in winners.items():
+        print(f"| quantize_{tag} winners | somrl | {c['somrl_mistakes']} farther than faiss's of {c['samples']} | | "
+              f"no mistakes: {'met' if c['met'] else 'not met'} |")
     for name, entry in results.items():
         for impl, v in entry.items():
-            if impl != "ratios" and "slowest_over_fastest" in v:
+            if isinstance(v, dict) and "core_probes" in v:
                 shared = sum(1 for c in v["core_probes"] if c.get("shared") or c["gate"] is None)
                 print(f"{name} {impl}: slowest round / fastest {v['slowest_over_fastest']:.2f}; "
                       f"{shared} of {len(v['runs'])} rounds on a shared core or ungated")
+    print("\nseconds per part: " + ", ".join(f"{k} {v:.1f}" for k, v in seconds.items()))
     plot(doc)
 
 
@@ -287,6 +464,27 @@ def plot(doc):
         a.legend()
     fig.tight_layout()
     path = os.path.join(OUT, "batch_scaling.png")
+    fig.savefig(path, dpi=110)
+    print(f"plot: {path}")
+    # Cost against map size and dimension (compare_somrl size-sweep: 10,000 samples), with the
+    # large workload's epoch (60,000 samples) scaled to 10,000 for reference.
+    rows = doc["size_sweep"]
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for threads, ax in [(1, axes[0]), (2, axes[1])]:
+        for dim, style in zip(sorted({r["dim"] for r in rows}), ["o-", "s-", "^-", "D-"]):
+            pts = sorted((r["units"], r["epoch_s"]) for r in rows if r["dim"] == dim and r["threads"] == threads)
+            ax.plot([u for u, _ in pts], [t * 1e3 for _, t in pts], style, label=f"{dim}-d")
+        ax.set(xlabel="units (10,000 samples)", ylabel="batch epoch (ms)", xscale="log", yscale="log",
+               title=f"Batch epoch against map size and dimension, {threads} thread(s)")
+        ax.grid(alpha=0.3, which="both")
+    large = doc["workloads"].get("som_batch_large", {}).get("somrl")
+    if large:
+        axes[1].plot([900], [large["median_s"] / LARGE_EPOCHS * 1e3 / 6], "k*", markersize=12,
+                     label="MNIST-shaped 784-d, 30 x 30 (60,000 samples) / 6")
+    for a in axes:
+        a.legend()
+    fig.tight_layout()
+    path = os.path.join(OUT, "batch_size_dim.png")
     fig.savefig(path, dpi=110)
     print(f"plot: {path}")
 
