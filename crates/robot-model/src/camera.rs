@@ -169,6 +169,10 @@ pub struct Camera {
     azimuth: Vec<f64>,
     /// Per column, then per row: rise per cm of horizontal travel of the pixel's ray.
     slope: Vec<f64>,
+    /// Whether every column's slopes fall (or stay) from top to bottom, as a pinhole camera's
+    /// do: then each run boundary is found by walking from the previous column's (else by a
+    /// binary search, whose answer on a monotone column is the same).
+    monotone: bool,
 }
 
 impl Camera {
@@ -258,36 +262,119 @@ impl Camera {
         let origin = pose.position() + pose.heading() * self.forward;
         let range = 2.0 * (arena.width() + arena.height());
         let (w, h) = (self.width, self.height);
+        let levels = [scene.above, scene.wall, scene.band, scene.floor];
         let pixels = img.pixels_mut();
-        for u in 0..w {
-            let wall = arena
-                .ray_cast(&origin, &direction(pose.theta + self.azimuth[u]), range)
-                .unwrap_or(range);
-            let slopes = &self.slope[u * h..(u + 1) * h];
-            // The slopes fall monotonically down the column, and so does the height z = H + wall
-            // s at which each ray meets the wall: the column is above / wall / band / floor from
-            // top to bottom, with boundaries found by binary search.
-            let h0 = self.cam_height;
-            let above = slopes.partition_point(|s| h0 + wall * s >= scene.wall_height);
-            let wall_end = slopes.partition_point(|s| h0 + wall * s >= scene.band_height);
-            let band_end = slopes.partition_point(|s| !(*s < 0.0 && h0 <= -s * wall));
-            let runs = [
-                (0, above, scene.above),
-                (above, wall_end.max(above), scene.wall),
-                (
-                    wall_end.max(above),
-                    band_end.max(wall_end).max(above),
-                    scene.band,
-                ),
-                (band_end.max(wall_end).max(above), h, scene.floor),
-            ];
-            for (start, end, value) in runs {
-                for v in start..end {
-                    pixels[v * w + u] = value;
+        // The previous column's boundaries: the wall's distance changes little from one column
+        // to the next, so each boundary is searched for from there.
+        let mut hint = [h / 2; 3];
+        let mut ends = [[0u32; COLUMN_BLOCK]; 3];
+        for u0 in (0..w).step_by(COLUMN_BLOCK) {
+            let n = COLUMN_BLOCK.min(w - u0);
+            for i in 0..n {
+                let u = u0 + i;
+                let wall = arena
+                    .ray_cast(&origin, &direction(pose.theta + self.azimuth[u]), range)
+                    .unwrap_or(range);
+                let column = self.column_ends(u, wall, scene, &mut hint);
+                for (end, e) in ends.iter_mut().zip(column) {
+                    // At most the height, which Camera::MAX_PIXELS keeps below 2^22.
+                    end[i] = e as u32;
                 }
             }
+            let [above, wall, band] = &ends;
+            fill_rows(pixels, w, u0, [&above[..n], &wall[..n], &band[..n]], levels);
         }
         Ok(())
+    }
+
+    /// Where column `u`'s runs end, top to bottom, for a wall `wall` cm away along its azimuth:
+    /// above the wall in rows `0..ends[0]`, the wall to `ends[1]`, the band to `ends[2]`, the
+    /// floor to the bottom. `hint` holds the previous column's boundaries and is updated.
+    fn column_ends(&self, u: usize, wall: f64, scene: &Scene, hint: &mut [usize; 3]) -> [usize; 3] {
+        let h = self.height;
+        let slopes = &self.slope[u * h..(u + 1) * h];
+        // The slopes fall down the column (`monotone`), and so does the height z = H + wall s
+        // at which each ray meets the wall: each test below is true down to a boundary and false
+        // below it.
+        let (h0, m) = (self.cam_height, self.monotone);
+        let mut ends = [
+            boundary(m, slopes, &mut hint[0], |s| {
+                h0 + wall * s >= scene.wall_height
+            }),
+            boundary(m, slopes, &mut hint[1], |s| {
+                h0 + wall * s >= scene.band_height
+            }),
+            boundary(m, slopes, &mut hint[2], |s| !(s < 0.0 && h0 <= -s * wall)),
+        ];
+        // Each run starts where the one above it ends (the floor's test can end before the
+        // band's, where the ray meets the floor short of the wall).
+        ends[1] = ends[1].max(ends[0]);
+        ends[2] = ends[2].max(ends[1]);
+        ends
+    }
+}
+
+/// Columns rendered together: their boundaries are kept on the stack and their pixels written
+/// row by row (contiguous bytes) rather than column by column.
+const COLUMN_BLOCK: usize = 64;
+
+/// The first index of `slopes` at which `test` is false, for a test true down to a boundary and
+/// false below it: on a `monotone` column found by walking from `hint` (in as many steps as the
+/// boundary is away from it; the same index as a binary search), else by a binary search.
+/// `hint` becomes the index found.
+fn boundary(monotone: bool, slopes: &[f64], hint: &mut usize, test: impl Fn(f64) -> bool) -> usize {
+    let k = if monotone {
+        let mut k = (*hint).min(slopes.len());
+        while k > 0 && !test(slopes[k - 1]) {
+            k -= 1;
+        }
+        while k < slopes.len() && test(slopes[k]) {
+            k += 1;
+        }
+        k
+    } else {
+        slopes.partition_point(|s| test(*s))
+    };
+    *hint = k;
+    k
+}
+
+/// Writes columns `u0..u0 + n` of the `w`-wide image `pixels`, the n columns' run ends given
+/// (`ends[0] <= ends[1] <= ends[2]` in each column), in the gray levels `levels` (above, wall,
+/// band, floor). A row whose part is all one run is filled whole.
+fn fill_rows(pixels: &mut [u8], w: usize, u0: usize, ends: [&[u32]; 3], levels: [u8; 4]) {
+    let n = ends[0].len();
+    let range = |e: &[u32]| {
+        e.iter()
+            .fold((u32::MAX, 0), |(lo, hi), x| (lo.min(*x), hi.max(*x)))
+    };
+    let [(a_lo, a_hi), (b_lo, b_hi), (c_lo, c_hi)] = ends.map(range);
+    let [above, wall, band] = ends;
+    for (v, row) in pixels.chunks_exact_mut(w).enumerate() {
+        let part = &mut row[u0..u0 + n];
+        // At most the height (below 2^22).
+        let v = v as u32;
+        if v < a_lo {
+            part.fill(levels[0]);
+        } else if v >= a_hi && v < b_lo {
+            part.fill(levels[1]);
+        } else if v >= b_hi && v < c_lo {
+            part.fill(levels[2]);
+        } else if v >= c_hi {
+            part.fill(levels[3]);
+        } else {
+            for (((p, a), b), c) in part.iter_mut().zip(above).zip(wall).zip(band) {
+                *p = if v < *a {
+                    levels[0]
+                } else if v < *b {
+                    levels[1]
+                } else if v < *c {
+                    levels[2]
+                } else {
+                    levels[3]
+                };
+            }
+        }
     }
 }
 
@@ -496,6 +583,9 @@ impl ParamGuard for CameraBuilder {
                 "every pixel looks at or above the horizon",
             ));
         }
+        let monotone = slope
+            .chunks_exact(height)
+            .all(|column| column.windows(2).all(|p| p[1] <= p[0]));
         Ok(Camera {
             width,
             height,
@@ -505,6 +595,10 @@ impl ParamGuard for CameraBuilder {
             hfov,
             azimuth,
             slope,
+            monotone,
         })
     }
 }
+
+#[cfg(test)]
+pub(crate) mod tests;

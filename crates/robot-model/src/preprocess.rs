@@ -173,29 +173,53 @@ impl Preprocessor {
     /// [`Error::ImageSize`] if `img` is not of the preprocessing's image size.
     pub fn cells(&self, img: &GrayImage) -> Result<Vec<u8>> {
         img.check_size(self.width, self.height)?;
-        let (w, h, c, r) = (self.width, self.height, self.cols, self.rows);
-        // Counts per cell: a cell holds at most w x h pixels, which fits in usize.
-        let mut black = vec![0usize; c * r];
+        let (w, c, r) = (self.width, self.cols, self.rows);
         let bounds: Vec<(usize, usize)> = (0..c).map(|i| (i * w / c, (i + 1) * w / c)).collect();
-        for (y, row) in img.pixels().chunks_exact(w).enumerate() {
-            let cy = y * r / h;
-            let counts = &mut black[cy * c..(cy + 1) * c];
-            for (count, (x0, x1)) in counts.iter_mut().zip(&bounds) {
-                *count += row[*x0..*x1]
-                    .iter()
-                    .filter(|p| **p <= self.black_level)
-                    .count();
+        let mut out = Vec::with_capacity(c * r);
+        // Black pixels per image column over a cell row's rows (in chunks that a u16 counts:
+        // the comparisons and sums run across whole rows), then summed over each cell's columns.
+        let mut per_column = vec![0u16; w];
+        let mut black = vec![0usize; c];
+        for i in 0..r {
+            let (y0, y1) = self.row_span(i);
+            black.fill(0);
+            for chunk in img.pixels()[y0 * w..y1 * w].chunks(w.saturating_mul(u16::MAX.into())) {
+                per_column.fill(0);
+                for row in chunk.chunks_exact(w) {
+                    for (n, p) in per_column.iter_mut().zip(row) {
+                        *n += u16::from(*p <= self.black_level);
+                    }
+                }
+                for (b, (x0, x1)) in black.iter_mut().zip(&bounds) {
+                    *b += per_column[*x0..*x1]
+                        .iter()
+                        .map(|n| usize::from(*n))
+                        .sum::<usize>();
+                }
             }
+            let rows = self.threshold_rows(i);
+            out.extend(black.iter().zip(&bounds).map(|(b, (x0, x1))| {
+                u8::from(*b as f64 >= self.threshold * ((x1 - x0) * rows) as f64)
+            }));
         }
-        let span = |i: usize, n: usize, cells: usize| (i + 1) * n / cells - i * n / cells;
-        Ok(black
-            .iter()
-            .enumerate()
-            .map(|(i, b)| {
-                let total = span(i % c, w, c) * span(i / c, h, r);
-                u8::from(*b as f64 >= self.threshold * total as f64)
-            })
-            .collect())
+        Ok(out)
+    }
+
+    /// The image rows of cell row `i`: those y with y x rows / height = i.
+    fn row_span(&self, i: usize) -> (usize, usize) {
+        // The first y with y r / h >= i is the ceiling of i h / r (no overflow: i <= r and
+        // r h fits, checked by the builder).
+        let first = |i: usize| {
+            let q = i * self.height;
+            q / self.rows + usize::from(q % self.rows != 0)
+        };
+        (first(i), first(i + 1))
+    }
+
+    /// The rows that cell row `i`'s threshold counts: (i + 1) h / r - i h / r.
+    fn threshold_rows(&self, i: usize) -> usize {
+        let (h, r) = (self.height, self.rows);
+        (i + 1) * h / r - i * h / r
     }
 
     /// The blur of binary `cells` (row by row, `cols x rows`).
@@ -221,12 +245,11 @@ impl Preprocessor {
                 continue;
             }
             let (x0, y0) = (i as i64 % c, i as i64 / c);
-            for dy in -reach..=reach {
-                for dx in -reach..=reach {
-                    let (x, y) = (x0 + dx, y0 + dy);
-                    if x < 0 || y < 0 || x >= c || y >= r {
-                        continue;
-                    }
+            // The reach clipped to the grid, in the same order as the whole square.
+            for y in (y0 - reach).max(0)..=(y0 + reach).min(r - 1) {
+                let dy = y - y0;
+                for x in (x0 - reach).max(0)..=(x0 + reach).min(c - 1) {
+                    let dx = x - x0;
                     let d = match self.distance {
                         CellDistance::Chebyshev => dx.abs().max(dy.abs()),
                         CellDistance::Manhattan => dx.abs() + dy.abs(),
@@ -492,3 +515,6 @@ impl ParamGuard for PreprocessorBuilder {
         })
     }
 }
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,163 @@
+//! The cells and the blur against the ones they replaced (issue 22), bit for bit: each image
+//! row counted cell by cell, and the blur's square visited whole.
+
+use super::*;
+use crate::camera::tests::{arenas, poses};
+use crate::{Camera, Scene};
+use rand::{RngExt, SeedableRng};
+
+/// The cells before issue 22, kept as they were.
+fn reference_cells(pre: &Preprocessor, img: &GrayImage) -> Vec<u8> {
+    let (w, h, c, r) = (pre.width, pre.height, pre.cols, pre.rows);
+    let mut black = vec![0usize; c * r];
+    let bounds: Vec<(usize, usize)> = (0..c).map(|i| (i * w / c, (i + 1) * w / c)).collect();
+    for (y, row) in img.pixels().chunks_exact(w).enumerate() {
+        let cy = y * r / h;
+        let counts = &mut black[cy * c..(cy + 1) * c];
+        for (count, (x0, x1)) in counts.iter_mut().zip(&bounds) {
+            *count += row[*x0..*x1]
+                .iter()
+                .filter(|p| **p <= pre.black_level)
+                .count();
+        }
+    }
+    let span = |i: usize, n: usize, cells: usize| (i + 1) * n / cells - i * n / cells;
+    black
+        .iter()
+        .enumerate()
+        .map(|(i, b)| {
+            let total = span(i % c, w, c) * span(i / c, h, r);
+            u8::from(*b as f64 >= pre.threshold * total as f64)
+        })
+        .collect()
+}
+
+/// The blur before issue 22, kept as it was.
+fn reference_blur(pre: &Preprocessor, cells: &[u8]) -> Vec<f32> {
+    let (c, r) = (pre.cols as i64, pre.rows as i64);
+    let reach = (pre.blur.len() as i64 - 1).min(c.max(r) - 1);
+    let mut out = vec![0.0f32; cells.len()];
+    for (i, v) in cells.iter().enumerate() {
+        if *v == 0 {
+            continue;
+        }
+        let (x0, y0) = (i as i64 % c, i as i64 / c);
+        for dy in -reach..=reach {
+            for dx in -reach..=reach {
+                let (x, y) = (x0 + dx, y0 + dy);
+                if x < 0 || y < 0 || x >= c || y >= r {
+                    continue;
+                }
+                let d = match pre.distance {
+                    CellDistance::Chebyshev => dx.abs().max(dy.abs()),
+                    CellDistance::Manhattan => dx.abs() + dy.abs(),
+                };
+                let Some(w) = pre.blur.get(d as usize) else {
+                    continue;
+                };
+                let o = &mut out[(y * c + x) as usize];
+                *o = match pre.combine {
+                    BlurCombine::Max => o.max(*w),
+                    BlurCombine::SumCapped => (*o + w).min(1.0),
+                };
+            }
+        }
+    }
+    out
+}
+
+/// Asserts that `pre` gives `img` the reference's cells and features, bit for bit.
+fn assert_same(pre: &Preprocessor, img: &GrayImage, what: &str) {
+    let cells = pre.cells(img).unwrap();
+    assert_eq!(cells, reference_cells(pre, img), "cells, {what}");
+    let fast: Vec<u32> = pre
+        .features(img)
+        .unwrap()
+        .iter()
+        .map(|v| v.to_bits())
+        .collect();
+    let reference: Vec<u32> = reference_blur(pre, &cells)
+        .iter()
+        .map(|v| v.to_bits())
+        .collect();
+    assert_eq!(fast, reference, "features, {what}");
+}
+
+/// Every blur variant on the paper's grid, and thresholds that fall on whole pixel counts.
+fn preprocessors(width: usize, height: usize, cols: usize, rows: usize) -> Vec<Preprocessor> {
+    let b = || {
+        Preprocessor::builder()
+            .image(width, height)
+            .cells(cols, rows)
+    };
+    vec![
+        b().build().unwrap(),
+        b().cell_distance(CellDistance::Manhattan)
+            .combine(BlurCombine::SumCapped)
+            .threshold(0.5)
+            .build()
+            .unwrap(),
+        b().combine(BlurCombine::SumCapped)
+            .blur(vec![0.9, 0.4, 0.3, 0.2, 0.1])
+            .threshold(1.0)
+            .build()
+            .unwrap(),
+        b().blur(vec![])
+            .black_level(0)
+            .threshold(0.05)
+            .build()
+            .unwrap(),
+    ]
+}
+
+#[test]
+fn the_column_count_cells_and_the_clipped_blur_equal_the_reference_on_rendered_frames() {
+    let cam = Camera::vsam().unwrap();
+    let scene = Scene::vsam();
+    let pres = preprocessors(160, 120, 12, 9);
+    let mut frames = 0;
+    for arena in &arenas() {
+        for (p, pose) in poses(arena).iter().enumerate() {
+            let img = cam.render(arena, pose, &scene).unwrap();
+            // The paper's preprocessing on every frame, the variants on every 4th.
+            for pre in pres.iter().take(if p % 4 == 0 { pres.len() } else { 1 }) {
+                assert_same(pre, &img, &format!("{pose:?}"));
+            }
+            frames += 1;
+        }
+    }
+    assert!(frames > 10_000, "{frames}");
+}
+
+#[test]
+fn the_column_count_cells_and_the_clipped_blur_equal_the_reference_on_random_images() {
+    let mut rng = rand::rngs::StdRng::seed_from_u64(22);
+    // Sizes that divide evenly and not, one cell, one pixel per cell, and a cell row of more
+    // rows than a u16 counts (the per-column counts are flushed in chunks).
+    let shapes = [
+        (160, 120, 12, 9, 40),
+        (17, 5, 4, 3, 40),
+        (13, 29, 13, 29, 20),
+        (1, 1, 1, 1, 5),
+        (3, 140_000, 2, 2, 2),
+    ];
+    for (w, h, c, r, n) in shapes {
+        for pre in preprocessors(w, h, c, r) {
+            for k in 0..n {
+                // From almost no black pixels to almost all.
+                let p_black = f64::from(k % 10) / 9.0;
+                let pixels = (0..w * h)
+                    .map(|_| {
+                        if rng.random_bool(p_black) {
+                            rng.random_range(0..=64)
+                        } else {
+                            rng.random_range(65..=255)
+                        }
+                    })
+                    .collect();
+                let img = GrayImage::from_pixels(w, h, pixels).unwrap();
+                assert_same(&pre, &img, &format!("{w} x {h}, {c} x {r}, image {k}"));
+            }
+        }
+    }
+}
