@@ -363,16 +363,13 @@ fn fill_rows(pixels: &mut [u8], w: usize, u0: usize, ends: [&[u32]; 3], levels: 
         } else if v >= c_hi {
             part.fill(levels[3]);
         } else {
+            // Branch-free, so that it runs on vectors: as the ends nest (a <= b <= c), each
+            // boundary passed flips the level from one run's to the next's.
+            let [l0, l1, l2, l3] = levels.map(u32::from);
+            let (d1, d2, d3) = (l0 ^ l1, l1 ^ l2, l2 ^ l3);
             for (((p, a), b), c) in part.iter_mut().zip(above).zip(wall).zip(band) {
-                *p = if v < *a {
-                    levels[0]
-                } else if v < *b {
-                    levels[1]
-                } else if v < *c {
-                    levels[2]
-                } else {
-                    levels[3]
-                };
+                let past = |end: &u32| 0u32.wrapping_sub(u32::from(v >= *end));
+                *p = (l0 ^ (past(a) & d1) ^ (past(b) & d2) ^ (past(c) & d3)) as u8;
             }
         }
     }

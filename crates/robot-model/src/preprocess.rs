@@ -176,18 +176,19 @@ impl Preprocessor {
         let (w, c, r) = (self.width, self.cols, self.rows);
         let bounds: Vec<(usize, usize)> = (0..c).map(|i| (i * w / c, (i + 1) * w / c)).collect();
         let mut out = Vec::with_capacity(c * r);
-        // Black pixels per image column over a cell row's rows (in chunks that a u16 counts:
-        // the comparisons and sums run across whole rows), then summed over each cell's columns.
-        let mut per_column = vec![0u16; w];
+        // Black pixels per image column over a cell row's rows (in chunks of 255 rows, which a
+        // byte counts: the comparisons and sums run across whole rows, 16 pixels a vector), then
+        // summed over each cell's columns.
+        let mut per_column = vec![0u8; w];
         let mut black = vec![0usize; c];
         for i in 0..r {
             let (y0, y1) = self.row_span(i);
             black.fill(0);
-            for chunk in img.pixels()[y0 * w..y1 * w].chunks(w.saturating_mul(u16::MAX.into())) {
+            for chunk in img.pixels()[y0 * w..y1 * w].chunks(w.saturating_mul(u8::MAX.into())) {
                 per_column.fill(0);
                 for row in chunk.chunks_exact(w) {
                     for (n, p) in per_column.iter_mut().zip(row) {
-                        *n += u16::from(*p <= self.black_level);
+                        *n += u8::from(*p <= self.black_level);
                     }
                 }
                 for (b, (x0, x1)) in black.iter_mut().zip(&bounds) {
@@ -205,18 +206,18 @@ impl Preprocessor {
         Ok(out)
     }
 
-    /// The image rows of cell row `i`: those y with y x rows / height = i.
+    /// The image rows of cell row `i`: those y with y x rows / height = i (the first is the
+    /// ceiling of i x height / rows; no overflow: i <= rows and rows x height fits, checked by
+    /// the builder).
     fn row_span(&self, i: usize) -> (usize, usize) {
-        // The first y with y r / h >= i is the ceiling of i h / r (no overflow: i <= r and
-        // r h fits, checked by the builder).
-        let first = |i: usize| {
-            let q = i * self.height;
-            q / self.rows + usize::from(q % self.rows != 0)
-        };
+        let first = |i: usize| (i * self.height).div_ceil(self.rows);
         (first(i), first(i + 1))
     }
 
-    /// The rows that cell row `i`'s threshold counts: (i + 1) h / r - i h / r.
+    /// The rows that cell row `i`'s threshold counts: (i + 1) h / r - i h / r, rounded down.
+    /// These are not always [`row_span`](Self::row_span)'s rows (on 120 rows in 9 cells: 13,
+    /// 13, 14, ... against 14, 13, 13, ...); kept as the cells have been computed so far (see
+    /// issue 22's report).
     fn threshold_rows(&self, i: usize) -> usize {
         let (h, r) = (self.height, self.rows);
         (i + 1) * h / r - i * h / r

@@ -133,13 +133,13 @@ fn the_column_count_cells_and_the_clipped_blur_equal_the_reference_on_rendered_f
 fn the_column_count_cells_and_the_clipped_blur_equal_the_reference_on_random_images() {
     let mut rng = rand::rngs::StdRng::seed_from_u64(22);
     // Sizes that divide evenly and not, one cell, one pixel per cell, and a cell row of more
-    // rows than a u16 counts (the per-column counts are flushed in chunks).
+    // rows than a byte counts (the per-column counts are flushed every 255 rows).
     let shapes = [
         (160, 120, 12, 9, 40),
         (17, 5, 4, 3, 40),
         (13, 29, 13, 29, 20),
         (1, 1, 1, 1, 5),
-        (3, 140_000, 2, 2, 2),
+        (3, 1_100, 2, 2, 5),
     ];
     for (w, h, c, r, n) in shapes {
         for pre in preprocessors(w, h, c, r) {
