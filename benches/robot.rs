@@ -1,5 +1,5 @@
-//! robot-model: camera render plus VSAM preprocessing (frames per second, one core) and the NXT
-//! world's step (steps per second).
+//! robot-model: camera render plus VSAM preprocessing (frames per second, one core), each alone,
+//! and the NXT world's step (steps per second).
 //!
 //! `cargo bench -p somrl-benches --bench robot`
 
@@ -26,6 +26,23 @@ fn benches(c: &mut Criterion) {
             cam.render_into(&arena, &pose, &scene, &mut img).unwrap();
             black_box(pre.features(&img).unwrap())
         })
+    });
+    // The two halves alone: the render, then the preprocessing of one rendered frame.
+    g.bench_function("camera_render", |b| {
+        let mut i = 0u32;
+        b.iter(|| {
+            i = i.wrapping_add(1);
+            let theta = (i % 628) as f64 / 100.0;
+            let pose = Pose::new(45.0, 30.0 + (i % 120) as f64, theta).unwrap();
+            cam.render_into(&arena, &pose, &scene, &mut img).unwrap();
+            black_box(img.pixels()[0])
+        })
+    });
+    let frame = cam
+        .render(&arena, &Pose::new(30.0, 150.0, 1.0).unwrap(), &scene)
+        .unwrap();
+    g.bench_function("vsam_preprocess", |b| {
+        b.iter(|| black_box(pre.features(black_box(&frame)).unwrap()))
     });
     g.bench_function("nxt_world_step", |b| {
         let mut world = NxtWorld::new(NxtConfig::paper().unwrap()).unwrap();
