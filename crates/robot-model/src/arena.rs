@@ -139,6 +139,32 @@ impl Arena {
         hit.then_some(best)
     }
 
+    /// [`Arena::ray_cast`] from one `origin` along each direction (`dx[i]`, `dy[i]`), with
+    /// `max_range` where nothing is within it: `out[i]` is
+    /// `ray_cast(origin, &Vector::new(dx[i], dy[i]), max_range).unwrap_or(max_range)` bit for bit
+    /// (the same arithmetic, with the wall pieces in the outer loop so that the rays run on
+    /// vectors; the nearest distance does not depend on the order of the pieces). The slices are
+    /// taken to their shortest length.
+    #[inline]
+    pub(crate) fn ray_cast_many(
+        &self,
+        origin: &Point,
+        dx: &[f64],
+        dy: &[f64],
+        max_range: f64,
+        out: &mut [f64],
+    ) {
+        let n = out.len().min(dx.len()).min(dy.len());
+        let (dx, dy, out) = (&dx[..n], &dy[..n], &mut out[..n]);
+        out.fill(max_range);
+        for s in &self.segments {
+            for ((best, x), y) in out.iter_mut().zip(dx).zip(dy) {
+                let (t, meets) = s.ray_meets(origin, *x, *y);
+                *best = if meets && t <= *best { t } else { *best };
+            }
+        }
+    }
+
     /// The distance (cm) from `origin` along unit direction `dir` to the nearest wall or
     /// obstacle within `max_range`, with the angle of incidence (rad, [`Segment::incidence`]) on
     /// the piece it meets (at a corner, where two pieces meet at the same distance, the smaller

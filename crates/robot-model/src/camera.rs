@@ -268,14 +268,21 @@ impl Camera {
         // to the next, so each boundary is searched for from there.
         let mut hint = [h / 2; 3];
         let mut ends = [[0u32; COLUMN_BLOCK]; 3];
+        let (mut dx, mut dy, mut walls) = (
+            [0.0; COLUMN_BLOCK],
+            [0.0; COLUMN_BLOCK],
+            [0.0; COLUMN_BLOCK],
+        );
         for u0 in (0..w).step_by(COLUMN_BLOCK) {
             let n = COLUMN_BLOCK.min(w - u0);
+            // The block's rays, cast together (as `Arena::ray_cast`, bit for bit).
             for i in 0..n {
-                let u = u0 + i;
-                let wall = arena
-                    .ray_cast(&origin, &direction(pose.theta + self.azimuth[u]), range)
-                    .unwrap_or(range);
-                let column = self.column_ends(u, wall, scene, &mut hint);
+                let d = direction(pose.theta + self.azimuth[u0 + i]);
+                (dx[i], dy[i]) = (d.x, d.y);
+            }
+            arena.ray_cast_many(&origin, &dx[..n], &dy[..n], range, &mut walls[..n]);
+            for (i, wall) in walls[..n].iter().enumerate() {
+                let column = self.column_ends(u0 + i, *wall, scene, &mut hint);
                 for (end, e) in ends.iter_mut().zip(column) {
                     // At most the height, which Camera::MAX_PIXELS keeps below 2^22.
                     end[i] = e as u32;

@@ -105,15 +105,20 @@ impl Segment {
     /// never does).
     #[inline]
     pub fn ray_hit(&self, origin: &Point, dir: &Vector) -> Option<f64> {
+        let (t, meets) = self.ray_meets(origin, dir.x, dir.y);
+        meets.then_some(t)
+    }
+
+    /// [`Segment::ray_hit`] without branches, for rays on vectors: the distance t (meaningless
+    /// where it does not meet) and whether the ray of direction (`dx`, `dy`) meets the segment.
+    #[inline(always)]
+    pub(crate) fn ray_meets(&self, origin: &Point, dx: f64, dy: f64) -> (f64, bool) {
         let e = self.b - self.a;
-        let denom = dir.x * e.y - dir.y * e.x;
-        if denom == 0.0 {
-            return None;
-        }
+        let denom = dx * e.y - dy * e.x;
         let w = self.a - origin;
         let t = (w.x * e.y - w.y * e.x) / denom;
-        let u = (w.x * dir.y - w.y * dir.x) / denom;
-        (t >= 0.0 && (0.0..=1.0).contains(&u)).then_some(t)
+        let u = (w.x * dy - w.y * dx) / denom;
+        (t, denom != 0.0 && t >= 0.0 && (0.0..=1.0).contains(&u))
     }
 
     /// The angle of incidence (rad, in [0, pi/2]) of a ray of unit direction `dir` on this

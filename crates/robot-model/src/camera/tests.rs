@@ -1,8 +1,8 @@
-//! The render against the one it replaced (issue 22), bit for bit: one ray cast and three
-//! binary searches per column, then the column's pixels one by one.
+//! The render against the one it replaced (issue 22), bit for bit: one ray cast (segment by
+//! segment) and three binary searches per column, then the column's pixels one by one.
 
 use super::*;
-use crate::geometry::{Point, Polygon};
+use crate::geometry::{Point, Polygon, Vector};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
 
 /// The render before issue 22, kept as it was: the reference the fast one must equal.
@@ -13,9 +13,13 @@ fn reference_render(cam: &Camera, arena: &Arena, pose: &Pose, scene: &Scene) -> 
     let (w, h) = (cam.width, cam.height);
     let pixels = img.pixels_mut();
     for u in 0..w {
-        let wall = arena
-            .ray_cast(&origin, &direction(pose.theta + cam.azimuth[u]), range)
-            .unwrap_or(range);
+        let wall = reference_ray_cast(
+            arena,
+            &origin,
+            &direction(pose.theta + cam.azimuth[u]),
+            range,
+        )
+        .unwrap_or(range);
         let slopes = &cam.slope[u * h..(u + 1) * h];
         let h0 = cam.cam_height;
         let above = slopes.partition_point(|s| h0 + wall * s >= scene.wall_height);
@@ -38,6 +42,32 @@ fn reference_render(cam: &Camera, arena: &Arena, pose: &Pose, scene: &Scene) -> 
         }
     }
     img
+}
+
+/// `Arena::ray_cast` and `Segment::ray_hit` before issue 22, kept as they were.
+fn reference_ray_cast(arena: &Arena, origin: &Point, dir: &Vector, max_range: f64) -> Option<f64> {
+    let ray_hit = |s: &crate::Segment| {
+        let e = s.b - s.a;
+        let denom = dir.x * e.y - dir.y * e.x;
+        if denom == 0.0 {
+            return None;
+        }
+        let w = s.a - origin;
+        let t = (w.x * e.y - w.y * e.x) / denom;
+        let u = (w.x * dir.y - w.y * dir.x) / denom;
+        (t >= 0.0 && (0.0..=1.0).contains(&u)).then_some(t)
+    };
+    let mut best = max_range;
+    let mut hit = false;
+    for s in arena.segments() {
+        if let Some(t) = ray_hit(s)
+            && t <= best
+        {
+            best = t;
+            hit = true;
+        }
+    }
+    hit.then_some(best)
 }
 
 /// Poses over the whole of `arena` and beyond it: on the walls, a few mm from them, in the
