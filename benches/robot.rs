@@ -17,13 +17,16 @@ fn benches(c: &mut Criterion) {
     let scene = Scene::vsam();
     let pre = Preprocessor::vsam();
     let mut img = GrayImage::new(160, 120, 0).unwrap();
+    // The i-th pose of a sweep along the arena's middle, all headings.
+    let pose = |i: u32| {
+        let theta = (i % 628) as f64 / 100.0;
+        Pose::new(45.0, 30.0 + (i % 120) as f64, theta).unwrap()
+    };
     g.bench_function("camera_render_and_preprocess", |b| {
         let mut i = 0u32;
         b.iter(|| {
             i = i.wrapping_add(1);
-            let theta = (i % 628) as f64 / 100.0;
-            let pose = Pose::new(45.0, 30.0 + (i % 120) as f64, theta).unwrap();
-            cam.render_into(&arena, &pose, &scene, &mut img).unwrap();
+            cam.render_into(&arena, &pose(i), &scene, &mut img).unwrap();
             black_box(pre.features(&img).unwrap())
         })
     });
@@ -32,9 +35,7 @@ fn benches(c: &mut Criterion) {
         let mut i = 0u32;
         b.iter(|| {
             i = i.wrapping_add(1);
-            let theta = (i % 628) as f64 / 100.0;
-            let pose = Pose::new(45.0, 30.0 + (i % 120) as f64, theta).unwrap();
-            cam.render_into(&arena, &pose, &scene, &mut img).unwrap();
+            cam.render_into(&arena, &pose(i), &scene, &mut img).unwrap();
             black_box(img.pixels()[0])
         })
     });
