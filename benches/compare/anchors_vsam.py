@@ -158,10 +158,10 @@ class Camera:
 
 
 class Preprocessor:
-    """Preprocessor::vsam: a pixel is black at gray level <= 64; column x falls in cell column i
-    where i * 160 // 12 <= x < (i + 1) * 160 // 12 and row y in cell row j where
-    j * 120 // 9 <= y < (j + 1) * 120 // 9; a cell is 1 when its black count is >= 0.2 x (its
-    column span x its row span), as preprocess.rs counts and divides; then the blur.
+    """Preprocessor::vsam: a pixel is black at gray level <= 64; row y falls in cell row
+    y * 9 // 120 and column x in cell column i where i * 160 // 12 <= x < (i + 1) * 160 // 12; a
+    cell is 1 when its black count is >= 0.2 x (its column span x its row span), the row span
+    taken from the bounds i * 120 // 9 (as preprocess.rs counts and divides); then the blur.
 
     The counts are two products with 0/1 membership matrices (exact in f32: at most 196 per
     cell), and "a set cell within Chebyshev distance k" two products with band matrices
@@ -169,8 +169,8 @@ class Preprocessor:
     sliding-window maxima took 4x and 20x longer here)."""
 
     def __init__(self):
-        cell_of = lambda n, cells: np.searchsorted(np.arange(cells) * n // cells, np.arange(n), side="right") - 1
-        ys, xs = cell_of(HEIGHT, ROWS), cell_of(WIDTH, COLS)
+        ys = np.arange(HEIGHT) * ROWS // HEIGHT
+        xs = np.searchsorted(np.arange(COLS) * WIDTH // COLS, np.arange(WIDTH), side="right") - 1
         self.rows = (ys[None, :] == np.arange(ROWS)[:, None]).astype(np.float32)  # (9, 120)
         self.cols = (xs[:, None] == np.arange(COLS)[None, :]).astype(np.float32)  # (160, 12)
         span = lambda n, cells: np.diff(np.arange(cells + 1) * n // cells)

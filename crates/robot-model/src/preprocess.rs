@@ -37,11 +37,7 @@ pub enum BlurCombine {
 ///
 /// The paper leaves open the distance and how overlapping contributions combine; the defaults are
 /// the Chebyshev distance and the maximum (see [`CellDistance`], [`BlurCombine`]). Cells split
-/// the image as evenly as integers allow: cell (i, j) spans columns i*W/cols to (i+1)*W/cols
-/// and rows j*H/rows to (j+1)*H/rows (rounded down; on 160 x 120 in 12 x 9, 13 or 14 pixels
-/// each way), and its threshold is the fraction of those pixels. (Before the fix of issue 22,
-/// an image row y counted in cell row y*rows/H while the threshold took the spans above, so
-/// that some cells counted 14 rows against a 13-row total or the reverse.)
+/// the image as evenly as integers allow: cell i spans columns i*W/cols to (i+1)*W/cols.
 ///
 /// ```
 /// use robot_model::{GrayImage, Preprocessor};
@@ -202,20 +198,29 @@ impl Preprocessor {
                         .sum::<usize>();
                 }
             }
-            // The fraction is of the pixels counted: the cell's own columns and rows.
+            let rows = self.threshold_rows(i);
             out.extend(black.iter().zip(&bounds).map(|(b, (x0, x1))| {
-                u8::from(*b as f64 >= self.threshold * ((x1 - x0) * (y1 - y0)) as f64)
+                u8::from(*b as f64 >= self.threshold * ((x1 - x0) * rows) as f64)
             }));
         }
         Ok(out)
     }
 
-    /// The image rows of cell row `i`: i x height / rows to (i + 1) x height / rows, rounded
-    /// down, as the columns (no overflow: i < rows and rows x height fits, checked by the
-    /// builder).
+    /// The image rows of cell row `i`: those y with y x rows / height = i (the first is the
+    /// ceiling of i x height / rows; no overflow: i <= rows and rows x height fits, checked by
+    /// the builder).
     fn row_span(&self, i: usize) -> (usize, usize) {
-        let first = |i: usize| i * self.height / self.rows;
+        let first = |i: usize| (i * self.height).div_ceil(self.rows);
         (first(i), first(i + 1))
+    }
+
+    /// The rows that cell row `i`'s threshold counts: (i + 1) h / r - i h / r, rounded down.
+    /// These are not always [`row_span`](Self::row_span)'s rows (on 120 rows in 9 cells: 13,
+    /// 13, 14, ... against 14, 13, 13, ...); kept as the cells have been computed so far (see
+    /// issue 22's report).
+    fn threshold_rows(&self, i: usize) -> usize {
+        let (h, r) = (self.height, self.rows);
+        (i + 1) * h / r - i * h / r
     }
 
     /// The blur of binary `cells` (row by row, `cols x rows`).

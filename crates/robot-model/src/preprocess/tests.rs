@@ -1,21 +1,18 @@
 //! The cells and the blur against the ones they replaced (issue 22), bit for bit: each image
-//! row counted cell by cell, and the blur's square visited whole. (The cells' rows follow the
-//! one partition that issue 22's fix gave both the counts and the thresholds.)
+//! row counted cell by cell, and the blur's square visited whole.
 
 use super::*;
 use crate::camera::tests::{arenas, poses};
 use crate::{Camera, Scene};
 use rand::{RngExt, SeedableRng};
 
-/// The cells before issue 22, kept as they were but for the fix: a row counts in the cell row
-/// whose span (the threshold's) holds it.
+/// The cells before issue 22, kept as they were.
 fn reference_cells(pre: &Preprocessor, img: &GrayImage) -> Vec<u8> {
     let (w, h, c, r) = (pre.width, pre.height, pre.cols, pre.rows);
     let mut black = vec![0usize; c * r];
     let bounds: Vec<(usize, usize)> = (0..c).map(|i| (i * w / c, (i + 1) * w / c)).collect();
     for (y, row) in img.pixels().chunks_exact(w).enumerate() {
-        // The cell row whose span i h / r .. (i + 1) h / r holds y.
-        let cy = (0..r).rfind(|i| i * h / r <= y).unwrap();
+        let cy = y * r / h;
         let counts = &mut black[cy * c..(cy + 1) * c];
         for (count, (x0, x1)) in counts.iter_mut().zip(&bounds) {
             *count += row[*x0..*x1]
@@ -162,34 +159,5 @@ fn the_column_count_cells_and_the_clipped_blur_equal_the_reference_on_random_ima
                 assert_same(&pre, &img, &format!("{w} x {h}, {c} x {r}, image {k}"));
             }
         }
-    }
-}
-
-#[test]
-fn a_cell_counts_the_rows_its_threshold_is_taken_of() {
-    // On 120 rows in 9 cells, cell row 0 is image rows 0-12 and cell row 2 rows 26-39 (13 and
-    // 14 rows, as i * 120 / 9 gives); the top-left cell is 13 x 13 = 169 pixels (20%: 33.8).
-    let pre = Preprocessor::vsam();
-    assert_eq!((pre.row_span(0), pre.row_span(2)), ((0, 13), (26, 40)));
-    // 34 black pixels: 21 in rows 0-12, 13 in row 13, which is cell row 1's. Counting row 13 in
-    // cell row 0 (as 13 * 9 / 120 = 0 did) made the cell 1.
-    let mut img = GrayImage::new(160, 120, 255).unwrap();
-    for k in 0..34 {
-        img.set(k % 13, if k < 21 { k / 13 } else { 13 }, 0);
-    }
-    let cells = pre.cells(&img).unwrap();
-    assert_eq!((cells[0], cells[12]), (0, 0));
-    // 34 within rows 0-12 make it 1; 36 in cell row 2's 14 x 13 = 182 pixels (20%: 36.4) do
-    // not, 37 do.
-    for (rows, black, cell) in [(0, 34, 1), (26, 36, 0), (26, 37, 1)] {
-        let mut img = GrayImage::new(160, 120, 255).unwrap();
-        for k in 0..black {
-            img.set(k % 13, rows + k / 13, 0);
-        }
-        assert_eq!(
-            pre.cells(&img).unwrap()[rows / 13 * 12],
-            cell,
-            "{black} from row {rows}"
-        );
     }
 }
