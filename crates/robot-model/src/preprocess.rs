@@ -37,7 +37,11 @@ pub enum BlurCombine {
 ///
 /// The paper leaves open the distance and how overlapping contributions combine; the defaults are
 /// the Chebyshev distance and the maximum (see [`CellDistance`], [`BlurCombine`]). Cells split
-/// the image as evenly as integers allow: cell i spans columns i*W/cols to (i+1)*W/cols.
+/// the image as evenly as integers allow: cell i spans columns i*W/cols to (i+1)*W/cols. Rows
+/// are split otherwise, a known inconsistency kept so far because the documented reproductions
+/// were made with it: image row y counts in cell row y*rows/H (rounded down), while a cell's
+/// threshold is taken of (i+1)*H/rows - i*H/rows rows; on 120 rows in 9 cells the two differ
+/// by a row in cell rows 0, 2, 3, 5, 6 and 8 (14 rows counted against 13, or 13 against 14).
 ///
 /// ```
 /// use robot_model::{GrayImage, Preprocessor};
@@ -216,8 +220,8 @@ impl Preprocessor {
 
     /// The rows that cell row `i`'s threshold counts: (i + 1) h / r - i h / r, rounded down.
     /// These are not always [`row_span`](Self::row_span)'s rows (on 120 rows in 9 cells: 13,
-    /// 13, 14, ... against 14, 13, 13, ...); kept as the cells have been computed so far (see
-    /// issue 22's report).
+    /// 13, 14, ... against 14, 13, 13, ...): the inconsistency the type's docs describe. Using
+    /// one partition for both changes the VSAM figures and tests outside this crate.
     fn threshold_rows(&self, i: usize) -> usize {
         let (h, r) = (self.height, self.rows);
         (i + 1) * h / r - i * h / r
