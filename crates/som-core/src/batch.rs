@@ -337,20 +337,31 @@ impl BatchAccumulator {
         // number of pieces, and few pieces keep the merging cheap.
         let pieces = pieces(data.n_samples());
         let per_piece = data.n_samples().div_ceil(pieces).div_ceil(CHUNK) * CHUNK * self.dim;
-        let run = |piece: &[T]| {
-            let mut p = Partial::zeros(self.units, self.dim);
+        // The pieces' sums are allocated here, on the calling thread, and freed here: the
+        // allocator then reuses their memory for the neighbourhood sums of `apply_batch`
+        // (allocated in a worker thread's arena, it stayed there, and a large map's peak
+        // memory held both).
+        let mut partials: Vec<Partial<T>> = (0..flat.len().div_ceil(per_piece))
+            .map(|_| Partial::zeros(self.units, self.dim))
+            .collect();
+        let run = |(p, piece): (&mut Partial<T>, &[T])| {
             for chunk in piece.chunks(CHUNK * self.dim) {
                 p.add_chunk(&codebook, chunk, &self.multipliers);
             }
-            p
         };
         #[cfg(feature = "parallel")]
-        let partials: Vec<Partial<T>> = {
+        {
             use rayon::prelude::*;
-            flat.par_chunks(per_piece).map(run).collect()
-        };
+            partials
+                .par_iter_mut()
+                .zip(flat.par_chunks(per_piece))
+                .for_each(run);
+        }
         #[cfg(not(feature = "parallel"))]
-        let partials: Vec<Partial<T>> = flat.chunks(per_piece).map(run).collect();
+        partials
+            .iter_mut()
+            .zip(flat.chunks(per_piece))
+            .for_each(run);
         for p in &partials {
             p.add_to(&mut self.sums, &mut self.counts)?;
             if !self.component_counts.is_empty() {
@@ -761,7 +772,7 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         if factor.is_nan() || factor <= 0.0 {
             return Ok(());
         }
-        let mut out = smoothing.apply(&v, width, &hit);
+        let mut out = smoothing.apply(v, width, &hit);
         // The new weights, checked before any is written: sums given through
         // `from_raw_parts`, or a neighbourhood's h, can make a mean overflow the float type.
         for (j, row) in out.chunks_exact_mut(width).enumerate() {

@@ -85,10 +85,9 @@ impl<'a> Smoothing<'a> {
 
     /// O = sum_k h_kj V_k / common factor, for `v` of units x `width` values (row k all zeros
     /// unless k is in `hit`, the units that won something, in increasing order).
-    pub(crate) fn apply(&self, v: &[f64], width: usize, hit: &[usize]) -> Vec<f64> {
-        let mut out = vec![0.0; v.len()];
+    pub(crate) fn apply(&self, mut v: Vec<f64>, width: usize, hit: &[usize]) -> Vec<f64> {
         if width == 0 {
-            return out;
+            return v;
         }
         match self {
             Self::Separable {
@@ -114,25 +113,29 @@ impl<'a> Smoothing<'a> {
                         }
                     }
                 });
-                // Along the rows.
-                for_each_line(&mut out, line, |rj, o_row| {
+                // Along the rows, into V's memory (V is not needed any more): two buffers of
+                // units x width values, not three, at the peak of a large map's epoch.
+                v.fill(0.0);
+                for_each_line(&mut v, line, |rj, o_row| {
                     for (rk, t_row) in t.chunks_exact(line).enumerate() {
                         if busy[rk] {
                             axpy(o_row, rows[rj.abs_diff(rk)], t_row);
                         }
                     }
                 });
+                v
             }
             Self::Pairs { h } => {
                 let n_hit = hit.len();
+                let mut out = vec![0.0; v.len()];
                 for_each_line(&mut out, width, |j, o| {
                     for (&k, &hkj) in hit.iter().zip(&h[j * n_hit..(j + 1) * n_hit]) {
                         axpy(o, hkj, &v[k * width..(k + 1) * width]);
                     }
                 });
+                out
             }
         }
-        out
     }
 }
 
@@ -191,7 +194,7 @@ mod tests {
                     }
                     let s = Smoothing::new(&lattice, &g, 0, &hit);
                     assert!(matches!(s, Smoothing::Separable { .. }));
-                    let got = s.apply(&v, width, &hit);
+                    let got = s.apply(v.clone(), width, &hit);
                     let kernel = g.kernel(0);
                     for j in 0..n {
                         for d in 0..width {
@@ -212,7 +215,7 @@ mod tests {
                     if let Ok(hex) = hex {
                         let p = Smoothing::new(&hex, &g, 0, &hit);
                         assert!(matches!(p, Smoothing::Pairs { .. }));
-                        let got = p.apply(&v, width, &hit);
+                        let got = p.apply(v.clone(), width, &hit);
                         for j in 0..n {
                             let want: f64 = hit
                                 .iter()
@@ -235,7 +238,7 @@ mod tests {
         v[0] = f64::INFINITY;
         v[39] = 1.0;
         let s = Smoothing::new(&lattice, &g, 0, &[0, 39]);
-        let out = s.apply(&v, 1, &[0, 39]);
+        let out = s.apply(v, 1, &[0, 39]);
         assert_eq!(out[39], 1.0);
         assert!(out[0].is_infinite());
     }

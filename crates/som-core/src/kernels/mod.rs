@@ -16,6 +16,8 @@ use crate::Float;
 
 #[cfg(test)]
 mod forced;
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod gemm_f32;
 mod masked;
 
 pub(crate) use masked::{
@@ -450,6 +452,39 @@ fn add_split_body<T: Float>(hi: &mut [i64], lo: &mut [i64], x: &[T], mult: &[f64
     }
 }
 
+/// xc = x - mu row by row (rows of `mu.len()` values) and each centred row's squared norm
+/// into `norms` (sixteen lanes summed pairwise: any order of the additions has the bound the
+/// batch winners' filter assumes, `gemm_winners.rs`).
+#[inline(always)]
+fn centre_rows_body<T: Float>(x: &[T], mu: &[T], xc: &mut [T], norms: &mut Vec<T>) {
+    let dim = mu.len();
+    for (c, r) in xc.chunks_exact_mut(dim).zip(x.chunks_exact(dim)) {
+        let mut acc = [T::zero(); LANES];
+        for ((cc, rc), mc) in c
+            .chunks_mut(LANES)
+            .zip(r.chunks(LANES))
+            .zip(mu.chunks(LANES))
+        {
+            for (k, ((o, a), m)) in cc.iter_mut().zip(rc).zip(mc).enumerate() {
+                *o = *a - *m;
+                acc[k] += *o * *o;
+            }
+        }
+        norms.push(reduce(&acc));
+    }
+}
+
+/// See [`centre_rows_body`]; compiled for AVX-512 where the CPU has it.
+#[inline]
+pub(crate) fn centre_rows<T: Float>(x: &[T], mu: &[T], xc: &mut [T], norms: &mut Vec<T>) {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx512() {
+        // SAFETY: the CPU supports AVX-512F, checked just above.
+        return unsafe { x86::centre_rows(x, mu, xc, norms) };
+    }
+    centre_rows_body(x, mu, xc, norms)
+}
+
 /// See [`add_split_body`]; compiled for AVX-512 (with its `f64` to `i64` conversions) where the
 /// CPU has it.
 ///
@@ -477,6 +512,13 @@ fn has_avx512_dq() -> bool {
 #[inline]
 fn has_avx2() -> bool {
     !portable_forced() && std::arch::is_x86_feature_detected!("avx2")
+}
+
+/// Whether the batch winners' products run in `gemm_f32` (AVX-512, `f32`).
+#[cfg(target_arch = "x86_64")]
+#[inline]
+pub(crate) fn has_gemm_f32() -> bool {
+    has_avx512()
 }
 
 #[cfg(target_arch = "x86_64")]

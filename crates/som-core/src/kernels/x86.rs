@@ -283,6 +283,12 @@ scan_copies! {
     nearest_f64, nearest_f64_avx512, nearest_f64_avx2: nearest_scan::<f64> -> usize;
 }
 
+/// [`super::centre_rows_body`] compiled for AVX-512.
+#[target_feature(enable = "avx512f")]
+pub(super) fn centre_rows<T: Float>(x: &[T], mu: &[T], xc: &mut [T], norms: &mut Vec<T>) {
+    super::centre_rows_body(x, mu, xc, norms)
+}
+
 /// [`super::add_split_body`] compiled for AVX-512: the compiler vectorizes the conversions
 /// and the 64-bit adds. Integer arithmetic, so the same values as the portable loop.
 ///
