@@ -44,12 +44,8 @@ pub(crate) struct GemmWinners<'a, T: Float> {
     dim: usize,
     /// The centre mu (the data's mean, rounded to `T`).
     mu: Vec<T>,
-    /// units x dim: row j is fl(w_j - mu) (empty when `packed` holds it).
+    /// units x dim: row j is fl(w_j - mu).
     wt: nalgebra::DMatrix<T>,
-    /// The same rows packed for `kernels::gemm_f32`, for `f32` on a CPU with AVX-512.
-    #[cfg(target_arch = "x86_64")]
-    packed: Option<kernels::gemm_f32::PackedUnits>,
-    units: usize,
     /// fl(||w'_j||^2).
     sq: Vec<T>,
     /// fl(||w'_j||^2) - (b + c) fl(||w'_j||)^2: the low end of each unit's interval, less the
@@ -74,10 +70,6 @@ pub(crate) struct GemmWinners<'a, T: Float> {
 pub(crate) struct Block<T: Float> {
     xc: Vec<T>,
     g: Option<nalgebra::DMatrix<T>>,
-    /// The packed samples and the products of `kernels::gemm_f32` (sample after sample, the
-    /// packed codebook's stride apart).
-    xp: Vec<f32>,
-    gp: Vec<T>,
     rho_x: Vec<T>,
     candidates: Vec<usize>,
 }
@@ -97,28 +89,13 @@ impl<'a, T: Float> GemmWinners<'a, T> {
             .iter()
             .flat_map(|w| w.iter().zip(&mu).map(|(a, m)| *a - *m));
         let wt = nalgebra::DMatrix::from_row_iterator(units, dim, centred);
-        #[cfg(target_arch = "x86_64")]
-        let (packed, wt) = match T::as_f32_slice(wt.as_slice()) {
-            Some(flat) if kernels::has_gemm_f32() => {
-                // Column-major: w'_jk at k * units + j.
-                let rows: Vec<Vec<f32>> = (0..units)
-                    .map(|j| (0..dim).map(|k| flat[k * units + j]).collect())
-                    .collect();
-                let p = kernels::gemm_f32::PackedUnits::new(units, dim, |j| &rows[j]);
-                (Some(p), nalgebra::DMatrix::zeros(0, 0))
-            }
-            _ => (None, wt),
-        };
         let (n, eps) = (dim as f64, T::EPSILON);
         let lanes = (n / 16.0).ceil() + 6.0;
         let (a, b, c) = (2.0 * (n + 2.0) * eps, (n + 2.0) * eps, (lanes + 3.0) * eps);
         let tiny = T::of(8.0 * (n + 8.0) * T::MIN_POSITIVE);
         let (mut sq, mut rho) = (Vec::with_capacity(units), Vec::with_capacity(units));
-        for w in rows.iter() {
-            let s = w
-                .iter()
-                .zip(&mu)
-                .fold(T::zero(), |a, (v, m)| a + (*v - *m) * (*v - *m));
+        for w in wt.row_iter() {
+            let s = w.iter().fold(T::zero(), |a, v| a + *v * *v);
             sq.push(s);
             rho.push(s.sqrt());
         }
@@ -139,9 +116,6 @@ impl<'a, T: Float> GemmWinners<'a, T> {
             dim,
             mu,
             wt,
-            #[cfg(target_arch = "x86_64")]
-            packed,
-            units,
             sq,
             sq_low,
             cross,
@@ -160,21 +134,26 @@ impl<'a, T: Float> GemmWinners<'a, T> {
     pub(crate) fn winners(&self, chunk: &[T], block: &mut Block<T>, out: &mut Vec<usize>) {
         out.clear();
         let dim = self.dim;
-        // Every value is written below: a resize, not a clear, and a loop the compiler
-        // vectorizes.
+        let m = chunk.len() / dim;
+        // Every value is written: a resize, not a clear, and AVX-512 where the CPU has it.
         block.xc.resize(chunk.len(), T::zero());
         block.rho_x.clear();
         kernels::centre_rows(chunk, &self.mu, &mut block.xc, &mut block.rho_x);
         block.rho_x.iter_mut().for_each(|r| *r = r.sqrt());
-        let units = self.units;
+        let units = self.wt.nrows();
+        let g = match &mut block.g {
+            Some(g) if g.ncols() == m => g,
+            slot => slot.insert(nalgebra::DMatrix::<T>::zeros(units, m)),
+        };
+        let xv = nalgebra::DMatrixView::from_slice(&block.xc, dim, m);
+        g.gemm(T::one(), &self.wt, &xv, T::zero());
         let four = T::of(4.0);
-        let (all, stride) = self.products(&block.xc, &mut block.xp, &mut block.gp, &mut block.g);
-        for ((g, x), &rho_x) in all
-            .chunks(stride)
+        for ((col, x), &rho_x) in g
+            .column_iter()
             .zip(chunk.chunks_exact(dim))
             .zip(&block.rho_x)
         {
-            let g = &g[..units];
+            let g = col.as_slice();
             let reach = rho_x + self.rho_max;
             if !self.usable || !(reach * reach * four).is_finite_value() {
                 out.push(kernels::nearest(self.padded, self.stride, x));
@@ -201,41 +180,6 @@ impl<'a, T: Float> GemmWinners<'a, T> {
             }
             out.push(self.nearest_of(x, &block.candidates));
         }
-    }
-
-    /// The products x'_s . w'_j of the centred samples `xc` (row by row) with every unit:
-    /// sample s's at `[s * stride..][..units]` of the slice returned with `stride`, in `gp`
-    /// (through `kernels::gemm_f32`, the samples packed in `xp`) or in `g` (nalgebra's GEMM).
-    fn products<'b>(
-        &self,
-        xc: &[T],
-        xp: &mut Vec<f32>,
-        gp: &'b mut Vec<T>,
-        g: &'b mut Option<nalgebra::DMatrix<T>>,
-    ) -> (&'b [T], usize) {
-        let m = xc.len() / self.dim;
-        #[cfg(target_arch = "x86_64")]
-        if let (Some(packed), Some(x)) = (&self.packed, T::as_f32_slice(xc)) {
-            let stride = packed.stride();
-            kernels::gemm_f32::pack_samples(x, self.dim, xp);
-            // Every value of the m rows is written below: no need to clear them first.
-            gp.resize(m * stride, T::zero());
-            let out = T::as_f32_slice_mut(gp).expect("T is f32 here");
-            // SAFETY: `packed` exists only where the CPU has AVX-512F; `xp` holds the m
-            // samples packed, `out` m x stride values.
-            unsafe { kernels::gemm_f32::products(packed, xp, m, out) };
-            return (gp, stride);
-        }
-        #[cfg(not(target_arch = "x86_64"))]
-        let _ = (xp, &gp);
-        let units = self.units;
-        if g.as_ref().is_none_or(|g| g.ncols() != m) {
-            *g = Some(nalgebra::DMatrix::<T>::zeros(units, m));
-        }
-        let g = g.as_mut().expect("just set");
-        let xv = nalgebra::DMatrixView::from_slice(xc, self.dim, m);
-        g.gemm(T::one(), &self.wt, &xv, T::zero());
-        (g.as_slice(), units)
     }
 
     /// How many units pass the candidate test.

@@ -16,8 +16,6 @@ use crate::Float;
 
 #[cfg(test)]
 mod forced;
-#[cfg(target_arch = "x86_64")]
-pub(crate) mod gemm_f32;
 mod masked;
 
 pub(crate) use masked::{
@@ -512,13 +510,6 @@ fn has_avx512_dq() -> bool {
 #[inline]
 fn has_avx2() -> bool {
     !portable_forced() && std::arch::is_x86_feature_detected!("avx2")
-}
-
-/// Whether the batch winners' products run in `gemm_f32` (AVX-512, `f32`).
-#[cfg(target_arch = "x86_64")]
-#[inline]
-pub(crate) fn has_gemm_f32() -> bool {
-    has_avx512()
 }
 
 #[cfg(target_arch = "x86_64")]
