@@ -22,7 +22,11 @@ use crate::error::{Error, Result};
 use crate::gemm_winners::{Block, CHUNK, GemmWinners};
 use crate::smoothing::Smoothing;
 use crate::summary::Summary;
-use crate::{Dataset, Float, Neighborhood, Som, kernels};
+use crate::{Dataset, Float, Neighborhood, Som};
+
+/// Samples whose winners are found before their sums are added (a buffer of this many unit
+/// indices, whatever the data's size).
+const WINNER_BLOCK: usize = 1 << 16;
 
 /// Bits kept below the largest magnitude: values are scaled to below 2^62 before truncation.
 const TOP_BIT: i32 = 62;
@@ -332,51 +336,88 @@ impl BatchAccumulator {
         mean: &[f64],
     ) -> Result<()> {
         let codebook = Codebook::new(som, mean);
-        let flat = data.as_flat();
-        // Contiguous pieces, one per thread: integer sums make the result the same for any
-        // number of pieces, and few pieces keep the merging cheap.
-        let pieces = pieces(data.n_samples());
-        let per_piece = data.n_samples().div_ceil(pieces).div_ceil(CHUNK) * CHUNK * self.dim;
-        // The pieces' sums are allocated here, on the calling thread, and freed here: the
-        // allocator then reuses their memory for the neighbourhood sums of `apply_batch`
-        // (allocated in a worker thread's arena, it stayed there, and a large map's peak
-        // memory held both).
-        let mut partials: Vec<Partial<T>> = (0..flat.len().div_ceil(per_piece))
-            .map(|_| Partial::zeros(self.units, self.dim))
-            .collect();
-        let run = |(p, piece): (&mut Partial<T>, &[T])| {
-            for chunk in piece.chunks(CHUNK * self.dim) {
-                p.add_chunk(&codebook, chunk, &self.multipliers);
-            }
-        };
-        #[cfg(feature = "parallel")]
-        {
-            use rayon::prelude::*;
-            partials
-                .par_iter_mut()
-                .zip(flat.par_chunks(per_piece))
-                .for_each(run);
+        let empty = self.counts.iter().all(|c| *c == 0)
+            && self.sums.iter().all(|s| *s == 0)
+            && self.component_counts.is_empty();
+        if empty {
+            self.add_winners_sums(&codebook, data.as_flat());
+            return Ok(());
         }
-        #[cfg(not(feature = "parallel"))]
-        partials
-            .iter_mut()
-            .zip(flat.chunks(per_piece))
-            .for_each(run);
-        for p in &partials {
-            p.add_to(&mut self.sums, &mut self.counts)?;
-            if !self.component_counts.is_empty() {
-                // Every component of these samples is present. No overflow: a component's
-                // count is at most its unit's, which `add_exactly` showed fits.
-                for (cc, n) in self
-                    .component_counts
-                    .chunks_exact_mut(self.dim)
-                    .zip(&p.counts)
-                {
-                    cc.iter_mut().for_each(|c| *c += n);
+        // Into a fresh accumulator, then merged: the checks of `merge` keep a crafted or full
+        // accumulator from overflowing (nothing added).
+        let mut fresh = self.clone();
+        fresh.clear();
+        fresh.add_winners_sums(&codebook, data.as_flat());
+        self.merge(&fresh)
+    }
+
+    /// Adds the samples of `flat` (range-checked) to the sums and counts of their winners, in
+    /// blocks of [`WINNER_BLOCK`] samples: first the block's winners, in one contiguous piece
+    /// per thread, then the sums, each thread taking a contiguous range of units (so that no
+    /// thread needs sums of its own: a batch epoch's memory is the data, the map, the
+    /// accumulator and one block of scores per thread). Integer sums, each unit's in sample
+    /// order: the same bits for any number of threads.
+    ///
+    /// No overflow on an accumulator that was empty: fewer than 2^64 samples of magnitude
+    /// below 2^63 on the grid sum to below 2^127.
+    fn add_winners_sums<T: Float, N: Sync>(&mut self, codebook: &Codebook<'_, T, N>, flat: &[T]) {
+        let dim = self.dim;
+        let n = flat.len() / dim;
+        let mut winners = vec![0usize; n.min(WINNER_BLOCK)];
+        for block in flat.chunks(WINNER_BLOCK * dim) {
+            let m = block.len() / dim;
+            let winners = &mut winners[..m];
+            let per_piece = m.div_ceil(pieces(m)).div_ceil(CHUNK) * CHUNK;
+            let find = |(out, piece): (&mut [usize], &[T])| {
+                let (mut scratch, mut found) = (Block::default(), Vec::with_capacity(CHUNK));
+                for (out, chunk) in out.chunks_mut(CHUNK).zip(piece.chunks(CHUNK * dim)) {
+                    codebook.winners(chunk, &mut scratch, &mut found);
+                    out.copy_from_slice(&found);
                 }
+            };
+            let per_range = self.units.div_ceil(pieces(m).min(self.units)).max(1);
+            let mult = &self.multipliers;
+            let winners = &*{
+                #[cfg(feature = "parallel")]
+                {
+                    use rayon::prelude::*;
+                    winners
+                        .par_chunks_mut(per_piece)
+                        .zip(block.par_chunks(per_piece * dim))
+                        .for_each(find);
+                }
+                #[cfg(not(feature = "parallel"))]
+                winners
+                    .chunks_mut(per_piece)
+                    .zip(block.chunks(per_piece * dim))
+                    .for_each(find);
+                winners
+            };
+            let add = |(r, (sums, counts)): (usize, (&mut [i128], &mut [u64]))| {
+                let first = r * per_range;
+                for (x, &c) in block.chunks_exact(dim).zip(winners) {
+                    if let Some(k) = c.checked_sub(first).filter(|k| *k < counts.len()) {
+                        add_scaled(&mut sums[k * dim..(k + 1) * dim], x, mult);
+                        counts[k] += 1;
+                    }
+                }
+            };
+            #[cfg(feature = "parallel")]
+            {
+                use rayon::prelude::*;
+                self.sums
+                    .par_chunks_mut(per_range * dim)
+                    .zip(self.counts.par_chunks_mut(per_range))
+                    .enumerate()
+                    .for_each(add);
             }
+            #[cfg(not(feature = "parallel"))]
+            self.sums
+                .chunks_mut(per_range * dim)
+                .zip(self.counts.chunks_mut(per_range))
+                .enumerate()
+                .for_each(add);
         }
-        Ok(())
     }
 
     /// Checks, once per call, that every value of `data` fits the fixed-point grid, so that the
@@ -563,113 +604,6 @@ fn add_exactly_from(
         *a += b;
     }
     Ok(())
-}
-
-/// Samples a piece may add to its [`SplitSums`] before they are folded into `i128`s: below it
-/// neither half can overflow (|v >> 32| <= 2^31 and v & (2^32 - 1) < 2^32 for |v| < 2^63, so
-/// 2^30 of them stay below 2^61 and 2^62).
-const FOLD_EVERY: u64 = 1 << 30;
-
-/// The exact fixed-point sums of a piece of the data, each value's kept as two `i64` halves
-/// (hi = sum of v >> 32, lo = sum of v & (2^32 - 1)) that vector units add, where an `i128` add
-/// is a scalar add-with-carry per value; the sum is hi 2^32 + lo exactly. Every
-/// [`FOLD_EVERY`] samples the halves are folded into `i128`s (allocated then, so in practice
-/// never).
-struct SplitSums {
-    hi: Vec<i64>,
-    lo: Vec<i64>,
-    added: u64,
-    /// [`FOLD_EVERY`], smaller in tests.
-    fold_every: u64,
-    folded: Vec<i128>,
-}
-
-impl SplitSums {
-    fn zeros(len: usize) -> Self {
-        Self {
-            hi: vec![0; len],
-            lo: vec![0; len],
-            added: 0,
-            fold_every: FOLD_EVERY,
-            folded: Vec::new(),
-        }
-    }
-
-    /// Adds `x` on the grid `mult` to the values `at`.
-    ///
-    /// # Safety
-    ///
-    /// Every |x_i * mult_i| < 2^63 and every x_i finite (the accumulator's `check_range`).
-    #[inline]
-    unsafe fn add<T: Float>(&mut self, at: std::ops::Range<usize>, x: &[T], mult: &[f64]) {
-        if self.added == self.fold_every {
-            self.fold();
-        }
-        self.added += 1;
-        // SAFETY: the caller vouches for the values.
-        unsafe { kernels::add_split(&mut self.hi[at.clone()], &mut self.lo[at], x, mult) }
-    }
-
-    /// Moves the halves into the `i128` sums. No overflow: a piece holds fewer than 2^64
-    /// samples, each value below 2^63 in magnitude.
-    fn fold(&mut self) {
-        if self.folded.is_empty() {
-            self.folded = vec![0; self.hi.len()];
-        }
-        for i in 0..self.hi.len() {
-            self.folded[i] += self.halves(i);
-            (self.hi[i], self.lo[i]) = (0, 0);
-        }
-        self.added = 0;
-    }
-
-    /// Value i of the sums not yet folded.
-    #[inline]
-    fn halves(&self, i: usize) -> i128 {
-        ((self.hi[i] as i128) << 32) + self.lo[i] as i128
-    }
-
-    /// Value i of the sums.
-    #[inline]
-    fn get(&self, i: usize) -> i128 {
-        self.halves(i) + self.folded.get(i).copied().unwrap_or(0)
-    }
-}
-
-/// Sums and counts of a piece of the data, before they join an accumulator.
-struct Partial<T: Float> {
-    sums: SplitSums,
-    counts: Vec<u64>,
-    winners: Vec<usize>,
-    block: Block<T>,
-}
-
-impl<T: Float> Partial<T> {
-    fn zeros(units: usize, dim: usize) -> Self {
-        Self {
-            sums: SplitSums::zeros(units * dim),
-            counts: vec![0; units],
-            winners: Vec::with_capacity(CHUNK),
-            block: Block::default(),
-        }
-    }
-
-    /// Adds one chunk of samples (already range-checked) to the sums of their winners.
-    fn add_chunk<N>(&mut self, codebook: &Codebook<'_, T, N>, chunk: &[T], mult: &[f64]) {
-        let dim = mult.len();
-        codebook.winners(chunk, &mut self.block, &mut self.winners);
-        for (x, &c) in chunk.chunks_exact(dim).zip(&self.winners) {
-            // SAFETY: the chunk is part of data that `check_range` accepted on this grid, and a
-            // `Dataset` holds no NaN or infinity.
-            unsafe { self.sums.add(c * dim..(c + 1) * dim, x, mult) };
-            self.counts[c] += 1;
-        }
-    }
-
-    /// Adds these sums and counts to `sums` and `counts` (see [`add_exactly`]).
-    fn add_to(&self, sums: &mut [i128], counts: &mut [u64]) -> Result<()> {
-        add_exactly_from(sums, counts, |i| self.sums.get(i), &self.counts)
-    }
 }
 
 /// What finding winners needs of a map: for the Euclidean distance, the exact GEMM filter
@@ -879,38 +813,5 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
             self.apply_batch(&acc, e)?;
         }
         Ok(end)
-    }
-}
-
-#[cfg(test)]
-mod split_sums_tests {
-    use super::*;
-
-    /// Values at the edge of the grid (|v| just below 2^63), folded every 3 samples, against
-    /// `i128` sums of the same truncated values.
-    #[test]
-    fn halves_and_folds_give_the_exact_i128_sums() {
-        let mult = [2f64.powi(62), 2f64.powi(62), 1.0, 2f64.powi(40)];
-        let rows: [[f64; 4]; 5] = [
-            [1.999_999_999, -1.999_999_999, 0.0, 3.5],
-            [-1.999_999_999, 1.999_999_999, -1.0, -7.25],
-            [1.5, 1.999_999_999, 12345.0, 1e-6],
-            [-0.000_1, -1.999_999_999, -0.5, 8.0],
-            [1.999_999_999, 1.999_999_999, 9.0e15, -1e-12],
-        ];
-        for fold_every in [1, 2, 3, 100] {
-            let mut split = SplitSums::zeros(8);
-            split.fold_every = fold_every;
-            let mut direct = vec![0i128; 8];
-            for (i, row) in rows.iter().cycle().take(23).enumerate() {
-                let unit = i % 2;
-                let at = unit * 4..unit * 4 + 4;
-                // SAFETY: every |x m| < 2^63 above.
-                unsafe { split.add(at.clone(), row, &mult) };
-                add_scaled(&mut direct[at], row, &mult);
-            }
-            let got: Vec<i128> = (0..8).map(|i| split.get(i)).collect();
-            assert_eq!(got, direct, "fold every {fold_every}");
-        }
     }
 }

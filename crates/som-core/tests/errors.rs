@@ -252,3 +252,30 @@ fn minisom_errors_name_sigma_learning_rate_and_steps() {
     );
     assert_eq!(name(Gaussian::minisom(1.0, 0.5, 0).unwrap_err()), "steps");
 }
+
+/// `accumulate` into an accumulator that already holds sums goes through `merge`: two calls
+/// give the sums of one call on both parts, and a crafted sum at the edge of `i128` is an
+/// error that changes nothing.
+#[test]
+fn accumulating_into_a_used_accumulator_adds_exactly_or_refuses() {
+    let map = som(2);
+    let flat: Vec<f64> = (0..40).map(|i| ((i * 7) % 13) as f64 - 6.0).collect();
+    let data = Dataset::new(&flat, 2).unwrap();
+    let halves = data.split(2).unwrap();
+    let scale = FixedPointScale::from_data(&data);
+    let mut twice = BatchAccumulator::new(&map, scale.clone()).unwrap();
+    twice.accumulate(&map, &halves[0]).unwrap();
+    twice.accumulate(&map, &halves[1]).unwrap();
+    let mut once = BatchAccumulator::new(&map, scale.clone()).unwrap();
+    once.accumulate(&map, &data).unwrap();
+    assert_eq!(twice, once);
+    let mut near = once.raw_sums().to_vec();
+    let i = near.iter().position(|s| *s > 0).expect("a positive sum");
+    near[i] = i128::MAX - 1;
+    let mut full =
+        BatchAccumulator::from_raw_parts(&map, scale, near, once.counts().to_vec()).unwrap();
+    let before = full.clone();
+    let e = full.accumulate(&map, &data).unwrap_err();
+    assert!(matches!(e, Error::AccumulatorMismatch(m) if m.contains("overflow")));
+    assert_eq!(full, before, "a refused accumulation changes nothing");
+}

@@ -433,23 +433,6 @@ pub(crate) fn argmin_distance<T: Float>(g: &[T], sq: &[T]) -> usize {
     argmin_distance_body(g, sq)
 }
 
-/// hi += v >> 32 and lo += v & (2^32 - 1), element by element, for v = x * mult converted to
-/// `i64`: a value's fixed-point sum kept as two `i64` halves, which vector units add (an `i128`
-/// add is a scalar add-with-carry). v = (v >> 32) 2^32 + (v & (2^32 - 1)) exactly, so the
-/// halves' totals give the exact `i128` total (see `batch.rs`, `SplitSums`).
-///
-/// The caller guarantees |x * mult| < 2^63 and x finite for every value (the accumulator's
-/// range check), so the conversion is exact truncation.
-#[inline(always)]
-fn add_split_body<T: Float>(hi: &mut [i64], lo: &mut [i64], x: &[T], mult: &[f64]) {
-    for (((h, l), v), m) in hi.iter_mut().zip(lo.iter_mut()).zip(x).zip(mult) {
-        // SAFETY: the caller showed |v m| < 2^63 and v finite.
-        let s = unsafe { (v.as_f64() * *m).to_int_unchecked::<i64>() };
-        *h += s >> 32;
-        *l += s & 0xffff_ffff;
-    }
-}
-
 /// xc = x - mu row by row (rows of `mu.len()` values) and each centred row's squared norm
 /// into `norms` (sixteen lanes summed pairwise: any order of the additions has the bound the
 /// batch winners' filter assumes, `gemm_winners.rs`).
@@ -481,29 +464,6 @@ pub(crate) fn centre_rows<T: Float>(x: &[T], mu: &[T], xc: &mut [T], norms: &mut
         return unsafe { x86::centre_rows(x, mu, xc, norms) };
     }
     centre_rows_body(x, mu, xc, norms)
-}
-
-/// See [`add_split_body`]; compiled for AVX-512 (with its `f64` to `i64` conversions) where the
-/// CPU has it.
-///
-/// # Safety
-///
-/// |x_i * mult_i| < 2^63 and x_i finite for every i.
-#[inline]
-pub(crate) unsafe fn add_split<T: Float>(hi: &mut [i64], lo: &mut [i64], x: &[T], mult: &[f64]) {
-    #[cfg(target_arch = "x86_64")]
-    if has_avx512_dq() {
-        // SAFETY: the CPU supports AVX-512F and DQ, checked just above; the caller vouches for
-        // the values.
-        return unsafe { x86::add_split(hi, lo, x, mult) };
-    }
-    add_split_body(hi, lo, x, mult)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[inline]
-fn has_avx512_dq() -> bool {
-    has_avx512() && std::arch::is_x86_feature_detected!("avx512dq")
 }
 
 #[cfg(target_arch = "x86_64")]

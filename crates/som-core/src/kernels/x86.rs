@@ -289,17 +289,6 @@ pub(super) fn centre_rows<T: Float>(x: &[T], mu: &[T], xc: &mut [T], norms: &mut
     super::centre_rows_body(x, mu, xc, norms)
 }
 
-/// [`super::add_split_body`] compiled for AVX-512: the compiler vectorizes the conversions
-/// and the 64-bit adds. Integer arithmetic, so the same values as the portable loop.
-///
-/// # Safety
-///
-/// As [`super::add_split`].
-#[target_feature(enable = "avx512f,avx512dq")]
-pub(super) unsafe fn add_split<T: Float>(hi: &mut [i64], lo: &mut [i64], x: &[T], mult: &[f64]) {
-    super::add_split_body(hi, lo, x, mult)
-}
-
 #[target_feature(enable = "avx2")]
 pub(super) fn count_at_most<T: Float>(low: &[T], g: &[T], cross: &[T], rho: T, limit: T) -> usize {
     super::count_at_most_body(low, g, cross, rho, limit)
