@@ -259,15 +259,31 @@ impl Camera {
         img: &mut GrayImage,
     ) -> Result<()> {
         img.check_size(self.width, self.height)?;
+        if self.height <= usize::from(u8::MAX) {
+            self.render_blocks::<u8>(arena, pose, scene, img.pixels_mut());
+        } else {
+            self.render_blocks::<u32>(arena, pose, scene, img.pixels_mut());
+        }
+        Ok(())
+    }
+
+    /// [`Camera::render_into`]'s work on an image of the camera's size, the run ends held as
+    /// `E` (which must hold the height).
+    fn render_blocks<E: RunEnd>(
+        &self,
+        arena: &Arena,
+        pose: &Pose,
+        scene: &Scene,
+        pixels: &mut [u8],
+    ) {
         let origin = pose.position() + pose.heading() * self.forward;
         let range = 2.0 * (arena.width() + arena.height());
         let (w, h) = (self.width, self.height);
         let levels = [scene.above, scene.wall, scene.band, scene.floor];
-        let pixels = img.pixels_mut();
         // The previous column's boundaries: the wall's distance changes little from one column
         // to the next, so each boundary is searched for from there.
         let mut hint = [h / 2; 3];
-        let mut ends = [[0u32; COLUMN_BLOCK]; 3];
+        let mut ends = [[E::default(); COLUMN_BLOCK]; 3];
         let (mut dx, mut dy, mut walls) = (
             [0.0; COLUMN_BLOCK],
             [0.0; COLUMN_BLOCK],
@@ -284,14 +300,12 @@ impl Camera {
             for (i, wall) in walls[..n].iter().enumerate() {
                 let column = self.column_ends(u0 + i, *wall, scene, &mut hint);
                 for (end, e) in ends.iter_mut().zip(column) {
-                    // At most the height, which Camera::MAX_PIXELS keeps below 2^22.
-                    end[i] = e as u32;
+                    end[i] = E::narrow(e);
                 }
             }
             let [above, wall, band] = &ends;
             fill_rows(pixels, w, u0, [&above[..n], &wall[..n], &band[..n]], levels);
         }
-        Ok(())
     }
 
     /// Where column `u`'s runs end, top to bottom, for a wall `wall` cm away along its azimuth:
@@ -346,37 +360,77 @@ fn boundary(monotone: bool, slopes: &[f64], hint: &mut usize, test: impl Fn(f64)
     k
 }
 
+/// A run end as [`fill_rows`] compares it with the row index: a byte when the image has fewer
+/// than 256 rows (so that the branch-free rows compare 16 pixels a vector), else a 32-bit word
+/// (the height is below 2^22, [`Camera::MAX_PIXELS`]).
+trait RunEnd: Copy + Ord + Default {
+    /// The largest value.
+    const MAX: Self;
+    /// `x` (at most the height), narrowed.
+    fn narrow(x: usize) -> Self;
+    /// All ones where `row >= end`, else zero: a byte mask.
+    #[inline(always)]
+    fn past(row: Self, end: Self) -> u8 {
+        0u8.wrapping_sub(u8::from(row >= end))
+    }
+}
+
+impl RunEnd for u8 {
+    const MAX: Self = u8::MAX;
+    #[inline(always)]
+    fn narrow(x: usize) -> Self {
+        x as u8
+    }
+}
+
+impl RunEnd for u32 {
+    const MAX: Self = u32::MAX;
+    #[inline(always)]
+    fn narrow(x: usize) -> Self {
+        x as u32
+    }
+}
+
 /// Writes columns `u0..u0 + n` of the `w`-wide image `pixels`, the n columns' run ends given
-/// (`ends[0] <= ends[1] <= ends[2]` in each column), in the gray levels `levels` (above, wall,
-/// band, floor). A row whose part is all one run is filled whole.
-fn fill_rows(pixels: &mut [u8], w: usize, u0: usize, ends: [&[u32]; 3], levels: [u8; 4]) {
+/// (`ends[0] <= ends[1] <= ends[2]` in each column, each at most the image's height), in the
+/// gray levels `levels` (above, wall, band, floor). A row whose part is all one run is filled
+/// whole.
+fn fill_rows<E: RunEnd>(pixels: &mut [u8], w: usize, u0: usize, ends: [&[E]; 3], levels: [u8; 4]) {
     let n = ends[0].len();
-    let range = |e: &[u32]| {
-        e.iter()
-            .fold((u32::MAX, 0), |(lo, hi), x| (lo.min(*x), hi.max(*x)))
+    let range = |e: &[E]| {
+        e.iter().fold((E::MAX, E::default()), |(lo, hi), x| {
+            (lo.min(*x), hi.max(*x))
+        })
     };
     let [(a_lo, a_hi), (b_lo, b_hi), (c_lo, c_hi)] = ends.map(range);
     let [above, wall, band] = ends;
+    let [l0, l1, l2, l3] = levels;
+    let (d1, d2, d3) = (l0 ^ l1, l1 ^ l2, l2 ^ l3);
     for (v, row) in pixels.chunks_exact_mut(w).enumerate() {
         let part = &mut row[u0..u0 + n];
-        // At most the height (below 2^22).
-        let v = v as u32;
-        if v < a_lo {
-            part.fill(levels[0]);
+        // Below the height, which the type holds (the caller's choice).
+        let v = E::narrow(v);
+        let level = if v < a_lo {
+            Some(l0)
         } else if v >= a_hi && v < b_lo {
-            part.fill(levels[1]);
+            Some(l1)
         } else if v >= b_hi && v < c_lo {
-            part.fill(levels[2]);
+            Some(l2)
         } else if v >= c_hi {
-            part.fill(levels[3]);
+            Some(l3)
         } else {
+            None
+        };
+        match (level, <&mut [u8; COLUMN_BLOCK]>::try_from(&mut *part)) {
+            // A whole block's row at a constant size, written in place rather than by a call.
+            (Some(l), Ok(full)) => *full = [l; COLUMN_BLOCK],
+            (Some(l), Err(_)) => part.fill(l),
             // Branch-free, so that it runs on vectors: as the ends nest (a <= b <= c), each
             // boundary passed flips the level from one run's to the next's.
-            let [l0, l1, l2, l3] = levels.map(u32::from);
-            let (d1, d2, d3) = (l0 ^ l1, l1 ^ l2, l2 ^ l3);
-            for (((p, a), b), c) in part.iter_mut().zip(above).zip(wall).zip(band) {
-                let past = |end: &u32| 0u32.wrapping_sub(u32::from(v >= *end));
-                *p = (l0 ^ (past(a) & d1) ^ (past(b) & d2) ^ (past(c) & d3)) as u8;
+            (None, _) => {
+                for (((p, a), b), c) in part.iter_mut().zip(above).zip(wall).zip(band) {
+                    *p = l0 ^ (E::past(v, *a) & d1) ^ (E::past(v, *b) & d2) ^ (E::past(v, *c) & d3);
+                }
             }
         }
     }

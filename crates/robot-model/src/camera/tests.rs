@@ -135,6 +135,12 @@ fn cameras() -> Vec<Camera> {
             .tilt(35f64.to_radians())
             .build()
             .unwrap(),
+        // More rows than a byte counts (the run ends held in 32-bit words), two blocks.
+        b().resolution(70, 300)
+            .hfov(30f64.to_radians())
+            .tilt(10f64.to_radians())
+            .build()
+            .unwrap(),
         // Above the wall, looking down.
         b().resolution(1, 2)
             .mounting_height(60.0)
