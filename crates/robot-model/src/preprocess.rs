@@ -241,6 +241,89 @@ impl Preprocessor {
                 found_height: 1,
             });
         }
+        if self.blur_is_nearest() {
+            return Ok(self.blur_nearest(cells.to_vec()));
+        }
+        Ok(self.blur_direct(cells))
+    }
+
+    /// Whether the blur of a cell is the weight at its distance to the nearest set cell (zero
+    /// beyond the weights): so with the maximum, when the weights never rise and none is -0
+    /// (then every update's value is of positive sign, and the maximum of such values does not
+    /// depend on the order they come in; that of the direct blur, the nearest's, is the
+    /// largest).
+    fn blur_is_nearest(&self) -> bool {
+        self.combine == BlurCombine::Max
+            && self.blur.iter().all(|w| w.is_sign_positive())
+            && self.blur.windows(2).all(|p| p[1] <= p[0])
+    }
+
+    /// The blur as [`blur_is_nearest`](Self::blur_is_nearest) reads it: `cells` (as many as
+    /// the grid's, taken over) become each cell's distance to the nearest set cell, capped at
+    /// the number of weights, by the two raster passes of the exact chamfer transform of the
+    /// distance (the 8 neighbours for Chebyshev, the 4 for Manhattan), then the weights.
+    fn blur_nearest(&self, mut cells: Vec<u8>) -> Vec<f32> {
+        let (c, r) = (self.cols, self.rows);
+        // At most Preprocessor::MAX_BLUR (64).
+        let cap = self.blur.len() as u8;
+        for d in cells.iter_mut() {
+            *d = if *d != 0 { 0 } else { cap };
+        }
+        let diagonal = self.distance == CellDistance::Chebyshev;
+        let step = |d: u8| (d + 1).min(cap);
+        // Forward: the neighbours above and to the left.
+        for y in 0..r {
+            for x in 0..c {
+                let mut d = cells[y * c + x];
+                if x > 0 {
+                    d = d.min(step(cells[y * c + x - 1]));
+                }
+                if y > 0 {
+                    let up = (y - 1) * c;
+                    d = d.min(step(cells[up + x]));
+                    if diagonal {
+                        if x > 0 {
+                            d = d.min(step(cells[up + x - 1]));
+                        }
+                        if x + 1 < c {
+                            d = d.min(step(cells[up + x + 1]));
+                        }
+                    }
+                }
+                cells[y * c + x] = d;
+            }
+        }
+        // Backward: the neighbours below and to the right.
+        for y in (0..r).rev() {
+            for x in (0..c).rev() {
+                let mut d = cells[y * c + x];
+                if x + 1 < c {
+                    d = d.min(step(cells[y * c + x + 1]));
+                }
+                if y + 1 < r {
+                    let down = (y + 1) * c;
+                    d = d.min(step(cells[down + x]));
+                    if diagonal {
+                        if x > 0 {
+                            d = d.min(step(cells[down + x - 1]));
+                        }
+                        if x + 1 < c {
+                            d = d.min(step(cells[down + x + 1]));
+                        }
+                    }
+                }
+                cells[y * c + x] = d;
+            }
+        }
+        cells
+            .iter()
+            .map(|d| self.blur.get(usize::from(*d)).copied().unwrap_or(0.0))
+            .collect()
+    }
+
+    /// The blur as the paper states it: each set cell raises the cells within the weights'
+    /// reach, in cell order.
+    fn blur_direct(&self, cells: &[u8]) -> Vec<f32> {
         let (c, r) = (self.cols as i64, self.rows as i64);
         // Weights beyond the grid's extent reach no cell.
         let reach = (self.blur.len() as i64 - 1).min(c.max(r) - 1);
@@ -270,7 +353,7 @@ impl Preprocessor {
                 }
             }
         }
-        Ok(out)
+        out
     }
 
     /// The feature vector of `img`: its cells, blurred.
@@ -279,7 +362,11 @@ impl Preprocessor {
     ///
     /// [`Error::ImageSize`] if `img` is not of the preprocessing's image size.
     pub fn features(&self, img: &GrayImage) -> Result<Vec<f32>> {
-        self.blur(&self.cells(img)?)
+        let cells = self.cells(img)?;
+        if self.blur_is_nearest() {
+            return Ok(self.blur_nearest(cells));
+        }
+        Ok(self.blur_direct(&cells))
     }
 }
 

@@ -102,6 +102,11 @@ fn preprocessors(width: usize, height: usize, cols: usize, rows: usize) -> Vec<P
             .threshold(1.0)
             .build()
             .unwrap(),
+        // The nearest-cell blur with the 4 neighbours, a weight repeated, one zero.
+        b().cell_distance(CellDistance::Manhattan)
+            .blur(vec![1.0, 0.5, 0.5, 0.0])
+            .build()
+            .unwrap(),
         b().blur(vec![])
             .black_level(0)
             .threshold(0.05)
@@ -160,4 +165,63 @@ fn the_column_count_cells_and_the_clipped_blur_equal_the_reference_on_random_ima
             }
         }
     }
+}
+
+#[test]
+fn the_nearest_cell_blur_equals_the_direct_one_where_it_is_taken() {
+    let mut rng = rand::rngs::StdRng::seed_from_u64(23);
+    let (mut nearest, mut direct) = (0, 0);
+    for k in 0..3_000 {
+        let (c, r) = (rng.random_range(1..=20), rng.random_range(1..=20));
+        let len = rng.random_range(0..=if k % 10 == 0 { 64 } else { 6 });
+        let mut blur: Vec<f32> = (0..len).map(|_| rng.random_range(0.0..=1.0f32)).collect();
+        match k % 4 {
+            // Falling weights (the nearest-cell blur with the maximum), some equal or zero.
+            0 | 1 => {
+                blur.sort_by(|a, b| b.total_cmp(a));
+                if k % 8 == 1 && len > 1 {
+                    blur[len / 2] = blur[len - 1];
+                    blur[len - 1] = 0.0;
+                }
+            }
+            // A -0 among falling weights: the direct blur.
+            2 if len > 0 => {
+                blur.sort_by(|a, b| b.total_cmp(a));
+                blur[len - 1] = -0.0;
+            }
+            _ => {}
+        }
+        let pre = Preprocessor::builder()
+            .image(c, r)
+            .cells(c, r)
+            .blur(blur)
+            .cell_distance(if k % 3 == 0 {
+                CellDistance::Manhattan
+            } else {
+                CellDistance::Chebyshev
+            })
+            .combine(if k % 7 == 0 {
+                BlurCombine::SumCapped
+            } else {
+                BlurCombine::Max
+            })
+            .build()
+            .unwrap();
+        let p_set = rng.random_range(0.0..=0.3);
+        let cells: Vec<u8> = (0..c * r)
+            .map(|_| u8::from(rng.random_bool(p_set)))
+            .collect();
+        let bits = |v: Vec<f32>| v.iter().map(|x| x.to_bits()).collect::<Vec<u32>>();
+        assert_eq!(
+            bits(pre.blur(&cells).unwrap()),
+            bits(reference_blur(&pre, &cells)),
+            "{c} x {r}, {pre:?}, {cells:?}"
+        );
+        if pre.blur_is_nearest() {
+            nearest += 1;
+        } else {
+            direct += 1;
+        }
+    }
+    assert!(nearest > 1_000 && direct > 700, "{nearest} {direct}");
 }
