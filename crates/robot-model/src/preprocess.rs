@@ -189,12 +189,7 @@ impl Preprocessor {
             let (y0, y1) = self.row_span(i);
             black.fill(0);
             for chunk in img.pixels()[y0 * w..y1 * w].chunks(w.saturating_mul(u8::MAX.into())) {
-                per_column.fill(0);
-                for row in chunk.chunks_exact(w) {
-                    for (n, p) in per_column.iter_mut().zip(row) {
-                        *n += u8::from(*p <= self.black_level);
-                    }
-                }
+                count_black(chunk, w, self.black_level, &mut per_column);
                 for (b, (x0, x1)) in black.iter_mut().zip(&bounds) {
                     *b += per_column[*x0..*x1]
                         .iter()
@@ -367,6 +362,33 @@ impl Preprocessor {
             return Ok(self.blur_nearest(cells));
         }
         Ok(self.blur_direct(&cells))
+    }
+}
+
+/// Sets `counts[x]` to the number of pixels of column x at or below `black_level` in `rows`
+/// (whole `w`-wide rows, at most 255 of them, so that a byte counts them): 32 columns at a time,
+/// their counts kept in registers down the rows, then the columns left one row at a time.
+fn count_black(rows: &[u8], w: usize, black_level: u8, counts: &mut [u8]) {
+    const LANES: usize = 32;
+    let mut x = 0;
+    while x + LANES <= w {
+        let mut acc = [0u8; LANES];
+        for row in rows.chunks_exact(w) {
+            if let Some(pixels) = row[x..].first_chunk::<LANES>() {
+                for (n, p) in acc.iter_mut().zip(pixels) {
+                    *n += u8::from(*p <= black_level);
+                }
+            }
+        }
+        counts[x..x + LANES].copy_from_slice(&acc);
+        x += LANES;
+    }
+    let rest = &mut counts[x..w];
+    rest.fill(0);
+    for row in rows.chunks_exact(w) {
+        for (n, p) in rest.iter_mut().zip(&row[x..]) {
+            *n += u8::from(*p <= black_level);
+        }
     }
 }
 
