@@ -345,14 +345,7 @@ const COLUMN_BLOCK: usize = 64;
 /// `hint` becomes the index found.
 fn boundary(monotone: bool, slopes: &[f64], hint: &mut usize, test: impl Fn(f64) -> bool) -> usize {
     let k = if monotone {
-        let len = slopes.len();
-        let mut k = (*hint).min(len);
-        // The boundary moves by at most a row between most neighbouring columns: that step is
-        // taken without a branch (whose direction the processor could not predict), the rest
-        // walked. On a monotone column at most one of the two tests holds.
-        let back = (k > 0) & !test(slopes[k.saturating_sub(1)]);
-        let ahead = (k < len) & test(slopes[k.min(len - 1)]);
-        k = k - usize::from(back) + usize::from(ahead);
+        let mut k = (*hint).min(slopes.len());
         while k > 0 && !test(slopes[k - 1]) {
             k -= 1;
         }
