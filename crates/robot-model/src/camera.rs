@@ -167,7 +167,10 @@ pub struct Camera {
     hfov: f64,
     /// Per column: azimuth relative to the heading, rad.
     azimuth: Vec<f64>,
-    /// Per column, then per row: rise per cm of horizontal travel of the pixel's ray.
+    /// Per pixel: rise per cm of horizontal travel of the pixel's ray; row by row on a
+    /// `monotone` camera (so that the walks of neighbouring columns read the same cache lines),
+    /// else column by column (each column a slice for the binary search); see
+    /// [`Camera::slope_at`].
     slope: Vec<f64>,
     /// Whether every column's slopes fall (or stay) from top to bottom, as a pinhole camera's
     /// do: then each run boundary is found by walking from the previous column's (else by a
@@ -312,26 +315,45 @@ impl Camera {
     /// above the wall in rows `0..ends[0]`, the wall to `ends[1]`, the band to `ends[2]`, the
     /// floor to the bottom. `hint` holds the previous column's boundaries and is updated.
     fn column_ends(&self, u: usize, wall: f64, scene: &Scene, hint: &mut [usize; 3]) -> [usize; 3] {
-        let h = self.height;
-        let slopes = &self.slope[u * h..(u + 1) * h];
+        let (w, h) = (self.width, self.height);
         // The slopes fall down the column (`monotone`), and so does the height z = H + wall s
         // at which each ray meets the wall: each test below is true down to a boundary and false
         // below it.
-        let (h0, m) = (self.cam_height, self.monotone);
-        let mut ends = [
-            boundary(m, slopes, &mut hint[0], |s| {
-                h0 + wall * s >= scene.wall_height
-            }),
-            boundary(m, slopes, &mut hint[1], |s| {
-                h0 + wall * s >= scene.band_height
-            }),
-            boundary(m, slopes, &mut hint[2], |s| !(s < 0.0 && h0 <= -s * wall)),
-        ];
+        let h0 = self.cam_height;
+        let tests = (
+            |s: f64| h0 + wall * s >= scene.wall_height,
+            |s: f64| h0 + wall * s >= scene.band_height,
+            |s: f64| !(s < 0.0 && h0 <= -s * wall),
+        );
+        let mut ends = if self.monotone {
+            let slope = |v: usize| self.slope[v * w + u];
+            [
+                walk(h, slope, &mut hint[0], tests.0),
+                walk(h, slope, &mut hint[1], tests.1),
+                walk(h, slope, &mut hint[2], tests.2),
+            ]
+        } else {
+            let slopes = &self.slope[u * h..(u + 1) * h];
+            [
+                slopes.partition_point(|s| tests.0(*s)),
+                slopes.partition_point(|s| tests.1(*s)),
+                slopes.partition_point(|s| tests.2(*s)),
+            ]
+        };
         // Each run starts where the one above it ends (the floor's test can end before the
         // band's, where the ray meets the floor short of the wall).
         ends[1] = ends[1].max(ends[0]);
         ends[2] = ends[2].max(ends[1]);
         ends
+    }
+
+    /// The slope of the ray of column `u`, row `v` (in range), in either layout of the table.
+    fn slope_at(&self, u: usize, v: usize) -> f64 {
+        if self.monotone {
+            self.slope[v * self.width + u]
+        } else {
+            self.slope[u * self.height + v]
+        }
     }
 }
 
@@ -339,23 +361,23 @@ impl Camera {
 /// row by row (contiguous bytes) rather than column by column.
 const COLUMN_BLOCK: usize = 64;
 
-/// The first index of `slopes` at which `test` is false, for a test true down to a boundary and
-/// false below it: on a `monotone` column found by walking from `hint` (in as many steps as the
-/// boundary is away from it; the same index as a binary search), else by a binary search.
-/// `hint` becomes the index found.
-fn boundary(monotone: bool, slopes: &[f64], hint: &mut usize, test: impl Fn(f64) -> bool) -> usize {
-    let k = if monotone {
-        let mut k = (*hint).min(slopes.len());
-        while k > 0 && !test(slopes[k - 1]) {
-            k -= 1;
-        }
-        while k < slopes.len() && test(slopes[k]) {
-            k += 1;
-        }
-        k
-    } else {
-        slopes.partition_point(|s| test(*s))
-    };
+/// The first row `v < len` at which `test(slope(v))` is false, for a test true down to a
+/// boundary and false below it (a monotone column), found by walking from `hint` in as many
+/// steps as the boundary is away from it (the same row as a binary search). `hint` becomes the
+/// row found.
+fn walk(
+    len: usize,
+    slope: impl Fn(usize) -> f64,
+    hint: &mut usize,
+    test: impl Fn(f64) -> bool,
+) -> usize {
+    let mut k = (*hint).min(len);
+    while k > 0 && !test(slope(k - 1)) {
+        k -= 1;
+    }
+    while k < len && test(slope(k)) {
+        k += 1;
+    }
     *hint = k;
     k
 }
@@ -554,7 +576,7 @@ impl CameraBuilder {
     );
 
     /// The camera, once every parameter is checked. Building it costs `width x height` steps
-    /// and 8 bytes per pixel (a table of the rays' slopes).
+    /// and 8 bytes per pixel (a table of the rays' slopes; 16 while it is built).
     ///
     /// # Errors
     ///
@@ -644,6 +666,10 @@ impl ParamGuard for CameraBuilder {
         let monotone = slope
             .chunks_exact(height)
             .all(|column| column.windows(2).all(|p| p[1] <= p[0]));
+        if monotone {
+            slope = rows_first(&slope, width, height)
+                .map_err(|_| too_big("a camera whose tables (8 bytes per pixel) fit in memory"))?;
+        }
         Ok(Camera {
             width,
             height,
@@ -656,6 +682,20 @@ impl ParamGuard for CameraBuilder {
             monotone,
         })
     }
+}
+
+/// The `width x height` table `columns` (column by column) row by row.
+fn rows_first(
+    columns: &[f64],
+    width: usize,
+    height: usize,
+) -> std::result::Result<Vec<f64>, std::collections::TryReserveError> {
+    let mut rows = Vec::new();
+    rows.try_reserve_exact(columns.len())?;
+    for v in 0..height {
+        rows.extend((0..width).map(|u| columns[u * height + v]));
+    }
+    Ok(rows)
 }
 
 #[cfg(test)]

@@ -20,7 +20,7 @@ fn reference_render(cam: &Camera, arena: &Arena, pose: &Pose, scene: &Scene) -> 
             range,
         )
         .unwrap_or(range);
-        let slopes = &cam.slope[u * h..(u + 1) * h];
+        let slopes: Vec<f64> = (0..h).map(|v| cam.slope_at(u, v)).collect();
         let h0 = cam.cam_height;
         let above = slopes.partition_point(|s| h0 + wall * s >= scene.wall_height);
         let wall_end = slopes.partition_point(|s| h0 + wall * s >= scene.band_height);
@@ -116,7 +116,11 @@ pub(crate) fn arenas() -> Vec<Arena> {
 fn cameras() -> Vec<Camera> {
     let b = Camera::builder;
     let mut searched = Camera::vsam().unwrap();
-    // The binary-search path, which a camera whose slopes do not fall would take.
+    // The binary-search path, which a camera whose slopes do not fall would take (its table
+    // column by column).
+    searched.slope = (0..searched.width * searched.height)
+        .map(|i| searched.slope_at(i / searched.height, i % searched.height))
+        .collect();
     searched.monotone = false;
     vec![
         Camera::vsam().unwrap(),
@@ -158,7 +162,14 @@ fn the_block_render_equals_the_column_by_column_reference() {
         Scene::new(40.0, 40.0, [9, 0, 255, 30]).unwrap(),
     ];
     let mut renders = 0;
-    for (c, cam) in cameras().iter().enumerate() {
+    let cams = cameras();
+    // The two layouts of the table hold the same slopes.
+    for i in 0..cams[0].width * cams[0].height {
+        let (u, v) = (i % cams[0].width, i / cams[0].width);
+        assert_eq!(cams[0].slope_at(u, v), cams[1].slope_at(u, v));
+        assert_eq!(cams[0].slope[i], cams[1].slope[u * cams[0].height + v]);
+    }
+    for (c, cam) in cams.iter().enumerate() {
         assert!(cam.monotone || c == 1, "camera {c}'s slopes do not fall");
         for arena in &arenas() {
             // Every pose with the paper's camera, every 5th with the others.
