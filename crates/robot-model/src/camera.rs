@@ -390,6 +390,8 @@ trait RunEnd: Copy + Ord + Default {
     const MAX: Self;
     /// `x` (at most the height), narrowed.
     fn narrow(x: usize) -> Self;
+    /// The value as an index.
+    fn widen(self) -> usize;
     /// All ones where `row >= end`, else zero: a byte mask.
     #[inline(always)]
     fn past(row: Self, end: Self) -> u8 {
@@ -403,6 +405,10 @@ impl RunEnd for u8 {
     fn narrow(x: usize) -> Self {
         x as u8
     }
+    #[inline(always)]
+    fn widen(self) -> usize {
+        usize::from(self)
+    }
 }
 
 impl RunEnd for u32 {
@@ -410,6 +416,11 @@ impl RunEnd for u32 {
     #[inline(always)]
     fn narrow(x: usize) -> Self {
         x as u32
+    }
+    #[inline(always)]
+    fn widen(self) -> usize {
+        // A height below 2^22 (Camera::MAX_PIXELS).
+        self as usize
     }
 }
 
@@ -428,33 +439,54 @@ fn fill_rows<E: RunEnd>(pixels: &mut [u8], w: usize, u0: usize, ends: [&[E]; 3],
     let [above, wall, band] = ends;
     let [l0, l1, l2, l3] = levels;
     let (d1, d2, d3) = (l0 ^ l1, l1 ^ l2, l2 ^ l3);
-    for (v, row) in pixels.chunks_exact_mut(w).enumerate() {
-        let part = &mut row[u0..u0 + n];
-        // Below the height, which the type holds (the caller's choice).
-        let v = E::narrow(v);
-        let level = if v < a_lo {
-            Some(l0)
-        } else if v >= a_hi && v < b_lo {
-            Some(l1)
-        } else if v >= b_hi && v < c_lo {
-            Some(l2)
-        } else if v >= c_hi {
-            Some(l3)
-        } else {
-            None
-        };
-        match (level, <&mut [u8; COLUMN_BLOCK]>::try_from(&mut *part)) {
-            // A whole block's row at a constant size, written in place rather than by a call.
-            (Some(l), Ok(full)) => *full = [l; COLUMN_BLOCK],
-            (Some(l), Err(_)) => part.fill(l),
+    // The rows in bands, top to bottom, each band's rows all one run (`Some(level)`) or mixed
+    // (`None`): every column above the wall before the first column's wall starts (a_lo),
+    // mixed to the last's (a_hi), all wall from there to the first band's start (b_lo), and so
+    // on. Each band starts where the one before ends (a_hi can pass b_lo), so that the bands
+    // cover the rows once, without a test per row.
+    let h = pixels.len() / w;
+    let mut start = 0;
+    let bands = [
+        (a_lo, Some(l0)),
+        (a_hi, None),
+        (b_lo, Some(l1)),
+        (b_hi, None),
+        (c_lo, Some(l2)),
+        (c_hi, None),
+        (E::narrow(h), Some(l3)),
+    ];
+    for (end, level) in bands {
+        let end = end.widen().max(start);
+        let rows = pixels[start * w..end * w].chunks_exact_mut(w);
+        match level {
+            Some(l) => {
+                for row in rows {
+                    let part = &mut row[u0..u0 + n];
+                    match <&mut [u8; COLUMN_BLOCK]>::try_from(&mut *part) {
+                        // A whole block's row at a constant size, written in place rather
+                        // than by a call.
+                        Ok(full) => *full = [l; COLUMN_BLOCK],
+                        Err(_) => part.fill(l),
+                    }
+                }
+            }
             // Branch-free, so that it runs on vectors: as the ends nest (a <= b <= c), each
             // boundary passed flips the level from one run's to the next's.
-            (None, _) => {
-                for (((p, a), b), c) in part.iter_mut().zip(above).zip(wall).zip(band) {
-                    *p = l0 ^ (E::past(v, *a) & d1) ^ (E::past(v, *b) & d2) ^ (E::past(v, *c) & d3);
+            None => {
+                for (v, row) in (start..end).zip(rows) {
+                    // Below the height, which the type holds (the caller's choice).
+                    let v = E::narrow(v);
+                    let part = &mut row[u0..u0 + n];
+                    for (((p, a), b), c) in part.iter_mut().zip(above).zip(wall).zip(band) {
+                        *p = l0
+                            ^ (E::past(v, *a) & d1)
+                            ^ (E::past(v, *b) & d2)
+                            ^ (E::past(v, *c) & d3);
+                    }
                 }
             }
         }
+        start = end;
     }
 }
 

@@ -366,11 +366,32 @@ impl Preprocessor {
 }
 
 /// Sets `counts[x]` to the number of pixels of column x at or below `black_level` in `rows`
-/// (whole `w`-wide rows, at most 255 of them, so that a byte counts them): 32 columns at a time,
-/// their counts kept in registers down the rows, then the columns left one row at a time.
+/// (whole `w`-wide rows, at most 255 of them, so that a byte counts them): 64, then 32, then 16
+/// columns at a time, their counts kept in registers down the rows, then the columns left one
+/// row at a time.
 fn count_black(rows: &[u8], w: usize, black_level: u8, counts: &mut [u8]) {
-    const LANES: usize = 32;
     let mut x = 0;
+    x = count_black_blocks::<64>(rows, w, black_level, counts, x);
+    x = count_black_blocks::<32>(rows, w, black_level, counts, x);
+    x = count_black_blocks::<16>(rows, w, black_level, counts, x);
+    let rest = &mut counts[x..w];
+    rest.fill(0);
+    for row in rows.chunks_exact(w) {
+        for (n, p) in rest.iter_mut().zip(&row[x..]) {
+            *n += u8::from(*p <= black_level);
+        }
+    }
+}
+
+/// [`count_black`]'s columns from `x` on in blocks of `LANES`, while a whole block fits; returns
+/// the first column left.
+fn count_black_blocks<const LANES: usize>(
+    rows: &[u8],
+    w: usize,
+    black_level: u8,
+    counts: &mut [u8],
+    mut x: usize,
+) -> usize {
     while x + LANES <= w {
         let mut acc = [0u8; LANES];
         for row in rows.chunks_exact(w) {
@@ -383,13 +404,7 @@ fn count_black(rows: &[u8], w: usize, black_level: u8, counts: &mut [u8]) {
         counts[x..x + LANES].copy_from_slice(&acc);
         x += LANES;
     }
-    let rest = &mut counts[x..w];
-    rest.fill(0);
-    for row in rows.chunks_exact(w) {
-        for (n, p) in rest.iter_mut().zip(&row[x..]) {
-            *n += u8::from(*p <= black_level);
-        }
-    }
+    x
 }
 
 /// The parameters of a [`Preprocessor`], checked together by

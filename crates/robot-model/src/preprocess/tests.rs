@@ -145,8 +145,8 @@ fn the_column_count_cells_and_the_clipped_blur_equal_the_reference_on_random_ima
         (13, 29, 13, 29, 20),
         (1, 1, 1, 1, 5),
         (3, 1_100, 2, 2, 5),
-        // Blocks of 32 columns counted together, and columns left over.
-        (45, 600, 5, 3, 20),
+        // Blocks of 64, 32 and 16 columns counted together, and columns left over.
+        (64 + 32 + 16 + 5, 600, 5, 3, 20),
     ];
     for (w, h, c, r, n) in shapes {
         for pre in preprocessors(w, h, c, r) {
