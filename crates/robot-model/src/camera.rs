@@ -169,8 +169,7 @@ pub struct Camera {
     azimuth: Vec<f64>,
     /// Per pixel: rise per cm of horizontal travel of the pixel's ray; row by row on a
     /// `monotone` camera (so that the walks of neighbouring columns read the same cache lines),
-    /// else column by column (each column a slice for the binary search); see
-    /// [`Camera::slope_at`].
+    /// else column by column (each column a slice for the binary search).
     slope: Vec<f64>,
     /// Whether every column's slopes fall (or stay) from top to bottom, as a pinhole camera's
     /// do: then each run boundary is found by walking from the previous column's (else by a
@@ -345,15 +344,6 @@ impl Camera {
         ends[1] = ends[1].max(ends[0]);
         ends[2] = ends[2].max(ends[1]);
         ends
-    }
-
-    /// The slope of the ray of column `u`, row `v` (in range), in either layout of the table.
-    fn slope_at(&self, u: usize, v: usize) -> f64 {
-        if self.monotone {
-            self.slope[v * self.width + u]
-        } else {
-            self.slope[u * self.height + v]
-        }
     }
 }
 

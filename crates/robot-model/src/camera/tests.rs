@@ -20,7 +20,7 @@ fn reference_render(cam: &Camera, arena: &Arena, pose: &Pose, scene: &Scene) -> 
             range,
         )
         .unwrap_or(range);
-        let slopes: Vec<f64> = (0..h).map(|v| cam.slope_at(u, v)).collect();
+        let slopes: Vec<f64> = (0..h).map(|v| slope_at(cam, u, v)).collect();
         let h0 = cam.cam_height;
         let above = slopes.partition_point(|s| h0 + wall * s >= scene.wall_height);
         let wall_end = slopes.partition_point(|s| h0 + wall * s >= scene.band_height);
@@ -42,6 +42,15 @@ fn reference_render(cam: &Camera, arena: &Arena, pose: &Pose, scene: &Scene) -> 
         }
     }
     img
+}
+
+/// The slope of the ray of column `u`, row `v`, in either layout of the camera's table.
+fn slope_at(cam: &Camera, u: usize, v: usize) -> f64 {
+    if cam.monotone {
+        cam.slope[v * cam.width + u]
+    } else {
+        cam.slope[u * cam.height + v]
+    }
 }
 
 /// `Arena::ray_cast` and `Segment::ray_hit` before issue 22, kept as they were.
@@ -119,7 +128,7 @@ fn cameras() -> Vec<Camera> {
     // The binary-search path, which a camera whose slopes do not fall would take (its table
     // column by column).
     searched.slope = (0..searched.width * searched.height)
-        .map(|i| searched.slope_at(i / searched.height, i % searched.height))
+        .map(|i| slope_at(&searched, i / searched.height, i % searched.height))
         .collect();
     searched.monotone = false;
     vec![
@@ -166,7 +175,7 @@ fn the_block_render_equals_the_column_by_column_reference() {
     // The two layouts of the table hold the same slopes.
     for i in 0..cams[0].width * cams[0].height {
         let (u, v) = (i % cams[0].width, i / cams[0].width);
-        assert_eq!(cams[0].slope_at(u, v), cams[1].slope_at(u, v));
+        assert_eq!(slope_at(&cams[0], u, v), slope_at(&cams[1], u, v));
         assert_eq!(cams[0].slope[i], cams[1].slope[u * cams[0].height + v]);
     }
     for (c, cam) in cams.iter().enumerate() {
