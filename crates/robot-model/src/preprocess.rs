@@ -259,6 +259,9 @@ impl Preprocessor {
     /// distance (the 8 neighbours for Chebyshev, the 4 for Manhattan), then the weights.
     fn blur_nearest(&self, mut cells: Vec<u8>) -> Vec<f32> {
         let (c, r) = (self.cols, self.rows);
+        if c * r <= 128 {
+            return self.blur_nearest_bits(&cells);
+        }
         // At most Preprocessor::MAX_BLUR (64).
         let cap = self.blur.len() as u8;
         for d in cells.iter_mut() {
@@ -314,6 +317,48 @@ impl Preprocessor {
             .iter()
             .map(|d| self.blur.get(usize::from(*d)).copied().unwrap_or(0.0))
             .collect()
+    }
+
+    /// [`blur_nearest`](Self::blur_nearest) on a grid of at most 128 cells (the paper's has
+    /// 108), one bit a cell: the cells within distance k of a set cell are those within k - 1,
+    /// dilated by one step (to the 8 neighbours for Chebyshev, the 4 for Manhattan); each cell
+    /// takes the weight of the first k that reaches it.
+    fn blur_nearest_bits(&self, cells: &[u8]) -> Vec<f32> {
+        let (c, n) = (self.cols, cells.len());
+        let all = u128::MAX >> (128 - n);
+        // The cells of the first and of the last column: a step left or right must not wrap
+        // into the next row.
+        let first_col = (0..n).step_by(c).fold(0u128, |m, i| m | 1 << i);
+        let last_col = first_col << (c - 1);
+        let down = |m: u128| m.checked_shl(c as u32).unwrap_or(0) & all;
+        let up = |m: u128| m.checked_shr(c as u32).unwrap_or(0);
+        let across = |m: u128| m | ((m << 1) & !first_col & all) | ((m >> 1) & !last_col);
+        let dilate = |m: u128| match self.distance {
+            CellDistance::Chebyshev => {
+                let row = across(m);
+                row | down(row) | up(row)
+            }
+            CellDistance::Manhattan => across(m) | down(m) | up(m),
+        };
+        let mut out = vec![0.0f32; n];
+        let mut reached = cells
+            .iter()
+            .enumerate()
+            .fold(0u128, |m, (i, v)| m | u128::from(*v != 0) << i);
+        let mut new = reached;
+        for w in &self.blur {
+            let mut bits = new;
+            while bits != 0 {
+                out[bits.trailing_zeros() as usize] = *w;
+                bits &= bits - 1;
+            }
+            let next = dilate(reached);
+            (new, reached) = (next & !reached, next);
+            if new == 0 {
+                break;
+            }
+        }
+        out
     }
 
     /// The blur as the paper states it: each set cell raises the cells within the weights'

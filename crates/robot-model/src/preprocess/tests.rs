@@ -172,7 +172,7 @@ fn the_column_count_cells_and_the_clipped_blur_equal_the_reference_on_random_ima
 #[test]
 fn the_nearest_cell_blur_equals_the_direct_one_where_it_is_taken() {
     let mut rng = rand::rngs::StdRng::seed_from_u64(23);
-    let (mut nearest, mut direct) = (0, 0);
+    let (mut nearest, mut direct, mut small) = (0, 0, 0);
     for k in 0..3_000 {
         let (c, r) = (rng.random_range(1..=20), rng.random_range(1..=20));
         let len = rng.random_range(0..=if k % 10 == 0 { 64 } else { 6 });
@@ -221,9 +221,14 @@ fn the_nearest_cell_blur_equals_the_direct_one_where_it_is_taken() {
         );
         if pre.blur_is_nearest() {
             nearest += 1;
+            // One bit a cell up to 128 cells, the chamfer passes beyond.
+            small += usize::from(c * r <= 128);
         } else {
             direct += 1;
         }
     }
-    assert!(nearest > 1_000 && direct > 700, "{nearest} {direct}");
+    assert!(
+        nearest > 1_000 && direct > 700 && small > 300 && nearest - small > 300,
+        "{nearest} {direct} {small}"
+    );
 }
