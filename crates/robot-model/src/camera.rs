@@ -313,6 +313,7 @@ impl Camera {
     /// Where column `u`'s runs end, top to bottom, for a wall `wall` cm away along its azimuth:
     /// above the wall in rows `0..ends[0]`, the wall to `ends[1]`, the band to `ends[2]`, the
     /// floor to the bottom. `hint` holds the previous column's boundaries and is updated.
+    #[inline(always)]
     fn column_ends(&self, u: usize, wall: f64, scene: &Scene, hint: &mut [usize; 3]) -> [usize; 3] {
         let (w, h) = (self.width, self.height);
         // The slopes fall down the column (`monotone`), and so does the height z = H + wall s
