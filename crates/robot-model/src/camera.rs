@@ -167,7 +167,9 @@ pub struct Camera {
     hfov: f64,
     /// Per column: azimuth relative to the heading, rad.
     azimuth: Vec<f64>,
-    /// Per column, then per row: rise per cm of horizontal travel of the pixel's ray.
+    /// Per pixel: rise per cm of horizontal travel of the pixel's ray; row by row on a
+    /// `monotone` camera (so that the walks of neighbouring columns read the same cache lines),
+    /// else column by column (each column a slice for the binary search).
     slope: Vec<f64>,
     /// Whether every column's slopes fall (or stay) from top to bottom, as a pinhole camera's
     /// do: then each run boundary is found by walking from the previous column's (else by a
@@ -259,15 +261,31 @@ impl Camera {
         img: &mut GrayImage,
     ) -> Result<()> {
         img.check_size(self.width, self.height)?;
+        if self.height <= usize::from(u8::MAX) {
+            self.render_blocks::<u8>(arena, pose, scene, img.pixels_mut());
+        } else {
+            self.render_blocks::<u32>(arena, pose, scene, img.pixels_mut());
+        }
+        Ok(())
+    }
+
+    /// [`Camera::render_into`]'s work on an image of the camera's size, the run ends held as
+    /// `E` (which must hold the height).
+    fn render_blocks<E: RunEnd>(
+        &self,
+        arena: &Arena,
+        pose: &Pose,
+        scene: &Scene,
+        pixels: &mut [u8],
+    ) {
         let origin = pose.position() + pose.heading() * self.forward;
         let range = 2.0 * (arena.width() + arena.height());
         let (w, h) = (self.width, self.height);
         let levels = [scene.above, scene.wall, scene.band, scene.floor];
-        let pixels = img.pixels_mut();
         // The previous column's boundaries: the wall's distance changes little from one column
         // to the next, so each boundary is searched for from there.
         let mut hint = [h / 2; 3];
-        let mut ends = [[0u32; COLUMN_BLOCK]; 3];
+        let mut ends = [[E::default(); COLUMN_BLOCK]; 3];
         let (mut dx, mut dy, mut walls) = (
             [0.0; COLUMN_BLOCK],
             [0.0; COLUMN_BLOCK],
@@ -284,35 +302,44 @@ impl Camera {
             for (i, wall) in walls[..n].iter().enumerate() {
                 let column = self.column_ends(u0 + i, *wall, scene, &mut hint);
                 for (end, e) in ends.iter_mut().zip(column) {
-                    // At most the height, which Camera::MAX_PIXELS keeps below 2^22.
-                    end[i] = e as u32;
+                    end[i] = E::narrow(e);
                 }
             }
             let [above, wall, band] = &ends;
             fill_rows(pixels, w, u0, [&above[..n], &wall[..n], &band[..n]], levels);
         }
-        Ok(())
     }
 
     /// Where column `u`'s runs end, top to bottom, for a wall `wall` cm away along its azimuth:
     /// above the wall in rows `0..ends[0]`, the wall to `ends[1]`, the band to `ends[2]`, the
     /// floor to the bottom. `hint` holds the previous column's boundaries and is updated.
+    #[inline(always)]
     fn column_ends(&self, u: usize, wall: f64, scene: &Scene, hint: &mut [usize; 3]) -> [usize; 3] {
-        let h = self.height;
-        let slopes = &self.slope[u * h..(u + 1) * h];
+        let (w, h) = (self.width, self.height);
         // The slopes fall down the column (`monotone`), and so does the height z = H + wall s
         // at which each ray meets the wall: each test below is true down to a boundary and false
         // below it.
-        let (h0, m) = (self.cam_height, self.monotone);
-        let mut ends = [
-            boundary(m, slopes, &mut hint[0], |s| {
-                h0 + wall * s >= scene.wall_height
-            }),
-            boundary(m, slopes, &mut hint[1], |s| {
-                h0 + wall * s >= scene.band_height
-            }),
-            boundary(m, slopes, &mut hint[2], |s| !(s < 0.0 && h0 <= -s * wall)),
-        ];
+        let h0 = self.cam_height;
+        let tests = (
+            |s: f64| h0 + wall * s >= scene.wall_height,
+            |s: f64| h0 + wall * s >= scene.band_height,
+            |s: f64| !(s < 0.0 && h0 <= -s * wall),
+        );
+        let mut ends = if self.monotone {
+            let slope = |v: usize| self.slope[v * w + u];
+            [
+                walk(h, slope, &mut hint[0], tests.0),
+                walk(h, slope, &mut hint[1], tests.1),
+                walk(h, slope, &mut hint[2], tests.2),
+            ]
+        } else {
+            let slopes = &self.slope[u * h..(u + 1) * h];
+            [
+                slopes.partition_point(|s| tests.0(*s)),
+                slopes.partition_point(|s| tests.1(*s)),
+                slopes.partition_point(|s| tests.2(*s)),
+            ]
+        };
         // Each run starts where the one above it ends (the floor's test can end before the
         // band's, where the ray meets the floor short of the wall).
         ends[1] = ends[1].max(ends[0]);
@@ -325,60 +352,132 @@ impl Camera {
 /// row by row (contiguous bytes) rather than column by column.
 const COLUMN_BLOCK: usize = 64;
 
-/// The first index of `slopes` at which `test` is false, for a test true down to a boundary and
-/// false below it: on a `monotone` column found by walking from `hint` (in as many steps as the
-/// boundary is away from it; the same index as a binary search), else by a binary search.
-/// `hint` becomes the index found.
-fn boundary(monotone: bool, slopes: &[f64], hint: &mut usize, test: impl Fn(f64) -> bool) -> usize {
-    let k = if monotone {
-        let mut k = (*hint).min(slopes.len());
-        while k > 0 && !test(slopes[k - 1]) {
-            k -= 1;
-        }
-        while k < slopes.len() && test(slopes[k]) {
-            k += 1;
-        }
-        k
-    } else {
-        slopes.partition_point(|s| test(*s))
-    };
+/// The first row `v < len` at which `test(slope(v))` is false, for a test true down to a
+/// boundary and false below it (a monotone column), found by walking from `hint` in as many
+/// steps as the boundary is away from it (the same row as a binary search). `hint` becomes the
+/// row found.
+fn walk(
+    len: usize,
+    slope: impl Fn(usize) -> f64,
+    hint: &mut usize,
+    test: impl Fn(f64) -> bool,
+) -> usize {
+    let mut k = (*hint).min(len);
+    while k > 0 && !test(slope(k - 1)) {
+        k -= 1;
+    }
+    while k < len && test(slope(k)) {
+        k += 1;
+    }
     *hint = k;
     k
 }
 
+/// A run end as [`fill_rows`] compares it with the row index: a byte when the image has fewer
+/// than 256 rows (so that the branch-free rows compare 16 pixels a vector), else a 32-bit word
+/// (the height is below 2^22, [`Camera::MAX_PIXELS`]).
+trait RunEnd: Copy + Ord + Default {
+    /// The largest value.
+    const MAX: Self;
+    /// `x` (at most the height), narrowed.
+    fn narrow(x: usize) -> Self;
+    /// The value as an index.
+    fn widen(self) -> usize;
+    /// All ones where `row >= end`, else zero: a byte mask.
+    #[inline(always)]
+    fn past(row: Self, end: Self) -> u8 {
+        0u8.wrapping_sub(u8::from(row >= end))
+    }
+}
+
+impl RunEnd for u8 {
+    const MAX: Self = u8::MAX;
+    #[inline(always)]
+    fn narrow(x: usize) -> Self {
+        x as u8
+    }
+    #[inline(always)]
+    fn widen(self) -> usize {
+        usize::from(self)
+    }
+}
+
+impl RunEnd for u32 {
+    const MAX: Self = u32::MAX;
+    #[inline(always)]
+    fn narrow(x: usize) -> Self {
+        x as u32
+    }
+    #[inline(always)]
+    fn widen(self) -> usize {
+        // A height below 2^22 (Camera::MAX_PIXELS).
+        self as usize
+    }
+}
+
 /// Writes columns `u0..u0 + n` of the `w`-wide image `pixels`, the n columns' run ends given
-/// (`ends[0] <= ends[1] <= ends[2]` in each column), in the gray levels `levels` (above, wall,
-/// band, floor). A row whose part is all one run is filled whole.
-fn fill_rows(pixels: &mut [u8], w: usize, u0: usize, ends: [&[u32]; 3], levels: [u8; 4]) {
+/// (`ends[0] <= ends[1] <= ends[2]` in each column, each at most the image's height), in the
+/// gray levels `levels` (above, wall, band, floor). A row whose part is all one run is filled
+/// whole.
+fn fill_rows<E: RunEnd>(pixels: &mut [u8], w: usize, u0: usize, ends: [&[E]; 3], levels: [u8; 4]) {
     let n = ends[0].len();
-    let range = |e: &[u32]| {
-        e.iter()
-            .fold((u32::MAX, 0), |(lo, hi), x| (lo.min(*x), hi.max(*x)))
+    let range = |e: &[E]| {
+        e.iter().fold((E::MAX, E::default()), |(lo, hi), x| {
+            (lo.min(*x), hi.max(*x))
+        })
     };
     let [(a_lo, a_hi), (b_lo, b_hi), (c_lo, c_hi)] = ends.map(range);
     let [above, wall, band] = ends;
-    for (v, row) in pixels.chunks_exact_mut(w).enumerate() {
-        let part = &mut row[u0..u0 + n];
-        // At most the height (below 2^22).
-        let v = v as u32;
-        if v < a_lo {
-            part.fill(levels[0]);
-        } else if v >= a_hi && v < b_lo {
-            part.fill(levels[1]);
-        } else if v >= b_hi && v < c_lo {
-            part.fill(levels[2]);
-        } else if v >= c_hi {
-            part.fill(levels[3]);
-        } else {
+    let [l0, l1, l2, l3] = levels;
+    let (d1, d2, d3) = (l0 ^ l1, l1 ^ l2, l2 ^ l3);
+    // The rows in bands, top to bottom, each band's rows all one run (`Some(level)`) or mixed
+    // (`None`): every column above the wall before the first column's wall starts (a_lo),
+    // mixed to the last's (a_hi), all wall from there to the first band's start (b_lo), and so
+    // on. Each band starts where the one before ends (a_hi can pass b_lo), so that the bands
+    // cover the rows once, without a test per row.
+    let h = pixels.len() / w;
+    let mut start = 0;
+    let bands = [
+        (a_lo, Some(l0)),
+        (a_hi, None),
+        (b_lo, Some(l1)),
+        (b_hi, None),
+        (c_lo, Some(l2)),
+        (c_hi, None),
+        (E::narrow(h), Some(l3)),
+    ];
+    for (end, level) in bands {
+        let end = end.widen().max(start);
+        let rows = pixels[start * w..end * w].chunks_exact_mut(w);
+        match level {
+            Some(l) => {
+                for row in rows {
+                    let part = &mut row[u0..u0 + n];
+                    match <&mut [u8; COLUMN_BLOCK]>::try_from(&mut *part) {
+                        // A whole block's row at a constant size, written in place rather
+                        // than by a call.
+                        Ok(full) => *full = [l; COLUMN_BLOCK],
+                        Err(_) => part.fill(l),
+                    }
+                }
+            }
             // Branch-free, so that it runs on vectors: as the ends nest (a <= b <= c), each
             // boundary passed flips the level from one run's to the next's.
-            let [l0, l1, l2, l3] = levels.map(u32::from);
-            let (d1, d2, d3) = (l0 ^ l1, l1 ^ l2, l2 ^ l3);
-            for (((p, a), b), c) in part.iter_mut().zip(above).zip(wall).zip(band) {
-                let past = |end: &u32| 0u32.wrapping_sub(u32::from(v >= *end));
-                *p = (l0 ^ (past(a) & d1) ^ (past(b) & d2) ^ (past(c) & d3)) as u8;
+            None => {
+                for (v, row) in (start..end).zip(rows) {
+                    // Below the height, which the type holds (the caller's choice).
+                    let v = E::narrow(v);
+                    let part = &mut row[u0..u0 + n];
+                    for (((p, a), b), c) in part.iter_mut().zip(above).zip(wall).zip(band) {
+                        *p = l0
+                            ^ (E::past(v, *a) & d1)
+                            ^ (E::past(v, *b) & d2)
+                            ^ (E::past(v, *c) & d3);
+                    }
+                }
             }
         }
+        start = end;
     }
 }
 
@@ -500,7 +599,7 @@ impl CameraBuilder {
     );
 
     /// The camera, once every parameter is checked. Building it costs `width x height` steps
-    /// and 8 bytes per pixel (a table of the rays' slopes).
+    /// and 8 bytes per pixel (a table of the rays' slopes; 16 while it is built).
     ///
     /// # Errors
     ///
@@ -590,6 +689,10 @@ impl ParamGuard for CameraBuilder {
         let monotone = slope
             .chunks_exact(height)
             .all(|column| column.windows(2).all(|p| p[1] <= p[0]));
+        if monotone {
+            slope = rows_first(&slope, width, height)
+                .map_err(|_| too_big("a camera whose tables (8 bytes per pixel) fit in memory"))?;
+        }
         Ok(Camera {
             width,
             height,
@@ -602,6 +705,20 @@ impl ParamGuard for CameraBuilder {
             monotone,
         })
     }
+}
+
+/// The `width x height` table `columns` (column by column) row by row.
+fn rows_first(
+    columns: &[f64],
+    width: usize,
+    height: usize,
+) -> std::result::Result<Vec<f64>, std::collections::TryReserveError> {
+    let mut rows = Vec::new();
+    rows.try_reserve_exact(columns.len())?;
+    for v in 0..height {
+        rows.extend((0..width).map(|u| columns[u * height + v]));
+    }
+    Ok(rows)
 }
 
 #[cfg(test)]

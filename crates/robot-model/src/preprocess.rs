@@ -189,12 +189,7 @@ impl Preprocessor {
             let (y0, y1) = self.row_span(i);
             black.fill(0);
             for chunk in img.pixels()[y0 * w..y1 * w].chunks(w.saturating_mul(u8::MAX.into())) {
-                per_column.fill(0);
-                for row in chunk.chunks_exact(w) {
-                    for (n, p) in per_column.iter_mut().zip(row) {
-                        *n += u8::from(*p <= self.black_level);
-                    }
-                }
+                count_black(chunk, w, self.black_level, &mut per_column);
                 for (b, (x0, x1)) in black.iter_mut().zip(&bounds) {
                     *b += per_column[*x0..*x1]
                         .iter()
@@ -241,6 +236,134 @@ impl Preprocessor {
                 found_height: 1,
             });
         }
+        if self.blur_is_nearest() {
+            return Ok(self.blur_nearest(cells.to_vec()));
+        }
+        Ok(self.blur_direct(cells))
+    }
+
+    /// Whether the blur of a cell is the weight at its distance to the nearest set cell (zero
+    /// beyond the weights): so with the maximum, when the weights never rise and none is -0
+    /// (then every update's value is of positive sign, and the maximum of such values does not
+    /// depend on the order they come in; that of the direct blur, the nearest's, is the
+    /// largest).
+    fn blur_is_nearest(&self) -> bool {
+        self.combine == BlurCombine::Max
+            && self.blur.iter().all(|w| w.is_sign_positive())
+            && self.blur.windows(2).all(|p| p[1] <= p[0])
+    }
+
+    /// The blur as [`blur_is_nearest`](Self::blur_is_nearest) reads it: `cells` (as many as
+    /// the grid's, taken over) become each cell's distance to the nearest set cell, capped at
+    /// the number of weights, by the two raster passes of the exact chamfer transform of the
+    /// distance (the 8 neighbours for Chebyshev, the 4 for Manhattan), then the weights.
+    fn blur_nearest(&self, mut cells: Vec<u8>) -> Vec<f32> {
+        let (c, r) = (self.cols, self.rows);
+        if c * r <= 128 {
+            return self.blur_nearest_bits(&cells);
+        }
+        // At most Preprocessor::MAX_BLUR (64).
+        let cap = self.blur.len() as u8;
+        for d in cells.iter_mut() {
+            *d = if *d != 0 { 0 } else { cap };
+        }
+        let diagonal = self.distance == CellDistance::Chebyshev;
+        let step = |d: u8| (d + 1).min(cap);
+        // Forward: the neighbours above and to the left.
+        for y in 0..r {
+            for x in 0..c {
+                let mut d = cells[y * c + x];
+                if x > 0 {
+                    d = d.min(step(cells[y * c + x - 1]));
+                }
+                if y > 0 {
+                    let up = (y - 1) * c;
+                    d = d.min(step(cells[up + x]));
+                    if diagonal {
+                        if x > 0 {
+                            d = d.min(step(cells[up + x - 1]));
+                        }
+                        if x + 1 < c {
+                            d = d.min(step(cells[up + x + 1]));
+                        }
+                    }
+                }
+                cells[y * c + x] = d;
+            }
+        }
+        // Backward: the neighbours below and to the right.
+        for y in (0..r).rev() {
+            for x in (0..c).rev() {
+                let mut d = cells[y * c + x];
+                if x + 1 < c {
+                    d = d.min(step(cells[y * c + x + 1]));
+                }
+                if y + 1 < r {
+                    let down = (y + 1) * c;
+                    d = d.min(step(cells[down + x]));
+                    if diagonal {
+                        if x > 0 {
+                            d = d.min(step(cells[down + x - 1]));
+                        }
+                        if x + 1 < c {
+                            d = d.min(step(cells[down + x + 1]));
+                        }
+                    }
+                }
+                cells[y * c + x] = d;
+            }
+        }
+        cells
+            .iter()
+            .map(|d| self.blur.get(usize::from(*d)).copied().unwrap_or(0.0))
+            .collect()
+    }
+
+    /// [`blur_nearest`](Self::blur_nearest) on a grid of at most 128 cells (the paper's has
+    /// 108), one bit a cell: the cells within distance k of a set cell are those within k - 1,
+    /// dilated by one step (to the 8 neighbours for Chebyshev, the 4 for Manhattan); each cell
+    /// takes the weight of the first k that reaches it.
+    fn blur_nearest_bits(&self, cells: &[u8]) -> Vec<f32> {
+        let (c, n) = (self.cols, cells.len());
+        let all = u128::MAX >> (128 - n);
+        // The cells of the first and of the last column: a step left or right must not wrap
+        // into the next row.
+        let first_col = (0..n).step_by(c).fold(0u128, |m, i| m | 1 << i);
+        let last_col = first_col << (c - 1);
+        let down = |m: u128| m.checked_shl(c as u32).unwrap_or(0) & all;
+        let up = |m: u128| m.checked_shr(c as u32).unwrap_or(0);
+        let across = |m: u128| m | ((m << 1) & !first_col & all) | ((m >> 1) & !last_col);
+        let dilate = |m: u128| match self.distance {
+            CellDistance::Chebyshev => {
+                let row = across(m);
+                row | down(row) | up(row)
+            }
+            CellDistance::Manhattan => across(m) | down(m) | up(m),
+        };
+        let mut out = vec![0.0f32; n];
+        let mut reached = cells
+            .iter()
+            .enumerate()
+            .fold(0u128, |m, (i, v)| m | u128::from(*v != 0) << i);
+        let mut new = reached;
+        for w in &self.blur {
+            let mut bits = new;
+            while bits != 0 {
+                out[bits.trailing_zeros() as usize] = *w;
+                bits &= bits - 1;
+            }
+            let next = dilate(reached);
+            (new, reached) = (next & !reached, next);
+            if new == 0 {
+                break;
+            }
+        }
+        out
+    }
+
+    /// The blur as the paper states it: each set cell raises the cells within the weights'
+    /// reach, in cell order.
+    fn blur_direct(&self, cells: &[u8]) -> Vec<f32> {
         let (c, r) = (self.cols as i64, self.rows as i64);
         // Weights beyond the grid's extent reach no cell.
         let reach = (self.blur.len() as i64 - 1).min(c.max(r) - 1);
@@ -270,7 +393,7 @@ impl Preprocessor {
                 }
             }
         }
-        Ok(out)
+        out
     }
 
     /// The feature vector of `img`: its cells, blurred.
@@ -279,8 +402,54 @@ impl Preprocessor {
     ///
     /// [`Error::ImageSize`] if `img` is not of the preprocessing's image size.
     pub fn features(&self, img: &GrayImage) -> Result<Vec<f32>> {
-        self.blur(&self.cells(img)?)
+        let cells = self.cells(img)?;
+        if self.blur_is_nearest() {
+            return Ok(self.blur_nearest(cells));
+        }
+        Ok(self.blur_direct(&cells))
     }
+}
+
+/// Sets `counts[x]` to the number of pixels of column x at or below `black_level` in `rows`
+/// (whole `w`-wide rows, at most 255 of them, so that a byte counts them): 64, then 32, then 16
+/// columns at a time, their counts kept in registers down the rows, then the columns left one
+/// row at a time.
+fn count_black(rows: &[u8], w: usize, black_level: u8, counts: &mut [u8]) {
+    let mut x = 0;
+    x = count_black_blocks::<64>(rows, w, black_level, counts, x);
+    x = count_black_blocks::<32>(rows, w, black_level, counts, x);
+    x = count_black_blocks::<16>(rows, w, black_level, counts, x);
+    let rest = &mut counts[x..w];
+    rest.fill(0);
+    for row in rows.chunks_exact(w) {
+        for (n, p) in rest.iter_mut().zip(&row[x..]) {
+            *n += u8::from(*p <= black_level);
+        }
+    }
+}
+
+/// [`count_black`]'s columns from `x` on in blocks of `LANES`, while a whole block fits; returns
+/// the first column left.
+fn count_black_blocks<const LANES: usize>(
+    rows: &[u8],
+    w: usize,
+    black_level: u8,
+    counts: &mut [u8],
+    mut x: usize,
+) -> usize {
+    while x + LANES <= w {
+        let mut acc = [0u8; LANES];
+        for row in rows.chunks_exact(w) {
+            if let Some(pixels) = row[x..].first_chunk::<LANES>() {
+                for (n, p) in acc.iter_mut().zip(pixels) {
+                    *n += u8::from(*p <= black_level);
+                }
+            }
+        }
+        counts[x..x + LANES].copy_from_slice(&acc);
+        x += LANES;
+    }
+    x
 }
 
 /// The parameters of a [`Preprocessor`], checked together by

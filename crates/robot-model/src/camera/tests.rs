@@ -20,7 +20,7 @@ fn reference_render(cam: &Camera, arena: &Arena, pose: &Pose, scene: &Scene) -> 
             range,
         )
         .unwrap_or(range);
-        let slopes = &cam.slope[u * h..(u + 1) * h];
+        let slopes: Vec<f64> = (0..h).map(|v| slope_at(cam, u, v)).collect();
         let h0 = cam.cam_height;
         let above = slopes.partition_point(|s| h0 + wall * s >= scene.wall_height);
         let wall_end = slopes.partition_point(|s| h0 + wall * s >= scene.band_height);
@@ -42,6 +42,15 @@ fn reference_render(cam: &Camera, arena: &Arena, pose: &Pose, scene: &Scene) -> 
         }
     }
     img
+}
+
+/// The slope of the ray of column `u`, row `v`, in either layout of the camera's table.
+fn slope_at(cam: &Camera, u: usize, v: usize) -> f64 {
+    if cam.monotone {
+        cam.slope[v * cam.width + u]
+    } else {
+        cam.slope[u * cam.height + v]
+    }
 }
 
 /// `Arena::ray_cast` and `Segment::ray_hit` before issue 22, kept as they were.
@@ -116,7 +125,11 @@ pub(crate) fn arenas() -> Vec<Arena> {
 fn cameras() -> Vec<Camera> {
     let b = Camera::builder;
     let mut searched = Camera::vsam().unwrap();
-    // The binary-search path, which a camera whose slopes do not fall would take.
+    // The binary-search path, which a camera whose slopes do not fall would take (its table
+    // column by column).
+    searched.slope = (0..searched.width * searched.height)
+        .map(|i| slope_at(&searched, i / searched.height, i % searched.height))
+        .collect();
     searched.monotone = false;
     vec![
         Camera::vsam().unwrap(),
@@ -133,6 +146,12 @@ fn cameras() -> Vec<Camera> {
         b().resolution(33, 60)
             .mounting_height(40.0)
             .tilt(35f64.to_radians())
+            .build()
+            .unwrap(),
+        // More rows than a byte counts (the run ends held in 32-bit words), two blocks.
+        b().resolution(70, 300)
+            .hfov(30f64.to_radians())
+            .tilt(10f64.to_radians())
             .build()
             .unwrap(),
         // Above the wall, looking down.
@@ -152,7 +171,14 @@ fn the_block_render_equals_the_column_by_column_reference() {
         Scene::new(40.0, 40.0, [9, 0, 255, 30]).unwrap(),
     ];
     let mut renders = 0;
-    for (c, cam) in cameras().iter().enumerate() {
+    let cams = cameras();
+    // The two layouts of the table hold the same slopes.
+    for i in 0..cams[0].width * cams[0].height {
+        let (u, v) = (i % cams[0].width, i / cams[0].width);
+        assert_eq!(slope_at(&cams[0], u, v), slope_at(&cams[1], u, v));
+        assert_eq!(cams[0].slope[i], cams[1].slope[u * cams[0].height + v]);
+    }
+    for (c, cam) in cams.iter().enumerate() {
         assert!(cam.monotone || c == 1, "camera {c}'s slopes do not fall");
         for arena in &arenas() {
             // Every pose with the paper's camera, every 5th with the others.
