@@ -175,7 +175,9 @@ def within_floor(x):
 def workloads(reps):
     """workload -> rounds, and implementation -> command (one repetition), value key, environment;
     and implementation -> the issue's target for somrl's speed-up over it (text, test)."""
-    large_rounds = max(1, -(-reps // 3))
+    # The large workloads run a third as many rounds as the small ones at most, fewer for 9:
+    # somoclu alone takes about a minute a round there, and the whole run stays under 10 minutes.
+    large_rounds = max(1, -(-reps // 5))
     w = {
         "som_online": (reps, {
             "somrl": ([SOMRL, "som-online", DATA, str(ONLINE_STEPS), REPS], "median_s", None),
@@ -407,7 +409,7 @@ def main():
     with open(os.path.join(OUT, "results.json"), "w") as f:
         json.dump(doc, f, indent=2)
     print(f"\nload average (1, 5, 15 min) before {load['before']}, after {load['after']}")
-    print(f"machine: {machine}; {reps} alternating rounds (the large workloads {max(1, -(-reps // 3))}); medians\n")
+    print(f"machine: {machine}; {reps} alternating rounds (the large workloads {max(1, -(-reps // 5))}); medians\n")
     print("| workload | implementation | median | speed-up of somrl | target |")
     print("|---|---|---|---|---|")
     for name, entry in results.items():

@@ -1,9 +1,11 @@
 //! Batch epoch time against map size and dimension, up to the MNIST-shaped workload's 30 x 30
 //! map of 784-d data (`compare_somrl size-sweep`): for each side in {10, 20, 30} and dimension
-//! in {16, 100, 256, 784}, 10,000 samples of `somrl_benches::som_data`, the map PCA-initialized,
-//! then with 1 and with 2 threads alternating (5 times each): one untimed epoch, then the mean of
+//! in {16, 100, 256, 784}, 10,000 samples of `somrl_benches::som_data`, the map initialized from
+//! random samples (a PCA of 784-d data would cost more than the sweep), then with 1 and with 2
+//! threads alternating (5 times each): one untimed epoch, then the mean of
 //! 2 `train_batch` epochs; the median per point. Printed as JSON rows.
 
+use rand::SeedableRng;
 use som_core::{Dataset, Gaussian, Lattice, Som};
 use std::time::Instant;
 
@@ -23,7 +25,8 @@ pub fn run() {
                 Gaussian::minisom(3.0, 0.5, 10).expect("valid").into(),
             )
             .expect("valid");
-            som.init_pca(&data).expect("PCA");
+            som.init_random_samples(&data, &mut rand::rngs::StdRng::seed_from_u64(7))
+                .expect("samples");
             let mut times = [Vec::new(), Vec::new()];
             for _ in 0..5 {
                 for (pool, t) in pools.iter().zip(times.iter_mut()) {
