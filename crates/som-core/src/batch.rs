@@ -19,7 +19,7 @@
 //! grid keeps 62 bits below the largest value of each dimension, more than an `f64` holds.
 
 use crate::error::{Error, Result};
-use crate::gemm_winners::{Block, CHUNK, GemmWinners};
+use crate::gemm_winners::{self, Block, GemmWinners};
 use crate::smoothing::Smoothing;
 use crate::summary::Summary;
 use crate::{Dataset, Float, Neighborhood, Som};
@@ -367,32 +367,12 @@ impl BatchAccumulator {
         for block in flat.chunks(WINNER_BLOCK * dim) {
             let m = block.len() / dim;
             let winners = &mut winners[..m];
-            let per_piece = m.div_ceil(pieces(m)).div_ceil(CHUNK) * CHUNK;
-            let find = |(out, piece): (&mut [usize], &[T])| {
-                let (mut scratch, mut found) = (Block::default(), Vec::with_capacity(CHUNK));
-                for (out, chunk) in out.chunks_mut(CHUNK).zip(piece.chunks(CHUNK * dim)) {
-                    codebook.winners(chunk, &mut scratch, &mut found);
-                    out.copy_from_slice(&found);
-                }
-            };
             let per_range = self.units.div_ceil(pieces(m).min(self.units)).max(1);
             let mult = &self.multipliers;
-            let winners = &*{
-                #[cfg(feature = "parallel")]
-                {
-                    use rayon::prelude::*;
-                    winners
-                        .par_chunks_mut(per_piece)
-                        .zip(block.par_chunks(per_piece * dim))
-                        .for_each(find);
-                }
-                #[cfg(not(feature = "parallel"))]
-                winners
-                    .chunks_mut(per_piece)
-                    .zip(block.chunks(per_piece * dim))
-                    .for_each(find);
-                winners
-            };
+            gemm_winners::in_pieces(winners, block, dim, |chunk, scratch, found| {
+                codebook.winners(chunk, scratch, found)
+            });
+            let winners = &*winners;
             let add = |(r, (sums, counts)): (usize, (&mut [i128], &mut [u64]))| {
                 let first = r * per_range;
                 for (x, &c) in block.chunks_exact(dim).zip(winners) {
@@ -543,7 +523,7 @@ impl BatchAccumulator {
 /// number of pieces, and few pieces keep the merging cheap.
 pub(crate) fn pieces(n: usize) -> usize {
     #[cfg(feature = "parallel")]
-    return rayon::current_num_threads().clamp(1, n.div_ceil(CHUNK));
+    return rayon::current_num_threads().clamp(1, n.div_ceil(gemm_winners::CHUNK));
     #[cfg(not(feature = "parallel"))]
     {
         let _ = n;
@@ -571,17 +551,6 @@ pub(crate) fn add_exactly(
     more_sums: &[i128],
     more_counts: &[u64],
 ) -> Result<()> {
-    add_exactly_from(sums, counts, |i| more_sums[i], more_counts)
-}
-
-/// [`add_exactly`] with the added sums given element by element (`more(i)` for i below
-/// `sums.len()`), so that they need not be stored as `i128`s.
-fn add_exactly_from(
-    sums: &mut [i128],
-    counts: &mut [u64],
-    more: impl Fn(usize) -> i128,
-    more_counts: &[u64],
-) -> Result<()> {
     // The total count too must fit, so that `n_samples` cannot overflow.
     let total = counts
         .iter()
@@ -590,15 +559,15 @@ fn add_exactly_from(
     let overflow = total.is_none()
         || sums
             .iter()
-            .enumerate()
-            .any(|(i, a)| a.checked_add(more(i)).is_none());
+            .zip(more_sums)
+            .any(|(a, b)| a.checked_add(*b).is_none());
     if overflow {
         return Err(Error::AccumulatorMismatch(
             "the merged sums or counts would overflow their 128-bit or 64-bit integers",
         ));
     }
-    for (i, a) in sums.iter_mut().enumerate() {
-        *a += more(i);
+    for (a, b) in sums.iter_mut().zip(more_sums) {
+        *a += b;
     }
     for (a, b) in counts.iter_mut().zip(more_counts) {
         *a += b;
@@ -614,9 +583,8 @@ struct Codebook<'a, T: Float, N> {
 }
 
 impl<'a, T: Float, N> Codebook<'a, T, N> {
-    /// The codebook of `som`, centred (for the Euclidean filter) on `mean`, the mean of the
-    /// data ([`data_mean`]; any centre gives the exact winners, the mean keeps the rechecks
-    /// rare).
+    /// The codebook of `som`, centred (for the Euclidean filter) on `mean`, the data's mean
+    /// (any centre gives the exact winners; the mean keeps the rechecks rare).
     fn new(som: &'a Som<T, N>, mean: &[f64]) -> Self {
         let euclidean = (som.distance() == crate::Distance::Euclidean).then(|| {
             let book = &som.weights;

@@ -230,18 +230,31 @@ pub(crate) fn all_winners<T: Float>(book: &Codebook<T>, data: &Dataset<'_, T>) -
         // the data they quantize, and their mean costs units x dim, not samples x dim.
         &codebook_mean(book, dim),
     );
-    let n = data.n_samples();
-    let mut out = vec![0usize; n];
-    // Contiguous pieces, one per thread, each with its own block of scores.
+    let mut out = vec![0usize; data.n_samples()];
+    in_pieces(&mut out, data.as_flat(), dim, |chunk, block, found| {
+        filter.winners(chunk, block, found)
+    });
+    out
+}
+
+/// `out[i]` = the winner of sample i of `flat` (rows of `dim` values) by `winners_of`, which
+/// takes blocks of at most [`CHUNK`] samples with a scratch block: the samples in one
+/// contiguous piece per thread (feature `parallel`), each piece with its own scratch.
+pub(crate) fn in_pieces<T: Float>(
+    out: &mut [usize],
+    flat: &[T],
+    dim: usize,
+    winners_of: impl Fn(&[T], &mut Block<T>, &mut Vec<usize>) + Sync,
+) {
+    let n = out.len();
     let per_piece = n.div_ceil(crate::batch::pieces(n)).div_ceil(CHUNK) * CHUNK;
     let run = |(o, piece): (&mut [usize], &[T])| {
-        let (mut block, mut winners) = (Block::default(), Vec::with_capacity(CHUNK));
+        let (mut block, mut found) = (Block::default(), Vec::with_capacity(CHUNK));
         for (o, chunk) in o.chunks_mut(CHUNK).zip(piece.chunks(CHUNK * dim)) {
-            filter.winners(chunk, &mut block, &mut winners);
-            o.copy_from_slice(&winners);
+            winners_of(chunk, &mut block, &mut found);
+            o.copy_from_slice(&found);
         }
     };
-    let flat = data.as_flat();
     #[cfg(feature = "parallel")]
     {
         use rayon::prelude::*;
@@ -253,5 +266,4 @@ pub(crate) fn all_winners<T: Float>(book: &Codebook<T>, data: &Dataset<'_, T>) -
     out.chunks_mut(per_piece)
         .zip(flat.chunks(per_piece * dim))
         .for_each(run);
-    out
 }
