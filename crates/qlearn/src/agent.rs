@@ -438,7 +438,12 @@ where
         E: Encoder<X>,
         Pl: Planner + ?Sized,
     {
-        let (s, a) = self.current.ok_or(Error::NotStarted)?;
+        // Not `ok_or(Error::NotStarted)`: the eager error would be dropped on every step, and
+        // `Error` (with boxed variants) drops through an out-of-line call (11 instructions a
+        // step in the Q-learning benchmark).
+        let Some((s, a)) = self.current else {
+            return Err(Error::NotStarted);
+        };
         param::finite_value("reward", reward)?;
         let s2 = self.encode(x)?;
         let t = Transition::new(s, a, reward, s2, terminated);
