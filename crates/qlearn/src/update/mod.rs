@@ -216,8 +216,14 @@ pub(crate) fn bootstrap(t: &Transition, gamma: f64, next_value: impl FnOnce(usiz
 pub(crate) fn toward(old: f64, target: f64, alpha: f64) -> Result<(f64, f64)> {
     let td = target - old;
     let new = old + alpha * td;
-    check_update(target, td, new)?;
-    Ok((td, new))
+    // One test instead of check_update's two: for a finite alpha (every caller's is checked or
+    // a product of checked values), a TD error that is infinite or NaN makes alpha * td
+    // infinite or NaN (0 * inf is NaN), and so `new`. The error is the same as check_update's.
+    if new.is_finite() {
+        Ok((td, new))
+    } else {
+        Err(overflow(target, td, new))
+    }
 }
 
 /// A schedule's value at `step`, checked against [lo, hi] (`positive`: above lo): a schedule of
