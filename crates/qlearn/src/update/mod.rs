@@ -286,3 +286,56 @@ pub(crate) fn move_toward(q: &mut QTable, t: &Transition, target: f64, alpha: f6
     *e = new;
     Ok(td)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `toward` tests the new value alone: it must accept and refuse exactly what the two
+    /// tests of `check_update` do, with the same error, for any old value, target and finite
+    /// alpha (tiny, subnormal and zero among them), extreme values included.
+    #[test]
+    fn toward_agrees_with_check_update() {
+        let values = [
+            0.0,
+            1.0,
+            -1.0,
+            1e4,
+            -1e4 - 0.5,
+            1e300,
+            -1e300,
+            f64::MAX,
+            -f64::MAX,
+            f64::MIN_POSITIVE,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        let alphas = [1.0, 0.5, 1e-4, 1e-300, 5e-324, 0.0, f64::MAX];
+        let mut refused = 0;
+        for &old in &values {
+            for &target in &values {
+                for &alpha in &alphas {
+                    let td = target - old;
+                    let new = old + alpha * td;
+                    let direct = check_update(target, td, new).map(|()| (td, new));
+                    match (toward(old, target, alpha), direct) {
+                        (Ok(a), Ok(b)) => {
+                            assert_eq!(a.0.to_bits(), b.0.to_bits());
+                            assert_eq!(a.1.to_bits(), b.1.to_bits());
+                        }
+                        (
+                            Err(Error::Overflow { what, value }),
+                            Err(Error::Overflow { what: w, value: v }),
+                        ) => {
+                            refused += 1;
+                            assert_eq!((what, value.to_bits()), (w, v.to_bits()));
+                        }
+                        (a, b) => panic!("old {old}, target {target}, alpha {alpha}: {a:?} {b:?}"),
+                    }
+                }
+            }
+        }
+        assert!(refused > 0);
+    }
+}
