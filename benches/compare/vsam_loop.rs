@@ -148,7 +148,7 @@ fn weights(dir: &Path) -> Vec<f32> {
     super::read_f32(&dir.join("vsam_weights.f32"))
 }
 
-/// Dispatches `vsam-write`, `vsam-loop` and `vsam-check` (args[0]).
+/// Dispatches `vsam-write`, `vsam-loop` and `vsam-check` (`args[0]`).
 pub fn main(args: &[String]) -> Res<()> {
     let num = |i: usize| -> Res<u64> {
         let a = args.get(i).ok_or("missing argument")?;
