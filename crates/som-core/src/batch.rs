@@ -648,17 +648,37 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         // V: one row per unit, its sum S_k in f64, then its count n_k, or its per-component
         // counts when samples with missing components were accumulated (each component
         // averages the samples that have it; with every component present both give the same
-        // bits). Rows of units that won nothing stay 0.
+        // bits). Rows of units that won nothing stay 0. Dimension d of S_k is its grid integer
+        // times 2^-e_d, with e_d such that every unit's lies below 1 in magnitude, not in data
+        // units (the integer over 2^shift_d): n samples near the float type's largest value sum
+        // beyond it, their mean does not. The mean comes back as (sum h S' / sum h n) 2^e_d /
+        // 2^shift_d; powers of two commute with rounding, so the bits are those of data units
+        // wherever those neither overflow nor underflow.
         let masked = !acc.component_counts.is_empty();
         let per_unit = if masked { dim } else { 1 };
         let width = dim + per_unit;
+        let up: Vec<f64> = (0..dim)
+            .map(|d| {
+                let top = hit
+                    .iter()
+                    .map(|k| (acc.sums[k * dim + d] as f64).abs())
+                    .fold(0.0f64, f64::max);
+                // top < 2^e (top is 0 or at least 1, a normal value: exact, unlike log2).
+                let e = if top == 0.0 {
+                    0
+                } else {
+                    ((top.to_bits() >> 52) & 0x7ff) as i32 - 1022
+                };
+                2f64.powi(e)
+            })
+            .collect();
         let mut v = vec![0.0f64; units * width];
         for &k in &hit {
             let row = &mut v[k * width..(k + 1) * width];
             let (s, n) = row.split_at_mut(dim);
             let src = &acc.sums[k * dim..(k + 1) * dim];
-            for ((o, x), m) in s.iter_mut().zip(src).zip(&acc.multipliers) {
-                *o = *x as f64 / m;
+            for ((o, x), u) in s.iter_mut().zip(src).zip(&up) {
+                *o = *x as f64 / u;
             }
             if masked {
                 let counts = &acc.component_counts[k * dim..(k + 1) * dim];
@@ -682,7 +702,7 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
             for (k, x) in num.iter_mut().enumerate() {
                 let d = den[k % per_unit];
                 if d > 0.0 {
-                    let w = T::of(*x / d);
+                    let w = T::of(*x / d * up[k] / acc.multipliers[k]);
                     if !w.is_finite_value() {
                         return Err(Error::NonFiniteUpdate {
                             unit: j,
