@@ -624,8 +624,9 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
     /// a factor common to every h, such as the learning rate alpha(t) of a [`Gaussian`] or
     /// [`Linear`](crate::Linear) neighbourhood, cancels and only the neighbourhood's shape and
     /// radius count (exactly for a Gaussian on a rectangular lattice, whose alpha is left out
-    /// of the sums; to rounding otherwise). A unit whose weighted count is 0 (every h 0, as
-    /// with a learning rate of 0) keeps its weights.
+    /// of the sums; to rounding otherwise, for a Gaussian's alpha of any magnitude, subnormal
+    /// too). A unit whose weighted count is 0 (every h 0, as with a learning rate of 0) keeps
+    /// its weights.
     ///
     /// The neighbourhood sums cost units x (rows + cols) x dim multiply-adds for a Gaussian on
     /// a rectangular lattice (they factorize along the axes) and units x (units that won

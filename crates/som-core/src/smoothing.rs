@@ -14,13 +14,15 @@
 //! units x (rows + cols) x width operations (42 M for that map). The factor alpha is the same
 //! in every h, numerator and denominator alike, so it is left out and cancels exactly. Every
 //! other neighbourhood (and every hexagonal lattice) sums h_kj V_k directly over the units that
-//! won something.
+//! won something; a Gaussian's h there is alpha' g(d) with alpha' = alpha times the power of two
+//! that brings it to [1, 2): a tiny alpha (a subnormal alpha g has few bits, or is 0) cancels to
+//! rounding too, and any other gives the bits of alpha g, scaled exactly.
 //!
 //! A term whose factor is 0 is skipped, not added (0 x an infinite sum would be NaN). Each
 //! output is summed in one fixed order; threads (feature `parallel`) split the outputs, never a
 //! sum, so the bits do not depend on the thread count.
 
-use crate::neighborhood::separable_gaussian_axes;
+use crate::neighborhood::{gaussian as gaussian_of, separable_gaussian_axes};
 use crate::{Lattice, Neighborhood};
 
 /// The neighbourhood of one batch epoch, between every pair of units.
@@ -32,8 +34,9 @@ pub(crate) enum Smoothing<'a> {
         rows: Vec<f64>,
         cols: Vec<f64>,
     },
-    /// h_kj for every unit j (row) and every unit k that won something (column), units x hits.
-    Pairs { h: Vec<f64> },
+    /// h_kj for every unit j (row) and every unit k that won something (column), units x hits,
+    /// divided by `factor` (a power of two for a Gaussian, see the module docs, else 1).
+    Pairs { h: Vec<f64>, factor: f64 },
 }
 
 impl<'a> Smoothing<'a> {
@@ -62,28 +65,37 @@ impl<'a> Smoothing<'a> {
                 };
             }
         }
-        let kernel = n.kernel(step);
         let r2 = n.support(step).map_or(f64::INFINITY, |r| r * r);
-        let mut h = Vec::with_capacity(lattice.n_units() * hit.len());
-        for j in 0..lattice.n_units() {
-            h.extend(hit.iter().map(|&k| {
-                let d2 = lattice.squared_distance(k, j);
-                if d2 > r2 { 0.0 } else { kernel(d2) }
-            }));
-        }
-        Self::Pairs { h }
+        let gaussian = n
+            .separable_gaussian(step)
+            .filter(|(alpha, _)| alpha.is_finite() && *alpha > 0.0);
+        let (h, factor) = match gaussian {
+            Some((alpha, sigma)) => {
+                let scaled = to_one_two(alpha);
+                let h = pairs(lattice, hit, r2, |d2| scaled * gaussian_of(d2, sigma));
+                (h, alpha)
+            }
+            // Any other kernel's h as it is; a Gaussian's alpha that is 0, negative, NaN or
+            // infinite goes to the test of `common_factor`.
+            None => (
+                pairs(lattice, hit, r2, n.kernel(step)),
+                n.separable_gaussian(step).map_or(1.0, |(alpha, _)| alpha),
+            ),
+        };
+        Self::Pairs { h, factor }
     }
 
-    /// The factor left out of every h (alpha for the separable form, else 1): a unit's
-    /// weighted count is positive only if this is.
+    /// The factor left out of every h, up to a power of two (a Gaussian's alpha, else 1): a
+    /// unit's weighted count is positive only if this is.
     pub(crate) fn common_factor(&self) -> f64 {
         match self {
             Self::Separable { alpha, .. } => *alpha,
-            Self::Pairs { .. } => 1.0,
+            Self::Pairs { factor, .. } => *factor,
         }
     }
 
-    /// O = sum_k h_kj V_k / common factor, for `v` of units x `width` values (row k all zeros
+    /// O = sum_k h_kj V_k, up to a positive factor common to every output (see
+    /// [`common_factor`](Self::common_factor)), for `v` of units x `width` values (row k all zeros
     /// unless k is in `hit`, the units that won something, in increasing order).
     pub(crate) fn apply(&self, mut v: Vec<f64>, width: usize, hit: &[usize]) -> Vec<f64> {
         if width == 0 {
@@ -125,7 +137,7 @@ impl<'a> Smoothing<'a> {
                 });
                 v
             }
-            Self::Pairs { h } => {
+            Self::Pairs { h, .. } => {
                 let n_hit = hit.len();
                 let mut out = vec![0.0; v.len()];
                 for_each_line(&mut out, width, |j, o| {
@@ -137,6 +149,30 @@ impl<'a> Smoothing<'a> {
             }
         }
     }
+}
+
+/// h(d^2) for every unit j (row) and every unit k of `hit` (column), 0 beyond `r2`.
+fn pairs(lattice: &Lattice, hit: &[usize], r2: f64, h: impl Fn(f64) -> f64) -> Vec<f64> {
+    let mut out = Vec::with_capacity(lattice.n_units() * hit.len());
+    for j in 0..lattice.n_units() {
+        out.extend(hit.iter().map(|&k| {
+            let d2 = lattice.squared_distance(k, j);
+            if d2 > r2 { 0.0 } else { h(d2) }
+        }));
+    }
+    out
+}
+
+/// `a` (finite, > 0) times the power of two that brings it to [1, 2), exactly, subnormals too.
+fn to_one_two(a: f64) -> f64 {
+    const EXPONENT: u64 = 0x7ff << 52;
+    // A subnormal has no exponent bits: 2^64 first makes it normal (exactly).
+    let a = if a < f64::MIN_POSITIVE {
+        a * 2f64.powi(64)
+    } else {
+        a
+    };
+    f64::from_bits((a.to_bits() & !EXPONENT) | (1023 << 52))
 }
 
 /// out += a x, skipped when a is 0.
@@ -210,12 +246,17 @@ mod tests {
                             );
                         }
                     }
-                    // The same sums by the pairwise path.
+                    // The same sums by the pairwise path, whose h is 1.4 g: twice alpha g.
                     let hex = Lattice::new(rows, cols, Topology::Hexagonal, boundary);
                     if let Ok(hex) = hex {
                         let p = Smoothing::new(&hex, &g, 0, &hit);
                         assert!(matches!(p, Smoothing::Pairs { .. }));
-                        let got = p.apply(v.clone(), width, &hit);
+                        assert_eq!(p.common_factor(), 0.7);
+                        let got: Vec<f64> = p
+                            .apply(v.clone(), width, &hit)
+                            .iter()
+                            .map(|o| o / 2.0)
+                            .collect();
                         for j in 0..n {
                             let want: f64 = hit
                                 .iter()
@@ -226,6 +267,18 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    /// The power of two that brings a value to [1, 2), for normal and subnormal values alike.
+    #[test]
+    fn to_one_two_scales_by_a_power_of_two() {
+        for (a, k) in [(1.0, 0), (0.7, 1), (3.0, -1), (1e300, -996), (5e-324, 1074)] {
+            let s = to_one_two(a);
+            assert!((1.0..2.0).contains(&s), "{a:e}: {s}");
+            // s = a 2^k: checked in two halves, each 2^(k/2) finite.
+            let half = 2f64.powi(k / 2);
+            assert_eq!(a * half * 2f64.powi(k - k / 2), s, "{a:e}");
         }
     }
 

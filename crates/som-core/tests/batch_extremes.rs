@@ -69,6 +69,46 @@ fn apply_batch_near_f64_max_is_the_scaled_result_of_smaller_data() {
     }
 }
 
+/// A batch epoch's learning rate cancels (module docs): on a hexagonal lattice, whose Gaussian
+/// sums run pairwise, too, whatever its magnitude. A power of two gives the bits of alpha = 1;
+/// any other value the same weights to rounding, down to the smallest subnormal.
+#[test]
+fn a_gaussians_learning_rate_cancels_on_a_hexagonal_lattice_at_any_magnitude() {
+    let flat: Vec<f64> = (0..90 * 3)
+        .map(|i| ((i * 37) % 101) as f64 / 10.0 - 5.0)
+        .collect();
+    let data = Dataset::new(&flat, 3).unwrap();
+    let run = |alpha: f64| {
+        let mut som = Som::<f64>::new(
+            Lattice::hexagonal(3, 4).unwrap(),
+            3,
+            gaussian(alpha, 1.2).into(),
+        )
+        .unwrap();
+        som.init_pca(&data).unwrap();
+        som.batch_epoch(&data, 0).unwrap();
+        som.weights_flat().into_owned()
+    };
+    let reference = run(1.0);
+    for alpha in [
+        2f64.powi(-1074),
+        2f64.powi(-1060),
+        2f64.powi(-1000),
+        2f64.powi(900),
+    ] {
+        assert_eq!(run(alpha), reference, "alpha {alpha:e}");
+    }
+    for alpha in [4.9e-322, 1e-310, 3e-300, 0.3, 1e300] {
+        let w = run(alpha);
+        assert!(
+            w.iter()
+                .zip(&reference)
+                .all(|(a, b)| (a - b).abs() <= 1e-13),
+            "alpha {alpha:e}: {w:?} vs {reference:?}"
+        );
+    }
+}
+
 /// `quantize_all` (its filter centred on the codebook's mean) against `best_matching_unit`
 /// sample by sample.
 fn assert_quantize_all_is_direct<T: Float>(som: &Som<T>, flat: &[T]) {
