@@ -20,7 +20,7 @@
 
 use crate::error::{Error, Result};
 use crate::gemm_winners::{self, Block, GemmWinners};
-use crate::smoothing::Smoothing;
+use crate::smoothing::{self, Smoothing};
 use crate::summary::Summary;
 use crate::{Dataset, Float, Neighborhood, Som};
 
@@ -626,7 +626,9 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
     /// radius count (exactly for a Gaussian on a rectangular lattice, whose alpha is left out
     /// of the sums; to rounding otherwise, for a Gaussian's alpha of any magnitude, subnormal
     /// too). A unit whose weighted count is 0 (every h 0, as with a learning rate of 0) keeps
-    /// its weights.
+    /// its weights. A Gaussian's unit so far from every unit that won something (about 37
+    /// sigma) that its weighted count lies below 2^-960, where h has few bits, gets its sums
+    /// again with every h divided by that of its nearest winner (hits x dim more for each).
     ///
     /// The neighbourhood sums cost units x (rows + cols) x dim multiply-adds for a Gaussian on
     /// a rectangular lattice (they factorize along the axes) and units x (units that won
@@ -673,9 +675,7 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
                 2f64.powi(e)
             })
             .collect();
-        let mut v = vec![0.0f64; units * width];
-        for &k in &hit {
-            let row = &mut v[k * width..(k + 1) * width];
+        let v_row = |k: usize, row: &mut [f64]| {
             let (s, n) = row.split_at_mut(dim);
             let src = &acc.sums[k * dim..(k + 1) * dim];
             for ((o, x), u) in s.iter_mut().zip(src).zip(&up) {
@@ -687,6 +687,10 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
             } else {
                 n[0] = acc.counts[k] as f64;
             }
+        };
+        let mut v = vec![0.0f64; units * width];
+        for &k in &hit {
+            v_row(k, &mut v[k * width..(k + 1) * width]);
         }
         let smoothing = Smoothing::new(&self.lattice, &self.neighborhood, step, &hit);
         // A factor common to every h (a learning rate) cancels; if it is not positive, every
@@ -696,6 +700,12 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
             return Ok(());
         }
         let mut out = smoothing.apply(v, width, &hit);
+        smoothing::refine_far_units(
+            (&self.lattice, &self.neighborhood, step),
+            &hit,
+            (&mut out, width, dim),
+            v_row,
+        );
         // The new weights, checked before any is written: sums given through
         // `from_raw_parts`, or a neighbourhood's h, can make a mean overflow the float type.
         for (j, row) in out.chunks_exact_mut(width).enumerate() {

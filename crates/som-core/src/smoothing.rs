@@ -151,6 +151,49 @@ impl<'a> Smoothing<'a> {
     }
 }
 
+/// A weighted count (sum_k h_kj n_k, alpha left out) below this, 2^-960, is refined by
+/// [`refine_far_units`]: far enough above the subnormals that the roundings of h (2^-1075 each
+/// at worst) leave a mean accurate to about 2^-100 of its dimension's largest sum.
+const TINY_COUNT: f64 = f64::MIN_POSITIVE * (1u64 << 62) as f64;
+
+/// For a Gaussian (sigma > 0): the rows of `out` (units x `width` values, the sums of
+/// [`Smoothing::apply`] then the weighted counts from column `dim`) whose weighted count is
+/// positive but below [`TINY_COUNT`] are summed again with h_kj divided by the h of j's nearest
+/// winner, exp(-(d_kj^2 - d_min^2) / (2 sigma^2)): at most 1, and 1 for that winner, so the
+/// ratio of sums keeps its bits. Such a unit lies about 37 sigma or more from every winner; h
+/// there is subnormal (or two small factors' product) and O_j / count_j was off by up to its
+/// few bits (1.714 for a single winner's 1.7 at h = 1.4e-322). `v_row(k, row)` writes unit
+/// k's V. Cost: hits x width for each such unit; every other row keeps its bits.
+pub(crate) fn refine_far_units<N: Neighborhood>(
+    (lattice, n, step): (&Lattice, &N, u64),
+    hit: &[usize],
+    (out, width, dim): (&mut [f64], usize, usize),
+    v_row: impl Fn(usize, &mut [f64]),
+) {
+    let Some((alpha, sigma)) = n.separable_gaussian(step) else {
+        return;
+    };
+    let two_s2 = 2.0 * sigma * sigma;
+    if !(alpha.is_finite() && alpha > 0.0 && two_s2.is_finite() && two_s2 > 0.0) {
+        return;
+    }
+    let (mut vk, mut d2) = (vec![0.0; width], vec![0.0; hit.len()]);
+    for (j, row) in out.chunks_exact_mut(width).enumerate() {
+        if !row[dim..].iter().any(|c| *c > 0.0 && *c < TINY_COUNT) {
+            continue;
+        }
+        for (d, &k) in d2.iter_mut().zip(hit) {
+            *d = lattice.squared_distance(k, j);
+        }
+        let nearest = d2.iter().fold(f64::INFINITY, |m, d| m.min(*d));
+        row.fill(0.0);
+        for (&k, d) in hit.iter().zip(&d2) {
+            v_row(k, &mut vk);
+            axpy(row, (-(d - nearest) / two_s2).exp(), &vk);
+        }
+    }
+}
+
 /// h(d^2) for every unit j (row) and every unit k of `hit` (column), 0 beyond `r2`.
 fn pairs(lattice: &Lattice, hit: &[usize], r2: f64, h: impl Fn(f64) -> f64) -> Vec<f64> {
     let mut out = Vec::with_capacity(lattice.n_units() * hit.len());

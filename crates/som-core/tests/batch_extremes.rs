@@ -1,8 +1,11 @@
 //! Regressions from the review of the batch epoch's neighbourhood sums and of `quantize_all`:
 //! sums beyond the float type's largest value whose means are not, a Gaussian's learning rate at
-//! any magnitude, codebooks far from their data, and data one sample past a block of winners.
+//! any magnitude, units whose h is subnormal, codebooks far from their data, and data one sample
+//! past a block of winners.
 
-use som_core::{BatchAccumulator, Dataset, FixedPointScale, Float, Gaussian, Lattice, Som};
+use som_core::{
+    BatchAccumulator, Dataset, FixedPointScale, Float, Gaussian, Lattice, Neighborhood, Som,
+};
 use somrl_traits::Constant;
 
 fn gaussian(alpha: f64, sigma: f64) -> Gaussian {
@@ -219,6 +222,27 @@ fn accumulating_one_sample_past_a_block_of_winners_sums_the_direct_winners() {
                 expected,
                 "{n} samples, {threads} threads"
             );
+        }
+    }
+}
+
+/// One winner, unit 0 of a 1 x 40 lattice, its sample at 1.7; sigma such that unit 39's h is
+/// about 1.4e-322, a subnormal of five bits. Every unit whose weighted count is positive moves
+/// to 1.7, that unit too (it went to 1.714), on the separable and on the pairwise path.
+#[test]
+fn a_unit_whose_h_is_subnormal_moves_to_the_mean_not_near_it() {
+    let sigma = (39.0f64 * 39.0 / (2.0 * 740.5)).sqrt();
+    let w: Vec<f64> = (0..40).map(|i| 1.7 + 100.0 * i as f64).collect();
+    let data = Dataset::new(&[1.7f64], 1).unwrap();
+    for lattice in [Lattice::rectangular(1, 40), Lattice::hexagonal(1, 40)] {
+        let lattice = lattice.unwrap();
+        let n = gaussian(0.5, sigma);
+        assert!(n.kernel(0)(39.0 * 39.0) > 0.0 && n.kernel(0)(39.0 * 39.0) < 1e-321);
+        let mut som = Som::<f64>::with_weights(lattice.clone(), 1, n.into(), &w).unwrap();
+        som.batch_epoch(&data, 0).unwrap();
+        let got = som.weights_flat();
+        for (j, v) in got.iter().enumerate() {
+            assert!((v - 1.7).abs() <= 4e-16, "{lattice:?} unit {j}: {v}");
         }
     }
 }
