@@ -444,9 +444,12 @@ impl<T: Float, N> Som<T, N> {
     /// [`best_matching_unit`](Self::best_matching_unit) gives.
     ///
     /// For the Euclidean distance the winners come from one matrix product per block of 256
-    /// samples (data and codebook centred on the data's mean), with every unit within the
-    /// product's rounding bound of the best rechecked by the direct distance, as a batch epoch
-    /// finds them; the blocks are spread over rayon's threads with the `parallel` feature.
+    /// samples (data and codebook centred on the codebook's mean, which costs units x dim, not
+    /// samples x dim), with every unit within the product's rounding bound of the best
+    /// rechecked by the direct distance, as a batch epoch finds them; the blocks are spread
+    /// over rayon's threads with the `parallel` feature. The bound grows with the samples'
+    /// distance from that centre: data far from the whole codebook gets more rechecks, never
+    /// another winner.
     /// Cost: samples x units x dim multiply-adds, plus the rechecks (rare unless units are
     /// nearly equidistant from a sample); memory: one block of 256 x units scores per thread
     /// and a centred copy of the codebook. Other distances scan each sample directly, on one
