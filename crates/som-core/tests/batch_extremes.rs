@@ -48,13 +48,9 @@ fn apply_batch_near_f64_max_is_the_scaled_result_of_smaller_data() {
     for lattice in [Lattice::rectangular(2, 3), Lattice::hexagonal(2, 3)] {
         let lattice = lattice.unwrap();
         let run = |top: f64| {
-            let mut som = Som::<f64>::with_weights(
-                lattice.clone(),
-                dim,
-                gaussian(0.5, 1.3).into(),
-                &[0.0; 12],
-            )
-            .unwrap();
+            let mut som =
+                Som::<f64>::with_weights(lattice, dim, gaussian(0.5, 1.3).into(), &[0.0; 12])
+                    .unwrap();
             let scale = FixedPointScale::from_max_abs(&[top, top]).unwrap();
             let acc = BatchAccumulator::from_raw_parts(&som, scale, sums.clone(), counts.clone())
                 .unwrap();
@@ -238,7 +234,7 @@ fn a_unit_whose_h_is_subnormal_moves_to_the_mean_not_near_it() {
         let lattice = lattice.unwrap();
         let n = gaussian(0.5, sigma);
         assert!(n.kernel(0)(39.0 * 39.0) > 0.0 && n.kernel(0)(39.0 * 39.0) < 1e-321);
-        let mut som = Som::<f64>::with_weights(lattice.clone(), 1, n.into(), &w).unwrap();
+        let mut som = Som::<f64>::with_weights(lattice, 1, n.into(), &w).unwrap();
         som.batch_epoch(&data, 0).unwrap();
         let got = som.weights_flat();
         for (j, v) in got.iter().enumerate() {
