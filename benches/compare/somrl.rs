@@ -16,6 +16,7 @@ use rand::SeedableRng;
 use som_core::Dataset;
 use std::time::Instant;
 
+mod phases;
 mod size_sweep;
 mod vsam_loop;
 
@@ -35,7 +36,7 @@ fn usage() -> ! {
     eprintln!(
         "usage: compare_somrl write-data DIR | write-large OUT | som-online DIR STEPS REPS \
          | som-batch DIR EPOCHS REPS THREADS | quantize DIR THREADS REPS | qlearn UPDATES REPS \
-         | camera FRAMES REPS | sweep DIR | size-sweep \
+         | camera FRAMES REPS | sweep DIR | size-sweep | batch-phases DIR \
          | vsam-write DIR | vsam-loop DIR STEPS REPS | vsam-check DIR STEPS \
          | core-probe | spin pause|adds|rmw SECONDS [KB]"
     );
@@ -223,6 +224,7 @@ fn main() {
             println!("{{\"spin\": \"{mode}\", \"rounds\": {work}}}");
         }
         Some("size-sweep") => size_sweep::run(),
+        Some("batch-phases") => phases::run(&dir(1)),
         Some("sweep") => {
             // Batch epoch time against samples (20 x 20 map) and against units (10,000 samples),
             // with 1 and 2 threads, and the BLAS-style floor is measured on the Python side.

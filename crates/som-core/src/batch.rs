@@ -543,6 +543,26 @@ pub(crate) fn add_scaled<T: Float>(sums: &mut [i128], x: &[T], mult: &[f64]) {
     }
 }
 
+/// `v as f64` (rounded to nearest, ties to even), through the hardware's 64-bit conversion:
+/// the software 128-bit conversion took 13% of a 1,000-sample epoch of a 20 x 20 map, whose
+/// sums lie beyond 2^63 (the data's scale puts each value near 2^62).
+#[inline]
+pub(crate) fn i128_to_f64(v: i128) -> f64 {
+    if let Ok(small) = i64::try_from(v) {
+        return small as f64;
+    }
+    // |v| >= 2^63: its top 62 bits, with a sticky bit (or-ed into the last) for any below them,
+    // rounded by the 64-bit conversion, then scaled by 2^s exactly. Rounding to 53 bits drops
+    // the last 9 of the 62; the sticky bit lies below the first dropped one, so it tells a tie
+    // from more than a tie just as the bits it stands for would: correctly rounded.
+    let m = v.unsigned_abs();
+    let s = 128 - m.leading_zeros() - 62;
+    let sticky = u128::from(m & ((1u128 << s) - 1) != 0);
+    let top = ((m >> s) | sticky) as u64 as i64 as f64;
+    let f = top * f64::from_bits(u64::from(1023 + s) << 52);
+    if v < 0 { -f } else { f }
+}
+
 /// sums += more_sums and counts += more_counts, element by element, or an error (and no change)
 /// if a sum or count would overflow.
 pub(crate) fn add_exactly(
@@ -660,11 +680,14 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         let masked = !acc.component_counts.is_empty();
         let per_unit = if masked { dim } else { 1 };
         let width = dim + per_unit;
+        // Where component k's count is in a row's counts (a branch, not `k % per_unit`: an
+        // integer division for every weight took a sixth of a small epoch's update).
+        let count_of = |k: usize| if masked { k } else { 0 };
         let up: Vec<f64> = (0..dim)
             .map(|d| {
                 let top = hit
                     .iter()
-                    .map(|k| (acc.sums[k * dim + d] as f64).abs())
+                    .map(|k| i128_to_f64(acc.sums[k * dim + d]).abs())
                     .fold(0.0f64, f64::max);
                 // top < 2^e (top is 0 or at least 1, a normal value: exact, unlike log2).
                 let e = if top == 0.0 {
@@ -679,7 +702,7 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
             let (s, n) = row.split_at_mut(dim);
             let src = &acc.sums[k * dim..(k + 1) * dim];
             for ((o, x), u) in s.iter_mut().zip(src).zip(&up) {
-                *o = *x as f64 / u;
+                *o = i128_to_f64(*x) / u;
             }
             if masked {
                 let counts = &acc.component_counts[k * dim..(k + 1) * dim];
@@ -711,7 +734,7 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         for (j, row) in out.chunks_exact_mut(width).enumerate() {
             let (num, den) = row.split_at_mut(dim);
             for (k, x) in num.iter_mut().enumerate() {
-                let d = den[k % per_unit];
+                let d = den[count_of(k)];
                 if d > 0.0 {
                     let w = T::of(*x / d * up[k] / acc.multipliers[k]);
                     if !w.is_finite_value() {
@@ -728,7 +751,7 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         for (w, row) in self.weights.rows_mut().zip(out.chunks_exact(width)) {
             let (num, den) = row.split_at(dim);
             for (k, (wk, x)) in w.iter_mut().zip(num).enumerate() {
-                if den[k % per_unit] > 0.0 {
+                if den[count_of(k)] > 0.0 {
                     *wk = T::of(*x);
                 }
             }
@@ -812,5 +835,49 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
             self.apply_batch(&acc, e)?;
         }
         Ok(end)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::i128_to_f64;
+
+    /// The fast conversion against Rust's own `as f64` (round to nearest, ties to even) on
+    /// every magnitude, ties and the values next to them, and random bit patterns.
+    #[test]
+    fn the_fast_128_bit_conversion_rounds_as_the_cast_does() {
+        let mut values = vec![0i128, 1, -1, i128::MAX, i128::MIN, i128::MIN + 1];
+        for bits in 60..127u32 {
+            let p = 1i128 << bits;
+            // Above 2^53 a tie is half a step (2^(bits - 53)) past a representable value.
+            let half = if bits > 53 { 1i128 << (bits - 53) } else { 1 };
+            for base in [p, p + (p >> 1), p + 3 * half * 2] {
+                for d in [
+                    -half - 1,
+                    -half,
+                    -half + 1,
+                    -1,
+                    0,
+                    1,
+                    half - 1,
+                    half,
+                    half + 1,
+                ] {
+                    values.push(base + d);
+                    values.push(-(base + d));
+                }
+            }
+        }
+        let mut x = 0x9e37_79b9_7f4a_7c15_f39c_c060_5ced_c834u128;
+        for _ in 0..100_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            // Every magnitude: shift the random pattern right by 0 to 127 places.
+            values.push((x as i128) >> (x % 128));
+        }
+        for v in values {
+            assert_eq!(i128_to_f64(v).to_bits(), (v as f64).to_bits(), "{v}");
+        }
     }
 }

@@ -36,6 +36,10 @@ pub trait Float:
     fn as_f64_slice(s: &[Self]) -> Option<&[f64]>;
     /// The slice as mutable `f32`s if `Self` is `f32`.
     fn as_f32_slice_mut(s: &mut [Self]) -> Option<&mut [f32]>;
+    /// The slice as mutable `f64`s if `Self` is `f64`.
+    fn as_f64_slice_mut(s: &mut [Self]) -> Option<&mut [f64]>;
+    /// The vector as a vector of `f32`s if `Self` is `f32`.
+    fn as_f32_vec_mut(v: &mut Vec<Self>) -> Option<&mut Vec<f32>>;
 }
 
 impl Float for f32 {
@@ -67,6 +71,14 @@ impl Float for f32 {
     fn as_f32_slice_mut(s: &mut [Self]) -> Option<&mut [f32]> {
         Some(s)
     }
+    #[inline(always)]
+    fn as_f64_slice_mut(_: &mut [Self]) -> Option<&mut [f64]> {
+        None
+    }
+    #[inline(always)]
+    fn as_f32_vec_mut(v: &mut Vec<Self>) -> Option<&mut Vec<f32>> {
+        Some(v)
+    }
 }
 
 impl Float for f64 {
@@ -96,6 +108,14 @@ impl Float for f64 {
     }
     #[inline(always)]
     fn as_f32_slice_mut(_: &mut [Self]) -> Option<&mut [f32]> {
+        None
+    }
+    #[inline(always)]
+    fn as_f64_slice_mut(s: &mut [Self]) -> Option<&mut [f64]> {
+        Some(s)
+    }
+    #[inline(always)]
+    fn as_f32_vec_mut(_: &mut Vec<Self>) -> Option<&mut Vec<f32>> {
         None
     }
 }

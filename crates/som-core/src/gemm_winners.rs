@@ -44,9 +44,9 @@ pub(crate) struct GemmWinners<'a, T: Float> {
     dim: usize,
     /// The centre mu (the data's mean, rounded to `T`).
     mu: Vec<T>,
-    /// units x dim: row j is fl(w_j - mu).
-    wt: nalgebra::DMatrix<T>,
-    /// fl(||w'_j||^2).
+    /// units x dim, row-major: row j is fl(w_j - mu).
+    centred: Vec<T>,
+    /// fl(||w'_j||^2) (summed in sixteen lanes, as the samples' norms are).
     sq: Vec<T>,
     /// fl(||w'_j||^2) - (b + c) fl(||w'_j||)^2: the low end of each unit's interval, less the
     /// terms in x.
@@ -69,7 +69,8 @@ pub(crate) struct GemmWinners<'a, T: Float> {
 #[derive(Default)]
 pub(crate) struct Block<T: Float> {
     xc: Vec<T>,
-    g: Option<nalgebra::DMatrix<T>>,
+    /// The products, units x samples, one sample's column after another.
+    g: Vec<T>,
     rho_x: Vec<T>,
     candidates: Vec<usize>,
 }
@@ -85,20 +86,19 @@ impl<'a, T: Float> GemmWinners<'a, T> {
     ) -> Self {
         let units = rows.len();
         let mu: Vec<T> = mean.iter().map(|m| T::of(*m)).collect();
-        let centred = rows
-            .iter()
-            .flat_map(|w| w.iter().zip(&mu).map(|(a, m)| *a - *m));
-        let wt = nalgebra::DMatrix::from_row_iterator(units, dim, centred);
+        // Row by row through the samples' centring kernel: contiguous rows and their norms in
+        // one pass (nalgebra's column-major matrix, filled row by row, took 8% of a 1,000-sample
+        // epoch).
+        let mut centred = vec![T::zero(); units * dim];
+        let mut sq = Vec::with_capacity(units);
+        for (w, c) in rows.iter().zip(centred.chunks_exact_mut(dim)) {
+            kernels::centre_rows(w, &mu, c, &mut sq);
+        }
+        let rho: Vec<T> = sq.iter().map(|s| s.sqrt()).collect();
         let (n, eps) = (dim as f64, T::EPSILON);
         let lanes = (n / 16.0).ceil() + 6.0;
         let (a, b, c) = (2.0 * (n + 2.0) * eps, (n + 2.0) * eps, (lanes + 3.0) * eps);
         let tiny = T::of(8.0 * (n + 8.0) * T::MIN_POSITIVE);
-        let (mut sq, mut rho) = (Vec::with_capacity(units), Vec::with_capacity(units));
-        for w in wt.row_iter() {
-            let s = w.iter().fold(T::zero(), |a, v| a + *v * *v);
-            sq.push(s);
-            rho.push(s.sqrt());
-        }
         let usable = n * eps <= 0.05 && rho.iter().all(|r| r.is_finite_value());
         let rho_max = rho.iter().fold(T::zero(), |m, r| m.max(*r));
         let (low, mid) = (T::of(b + c), T::of(a + 2.0 * c));
@@ -115,7 +115,7 @@ impl<'a, T: Float> GemmWinners<'a, T> {
             stride,
             dim,
             mu,
-            wt,
+            centred,
             sq,
             sq_low,
             cross,
@@ -140,20 +140,16 @@ impl<'a, T: Float> GemmWinners<'a, T> {
         block.rho_x.clear();
         kernels::centre_rows(chunk, &self.mu, &mut block.xc, &mut block.rho_x);
         block.rho_x.iter_mut().for_each(|r| *r = r.sqrt());
-        let units = self.wt.nrows();
-        let g = match &mut block.g {
-            Some(g) if g.ncols() == m => g,
-            slot => slot.insert(nalgebra::DMatrix::<T>::zeros(units, m)),
-        };
-        let xv = nalgebra::DMatrixView::from_slice(&block.xc, dim, m);
-        g.gemm(T::one(), &self.wt, &xv, T::zero());
+        let units = self.sq.len();
+        block.g.resize(units * m, T::zero());
+        product(&self.centred, &block.xc, (units, dim, m), &mut block.g);
         let four = T::of(4.0);
-        for ((col, x), &rho_x) in g
-            .column_iter()
+        for ((g, x), &rho_x) in block
+            .g
+            .chunks_exact(units)
             .zip(chunk.chunks_exact(dim))
             .zip(&block.rho_x)
         {
-            let g = col.as_slice();
             let reach = rho_x + self.rho_max;
             if !self.usable || !(reach * reach * four).is_finite_value() {
                 out.push(kernels::nearest(self.padded, self.stride, x));
@@ -198,6 +194,60 @@ impl<'a, T: Float> GemmWinners<'a, T> {
             }
         }
         best.0
+    }
+}
+
+/// g = W' X'^T for `units` rows of W' and `m` rows of X' (both `dim` values a row, row-major):
+/// units x m products, one sample's column after another, through matrixmultiply's packed
+/// kernels (AVX-512, AVX2 or portable, chosen at run time) at any size. (nalgebra's product
+/// falls back to loops of its own below 6 rows or columns, and on a view of row-major rows
+/// those failed a bounds precondition in a debug build: a reason, besides the copies saved, to
+/// call the kernels directly.)
+fn product<T: Float>(w: &[T], x: &[T], (units, dim, m): (usize, usize, usize), g: &mut [T]) {
+    assert!(
+        w.len() == units * dim && x.len() == m * dim && g.len() == units * m,
+        "the product's operands have its shape"
+    );
+    // Strides in elements: W' (i, k) at i dim + k, X'^T (k, s) at s dim + k, g (i, s) at
+    // s units + i.
+    let (d, u) = (dim as isize, units as isize);
+    macro_rules! call {
+        ($gemm:path, $w:ident, $x:ident, $g:ident) => {
+            // SAFETY: the slices hold units x dim, m x dim and units x m values (asserted
+            // above), and the strides address exactly those elements; with beta 0, g is only
+            // written.
+            unsafe {
+                $gemm(
+                    units,
+                    dim,
+                    m,
+                    1.0,
+                    $w.as_ptr(),
+                    d,
+                    1,
+                    $x.as_ptr(),
+                    1,
+                    d,
+                    0.0,
+                    $g.as_mut_ptr(),
+                    1,
+                    u,
+                )
+            }
+        };
+    }
+    if let (Some(w), Some(x), Some(g)) = (
+        T::as_f32_slice(w),
+        T::as_f32_slice(x),
+        T::as_f32_slice_mut(g),
+    ) {
+        call!(matrixmultiply::sgemm, w, x, g);
+    } else if let (Some(w), Some(x), Some(g)) = (
+        T::as_f64_slice(w),
+        T::as_f64_slice(x),
+        T::as_f64_slice_mut(g),
+    ) {
+        call!(matrixmultiply::dgemm, w, x, g);
     }
 }
 

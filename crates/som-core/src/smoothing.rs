@@ -222,9 +222,7 @@ fn to_one_two(a: f64) -> f64 {
 #[inline]
 fn axpy(out: &mut [f64], a: f64, x: &[f64]) {
     if a != 0.0 {
-        for (o, v) in out.iter_mut().zip(x) {
-            *o += a * *v;
-        }
+        crate::kernels::axpy(out, a, x);
     }
 }
 

@@ -460,10 +460,47 @@ fn centre_rows_body<T: Float>(x: &[T], mu: &[T], xc: &mut [T], norms: &mut Vec<T
 pub(crate) fn centre_rows<T: Float>(x: &[T], mu: &[T], xc: &mut [T], norms: &mut Vec<T>) {
     #[cfg(target_arch = "x86_64")]
     if has_avx512() {
+        if let (Some(x), Some(mu), Some(xc), Some(norms)) = (
+            T::as_f32_slice(x),
+            T::as_f32_slice(mu),
+            T::as_f32_slice_mut(xc),
+            T::as_f32_vec_mut(norms),
+        ) {
+            // SAFETY: the CPU supports AVX-512F, checked just above.
+            return unsafe { x86::centre_rows_f32_avx512(x, mu, xc, norms) };
+        }
         // SAFETY: the CPU supports AVX-512F, checked just above.
         return unsafe { x86::centre_rows(x, mu, xc, norms) };
     }
     centre_rows_body(x, mu, xc, norms)
+}
+
+/// out += a x, element by element: a multiplication and an addition each (no fused
+/// multiply-add), so every vector width gives the same bits. The batch epoch's neighbourhood
+/// sums (`smoothing.rs`).
+#[inline(always)]
+fn axpy_body(out: &mut [f64], a: f64, x: &[f64]) {
+    for (o, v) in out.iter_mut().zip(x) {
+        *o += a * *v;
+    }
+}
+
+/// See [`axpy_body`]; compiled for AVX-512 or AVX2 where the CPU has it (the portable build
+/// targets SSE2: two values an instruction, against eight).
+#[inline]
+pub(crate) fn axpy(out: &mut [f64], a: f64, x: &[f64]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if has_avx512() {
+            // SAFETY: the CPU supports AVX-512F, checked just above.
+            return unsafe { x86::axpy_avx512(out, a, x) };
+        }
+        if has_avx2() {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            return unsafe { x86::axpy_avx2(out, a, x) };
+        }
+    }
+    axpy_body(out, a, x)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -678,6 +715,39 @@ mod tests {
                 move_toward_all(&mut d64, s, &x64, &h);
                 assert_eq!(d32, pad(&portable, dim, s), "dispatched update, {at}");
                 assert_eq!(d64, pad(&portable64, dim, s), "dispatched update, {at}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_centring_kernels_give_the_portable_bits() {
+        for dim in [1usize, 7, 15, 16, 17, 33, 100, 784] {
+            for rows in [0usize, 1, 3, 256] {
+                let x: Vec<f32> = (0..rows * dim)
+                    .map(|i| 1e4 + (i as f32 * 0.37).sin() * 3.0)
+                    .collect();
+                let mu: Vec<f32> = (0..dim).map(|i| 1e4 + (i as f32 * 0.11).cos()).collect();
+                let (mut want, mut want_norms) = (vec![0f32; x.len()], Vec::new());
+                centre_rows_body(&x, &mu, &mut want, &mut want_norms);
+                let (mut got, mut got_norms) = (vec![0f32; x.len()], Vec::new());
+                centre_rows(&x, &mu, &mut got, &mut got_norms);
+                let bits = |v: &[f32]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&got), bits(&want), "dim {dim}, {rows} rows");
+                assert_eq!(
+                    bits(&got_norms),
+                    bits(&want_norms),
+                    "dim {dim}, {rows} rows"
+                );
+                let (x64, mu64): (Vec<f64>, Vec<f64>) = (
+                    x.iter().map(|v| f64::from(*v)).collect(),
+                    mu.iter().map(|v| f64::from(*v)).collect(),
+                );
+                let (mut want, mut want_norms) = (vec![0f64; x.len()], Vec::new());
+                centre_rows_body(&x64, &mu64, &mut want, &mut want_norms);
+                let (mut got, mut got_norms) = (vec![0f64; x.len()], Vec::new());
+                centre_rows(&x64, &mu64, &mut got, &mut got_norms);
+                assert_eq!(got, want, "f64, dim {dim}, {rows} rows");
+                assert_eq!(got_norms, want_norms, "f64, dim {dim}, {rows} rows");
             }
         }
     }

@@ -283,10 +283,71 @@ scan_copies! {
     nearest_f64, nearest_f64_avx512, nearest_f64_avx2: nearest_scan::<f64> -> usize;
 }
 
-/// [`super::centre_rows_body`] compiled for AVX-512.
+/// [`super::centre_rows_body`] compiled for AVX-512 (the `f64` path).
 #[target_feature(enable = "avx512f")]
 pub(super) fn centre_rows<T: Float>(x: &[T], mu: &[T], xc: &mut [T], norms: &mut Vec<T>) {
     super::centre_rows_body(x, mu, xc, norms)
+}
+
+/// [`super::centre_rows_body`] for `f32` with its sixteen lanes in one AVX-512 register and the
+/// last partial chunk of each row through masked loads and stores: the same differences and
+/// the same per-lane sums (a masked-off lane adds +0 to a sum of squares, which leaves it
+/// unchanged), reduced as [`super::reduce`] does, so the same bits as the portable loop.
+/// (Compiled from the portable loop, the partial chunks kept it scalar: a sixth of a batch
+/// epoch's time on 100-d data.)
+#[target_feature(enable = "avx512f")]
+pub(super) fn centre_rows_f32_avx512(x: &[f32], mu: &[f32], xc: &mut [f32], norms: &mut Vec<f32>) {
+    const L: usize = 16;
+    let dim = mu.len();
+    if dim == 0 {
+        return;
+    }
+    let (full, rest) = (dim - dim % L, dim % L);
+    let tail = avx512_mask(0, rest);
+    for (c, r) in xc.chunks_exact_mut(dim).zip(x.chunks_exact(dim)) {
+        let mut acc = _mm512_setzero_ps();
+        let mut k = 0;
+        while k < full {
+            // SAFETY: k + 16 <= full <= dim, within the row, its output and mu.
+            unsafe {
+                let d = _mm512_sub_ps(
+                    _mm512_loadu_ps(r.as_ptr().add(k)),
+                    _mm512_loadu_ps(mu.as_ptr().add(k)),
+                );
+                _mm512_storeu_ps(c.as_mut_ptr().add(k), d);
+                acc = _mm512_add_ps(acc, _mm512_mul_ps(d, d));
+            }
+            k += L;
+        }
+        if rest > 0 {
+            // SAFETY: the mask selects the rest < 16 values from `full`, within each slice;
+            // masked-off lanes are neither read nor written.
+            unsafe {
+                let d = _mm512_sub_ps(
+                    _mm512_maskz_loadu_ps(tail, r.as_ptr().add(full)),
+                    _mm512_maskz_loadu_ps(tail, mu.as_ptr().add(full)),
+                );
+                _mm512_mask_storeu_ps(c.as_mut_ptr().add(full), tail, d);
+                acc = _mm512_add_ps(acc, _mm512_mul_ps(d, d));
+            }
+        }
+        let mut lanes = [0f32; L];
+        // SAFETY: the array holds 16 lanes.
+        unsafe { _mm512_storeu_ps(lanes.as_mut_ptr(), acc) };
+        norms.push(super::reduce(&lanes));
+    }
+}
+
+/// [`super::axpy_body`] compiled for AVX-512.
+#[target_feature(enable = "avx512f")]
+pub(super) fn axpy_avx512(out: &mut [f64], a: f64, x: &[f64]) {
+    super::axpy_body(out, a, x)
+}
+
+/// [`super::axpy_body`] compiled for AVX2.
+#[target_feature(enable = "avx2")]
+pub(super) fn axpy_avx2(out: &mut [f64], a: f64, x: &[f64]) {
+    super::axpy_body(out, a, x)
 }
 
 #[target_feature(enable = "avx2")]
