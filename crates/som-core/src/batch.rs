@@ -532,15 +532,11 @@ pub(crate) fn pieces(n: usize) -> usize {
 }
 
 /// sums += x scaled to the fixed-point grid (`mult`: 2^shift per dimension), for a sample that
-/// the accumulator's `check_range` has accepted.
+/// the accumulator's `check_range` has accepted (every |x_d mult_d| < 2^63, x finite).
 #[inline(always)]
 pub(crate) fn add_scaled<T: Float>(sums: &mut [i128], x: &[T], mult: &[f64]) {
-    for ((s, v), m) in sums.iter_mut().zip(x).zip(mult) {
-        let scaled = v.as_f64() * m;
-        // SAFETY: `check_range` showed |scaled| < 2^63 for every value of the data, and
-        // the values are finite (a `Dataset` holds no NaN or infinity).
-        *s += unsafe { scaled.to_int_unchecked::<i64>() } as i128;
-    }
+    // SAFETY: the caller's range check, as this function's contract says.
+    unsafe { crate::kernels::add_scaled(sums, x, mult) }
 }
 
 /// `v as f64` (rounded to nearest, ties to even), through the hardware's 64-bit conversion:

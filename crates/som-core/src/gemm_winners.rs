@@ -44,7 +44,8 @@ pub(crate) struct GemmWinners<'a, T: Float> {
     dim: usize,
     /// The centre mu (the data's mean, rounded to `T`).
     mu: Vec<T>,
-    /// units x dim, row-major: row j is fl(w_j - mu).
+    /// fl(w_j - mu) for every unit j, stored by dimension: component k of unit j at
+    /// k units + j (the product packs its left operand fastest from this order).
     centred: Vec<T>,
     /// fl(||w'_j||^2) (summed in sixteen lanes, as the samples' norms are).
     sq: Vec<T>,
@@ -89,10 +90,13 @@ impl<'a, T: Float> GemmWinners<'a, T> {
         // Row by row through the samples' centring kernel: contiguous rows and their norms in
         // one pass (nalgebra's column-major matrix, filled row by row, took 8% of a 1,000-sample
         // epoch).
-        let mut centred = vec![T::zero(); units * dim];
+        let (mut row, mut centred) = (vec![T::zero(); dim], vec![T::zero(); units * dim]);
         let mut sq = Vec::with_capacity(units);
-        for (w, c) in rows.iter().zip(centred.chunks_exact_mut(dim)) {
-            kernels::centre_rows(w, &mu, c, &mut sq);
+        for (j, w) in rows.iter().enumerate() {
+            kernels::centre_rows(w, &mu, &mut row, &mut sq);
+            for (k, v) in row.iter().enumerate() {
+                centred[k * units + j] = *v;
+            }
         }
         let rho: Vec<T> = sq.iter().map(|s| s.sqrt()).collect();
         let (n, eps) = (dim as f64, T::EPSILON);
@@ -197,19 +201,19 @@ impl<'a, T: Float> GemmWinners<'a, T> {
     }
 }
 
-/// g = W' X'^T for `units` rows of W' and `m` rows of X' (both `dim` values a row, row-major):
-/// units x m products, one sample's column after another, through matrixmultiply's packed
-/// kernels (AVX-512, AVX2 or portable, chosen at run time) at any size. (nalgebra's product
-/// falls back to loops of its own below 6 rows or columns, and on a view of row-major rows
-/// those failed a bounds precondition in a debug build: a reason, besides the copies saved, to
-/// call the kernels directly.)
+/// g = W' X'^T for W' of `units` x `dim` stored by dimension (component k of unit j at
+/// k units + j) and `m` rows of X' (`dim` values a row): units x m products, one sample's
+/// column after another, through matrixmultiply's packed kernels (AVX-512, AVX2 or portable,
+/// chosen at run time) at any size. (nalgebra's product falls back to loops of its own below 6
+/// rows or columns, and on a view of row-major rows those failed a bounds precondition in a
+/// debug build: a reason, besides the copies saved, to call the kernels directly.)
 fn product<T: Float>(w: &[T], x: &[T], (units, dim, m): (usize, usize, usize), g: &mut [T]) {
     assert!(
         w.len() == units * dim && x.len() == m * dim && g.len() == units * m,
         "the product's operands have its shape"
     );
-    // Strides in elements: W' (i, k) at i dim + k, X'^T (k, s) at s dim + k, g (i, s) at
-    // s units + i.
+    // Strides in elements: W' (j, k) at k units + j, X'^T (k, s) at s dim + k, g (j, s) at
+    // s units + j.
     let (d, u) = (dim as isize, units as isize);
     macro_rules! call {
         ($gemm:path, $w:ident, $x:ident, $g:ident) => {
@@ -223,8 +227,8 @@ fn product<T: Float>(w: &[T], x: &[T], (units, dim, m): (usize, usize, usize), g
                     m,
                     1.0,
                     $w.as_ptr(),
-                    d,
                     1,
+                    u,
                     $x.as_ptr(),
                     1,
                     d,

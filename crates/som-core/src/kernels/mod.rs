@@ -475,6 +475,45 @@ pub(crate) fn centre_rows<T: Float>(x: &[T], mu: &[T], xc: &mut [T], norms: &mut
     centre_rows_body(x, mu, xc, norms)
 }
 
+/// sums += x scaled to a fixed-point grid: each value times its `mult`, truncated to an
+/// integer, added exactly (the batch accumulator's sums).
+///
+/// # Safety
+/// Every |x_d mult_d| < 2^63 and finite (the accumulator's range check), so that the
+/// truncation is defined.
+#[inline(always)]
+unsafe fn add_scaled_body<T: Float>(sums: &mut [i128], x: &[T], mult: &[f64]) {
+    for ((s, v), m) in sums.iter_mut().zip(x).zip(mult) {
+        let scaled = v.as_f64() * m;
+        // SAFETY: the caller's contract: finite and |scaled| < 2^63.
+        *s += unsafe { scaled.to_int_unchecked::<i64>() } as i128;
+    }
+}
+
+/// See [`add_scaled_body`]; eight values at a time in AVX-512 registers where the CPU has
+/// AVX-512F and DQ (the same products, truncations and integer sums: the same bits).
+///
+/// # Safety
+/// As [`add_scaled_body`].
+#[inline]
+pub(crate) unsafe fn add_scaled<T: Float>(sums: &mut [i128], x: &[T], mult: &[f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx512dq() {
+        // SAFETY: the CPU supports AVX-512F and DQ, checked just above; the range is the
+        // caller's contract.
+        unsafe {
+            if let Some(x) = T::as_f32_slice(x) {
+                return x86::add_scaled_f32_avx512(sums, x, mult);
+            }
+            if let Some(x) = T::as_f64_slice(x) {
+                return x86::add_scaled_f64_avx512(sums, x, mult);
+            }
+        }
+    }
+    // SAFETY: the caller's contract.
+    unsafe { add_scaled_body(sums, x, mult) }
+}
+
 /// out += a x, element by element: a multiplication and an addition each (no fused
 /// multiply-add), so every vector width gives the same bits. The batch epoch's neighbourhood
 /// sums (`smoothing.rs`).
@@ -513,6 +552,12 @@ fn has_avx2() -> bool {
 #[inline]
 fn has_avx512() -> bool {
     !portable_forced() && std::arch::is_x86_feature_detected!("avx512f")
+}
+
+#[cfg(target_arch = "x86_64")]
+#[inline]
+fn has_avx512dq() -> bool {
+    has_avx512() && std::arch::is_x86_feature_detected!("avx512dq")
 }
 
 /// Whether the portable kernels run although the CPU has vector ones: always in a build with
@@ -748,6 +793,49 @@ mod tests {
                 centre_rows(&x64, &mu64, &mut got, &mut got_norms);
                 assert_eq!(got, want, "f64, dim {dim}, {rows} rows");
                 assert_eq!(got_norms, want_norms, "f64, dim {dim}, {rows} rows");
+            }
+        }
+    }
+
+    /// The vectorized fixed-point sums against the scalar ones: every length around the
+    /// vector width, signs, carries out of and borrows into the low halves, f32 and f64.
+    #[test]
+    fn the_vector_sums_give_the_scalar_sums() {
+        let starts = [
+            0i128,
+            u64::MAX as i128,
+            (u64::MAX as i128) - 5,
+            1i128 << 64,
+            -(1i128 << 64),
+            -1,
+            i128::MAX / 4,
+            i128::MIN / 4,
+        ];
+        for len in [1usize, 7, 8, 9, 15, 16, 17, 100] {
+            let x32: Vec<f32> = (0..len)
+                .map(|i| ((i as f32) * 0.77).sin() * if i % 3 == 0 { 1e4 } else { 3.0 })
+                .collect();
+            let x64: Vec<f64> = x32.iter().map(|v| f64::from(*v) * 1.000_1).collect();
+            // Powers of two, so that |x mult| stays below 2^63: the range check's contract.
+            let mult: Vec<f64> = (0..len).map(|i| 2f64.powi(40 + (i % 5) as i32)).collect();
+            for s0 in starts {
+                // The same low half in every sum (the carries it makes or not), the high
+                // halves apart.
+                let start: Vec<i128> = (0..len).map(|i| s0 + ((i as i128 % 7) << 64)).collect();
+                for round in 0..2 {
+                    let (mut want, mut got) = (start.clone(), start.clone());
+                    // SAFETY: |x mult| < 1.1e4 2^44 < 2^63, finite.
+                    unsafe {
+                        if round == 0 {
+                            add_scaled_body(&mut want, &x32, &mult);
+                            add_scaled(&mut got, &x32, &mult);
+                        } else {
+                            add_scaled_body(&mut want, &x64, &mult);
+                            add_scaled(&mut got, &x64, &mult);
+                        }
+                    }
+                    assert_eq!(got, want, "len {len}, start {s0}, round {round}");
+                }
             }
         }
     }

@@ -338,6 +338,75 @@ pub(super) fn centre_rows_f32_avx512(x: &[f32], mu: &[f32], xc: &mut [f32], norm
     }
 }
 
+/// [`super::add_scaled_body`] for `f32` samples, eight values at a time.
+///
+/// # Safety
+/// As [`super::add_scaled_body`]; the CPU has AVX-512F and DQ.
+#[target_feature(enable = "avx512f,avx512dq")]
+pub(super) unsafe fn add_scaled_f32_avx512(sums: &mut [i128], x: &[f32], mult: &[f64]) {
+    let n = sums.len().min(x.len()).min(mult.len());
+    let mut k = 0;
+    while k + 8 <= n {
+        // SAFETY: k + 8 <= n values of each slice; exact widening to f64.
+        let v = unsafe { _mm512_cvtps_pd(_mm256_loadu_ps(x.as_ptr().add(k))) };
+        // SAFETY: as above, for `sums` and `mult`.
+        unsafe { add_eight(sums.as_mut_ptr().add(k), v, mult.as_ptr().add(k)) };
+        k += 8;
+    }
+    // SAFETY: the caller's contract, for the rest.
+    unsafe { super::add_scaled_body(&mut sums[k..n], &x[k..n], &mult[k..n]) }
+}
+
+/// [`super::add_scaled_body`] for `f64` samples, eight values at a time.
+///
+/// # Safety
+/// As [`super::add_scaled_body`]; the CPU has AVX-512F and DQ.
+#[target_feature(enable = "avx512f,avx512dq")]
+pub(super) unsafe fn add_scaled_f64_avx512(sums: &mut [i128], x: &[f64], mult: &[f64]) {
+    let n = sums.len().min(x.len()).min(mult.len());
+    let mut k = 0;
+    while k + 8 <= n {
+        // SAFETY: k + 8 <= n values of each slice.
+        unsafe {
+            let v = _mm512_loadu_pd(x.as_ptr().add(k));
+            add_eight(sums.as_mut_ptr().add(k), v, mult.as_ptr().add(k));
+        }
+        k += 8;
+    }
+    // SAFETY: the caller's contract, for the rest.
+    unsafe { super::add_scaled_body(&mut sums[k..n], &x[k..n], &mult[k..n]) }
+}
+
+/// sums[0..8] += trunc(v mult[0..8]) as 128-bit integers: each sum's low and high halves
+/// gathered into two registers, the low halves added with their carries into the high halves
+/// with the value's sign extension, and interleaved back (little-endian i128: low half first).
+///
+/// # Safety
+/// `sums` and `mult` point to 8 values each; each |v_i mult_i| < 2^63 and finite; the CPU has
+/// AVX-512F and DQ.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+unsafe fn add_eight(sums: *mut i128, v: __m512d, mult: *const f64) {
+    // SAFETY: the contract above; unaligned loads and stores of the 16 halves.
+    unsafe {
+        let q = _mm512_cvttpd_epi64(_mm512_mul_pd(v, _mm512_loadu_pd(mult)));
+        let (a_at, b_at) = (sums.cast::<__m512i>(), sums.add(4).cast::<__m512i>());
+        let (a, b) = (_mm512_loadu_si512(a_at), _mm512_loadu_si512(b_at));
+        let evens = _mm512_setr_epi64(0, 2, 4, 6, 8, 10, 12, 14);
+        let odds = _mm512_setr_epi64(1, 3, 5, 7, 9, 11, 13, 15);
+        let lo = _mm512_permutex2var_epi64(a, evens, b);
+        let hi = _mm512_permutex2var_epi64(a, odds, b);
+        let new_lo = _mm512_add_epi64(lo, q);
+        let carry = _mm512_cmplt_epu64_mask(new_lo, lo);
+        let hi = _mm512_add_epi64(hi, _mm512_srai_epi64::<63>(q));
+        let new_hi = _mm512_mask_sub_epi64(hi, carry, hi, _mm512_set1_epi64(-1));
+        let first = _mm512_setr_epi64(0, 8, 1, 9, 2, 10, 3, 11);
+        let second = _mm512_setr_epi64(4, 12, 5, 13, 6, 14, 7, 15);
+        _mm512_storeu_si512(a_at, _mm512_permutex2var_epi64(new_lo, first, new_hi));
+        _mm512_storeu_si512(b_at, _mm512_permutex2var_epi64(new_lo, second, new_hi));
+    }
+}
+
 /// [`super::axpy_body`] compiled for AVX-512.
 #[target_feature(enable = "avx512f")]
 pub(super) fn axpy_avx512(out: &mut [f64], a: f64, x: &[f64]) {
