@@ -19,7 +19,7 @@
 //! grid keeps 62 bits below the largest value of each dimension, more than an `f64` holds.
 
 use crate::error::{Error, Result};
-use crate::gemm_winners::{self, Block, GemmWinners};
+use crate::gemm_winners::{self, Block, GemmWinners, Scratch};
 use crate::smoothing::{self, Smoothing};
 use crate::summary::Summary;
 use crate::{Dataset, Float, Neighborhood, Som};
@@ -323,31 +323,32 @@ impl BatchAccumulator {
         som.check_data(data)?;
         let summary = Summary::of(data);
         self.check_range_of(data, &summary.max_abs)?;
-        self.accumulate_in_range(som, data, &summary.mean)
+        self.accumulate_in_range(som, data, &summary.mean, &mut Scratch::default())
     }
 
     /// [`accumulate`](Self::accumulate) once its checks have passed for this map's shape, this
-    /// data and this scale (the conversions below rely on `check_range`), with the data's
-    /// [`data_mean`].
+    /// data and this scale (the conversions below rely on `check_range`), with the
+    /// data's mean, and `scratch` for the winners (kept by a training across its epochs).
     fn accumulate_in_range<T: Float, N: Sync>(
         &mut self,
         som: &Som<T, N>,
         data: &Dataset<'_, T>,
         mean: &[f64],
+        scratch: &mut Scratch<T>,
     ) -> Result<()> {
         let codebook = Codebook::new(som, mean);
         let empty = self.counts.iter().all(|c| *c == 0)
             && self.sums.iter().all(|s| *s == 0)
             && self.component_counts.is_empty();
         if empty {
-            self.add_winners_sums(&codebook, data.as_flat());
+            self.add_winners_sums(&codebook, data.as_flat(), scratch);
             return Ok(());
         }
         // Into a fresh accumulator, then merged: the checks of `merge` keep a crafted or full
         // accumulator from overflowing (nothing added).
         let mut fresh = self.clone();
         fresh.clear();
-        fresh.add_winners_sums(&codebook, data.as_flat());
+        fresh.add_winners_sums(&codebook, data.as_flat(), scratch);
         self.merge(&fresh)
     }
 
@@ -360,16 +361,25 @@ impl BatchAccumulator {
     ///
     /// No overflow on an accumulator that was empty: fewer than 2^64 samples of magnitude
     /// below 2^63 on the grid sum to below 2^127.
-    fn add_winners_sums<T: Float, N: Sync>(&mut self, codebook: &Codebook<'_, T, N>, flat: &[T]) {
+    fn add_winners_sums<T: Float, N: Sync>(
+        &mut self,
+        codebook: &Codebook<'_, T, N>,
+        flat: &[T],
+        scratch: &mut Scratch<T>,
+    ) {
         let dim = self.dim;
         let n = flat.len() / dim;
-        let mut winners = vec![0usize; n.min(WINNER_BLOCK)];
+        let Scratch {
+            pieces: blocks,
+            winners,
+        } = scratch;
+        winners.resize(n.min(WINNER_BLOCK), 0);
         for block in flat.chunks(WINNER_BLOCK * dim) {
             let m = block.len() / dim;
             let winners = &mut winners[..m];
             let per_range = self.units.div_ceil(pieces(m).min(self.units)).max(1);
             let mult = &self.multipliers;
-            gemm_winners::in_pieces(winners, block, dim, |chunk, scratch, found| {
+            gemm_winners::in_pieces(winners, block, dim, blocks, |chunk, scratch, found| {
                 codebook.winners(chunk, scratch, found)
             });
             let winners = &*winners;
@@ -679,12 +689,16 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         // Where component k's count is in a row's counts (a branch, not `k % per_unit`: an
         // integer division for every weight took a sixth of a small epoch's update).
         let count_of = |k: usize| if masked { k } else { 0 };
-        let up: Vec<f64> = (0..dim)
-            .map(|d| {
-                let top = hit
-                    .iter()
-                    .map(|k| i128_to_f64(acc.sums[k * dim + d]).abs())
-                    .fold(0.0f64, f64::max);
+        // Each dimension's largest |S_k| (row by row: the sums are stored by unit).
+        let mut top = vec![0.0f64; dim];
+        for k in &hit {
+            for (t, s) in top.iter_mut().zip(&acc.sums[k * dim..(k + 1) * dim]) {
+                *t = t.max(i128_to_f64(*s).abs());
+            }
+        }
+        let up: Vec<f64> = top
+            .iter()
+            .map(|&top| {
                 // top < 2^e (top is 0 or at least 1, a normal value: exact, unlike log2).
                 let e = if top == 0.0 {
                     0
@@ -708,9 +722,11 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
             }
         };
         let mut v = vec![0.0f64; units * width];
-        for &k in &hit {
-            v_row(k, &mut v[k * width..(k + 1) * width]);
-        }
+        smoothing::for_each_line(&mut v, width, |k, row| {
+            if acc.counts[k] > 0 {
+                v_row(k, row);
+            }
+        });
         let smoothing = Smoothing::new(&self.lattice, &self.neighborhood, step, &hit);
         // A factor common to every h (a learning rate) cancels; if it is not positive, every
         // weighted count is 0 or less and no unit moves.
@@ -727,7 +743,9 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         );
         // The new weights, checked before any is written: sums given through
         // `from_raw_parts`, or a neighbourhood's h, can make a mean overflow the float type.
-        for (j, row) in out.chunks_exact_mut(width).enumerate() {
+        // Row by row over the threads; the error is that of the first failing unit in unit
+        // order, whatever the thread count.
+        smoothing::try_each_line(&mut out, width, |j, row| {
             let (num, den) = row.split_at_mut(dim);
             for (k, x) in num.iter_mut().enumerate() {
                 let d = den[count_of(k)];
@@ -743,15 +761,18 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
                     *x = w.as_f64();
                 }
             }
-        }
-        for (w, row) in self.weights.rows_mut().zip(out.chunks_exact(width)) {
-            let (num, den) = row.split_at(dim);
-            for (k, (wk, x)) in w.iter_mut().zip(num).enumerate() {
+            Ok(())
+        })?;
+        let stride = self.weights.stride();
+        let weights = self.weights.padded_mut();
+        smoothing::for_each_line(weights, stride, |j, w| {
+            let (num, den) = out[j * width..(j + 1) * width].split_at(dim);
+            for (k, (wk, x)) in w[..dim].iter_mut().zip(num).enumerate() {
                 if den[count_of(k)] > 0.0 {
                     *wk = T::of(*x);
                 }
             }
-        }
+        });
         self.refresh_weight_bound();
         Ok(())
     }
@@ -769,7 +790,7 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         // holds it (every value below 2^62 on its grid), so no range check is needed.
         let summary = Summary::of(data);
         let mut acc = BatchAccumulator::new(self, FixedPointScale::from_summary(&summary))?;
-        acc.accumulate_in_range(self, data, &summary.mean)?;
+        acc.accumulate_in_range(self, data, &summary.mean, &mut Scratch::default())?;
         self.apply_batch(&acc, step)
     }
 
@@ -825,9 +846,10 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         // data holds it, so no range check is needed.
         let summary = Summary::of(data);
         let mut acc = BatchAccumulator::new(self, FixedPointScale::from_summary(&summary))?;
+        let mut scratch = Scratch::default();
         for e in start..end {
             acc.clear();
-            acc.accumulate_in_range(self, data, &summary.mean)?;
+            acc.accumulate_in_range(self, data, &summary.mean, &mut scratch)?;
             self.apply_batch(&acc, e)?;
         }
         Ok(end)

@@ -66,6 +66,22 @@ pub(crate) struct GemmWinners<'a, T: Float> {
     tiny: T,
 }
 
+/// Scratch for [`in_pieces`]: one [`Block`] and one list of winners a piece, and room for the
+/// winners of a batch's block of samples. A training keeps one across its epochs: buffers
+/// freed and touched again every epoch cost page faults, 12% of a 2-thread epoch of the
+/// 10,000 x 100 workload on a 20 x 20 map (a rayon worker's allocator hands freed memory back
+/// to the system, and the next epoch's first touch faults it in again).
+#[derive(Default)]
+pub(crate) struct Scratch<T: Float> {
+    /// A block and its winners for each piece.
+    pub(crate) pieces: Vec<Piece<T>>,
+    /// A batch's block of winners (`BatchAccumulator`).
+    pub(crate) winners: Vec<usize>,
+}
+
+/// One piece's scratch: its block, and the winners of its last block of samples.
+pub(crate) type Piece<T> = (Block<T>, Vec<usize>);
+
 /// Scratch for one block: the centred samples, the products, their norms, the candidates.
 #[derive(Default)]
 pub(crate) struct Block<T: Float> {
@@ -285,28 +301,38 @@ pub(crate) fn all_winners<T: Float>(book: &Codebook<T>, data: &Dataset<'_, T>) -
         &codebook_mean(book, dim),
     );
     let mut out = vec![0usize; data.n_samples()];
-    in_pieces(&mut out, data.as_flat(), dim, |chunk, block, found| {
-        filter.winners(chunk, block, found)
-    });
+    let mut scratch = Scratch::default();
+    in_pieces(
+        &mut out,
+        data.as_flat(),
+        dim,
+        &mut scratch.pieces,
+        |chunk, block, found| filter.winners(chunk, block, found),
+    );
     out
 }
 
 /// `out[i]` = the winner of sample i of `flat` (rows of `dim` values) by `winners_of`, which
 /// takes blocks of at most [`CHUNK`] samples with a scratch block: the samples in one
-/// contiguous piece per thread (feature `parallel`), each piece with its own scratch.
+/// contiguous piece per thread (feature `parallel`), each piece with its own scratch from
+/// `scratch` (grown to one a piece, kept for the next call).
 pub(crate) fn in_pieces<T: Float>(
     out: &mut [usize],
     flat: &[T],
     dim: usize,
+    scratch: &mut Vec<Piece<T>>,
     winners_of: impl Fn(&[T], &mut Block<T>, &mut Vec<usize>) + Sync,
 ) {
     let n = out.len();
-    let per_piece = n.div_ceil(crate::batch::pieces(n)).div_ceil(CHUNK) * CHUNK;
-    let run = |(o, piece): (&mut [usize], &[T])| {
-        let (mut block, mut found) = (Block::default(), Vec::with_capacity(CHUNK));
+    let per_piece = (n.div_ceil(crate::batch::pieces(n)).div_ceil(CHUNK) * CHUNK).max(CHUNK);
+    let n_pieces = n.div_ceil(per_piece);
+    if scratch.len() < n_pieces {
+        scratch.resize_with(n_pieces, Default::default);
+    }
+    let run = |((o, piece), (block, found)): ((&mut [usize], &[T]), &mut Piece<T>)| {
         for (o, chunk) in o.chunks_mut(CHUNK).zip(piece.chunks(CHUNK * dim)) {
-            winners_of(chunk, &mut block, &mut found);
-            o.copy_from_slice(&found);
+            winners_of(chunk, block, found);
+            o.copy_from_slice(found);
         }
     };
     #[cfg(feature = "parallel")]
@@ -314,10 +340,12 @@ pub(crate) fn in_pieces<T: Float>(
         use rayon::prelude::*;
         out.par_chunks_mut(per_piece)
             .zip(flat.par_chunks(per_piece * dim))
+            .zip(scratch.par_iter_mut())
             .for_each(run);
     }
     #[cfg(not(feature = "parallel"))]
     out.chunks_mut(per_piece)
         .zip(flat.chunks(per_piece * dim))
+        .zip(scratch.iter_mut())
         .for_each(run);
 }

@@ -226,8 +226,35 @@ fn axpy(out: &mut [f64], a: f64, x: &[f64]) {
     }
 }
 
+/// Calls `f(i, line_i)` for every `len`-long line of `out` until one fails, the lines spread
+/// over threads; the error of the first failing line in line order (lines after it may or may
+/// not have been called).
+pub(crate) fn try_each_line<E: Send, F>(out: &mut [f64], len: usize, f: F) -> Result<(), E>
+where
+    F: Fn(usize, &mut [f64]) -> Result<(), E> + Sync + Send,
+{
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        out.par_chunks_mut(len)
+            .enumerate()
+            .filter_map(|(i, line)| f(i, line).err())
+            .find_first(|_| true)
+            .map_or(Ok(()), Err)
+    }
+    #[cfg(not(feature = "parallel"))]
+    out.chunks_mut(len)
+        .enumerate()
+        .find_map(|(i, line)| f(i, line).err())
+        .map_or(Ok(()), Err)
+}
+
 /// Calls `f(i, line_i)` for every `len`-long line of `out`, the lines spread over threads.
-fn for_each_line<F: Fn(usize, &mut [f64]) + Sync + Send>(out: &mut [f64], len: usize, f: F) {
+pub(crate) fn for_each_line<T: Send, F: Fn(usize, &mut [T]) + Sync + Send>(
+    out: &mut [T],
+    len: usize,
+    f: F,
+) {
     #[cfg(feature = "parallel")]
     {
         use rayon::prelude::*;

@@ -310,6 +310,51 @@ fn crafted_sums_whose_mean_overflows_f32_are_refused_by_apply_batch() {
     assert_eq!(som.weights_flat()[..], [0.0, 0.0], "the map is unchanged");
 }
 
+/// Several units' means overflow: the error names the first of them in unit order (and its
+/// first failing component) for any thread count, and the map stays as it was. The update
+/// runs its rows over the threads, so this pins the order of its report.
+#[test]
+fn the_first_overflowing_unit_is_reported_for_any_thread_count() {
+    let (side, dim) = (12usize, 3usize);
+    let units = side * side;
+    let som = Som::<f32>::new(
+        Lattice::rectangular(side, side).unwrap(),
+        dim,
+        gaussian(0.5, 0.0).into(),
+    )
+    .unwrap();
+    let scale = FixedPointScale::from_max_abs(&[1e30; 3]).unwrap();
+    let mut sums = vec![0i128; units * dim];
+    // Units 37, 38 and 140 overflow f32 (i128::MAX on this grid is about 4.6e49); unit 37 in
+    // its component 2 only, the others in every component.
+    sums[37 * dim + 2] = i128::MAX;
+    for k in [38usize, 140] {
+        sums[k * dim..(k + 1) * dim].fill(i128::MAX);
+    }
+    let counts = vec![1u64; units];
+    let acc = BatchAccumulator::from_raw_parts(&som, scale, sums, counts).unwrap();
+    for threads in [1usize, 2, 3] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let mut s = som.clone();
+        let err = pool.install(|| s.apply_batch(&acc, 0)).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                Error::NonFiniteUpdate {
+                    unit: 37,
+                    index: 2,
+                    ..
+                }
+            ),
+            "{threads} threads: {err}"
+        );
+        assert_eq!(s.weights_flat(), som.weights_flat(), "the map is unchanged");
+    }
+}
+
 #[test]
 fn exact_pca_on_a_huge_dimension_is_refused_before_allocating() {
     let dim = 1usize << 20;
