@@ -658,7 +658,10 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
     ///
     /// The neighbourhood sums cost units x (rows + cols) x dim multiply-adds for a Gaussian on
     /// a rectangular lattice (they factorize along the axes) and units x (units that won
-    /// something) x dim otherwise, spread over the threads with the `parallel` feature.
+    /// something) x dim otherwise, spread over the threads with the `parallel` feature. Memory:
+    /// two buffers of units x (dim + 1) `f64`s, and in the second case the table of h for every
+    /// unit and every unit that won something, 8 bytes each (800 MB on a 100 x 100 hexagonal
+    /// map whose every unit won; 1.3 MB on a 20 x 20 one).
     ///
     /// [`Gaussian`]: crate::Gaussian
     ///

@@ -390,23 +390,7 @@ impl<T: Float, N> Som<T, N> {
             let (b1, _, b2, _) = kernels::best_two(book.padded(), book.stride(), x);
             return (b1, (b2 != usize::MAX).then_some(b2));
         }
-        let mut best: Option<(usize, f64)> = None;
-        let mut second: Option<(usize, f64)> = None;
-        for (j, w) in self.weights.rows().enumerate() {
-            let d = self.distance.rank(x, w);
-            match best {
-                Some((_, bd)) if d >= bd => {
-                    if second.is_none_or(|(_, sd)| d < sd) {
-                        second = Some((j, d));
-                    }
-                }
-                _ => {
-                    second = best;
-                    best = Some((j, d));
-                }
-            }
-        }
-        (best.map_or(0, |b| b.0), second.map(|s| s.0))
+        best_two_by(&self.weights, self.distance, x)
     }
 
     /// The winner for a checked sample: the first unit of
@@ -452,8 +436,8 @@ impl<T: Float, N> Som<T, N> {
     /// another winner.
     /// Cost: samples x units x dim multiply-adds, plus the rechecks (rare unless units are
     /// nearly equidistant from a sample); memory: one block of 256 x units scores per thread
-    /// and a centred copy of the codebook. Other distances scan each sample directly, on one
-    /// thread.
+    /// and a centred copy of the codebook. Other distances scan each sample directly, the
+    /// samples spread over the threads in the same pieces.
     ///
     /// ```
     /// use som_core::{Dataset, Lattice, Som, Touzet};
@@ -472,8 +456,53 @@ impl<T: Float, N> Som<T, N> {
         if self.distance == Distance::Euclidean {
             return Ok(crate::gemm_winners::all_winners(&self.weights, data));
         }
-        Ok(data.samples().map(|x| self.winner_unchecked(x)).collect())
+        // The direct scan, sample by sample, in the same pieces over the threads.
+        let (book, distance, dim) = (&self.weights, self.distance, self.dim);
+        let mut out = vec![0usize; data.n_samples()];
+        let mut scratch = Vec::new();
+        crate::gemm_winners::in_pieces(
+            &mut out,
+            data.as_flat(),
+            dim,
+            &mut scratch,
+            |chunk, _, found| {
+                found.clear();
+                found.extend(
+                    chunk
+                        .chunks_exact(dim)
+                        .map(|x| best_two_by(book, distance, x).0),
+                );
+            },
+        );
+        Ok(out)
     }
+}
+
+/// The best and second-best units of `x` in `book` by a distance other than the Euclidean
+/// (whose kernels scan faster): the lowest index among equals, the second `None` on a one-unit
+/// map.
+fn best_two_by<T: Float>(
+    book: &Codebook<T>,
+    distance: Distance,
+    x: &[T],
+) -> (usize, Option<usize>) {
+    let mut best: Option<(usize, f64)> = None;
+    let mut second: Option<(usize, f64)> = None;
+    for (j, w) in book.rows().enumerate() {
+        let d = distance.rank(x, w);
+        match best {
+            Some((_, bd)) if d >= bd => {
+                if second.is_none_or(|(_, sd)| d < sd) {
+                    second = Some((j, d));
+                }
+            }
+            _ => {
+                second = best;
+                best = Some((j, d));
+            }
+        }
+    }
+    (best.map_or(0, |b| b.0), second.map(|s| s.0))
 }
 
 impl<T: Float, N: Neighborhood> Som<T, N> {

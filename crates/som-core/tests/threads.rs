@@ -84,3 +84,39 @@ fn separable_batch_and_quantize_all_are_bit_identical_for_1_2_and_4_threads() {
         }
     }
 }
+
+/// `quantize_all` by the other distances scans the samples in pieces over the threads: the
+/// winners are each sample's `best_matching_unit`, for 1, 2 and 3 threads.
+#[test]
+fn quantize_all_by_any_distance_is_the_winners_for_1_2_and_3_threads() {
+    let flat: Vec<f64> = (0..2300 * 4)
+        .map(|i| ((i as f64 * 0.618_033).fract() - 0.5) * 6.0)
+        .collect();
+    let data = Dataset::new(&flat, 4).unwrap();
+    for distance in [
+        som_core::Distance::Manhattan,
+        som_core::Distance::Chebyshev,
+        som_core::Distance::Cosine,
+    ] {
+        let mut som = Som::<f64>::new(
+            Lattice::rectangular(5, 6).unwrap(),
+            4,
+            Gaussian::minisom(2.0, 1.0, 5).unwrap().into(),
+        )
+        .unwrap()
+        .with_distance(distance);
+        som.init_pca(&data).unwrap();
+        let want: Vec<usize> = data
+            .samples()
+            .map(|x| som.best_matching_unit(x).unwrap())
+            .collect();
+        for threads in [1usize, 2, 3] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let got = pool.install(|| som.quantize_all(&data)).unwrap();
+            assert_eq!(got, want, "{distance:?}, {threads} threads");
+        }
+    }
+}

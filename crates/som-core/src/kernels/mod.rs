@@ -930,7 +930,9 @@ mod tests {
 
     #[test]
     fn lane_argmin_matches_a_sequential_scan() {
-        for n in [1usize, 5, 8, 9, 16, 17, 23, 33, 48, 63, 64, 65, 80, 127, 128, 129, 400, 900] {
+        for n in [
+            1usize, 5, 8, 9, 16, 17, 23, 33, 48, 63, 64, 65, 80, 127, 128, 129, 400, 900,
+        ] {
             for seed in 0..20u32 {
                 // Few distinct values, so that ties across lanes happen.
                 let g: Vec<f64> = (0..n).map(|j| ((j as u32 * 7 + seed) % 5) as f64).collect();
