@@ -148,6 +148,28 @@ pub(crate) fn run_actor<Env, A, F, R>(
     actor: &mut A,
     max_steps: u64,
     rewards: Rewards,
+    on_step: F,
+    rng: &mut R,
+) -> Result<Episode>
+where
+    Env: Environment,
+    A: Actor<Env::Observation>,
+    F: FnMut(&StepRecord),
+    R: Rng + ?Sized,
+{
+    // The choice of rewards made once, in the loop's type, rather than tested every step.
+    match rewards {
+        Rewards::Total => run_steps::<false, _, _, _, _>(env, actor, max_steps, on_step, rng),
+        Rewards::EveryStep => run_steps::<true, _, _, _, _>(env, actor, max_steps, on_step, rng),
+    }
+}
+
+/// [`run_actor`]'s loop, keeping every step's reward when `EVERY_STEP`.
+#[inline(always)]
+fn run_steps<const EVERY_STEP: bool, Env, A, F, R>(
+    env: &mut Env,
+    actor: &mut A,
+    max_steps: u64,
     mut on_step: F,
     rng: &mut R,
 ) -> Result<Episode>
@@ -160,7 +182,8 @@ where
     let env_error = |e: Env::Error| Error::Environment(Box::new(e));
     let obs = env.reset(rng).map_err(env_error)?;
     let mut action = actor.first(&obs, rng)?;
-    let mut rewards = (rewards == Rewards::EveryStep).then(Vec::new);
+    // Empty unless EVERY_STEP: a `Vec::new` does not allocate.
+    let mut rewards = Vec::new();
     let (mut total, mut steps) = (0.0, 0);
     loop {
         let out = env.step(action, rng).map_err(env_error)?;
@@ -173,8 +196,8 @@ where
         });
         steps += 1;
         total += out.reward;
-        if let Some(r) = rewards.as_mut() {
-            r.push(out.reward);
+        if EVERY_STEP {
+            rewards.push(out.reward);
         }
         let limit = steps >= max_steps;
         let next = actor.next(&out, limit, rng)?;
@@ -193,7 +216,7 @@ where
                     total_reward: total,
                     steps,
                     end,
-                    rewards,
+                    rewards: EVERY_STEP.then_some(rewards),
                 });
             }
             (None, Some(a)) => action = a,

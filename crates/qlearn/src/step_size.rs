@@ -157,7 +157,11 @@ impl<S: Schedule> StepSize<S> {
                 }
             }
         };
-        if a > 0.0 && a <= 1.0 {
+        // a in (0, 1] in one integer comparison: the bits of a float with the sign bit clear
+        // order as the float does, +0 is 0 (wrapping to the largest bits by the subtraction)
+        // and a negative number or a NaN has bits above 1.0's; so the bits minus one are
+        // below 1.0's exactly for the floats from the smallest subnormal to 1.
+        if a.to_bits().wrapping_sub(1) < 1.0f64.to_bits() {
             Ok(a)
         } else {
             Err(Error::ScheduleOutOfRange {
@@ -212,6 +216,50 @@ impl<S: Schedule> TryFrom<StepSizeRaw<S>> for StepSize<S> {
             StepSizeRaw::VisitCount { exponent } => Ok(Self::VisitCount {
                 exponent: check_exponent(exponent)?,
             }),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::StepSize;
+    use somrl_traits::Schedule;
+
+    /// A schedule that answers any value (a user's own could).
+    struct AnyValue(f64);
+    impl Schedule for AnyValue {
+        fn value(&self, _step: u64) -> f64 {
+            self.0
+        }
+    }
+
+    #[test]
+    fn alpha_accepts_exactly_zero_excluded_to_one() {
+        let values = [
+            0.0,
+            -0.0,
+            5e-324,
+            -5e-324,
+            f64::MIN_POSITIVE,
+            0.1,
+            1.0 - f64::EPSILON / 2.0,
+            1.0,
+            1.0 + f64::EPSILON,
+            -1.0,
+            1e300,
+            f64::MAX,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            -f64::NAN,
+        ];
+        for a in values {
+            let direct = a > 0.0 && a <= 1.0;
+            let got = StepSize::Global(AnyValue(a)).alpha(3, 1);
+            assert_eq!(got.is_ok(), direct, "{a}");
+            if let Ok(v) = got {
+                assert_eq!(v.to_bits(), a.to_bits());
+            }
         }
     }
 }

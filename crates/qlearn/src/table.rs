@@ -314,18 +314,20 @@ impl QTable {
 
 /// The largest value. The values of a table are finite, so a plain comparison does, without the
 /// NaN handling of `f64::max` (branchy code on every element).
+///
+/// A row of four, the actions of every grid world, is taken apart first: the same comparisons
+/// in the same order (the same bits, the first of equal values kept), written out, without the
+/// loop's set-up that a short row of unknown length otherwise pays (a dozen instructions, each
+/// step of the Q-learning benchmark).
 #[inline]
 pub(crate) fn max_of(row: &[f64]) -> f64 {
-    let mut m = f64::NEG_INFINITY;
-    for v in row {
-        if *v > m {
-            m = *v;
-        }
+    let later = |m: f64, v: &f64| if *v > m { *v } else { m };
+    if let [a, b, c, d] = row {
+        return later(later(later(later(f64::NEG_INFINITY, a), b), c), d);
     }
-    m
+    row.iter().fold(f64::NEG_INFINITY, later)
 }
 
-/// The index of the largest value; ties go to the lowest index.
 #[inline]
 pub(crate) fn argmax(row: &[f64]) -> usize {
     let mut best = 0;
@@ -406,6 +408,45 @@ impl TryFrom<QTableParams> for QTable {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn max_of_is_the_running_maximum_to_the_bit() {
+        use rand::{RngExt, SeedableRng, rngs::StdRng};
+        let values = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            1e4 + 0.5,
+            -1e4,
+            5e-324,
+            1e300,
+            -1e300,
+            f64::MAX,
+            f64::MIN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        let running = |row: &[f64]| {
+            let mut m = f64::NEG_INFINITY;
+            for v in row {
+                if *v > m {
+                    m = *v;
+                }
+            }
+            m
+        };
+        let mut rng = StdRng::seed_from_u64(0);
+        for len in 0..=9 {
+            for _ in 0..2_000 {
+                let row: Vec<f64> = (0..len)
+                    .map(|_| values[rng.random_range(0..values.len())])
+                    .collect();
+                assert_eq!(max_of(&row).to_bits(), running(&row).to_bits(), "{row:?}");
+            }
+        }
+    }
 
     #[test]
     fn the_state_count_follows_every_way_of_growing() {

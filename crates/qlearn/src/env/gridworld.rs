@@ -271,7 +271,24 @@ impl GridWorld {
         let here = (x, y);
         let to = (if inside { nx } else { x }, if inside { ny } else { y });
         let state = |(x, y): (usize, usize)| StateId::new(y * self.width + x);
-        Ok(match self.cells[to.1 * self.width + to.0] {
+        // A free cell, the one met most, tested on its own: one comparison where a `match` of
+        // the four kinds, inlined, takes a jump table (eight instructions a step).
+        match self.cells[to.1 * self.width + to.0] {
+            Cell::Free => Ok(((state(to), self.step_reward, false), to)),
+            other => Ok(self.enter(other, here, to)),
+        }
+    }
+
+    /// What entering a cell other than a free one gives, from `here` towards `to`.
+    #[inline(never)]
+    fn enter(
+        &self,
+        cell: Cell,
+        here: (usize, usize),
+        to: (usize, usize),
+    ) -> (Outcome, (usize, usize)) {
+        let state = |(x, y): (usize, usize)| StateId::new(y * self.width + x);
+        match cell {
             Cell::Wall => ((state(here), self.step_reward, false), here),
             Cell::Free => ((state(to), self.step_reward, false), to),
             Cell::Goal(r) => ((state(to), r, true), to),
@@ -279,7 +296,7 @@ impl GridWorld {
                 let start = StateId::new(self.start);
                 ((start, r, false), self.coords(start))
             }
-        })
+        }
     }
 
     /// The states visited by the greedy policy of `q` from the start, the start included, until
