@@ -315,15 +315,19 @@ impl QTable {
 /// The largest value. The values of a table are finite, so a plain comparison does, without the
 /// NaN handling of `f64::max` (branchy code on every element).
 ///
-/// A row of four, the actions of every grid world, is taken apart first: the same comparisons
-/// in the same order (the same bits, the first of equal values kept), written out, without the
-/// loop's set-up that a short row of unknown length otherwise pays (a dozen instructions, each
-/// step of the Q-learning benchmark).
+/// A row of four, the actions of every grid world, is taken apart first, without the loop's
+/// set-up that a short row of unknown length otherwise pays (a dozen instructions, each step of
+/// the Q-learning benchmark): the same answer to the bit (the first of equal values kept, NaN
+/// skipped), tested against the running maximum below.
 #[inline]
 pub(crate) fn max_of(row: &[f64]) -> f64 {
     let later = |m: f64, v: &f64| if *v > m { *v } else { m };
     if let [a, b, c, d] = row {
-        return later(later(later(later(f64::NEG_INFINITY, a), b), c), d);
+        // Each half's leftmost largest (NaN skipped, -inf if none), then the leftmost of the two:
+        // the running maximum's answer, in a tree two comparisons deep instead of four.
+        let left = later(later(f64::NEG_INFINITY, a), b);
+        let right = later(later(f64::NEG_INFINITY, c), d);
+        return later(left, &right);
     }
     row.iter().fold(f64::NEG_INFINITY, later)
 }
