@@ -332,6 +332,7 @@ pub(crate) fn max_of(row: &[f64]) -> f64 {
     row.iter().fold(f64::NEG_INFINITY, later)
 }
 
+/// The index of the largest value; ties go to the lowest index.
 #[inline]
 pub(crate) fn argmax(row: &[f64]) -> usize {
     let mut best = 0;
