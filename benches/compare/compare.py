@@ -15,6 +15,8 @@ import subprocess
 import sys
 import time
 
+import report
+
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 OUT = os.path.join(ROOT, "target", "compare")
 DATA = os.path.join(OUT, "data")
@@ -408,36 +410,9 @@ def main():
            "winner_checks": winners, "sweep": json.loads(sweep), "size_sweep": json.loads(size_sweep), "seconds": seconds, "vsam_agreement": vsam_agreement}
     with open(os.path.join(OUT, "results.json"), "w") as f:
         json.dump(doc, f, indent=2)
-    print(f"\nload average (1, 5, 15 min) before {load['before']}, after {load['after']}")
-    print(f"machine: {machine}; {reps} alternating rounds (the large workloads {max(1, -(-reps // 5))}); medians\n")
-    print("| workload | implementation | median | speed-up of somrl | target |")
-    print("|---|---|---|---|---|")
-    for name, entry in results.items():
-        for impl, v in entry.items():
-            if impl in ("ratios", "targets", "rounds"):
-                continue
-            val = f"{v['median_s'] * 1e3:.3f} ms" if "median_s" in v else f"{v['per_s']:,.0f} /s"
-            ratio = ""
-            if impl != "somrl":
-                r = entry["ratios"][impl]
-                ratio = f"somrl takes {1 / r:.2f}x the floor" if impl == "blas_floor" else f"{r:.2f}x"
-            t = entry.get("targets", {}).get(impl)
-            status = f"{t['target']}: {'met' if t['met'] else 'not met'}" if t else ""
-            print(f"| {name} | {impl} | {val} | {ratio} | {status} |")
-    mb = 1 << 20
-    print(f"| som_batch_large peak memory | somrl (2 threads) | {memory['peak_rss_bytes'] / mb:.1f} MiB | "
-          f"{memory['ratio']:.2f}x data + codebook + one distance block ({memory['baseline_bytes'] / mb:.1f} MiB) | "
-          f"within 1.3x: {'met' if memory['met'] else 'not met'} |")
-    for tag, c in winners.items():
-        print(f"| quantize_{tag} winners | somrl | {c['somrl_mistakes']} farther than faiss's of {c['samples']} | | "
-              f"no mistakes: {'met' if c['met'] else 'not met'} |")
-    for name, entry in results.items():
-        for impl, v in entry.items():
-            if isinstance(v, dict) and "core_probes" in v:
-                shared = sum(1 for c in v["core_probes"] if c.get("shared") or c["gate"] is None)
-                print(f"{name} {impl}: slowest round / fastest {v['slowest_over_fastest']:.2f}; "
-                      f"{shared} of {len(v['runs'])} rounds on a shared core or ungated")
-    print("\nseconds per part: " + ", ".join(f"{k} {v:.1f}" for k, v in seconds.items()))
+    print()
+    # The same table as report.py prints from results.json (docs/benchmarks.md's).
+    report.print_report(doc)
     plot(doc)
 
 

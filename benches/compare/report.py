@@ -21,7 +21,11 @@ def fmt(v, key):
 def main():
     path = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "target", "compare", "results.json")
     with open(path) as f:
-        doc = json.load(f)
+        print_report(json.load(f))
+
+
+def print_report(doc):
+    """Prints the table of a run's results (what compare.py wrote to results.json)."""
     load = doc.get("load_average_1_5_15_min", {})
     print(f"machine: {doc['machine']}; load average (1, 5, 15 min) before "
           f"{', '.join(f'{x:.2f}' for x in load.get('before', []))}, after {', '.join(f'{x:.2f}' for x in load.get('after', []))}")
