@@ -2,8 +2,9 @@
 //! side, written to compute the same thing). One step: draw an action from a 64-bit LCG (the
 //! same sequence in both languages), drive the VSAM robot's body with it (the paper's six
 //! actions, the VSAM world's drive: wheels 20 cm apart, 10 cm/s, 1 s, a move into the wall cut
-//! at the contact), render the 160 x 120 camera into a reused image, preprocess it to the 12 x 9
-//! blurred cells, find the winner on a 10 x 10 f32 SOM, and record (previous winner, action,
+//! at the contact), render the 160 x 120 camera into a reused image and preprocess it to the
+//! 12 x 9 blurred cells (`Camera::render_features`: the cells' black pixels counted from the
+//! render's column runs, the features of the image bit for bit), find the winner on a 10 x 10 f32 SOM, and record (previous winner, action,
 //! reward, winner) in a `vsam::StateActionMap` (reward -1 when the move stalled at a wall).
 //!
 //! - `vsam-write DIR`: trains the SOM on 201 images of the same walk (one every 10th step, the
@@ -66,7 +67,7 @@ impl Robot {
         let camera = config.camera.clone();
         let img = GrayImage::new(camera.width(), camera.height(), 0)?;
         let body = Body::place(&config.arena, Pose::new(45.0, 90.0, 0.0)?, config.radius)?;
-        let mut robot = Self {
+        Ok(Self {
             arena: config.arena,
             camera,
             scene: config.scene,
@@ -77,26 +78,30 @@ impl Robot {
             img,
             lcg: Lcg(1),
             rng: rand::rngs::StdRng::seed_from_u64(0),
-        };
-        robot.render()?;
-        Ok(robot)
+        })
     }
 
-    fn render(&mut self) -> Res<()> {
-        self.camera
-            .render_into(&self.arena, self.body.pose(), &self.scene, &mut self.img)?;
-        Ok(())
+    /// Renders the camera image and returns its features (counted from the render's column
+    /// runs: `Preprocessor::features` of the image, bit for bit).
+    fn render(&mut self) -> Res<Vec<f32>> {
+        Ok(self.camera.render_features(
+            &self.arena,
+            self.body.pose(),
+            &self.scene,
+            &self.pre,
+            &mut self.img,
+        )?)
     }
 
-    /// One action and the image after it: (action, stalled at a wall).
-    fn act(&mut self) -> Res<(usize, bool)> {
+    /// One action and the image after it: (action, stalled at a wall, the image's features).
+    fn act(&mut self) -> Res<(usize, bool, Vec<f32>)> {
         let a = self.lcg.action();
         let cmd = self.actions.command(ActionId::new(a))?;
         let stalled = self
             .body
             .drive(&self.arena, &self.drive, cmd, 1.0, &mut self.rng)?;
-        self.render()?;
-        Ok((a, stalled))
+        let x = self.render()?;
+        Ok((a, stalled, x))
     }
 }
 
@@ -110,14 +115,14 @@ struct Loop {
 
 impl Loop {
     fn new(weights: &[f32]) -> Res<Self> {
-        let robot = Robot::new()?;
+        let mut robot = Robot::new()?;
         let som = Som::<f32>::with_weights(
             Lattice::rectangular(SIDE, SIDE)?,
             FEATURES,
             Linear::vsam(0.9, 3.0, 200)?.into(),
             weights,
         )?;
-        let state = som.best_matching_unit(&robot.pre.features(&robot.img)?)?;
+        let state = som.best_matching_unit(&robot.render()?)?;
         Ok(Self {
             robot,
             som,
@@ -128,8 +133,7 @@ impl Loop {
 
     /// One step; returns the action, the features and the winner.
     fn step(&mut self) -> Res<(usize, Vec<f32>, usize)> {
-        let (a, stalled) = self.robot.act()?;
-        let x = self.robot.pre.features(&self.robot.img)?;
+        let (a, stalled, x) = self.robot.act()?;
         let s = self.som.best_matching_unit(&x)?;
         let reward = if stalled { -1.0 } else { 0.0 };
         self.map.record(&Transition::new(
@@ -161,12 +165,13 @@ pub fn main(args: &[String]) -> Res<()> {
             // The VSAM example's SOM: 201 images, random samples as initial weights, eq. 2-5
             // with alpha0 0.9, d0 3, 200 ordered steps.
             let mut robot = Robot::new()?;
-            let mut flat = robot.pre.features(&robot.img)?;
+            let mut flat = robot.render()?;
             while flat.len() < 201 * FEATURES {
+                let mut x = Vec::new();
                 for _ in 0..10 {
-                    robot.act()?;
+                    x = robot.act()?.2;
                 }
-                flat.extend(robot.pre.features(&robot.img)?);
+                flat.extend(x);
             }
             let data = Dataset::new(&flat, FEATURES)?;
             let mut som = Som::<f32>::new(

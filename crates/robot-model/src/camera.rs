@@ -7,6 +7,7 @@ use crate::error::{Error, Result, extent};
 use crate::geometry::direction;
 use crate::image::GrayImage;
 use crate::pose::Pose;
+use crate::preprocess::{Preprocessor, RunCounts};
 use somrl_traits::param::{self, InvalidParameter, ParamGuard};
 
 /// What the camera sees, and in which gray levels.
@@ -128,6 +129,11 @@ impl Scene {
     /// Gray level above the wall.
     pub fn above(&self) -> u8 {
         self.above
+    }
+
+    /// The gray levels of a column's runs, top to bottom: above the wall, wall, band, floor.
+    pub(crate) fn levels(&self) -> [u8; 4] {
+        [self.above, self.wall, self.band, self.floor]
     }
 }
 
@@ -261,12 +267,59 @@ impl Camera {
         img: &mut GrayImage,
     ) -> Result<()> {
         img.check_size(self.width, self.height)?;
-        if self.height <= usize::from(u8::MAX) {
-            self.render_blocks::<u8>(arena, pose, scene, img.pixels_mut());
-        } else {
-            self.render_blocks::<u32>(arena, pose, scene, img.pixels_mut());
-        }
+        self.render_runs(arena, pose, scene, img, |_, _| {});
         Ok(())
+    }
+
+    /// Renders into `img` (as [`Camera::render_into`]) and returns its features,
+    /// `pre.features(img)` bit for bit: the black pixels of each cell are counted from the runs
+    /// of each column (above the wall, wall, band, floor) as they are rendered, not from the
+    /// pixels (two updates a black run rather than a test a pixel).
+    ///
+    /// # Errors
+    ///
+    /// [`Error::ImageSize`] if `img` is not the camera's size or `pre` does not take images of
+    /// that size; [`Error::InvalidParameter`] if the counts' memory cannot be reserved.
+    ///
+    /// ```
+    /// use robot_model::{Arena, Camera, GrayImage, Pose, Preprocessor, Scene};
+    /// let (arena, cam, pre) = (Arena::new(90.0, 180.0)?, Camera::vsam()?, Preprocessor::vsam());
+    /// let mut img = GrayImage::new(160, 120, 0)?;
+    /// let pose = Pose::new(20.0, 150.0, 1.0)?;
+    /// let features = cam.render_features(&arena, &pose, &Scene::vsam(), &pre, &mut img)?;
+    /// assert_eq!(features, pre.features(&img)?);
+    /// # Ok::<(), robot_model::Error>(())
+    /// ```
+    pub fn render_features(
+        &self,
+        arena: &Arena,
+        pose: &Pose,
+        scene: &Scene,
+        pre: &Preprocessor,
+        img: &mut GrayImage,
+    ) -> Result<Vec<f32>> {
+        img.check_size(self.width, self.height)?;
+        img.check_size(pre.image_size().0, pre.image_size().1)?;
+        let mut counts = RunCounts::new(pre, scene.levels())?;
+        self.render_runs(arena, pose, scene, img, |u, ends| counts.column(u, ends));
+        Ok(pre.features_of_cells(counts.cells()))
+    }
+
+    /// [`Camera::render_into`]'s work on an image of the camera's size, with each column's run
+    /// ends (as [`Camera::column_ends`] gives them) handed to `column` in order.
+    fn render_runs(
+        &self,
+        arena: &Arena,
+        pose: &Pose,
+        scene: &Scene,
+        img: &mut GrayImage,
+        column: impl FnMut(usize, [usize; 3]),
+    ) {
+        if self.height <= usize::from(u8::MAX) {
+            self.render_blocks::<u8>(arena, pose, scene, img.pixels_mut(), column);
+        } else {
+            self.render_blocks::<u32>(arena, pose, scene, img.pixels_mut(), column);
+        }
     }
 
     /// [`Camera::render_into`]'s work on an image of the camera's size, the run ends held as
@@ -277,11 +330,12 @@ impl Camera {
         pose: &Pose,
         scene: &Scene,
         pixels: &mut [u8],
+        mut column: impl FnMut(usize, [usize; 3]),
     ) {
         let origin = pose.position() + pose.heading() * self.forward;
         let range = 2.0 * (arena.width() + arena.height());
         let (w, h) = (self.width, self.height);
-        let levels = [scene.above, scene.wall, scene.band, scene.floor];
+        let levels = scene.levels();
         // The previous column's boundaries: the wall's distance changes little from one column
         // to the next, so each boundary is searched for from there.
         let mut hint = [h / 2; 3];
@@ -300,8 +354,9 @@ impl Camera {
             }
             arena.ray_cast_many(&origin, &dx[..n], &dy[..n], range, &mut walls[..n]);
             for (i, wall) in walls[..n].iter().enumerate() {
-                let column = self.column_ends(u0 + i, *wall, scene, &mut hint);
-                for (end, e) in ends.iter_mut().zip(column) {
+                let run_ends = self.column_ends(u0 + i, *wall, scene, &mut hint);
+                column(u0 + i, run_ends);
+                for (end, e) in ends.iter_mut().zip(run_ends) {
                     end[i] = E::narrow(e);
                 }
             }

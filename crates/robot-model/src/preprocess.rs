@@ -179,36 +179,66 @@ impl Preprocessor {
         img.check_size(self.width, self.height)?;
         let (w, c, r) = (self.width, self.cols, self.rows);
         let bounds: Vec<(usize, usize)> = (0..c).map(|i| (i * w / c, (i + 1) * w / c)).collect();
-        let mut out = Vec::with_capacity(c * r);
+        let mut black = vec![0usize; c * r];
         // Black pixels per image column over a cell row's rows (in chunks of 255 rows, which a
         // byte counts: the comparisons and sums run across whole rows, 16 pixels a vector), then
         // summed over each cell's columns.
         let mut per_column = vec![0u8; w];
-        let mut black = vec![0usize; c];
-        for i in 0..r {
+        for (i, row) in black.chunks_exact_mut(c).enumerate() {
             let (y0, y1) = self.row_span(i);
-            black.fill(0);
             for chunk in img.pixels()[y0 * w..y1 * w].chunks(w.saturating_mul(u8::MAX.into())) {
                 count_black(chunk, w, self.black_level, &mut per_column);
-                for (b, (x0, x1)) in black.iter_mut().zip(&bounds) {
+                for (b, (x0, x1)) in row.iter_mut().zip(&bounds) {
                     *b += per_column[*x0..*x1]
                         .iter()
                         .map(|n| usize::from(*n))
                         .sum::<usize>();
                 }
             }
-            let rows = self.threshold_rows(i);
-            out.extend(black.iter().zip(&bounds).map(|(b, (x0, x1))| {
-                u8::from(*b as f64 >= self.threshold * ((x1 - x0) * rows) as f64)
-            }));
         }
-        Ok(out)
+        Ok(self.cells_of_counts(&black))
+    }
+
+    /// The binary cells of the black pixels counted in each cell (`black`, row by row): 1 where
+    /// the count reaches `threshold` of the cell's pixels (its rows as
+    /// [`threshold_rows`](Self::threshold_rows) counts them).
+    pub(crate) fn cells_of_counts(&self, black: &[usize]) -> Vec<u8> {
+        let (w, c) = (self.width, self.cols);
+        black
+            .chunks_exact(c)
+            .enumerate()
+            .flat_map(|(i, row)| {
+                let rows = self.threshold_rows(i);
+                row.iter().enumerate().map(move |(j, b)| {
+                    let (x0, x1) = (j * w / c, (j + 1) * w / c);
+                    u8::from(*b as f64 >= self.threshold * ((x1 - x0) * rows) as f64)
+                })
+            })
+            .collect()
+    }
+
+    /// The features of the cells `cells` (as many as the grid's, taken over): their blur.
+    pub(crate) fn features_of_cells(&self, cells: Vec<u8>) -> Vec<f32> {
+        if self.blur_is_nearest() {
+            return self.blur_nearest(cells);
+        }
+        self.blur_direct(&cells)
+    }
+
+    /// Whether a pixel of gray level `level` is black.
+    pub(crate) fn is_black(&self, level: u8) -> bool {
+        level <= self.black_level
+    }
+
+    /// The image size the preprocessing takes: (width, height).
+    pub(crate) fn image_size(&self) -> (usize, usize) {
+        (self.width, self.height)
     }
 
     /// The image rows of cell row `i`: those y with y x rows / height = i (the first is the
     /// ceiling of i x height / rows; no overflow: i <= rows and rows x height fits, checked by
     /// the builder).
-    fn row_span(&self, i: usize) -> (usize, usize) {
+    pub(crate) fn row_span(&self, i: usize) -> (usize, usize) {
         let first = |i: usize| (i * self.height).div_ceil(self.rows);
         (first(i), first(i + 1))
     }
@@ -402,11 +432,7 @@ impl Preprocessor {
     ///
     /// [`Error::ImageSize`] if `img` is not of the preprocessing's image size.
     pub fn features(&self, img: &GrayImage) -> Result<Vec<f32>> {
-        let cells = self.cells(img)?;
-        if self.blur_is_nearest() {
-            return Ok(self.blur_nearest(cells));
-        }
-        Ok(self.blur_direct(&cells))
+        Ok(self.features_of_cells(self.cells(img)?))
     }
 }
 
@@ -689,6 +715,9 @@ impl ParamGuard for PreprocessorBuilder {
         })
     }
 }
+
+mod runs;
+pub(crate) use runs::RunCounts;
 
 #[cfg(test)]
 mod tests;

@@ -122,7 +122,7 @@ pub(crate) fn arenas() -> Vec<Arena> {
     vec![Arena::new(90.0, 180.0).unwrap(), with_obstacles]
 }
 
-fn cameras() -> Vec<Camera> {
+pub(crate) fn cameras() -> Vec<Camera> {
     let b = Camera::builder;
     let mut searched = Camera::vsam().unwrap();
     // The binary-search path, which a camera whose slopes do not fall would take (its table

@@ -2,8 +2,8 @@
 //! row counted cell by cell, and the blur's square visited whole.
 
 use super::*;
-use crate::camera::tests::{arenas, poses};
-use crate::{Camera, Scene};
+use crate::camera::tests::{arenas, cameras, poses};
+use crate::{Camera, Pose, Scene};
 use rand::{RngExt, SeedableRng};
 
 /// The cells before issue 22, kept as they were.
@@ -231,4 +231,67 @@ fn the_nearest_cell_blur_equals_the_direct_one_where_it_is_taken() {
         nearest > 1_000 && direct > 700 && small > 300 && nearest - small > 300,
         "{nearest} {direct} {small}"
     );
+}
+
+#[test]
+fn the_features_counted_from_the_runs_equal_those_of_the_rendered_image() {
+    // Scenes in which the band alone is black, every run is, and the floor and the band.
+    let scenes = [
+        Scene::vsam(),
+        Scene::new(0.0, 10.0, [1, 2, 3, 4]).unwrap(),
+        Scene::new(40.0, 40.0, [9, 0, 255, 30]).unwrap(),
+    ];
+    let mut frames = 0;
+    for (c, cam) in cameras().iter().enumerate() {
+        let (w, h) = (cam.width(), cam.height());
+        // The paper's grid where it fits, and one that divides neither side evenly.
+        let grids = [(w.min(12), h.min(9)), (w.min(7), h.min(5))];
+        let pres: Vec<Preprocessor> = grids
+            .iter()
+            .flat_map(|(cols, rows)| preprocessors(w, h, *cols, *rows))
+            .collect();
+        let mut img = GrayImage::new(w, h, 0).unwrap();
+        for arena in &arenas() {
+            let step = if c == 0 { 1 } else { 7 };
+            for (p, pose) in poses(arena).iter().enumerate().step_by(step) {
+                let scene = &scenes[p % scenes.len()];
+                let pre = &pres[p % pres.len()];
+                let fused = cam
+                    .render_features(arena, pose, scene, pre, &mut img)
+                    .unwrap();
+                assert_eq!(img, cam.render(arena, pose, scene).unwrap(), "{c} {pose:?}");
+                let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<u32>>();
+                assert_eq!(
+                    bits(&fused),
+                    bits(&pre.features(&img).unwrap()),
+                    "camera {c}, {pose:?}, {scene:?}, {pre:?}"
+                );
+                frames += 1;
+            }
+        }
+    }
+    assert!(frames > 4_000, "{frames}");
+    // An image or a preprocessing of another size is refused.
+    let (cam, arena, pose) = (
+        Camera::vsam().unwrap(),
+        &arenas()[0],
+        Pose::new(45.0, 90.0, 0.0).unwrap(),
+    );
+    let other = Preprocessor::builder().image(80, 60).build().unwrap();
+    let mut img = GrayImage::new(160, 120, 0).unwrap();
+    assert!(matches!(
+        cam.render_features(arena, &pose, &Scene::vsam(), &other, &mut img),
+        Err(Error::ImageSize { .. })
+    ));
+    let mut small = GrayImage::new(80, 60, 0).unwrap();
+    assert!(matches!(
+        cam.render_features(
+            arena,
+            &pose,
+            &Scene::vsam(),
+            &Preprocessor::vsam(),
+            &mut small
+        ),
+        Err(Error::ImageSize { .. })
+    ));
 }

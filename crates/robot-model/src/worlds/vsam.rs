@@ -159,13 +159,17 @@ impl VsamWorld {
     fn observe(&mut self) -> Result<VsamObservation> {
         let body = self.body.ok_or(Error::NotReset)?;
         let c = &self.config;
-        c.camera
-            .render_into(&c.arena, body.pose(), &c.scene, &mut self.image)?;
+        // The features of the image, counted from the render's runs (bit for bit those of
+        // `Preprocessor::features` on the image).
+        let features = c.camera.render_features(
+            &c.arena,
+            body.pose(),
+            &c.scene,
+            &c.preprocessor,
+            &mut self.image,
+        )?;
         let touching = c.tactile.map(|t| t.pressed(&c.arena, &body));
-        Ok(VsamObservation {
-            features: c.preprocessor.features(&self.image)?,
-            touching,
-        })
+        Ok(VsamObservation { features, touching })
     }
 }
 
