@@ -36,7 +36,7 @@ fn usage() -> ! {
     eprintln!(
         "usage: compare_somrl write-data DIR | write-large OUT | som-online DIR STEPS REPS \
          | som-batch DIR EPOCHS REPS THREADS | quantize DIR THREADS REPS | qlearn UPDATES REPS \
-         | camera FRAMES REPS | sweep DIR | size-sweep | batch-phases DIR \
+         | camera FRAMES REPS [fused] | sweep DIR | size-sweep | batch-phases DIR \
          | vsam-write DIR | vsam-loop DIR STEPS REPS | vsam-check DIR STEPS \
          | core-probe | spin pause|adds|rmw SECONDS [KB]"
     );
@@ -186,6 +186,8 @@ fn main() {
         }
         Some("camera") => {
             let (frames, reps) = (num(1), num(2));
+            // `fused`: the features counted from the render's runs (Camera::render_features).
+            let fused = args.get(3).is_some_and(|a| a == "fused");
             let arena = robot_model::Arena::new(90.0, 180.0).expect("valid");
             let cam = robot_model::Camera::vsam().expect("valid");
             let scene = robot_model::Scene::vsam();
@@ -201,9 +203,16 @@ fn main() {
                             (i % 628) as f64 / 100.0,
                         )
                         .expect("valid");
-                        cam.render_into(&arena, &pose, &scene, &mut img)
-                            .expect("render");
-                        std::hint::black_box(pre.features(&img).expect("preprocess"));
+                        if fused {
+                            std::hint::black_box(
+                                cam.render_features(&arena, &pose, &scene, &pre, &mut img)
+                                    .expect("render"),
+                            );
+                        } else {
+                            cam.render_into(&arena, &pose, &scene, &mut img)
+                                .expect("render");
+                            std::hint::black_box(pre.features(&img).expect("preprocess"));
+                        }
                     }
                     frames as f64 / t.elapsed().as_secs_f64()
                 })

@@ -267,7 +267,7 @@ impl Camera {
         img: &mut GrayImage,
     ) -> Result<()> {
         img.check_size(self.width, self.height)?;
-        self.render_runs(arena, pose, scene, img, |_, _| {});
+        self.render_runs(arena, pose, scene, img, &mut ());
         Ok(())
     }
 
@@ -301,24 +301,24 @@ impl Camera {
         img.check_size(self.width, self.height)?;
         img.check_size(pre.image_size().0, pre.image_size().1)?;
         let mut counts = RunCounts::new(pre, scene.levels())?;
-        self.render_runs(arena, pose, scene, img, |u, ends| counts.column(u, ends));
+        self.render_runs(arena, pose, scene, img, &mut counts);
         Ok(pre.features_of_cells(counts.cells()))
     }
 
-    /// [`Camera::render_into`]'s work on an image of the camera's size, with each column's run
-    /// ends (as [`Camera::column_ends`] gives them) handed to `column` in order.
+    /// [`Camera::render_into`]'s work on an image of the camera's size, with each block of
+    /// columns' run ends (as [`Camera::column_ends`] gives them) handed to `runs` in order.
     fn render_runs(
         &self,
         arena: &Arena,
         pose: &Pose,
         scene: &Scene,
         img: &mut GrayImage,
-        column: impl FnMut(usize, [usize; 3]),
+        runs: &mut impl RunSink,
     ) {
         if self.height <= usize::from(u8::MAX) {
-            self.render_blocks::<u8>(arena, pose, scene, img.pixels_mut(), column);
+            self.render_blocks::<u8>(arena, pose, scene, img.pixels_mut(), runs);
         } else {
-            self.render_blocks::<u32>(arena, pose, scene, img.pixels_mut(), column);
+            self.render_blocks::<u32>(arena, pose, scene, img.pixels_mut(), runs);
         }
     }
 
@@ -330,7 +330,7 @@ impl Camera {
         pose: &Pose,
         scene: &Scene,
         pixels: &mut [u8],
-        mut column: impl FnMut(usize, [usize; 3]),
+        runs: &mut impl RunSink,
     ) {
         let origin = pose.position() + pose.heading() * self.forward;
         let range = 2.0 * (arena.width() + arena.height());
@@ -354,14 +354,15 @@ impl Camera {
             }
             arena.ray_cast_many(&origin, &dx[..n], &dy[..n], range, &mut walls[..n]);
             for (i, wall) in walls[..n].iter().enumerate() {
-                let run_ends = self.column_ends(u0 + i, *wall, scene, &mut hint);
-                column(u0 + i, run_ends);
-                for (end, e) in ends.iter_mut().zip(run_ends) {
+                let column = self.column_ends(u0 + i, *wall, scene, &mut hint);
+                for (end, e) in ends.iter_mut().zip(column) {
                     end[i] = E::narrow(e);
                 }
             }
             let [above, wall, band] = &ends;
-            fill_rows(pixels, w, u0, [&above[..n], &wall[..n], &band[..n]], levels);
+            let block = [&above[..n], &wall[..n], &band[..n]];
+            fill_rows(pixels, w, u0, block, levels);
+            runs.block(u0, block);
         }
     }
 
@@ -431,7 +432,7 @@ fn walk(
 /// A run end as [`fill_rows`] compares it with the row index: a byte when the image has fewer
 /// than 256 rows (so that the branch-free rows compare 16 pixels a vector), else a 32-bit word
 /// (the height is below 2^22, [`Camera::MAX_PIXELS`]).
-trait RunEnd: Copy + Ord + Default {
+pub(crate) trait RunEnd: Copy + Ord + Default {
     /// The largest value.
     const MAX: Self;
     /// `x` (at most the height), narrowed.
@@ -470,10 +471,24 @@ impl RunEnd for u32 {
     }
 }
 
+/// What is done with each block of columns' run ends besides filling the pixels.
+pub(crate) trait RunSink {
+    /// Columns `u0..u0 + n`'s run ends (`ends[k][i]`: column `u0 + i`'s `k`th, as
+    /// [`Camera::column_ends`] gives them), blocks in order.
+    fn block<E: RunEnd>(&mut self, u0: usize, ends: [&[E]; 3]);
+}
+
+/// Nothing besides the pixels.
+impl RunSink for () {
+    #[inline(always)]
+    fn block<E: RunEnd>(&mut self, _: usize, _: [&[E]; 3]) {}
+}
+
 /// Writes columns `u0..u0 + n` of the `w`-wide image `pixels`, the n columns' run ends given
 /// (`ends[0] <= ends[1] <= ends[2]` in each column, each at most the image's height), in the
 /// gray levels `levels` (above, wall, band, floor). A row whose part is all one run is filled
 /// whole.
+#[inline(always)]
 fn fill_rows<E: RunEnd>(pixels: &mut [u8], w: usize, u0: usize, ends: [&[E]; 3], levels: [u8; 4]) {
     let n = ends[0].len();
     let range = |e: &[E]| {

@@ -204,17 +204,17 @@ impl Preprocessor {
     /// [`threshold_rows`](Self::threshold_rows) counts them).
     pub(crate) fn cells_of_counts(&self, black: &[usize]) -> Vec<u8> {
         let (w, c) = (self.width, self.cols);
-        black
-            .chunks_exact(c)
-            .enumerate()
-            .flat_map(|(i, row)| {
-                let rows = self.threshold_rows(i);
-                row.iter().enumerate().map(move |(j, b)| {
-                    let (x0, x1) = (j * w / c, (j + 1) * w / c);
-                    u8::from(*b as f64 >= self.threshold * ((x1 - x0) * rows) as f64)
-                })
-            })
-            .collect()
+        let widths: Vec<usize> = (0..c).map(|j| (j + 1) * w / c - j * w / c).collect();
+        let mut out = Vec::with_capacity(black.len());
+        for (i, row) in black.chunks_exact(c).enumerate() {
+            let rows = self.threshold_rows(i);
+            for (b, width) in row.iter().zip(&widths) {
+                out.push(u8::from(
+                    *b as f64 >= self.threshold * (width * rows) as f64,
+                ));
+            }
+        }
+        out
     }
 
     /// The features of the cells `cells` (as many as the grid's, taken over): their blur.

@@ -4,22 +4,31 @@
 //! [`Preprocessor::cells`] on the image, exactly (integers).
 
 use super::Preprocessor;
+use crate::camera::{RunEnd, RunSink};
 use crate::error::{Error, Result};
+use somrl_traits::__private::try_filled as filled;
 use somrl_traits::param::InvalidParameter;
 
 /// The black-pixel counts of a frame's cells, fed its columns' runs left to right.
 ///
-/// Each black run adds one at its first row and takes one away at the row after it, in a
-/// difference array down the rows per cell column (two updates a run, whatever its length);
-/// [`RunCounts::cells`] sums it down the rows, once per frame.
+/// A black run is two events: +1 at its first row, -1 at the row after it. An event d at row y
+/// of cell row i adds d to every row from y on: d (y1 - y) pixels to cell row i (rows y..y1)
+/// and d pixels a row to each cell row below. So each cell keeps the events' sum `opened` and
+/// their pixels within the cell row, `within`, two updates an event whatever the run's length;
+/// [`RunCounts::cells`] adds up the rows below once per frame.
 pub(crate) struct RunCounts<'a> {
     pre: &'a Preprocessor,
     /// Whether each run (above, wall, band, floor) is black.
     black: [bool; 4],
-    /// Row by row (0..=height), per cell column: black pixels starting minus ending there.
-    /// Within an image of at most [`Camera::MAX_PIXELS`](crate::Camera::MAX_PIXELS) pixels
-    /// (2^22): every partial sum fits.
-    diff: Vec<i32>,
+    /// Per image row y (0..=height): its cell row i, and the rows from it to the end of cell
+    /// row i (`rows` and 0 for the row past the image, whose events, the ends of the runs that
+    /// reach the bottom, count nowhere).
+    cell_row: Vec<(u32, u32)>,
+    /// Per cell, row by row (`rows + 1` rows): the sum of the events in it, and their pixels
+    /// within its cell row. Within an image of at most
+    /// [`Camera::MAX_PIXELS`](crate::Camera::MAX_PIXELS) pixels (2^22) every partial sum fits.
+    opened: Vec<i64>,
+    within: Vec<i64>,
     /// The cell column of the next image column, and the first image column past it.
     col: usize,
     col_end: usize,
@@ -31,22 +40,31 @@ impl<'a> RunCounts<'a> {
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidParameter`] if the difference array cannot be allocated.
+    /// [`Error::InvalidParameter`] if the tables cannot be allocated.
     pub(crate) fn new(pre: &'a Preprocessor, levels: [u8; 4]) -> Result<Self> {
         let (w, h) = pre.image_size();
-        let c = pre.cols;
-        let n = (h + 1) * c;
-        let diff = somrl_traits::__private::try_filled(n, 0i32).ok_or(Error::from(
-            InvalidParameter::new(
+        let (c, r) = (pre.cols, pre.rows);
+        let no_memory = || {
+            Error::from(InvalidParameter::new(
                 "width x height",
                 w as f64 * h as f64,
-                "cells that fit in memory",
-            ),
-        ))?;
+                "cells whose tables fit in memory",
+            ))
+        };
+        // At most 2^22 rows (the camera's image) and as many cell rows: u32 holds them.
+        let mut cell_row = filled(h + 1, (r as u32, 0)).ok_or_else(no_memory)?;
+        for i in 0..r {
+            let (y0, y1) = pre.row_span(i);
+            for (y, row) in cell_row.iter_mut().enumerate().take(y1).skip(y0) {
+                *row = (i as u32, (y1 - y) as u32);
+            }
+        }
         Ok(Self {
             pre,
             black: levels.map(|l| pre.is_black(l)),
-            diff,
+            cell_row,
+            opened: filled((r + 1) * c, 0).ok_or_else(no_memory)?,
+            within: filled((r + 1) * c, 0).ok_or_else(no_memory)?,
             col: 0,
             col_end: w / c,
         })
@@ -56,45 +74,59 @@ impl<'a> RunCounts<'a> {
     /// band to `ends[2]`, the floor to the bottom (`ends` non-decreasing, at most the height).
     /// Columns come in order, each once.
     #[inline(always)]
-    pub(crate) fn column(&mut self, u: usize, ends: [usize; 3]) {
+    fn column(&mut self, u: usize, ends: [usize; 3]) {
         let (w, h) = self.pre.image_size();
         let c = self.pre.cols;
         while u >= self.col_end {
             self.col += 1;
             self.col_end = (self.col + 1) * w / c;
         }
-        let j = self.col;
         let [a, b, e] = ends;
         let runs = [(0, a), (a, b), (b, e), (e, h)];
-        for (black, (start, end)) in self.black.iter().zip(runs) {
-            if *black {
-                self.diff[start * c + j] += 1;
-                self.diff[end * c + j] -= 1;
+        for (black, (start, end)) in self.black.into_iter().zip(runs) {
+            if black {
+                self.event(start, 1);
+                self.event(end, -1);
             }
         }
     }
 
+    /// An event `d` at image row `y` (at most the height) in the current cell column.
+    #[inline(always)]
+    fn event(&mut self, y: usize, d: i64) {
+        // The row past the image: the last row of the tables, unused.
+        let (i, rest) = self.cell_row[y];
+        let k = i as usize * self.pre.cols + self.col;
+        self.opened[k] += d;
+        self.within[k] += d * i64::from(rest);
+    }
+
     /// The binary cells ([`Preprocessor::cells`] of the image the runs make).
     pub(crate) fn cells(self) -> Vec<u8> {
-        let c = self.pre.cols;
-        let mut black = vec![0usize; self.pre.len()];
-        // Black pixels per cell column on the current row.
-        let mut on_row = vec![0i32; c];
-        let mut sums = vec![0i32; c];
-        for (i, cells) in black.chunks_exact_mut(c).enumerate() {
+        let (c, r) = (self.pre.cols, self.pre.rows);
+        let mut black = vec![0usize; c * r];
+        // Per cell column, the events' sum above the cell row: runs open through all its rows.
+        let mut open = vec![0i64; c];
+        for i in 0..r {
             let (y0, y1) = self.pre.row_span(i);
-            sums.fill(0);
-            for diff in self.diff[y0 * c..y1 * c].chunks_exact(c) {
-                for ((n, d), s) in on_row.iter_mut().zip(diff).zip(sums.iter_mut()) {
-                    *n += d;
-                    *s += *n;
-                }
-            }
-            // Counts of pixels: never negative.
-            for (cell, s) in cells.iter_mut().zip(&sums) {
-                *cell = usize::try_from(*s).unwrap_or(0);
+            for (j, open) in open.iter_mut().enumerate() {
+                let k = i * c + j;
+                let n = self.within[k] + *open * (y1 - y0) as i64;
+                // A count of pixels: never negative.
+                black[k] = usize::try_from(n).unwrap_or(0);
+                *open += self.opened[k];
             }
         }
         self.pre.cells_of_counts(&black)
+    }
+}
+
+impl RunSink for RunCounts<'_> {
+    #[inline(always)]
+    fn block<E: RunEnd>(&mut self, u0: usize, ends: [&[E]; 3]) {
+        let [a, b, c] = ends;
+        for (i, ((a, b), c)) in a.iter().zip(b).zip(c).enumerate() {
+            self.column(u0 + i, [a.widen(), b.widen(), c.widen()]);
+        }
     }
 }
