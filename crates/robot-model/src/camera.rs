@@ -173,6 +173,9 @@ pub struct Camera {
     hfov: f64,
     /// Per column: azimuth relative to the heading, rad.
     azimuth: Vec<f64>,
+    /// Per column: the library's sine and cosine of the azimuth, for the directions from the
+    /// angle sum (`rays`).
+    azimuth_sin_cos: Vec<(f64, f64)>,
     /// Per pixel: rise per cm of horizontal travel of the pixel's ray; row by row on a
     /// `monotone` camera (so that the walks of neighbouring columns read the same cache lines),
     /// else column by column (each column a slice for the binary search).
@@ -345,18 +348,56 @@ impl Camera {
             [0.0; COLUMN_BLOCK],
             [0.0; COLUMN_BLOCK],
         );
+        // The directions from the angle sum, bounded (`rays`), on a monotone camera: the
+        // binary search's columns take the library's.
+        let bounded = self.monotone && pose.theta.abs() <= rays::MAX_HEADING;
+        let (sin, cos) = pose.theta.sin_cos();
+        let (mut lo, mut hi) = ([0.0; COLUMN_BLOCK], [0.0; COLUMN_BLOCK]);
         for u0 in (0..w).step_by(COLUMN_BLOCK) {
             let n = COLUMN_BLOCK.min(w - u0);
-            // The block's rays, cast together (as `Arena::ray_cast`, bit for bit).
-            for i in 0..n {
-                let d = direction(pose.theta + self.azimuth[u0 + i]);
-                (dx[i], dy[i]) = (d.x, d.y);
-            }
-            arena.ray_cast_many(&origin, &dx[..n], &dy[..n], range, &mut walls[..n]);
-            for (i, wall) in walls[..n].iter().enumerate() {
-                let column = self.column_ends(u0 + i, *wall, scene, &mut hint);
-                for (end, e) in ends.iter_mut().zip(column) {
-                    end[i] = E::narrow(e);
+            if bounded {
+                for i in 0..n {
+                    let (s, c) = self.azimuth_sin_cos[u0 + i];
+                    (dx[i], dy[i]) = (cos * c - sin * s, sin * c + cos * s);
+                }
+                rays::wall_bounds(
+                    arena,
+                    &origin,
+                    &dx[..n],
+                    &dy[..n],
+                    range,
+                    &mut lo[..n],
+                    &mut hi[..n],
+                );
+                for i in 0..n {
+                    let u = u0 + i;
+                    let column = match self.ends_between(u, lo[i], hi[i], scene, &mut hint) {
+                        Some(column) => column,
+                        // The ends may differ within the bounds: the library's direction.
+                        None => {
+                            rays::note_library_column();
+                            let d = direction(pose.theta + self.azimuth[u]);
+                            let mut wall = [range];
+                            arena.ray_cast_many(&origin, &[d.x], &[d.y], range, &mut wall);
+                            self.column_ends(u, wall[0], scene, &mut hint)
+                        }
+                    };
+                    for (end, e) in ends.iter_mut().zip(column) {
+                        end[i] = E::narrow(e);
+                    }
+                }
+            } else {
+                // The block's rays, cast together (as `Arena::ray_cast`, bit for bit).
+                for i in 0..n {
+                    let d = direction(pose.theta + self.azimuth[u0 + i]);
+                    (dx[i], dy[i]) = (d.x, d.y);
+                }
+                arena.ray_cast_many(&origin, &dx[..n], &dy[..n], range, &mut walls[..n]);
+                for (i, wall) in walls[..n].iter().enumerate() {
+                    let column = self.column_ends(u0 + i, *wall, scene, &mut hint);
+                    for (end, e) in ends.iter_mut().zip(column) {
+                        end[i] = E::narrow(e);
+                    }
                 }
             }
             let [above, wall, band] = &ends;
@@ -371,37 +412,89 @@ impl Camera {
     /// floor to the bottom. `hint` holds the previous column's boundaries and is updated.
     #[inline(always)]
     fn column_ends(&self, u: usize, wall: f64, scene: &Scene, hint: &mut [usize; 3]) -> [usize; 3] {
-        let (w, h) = (self.width, self.height);
-        // The slopes fall down the column (`monotone`), and so does the height z = H + wall s
-        // at which each ray meets the wall: each test below is true down to a boundary and false
-        // below it.
-        let h0 = self.cam_height;
-        let tests = (
-            |s: f64| h0 + wall * s >= scene.wall_height,
-            |s: f64| h0 + wall * s >= scene.band_height,
-            |s: f64| !(s < 0.0 && h0 <= -s * wall),
-        );
-        let mut ends = if self.monotone {
-            let slope = |v: usize| self.slope[v * w + u];
-            [
-                walk(h, slope, &mut hint[0], tests.0),
-                walk(h, slope, &mut hint[1], tests.1),
-                walk(h, slope, &mut hint[2], tests.2),
-            ]
+        let h = self.height;
+        let ends = if self.monotone {
+            self.walks(u, wall, scene, hint)
         } else {
             let slopes = &self.slope[u * h..(u + 1) * h];
-            [
-                slopes.partition_point(|s| tests.0(*s)),
-                slopes.partition_point(|s| tests.1(*s)),
-                slopes.partition_point(|s| tests.2(*s)),
-            ]
+            let h0 = self.cam_height;
+            let search =
+                |k: usize| slopes.partition_point(|s| boundary_test(k, *s, wall, h0, scene));
+            [search(0), search(1), search(2)]
         };
-        // Each run starts where the one above it ends (the floor's test can end before the
-        // band's, where the ray meets the floor short of the wall).
-        ends[1] = ends[1].max(ends[0]);
-        ends[2] = ends[2].max(ends[1]);
-        ends
+        nest(ends)
     }
+
+    /// [`Camera::column_ends`] for every wall distance in [`lo`, `hi`] on a monotone camera, if
+    /// they are the same throughout (else `None`; `lo` NaN: not known). Each boundary's test is
+    /// monotone in the distance for each row (z = H + wall s moves one way as the wall moves
+    /// away), so where the boundaries at `lo` also hold at `hi`, every row's test is the same
+    /// at both ends of the interval and so within it.
+    #[inline(always)]
+    fn ends_between(
+        &self,
+        u: usize,
+        lo: f64,
+        hi: f64,
+        scene: &Scene,
+        hint: &mut [usize; 3],
+    ) -> Option<[usize; 3]> {
+        if lo.is_nan() {
+            return None;
+        }
+        let (w, h, h0) = (self.width, self.height, self.cam_height);
+        let ends = self.walks(u, lo, scene, hint);
+        let slope = |v: usize| self.slope[v * w + u];
+        let holds = |k: usize| {
+            let end = ends[k];
+            (end == 0 || boundary_test(k, slope(end - 1), hi, h0, scene))
+                && (end == h || !boundary_test(k, slope(end), hi, h0, scene))
+        };
+        (holds(0) & holds(1) & holds(2)).then(|| nest(ends))
+    }
+
+    /// The three boundaries of monotone column `u` for a wall `wall` cm away, each walked to
+    /// from `hint` (updated), before [`nest`].
+    #[inline(always)]
+    fn walks(&self, u: usize, wall: f64, scene: &Scene, hint: &mut [usize; 3]) -> [usize; 3] {
+        let (w, h, h0) = (self.width, self.height, self.cam_height);
+        let slope = |v: usize| self.slope[v * w + u];
+        // Each boundary by name (not a loop over k): the tests' match folds away.
+        [
+            walk(h, slope, &mut hint[0], |s| {
+                boundary_test(0, s, wall, h0, scene)
+            }),
+            walk(h, slope, &mut hint[1], |s| {
+                boundary_test(1, s, wall, h0, scene)
+            }),
+            walk(h, slope, &mut hint[2], |s| {
+                boundary_test(2, s, wall, h0, scene)
+            }),
+        ]
+    }
+}
+
+/// Whether the ray of slope `s` (rise per cm) from a lens `h0` cm high passes above boundary
+/// `k` on a wall `wall` cm away: 0, the top of the wall; 1, the top of the band; 2, the foot of
+/// the wall (the floor's test: the ray meets the floor beyond the wall, or not at all). The
+/// slopes fall down a column (`monotone`), and so does the height z = h0 + wall s at which each
+/// ray meets the wall: each test is true down to its boundary and false below it.
+#[inline(always)]
+fn boundary_test(k: usize, s: f64, wall: f64, h0: f64, scene: &Scene) -> bool {
+    match k {
+        0 => h0 + wall * s >= scene.wall_height,
+        1 => h0 + wall * s >= scene.band_height,
+        _ => !(s < 0.0 && h0 <= -s * wall),
+    }
+}
+
+/// Each run starts where the one above it ends (the floor's test can end before the band's,
+/// where the ray meets the floor short of the wall).
+#[inline(always)]
+fn nest(mut ends: [usize; 3]) -> [usize; 3] {
+    ends[1] = ends[1].max(ends[0]);
+    ends[2] = ends[2].max(ends[1]);
+    ends
 }
 
 /// Columns rendered together: their boundaries are kept on the stack and their pixels written
@@ -763,6 +856,11 @@ impl ParamGuard for CameraBuilder {
             slope = rows_first(&slope, width, height)
                 .map_err(|_| too_big("a camera whose tables (8 bytes per pixel) fit in memory"))?;
         }
+        let mut azimuth_sin_cos = Vec::new();
+        azimuth_sin_cos
+            .try_reserve_exact(width)
+            .map_err(|_| too_big("a camera whose tables (8 bytes per pixel) fit in memory"))?;
+        azimuth_sin_cos.extend(azimuth.iter().map(|a| a.sin_cos()));
         Ok(Camera {
             width,
             height,
@@ -771,6 +869,7 @@ impl ParamGuard for CameraBuilder {
             tilt,
             hfov,
             azimuth,
+            azimuth_sin_cos,
             slope,
             monotone,
         })
@@ -790,6 +889,8 @@ fn rows_first(
     }
     Ok(rows)
 }
+
+pub(crate) mod rays;
 
 #[cfg(test)]
 pub(crate) mod tests;

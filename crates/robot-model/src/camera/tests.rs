@@ -3,6 +3,7 @@
 
 use super::*;
 use crate::geometry::{Point, Polygon, Vector};
+use rand::SeedableRng;
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
 
 /// The render before issue 22, kept as it was: the reference the fast one must equal.
@@ -196,4 +197,163 @@ fn the_block_render_equals_the_column_by_column_reference() {
         }
     }
     assert!(renders > 7000, "{renders}");
+}
+
+/// Headings that put a column's ray along an axis or a diagonal (exactly, within an ulp or a
+/// little more), from positions at the walls, in the corners, beside them and in the middle.
+fn poses_along_the_axes(cam: &Camera, arena: &Arena, rng: &mut impl rand::Rng) -> Vec<Pose> {
+    use rand::RngExt;
+    let (w, h) = (arena.width(), arena.height());
+    let mut poses = Vec::new();
+    for k in -4..4 {
+        let axis = f64::from(k) * FRAC_PI_4;
+        let u = rng.random_range(0..cam.width);
+        let along = axis - cam.azimuth[u];
+        for theta in [
+            along,
+            along.next_up(),
+            along.next_down(),
+            along + 1e-15,
+            along - 1e-12,
+            along + 1e-9,
+            axis,
+        ] {
+            let x = [0.0, 1e-9, w / 2.0, w - 1e-9, w, rng.random_range(0.0..w)];
+            let y = [0.0, 1e-9, h / 3.0, h - 1e-9, h, rng.random_range(0.0..h)];
+            let (i, j) = (rng.random_range(0..x.len()), rng.random_range(0..y.len()));
+            poses.push(Pose::new(x[i], y[j], theta).unwrap());
+            // The diagonal through a corner, where two walls meet at the same distance.
+            poses.push(Pose::new(w / 2.0, w / 2.0, theta).unwrap());
+        }
+    }
+    poses
+}
+
+#[test]
+fn the_directions_from_the_angle_sum_render_the_library_directions_image() {
+    let mut rng = rand::rngs::StdRng::seed_from_u64(22);
+    let scenes = [Scene::vsam(), Scene::new(0.0, 10.0, [1, 2, 3, 4]).unwrap()];
+    let (mut frames, mut columns, mut library, mut library_wide) = (0, 0, 0, 0);
+    for (c, cam) in cameras().iter().enumerate() {
+        for arena in &arenas() {
+            let mut all = poses_along_the_axes(cam, arena, &mut rng);
+            all.extend(
+                poses(arena)
+                    .into_iter()
+                    .step_by(if c == 0 { 3 } else { 17 }),
+            );
+            for (p, pose) in all.iter().enumerate() {
+                let scene = &scenes[p % scenes.len()];
+                let reference = reference_render(cam, arena, pose, scene);
+                let (fast, n) = rays::tests::with_slack(None, || cam.render(arena, pose, scene));
+                assert_eq!(fast.unwrap(), reference, "camera {c}, {pose:?}");
+                // A slack 2^28 times wider: bounds as sure, many more columns sent to the
+                // library's direction (the path that must give the same image).
+                let (wide, n_wide) =
+                    rays::tests::with_slack(Some(1.0 / 4096.0), || cam.render(arena, pose, scene));
+                assert_eq!(wide.unwrap(), reference, "camera {c}, {pose:?}, wide slack");
+                (library, library_wide) = (library + n, library_wide + n_wide);
+                frames += 1;
+                columns += cam.width;
+            }
+        }
+    }
+    eprintln!(
+        "{frames} frames, {columns} columns: {library} to the library, {library_wide} with the wide slack"
+    );
+    // The bounds tell nearly every column; the wide slack sends many to the library.
+    assert!(frames > 2_000, "{frames}");
+    assert!(library * 100 < columns, "{library} of {columns}");
+    assert!(
+        library_wide > 10 * library.max(100),
+        "{library_wide} {library}"
+    );
+}
+
+#[test]
+fn the_wall_bounds_hold_the_library_directions_distance_and_the_vector_copies_equal_the_portable_body()
+ {
+    use rand::RngExt;
+    let mut rng = rand::rngs::StdRng::seed_from_u64(40);
+    let slack = rays::DIRECTION_SLACK;
+    let (mut told, mut rays_cast) = (0, 0);
+    for arena in &arenas() {
+        let range = 2.0 * (arena.width() + arena.height());
+        // Origins at the walls, in the corners, beside them, outside; rays at every angle and
+        // at those of the corners and the obstacles' vertices, where a piece's end is on the ray.
+        let mut origins: Vec<Point> = poses(arena)
+            .iter()
+            .step_by(25)
+            .map(|p| p.position())
+            .collect();
+        origins.extend(
+            (0..40)
+                .map(|_| Point::new(rng.random_range(-5.0..95.0), rng.random_range(-5.0..185.0))),
+        );
+        // On each piece's line beyond its ends and on the piece, where rays run along it.
+        for s in arena.segments() {
+            let e = s.b - s.a;
+            origins.extend([s.a - e * 0.25, s.b + e * 0.5, s.a + e * 0.5, s.a + e * 1e-9]);
+        }
+        let ends: Vec<Point> = arena.segments().iter().map(|s| s.a).collect();
+        for origin in &origins {
+            let mut angles: Vec<f64> = ends
+                .iter()
+                .map(|p| (p.y - origin.y).atan2(p.x - origin.x))
+                .collect();
+            angles.extend(arena.segments().iter().flat_map(|s| {
+                let a = (s.b.y - s.a.y).atan2(s.b.x - s.a.x);
+                [a, a + PI, a.next_up(), a - 1e-13]
+            }));
+            angles.extend((0..24).map(|_| rng.random_range(-PI..PI)));
+            let (mut dx, mut dy, mut adx, mut ady) = (vec![], vec![], vec![], vec![]);
+            for a in angles {
+                let d = direction(a);
+                // The library's direction, and one up to the slack from it.
+                let off = |rng: &mut rand::rngs::StdRng| match rng.random_range(0..4) {
+                    0 => 0.0,
+                    1 => slack,
+                    2 => -slack,
+                    _ => rng.random_range(-slack..slack),
+                };
+                dx.push(d.x);
+                dy.push(d.y);
+                adx.push(d.x + off(&mut rng));
+                ady.push(d.y + off(&mut rng));
+            }
+            let n = dx.len();
+            let mut exact = vec![0.0; n];
+            arena.ray_cast_many(origin, &dx, &dy, range, &mut exact);
+            let (mut lo, mut hi) = (vec![0.0; n], vec![0.0; n]);
+            rays::wall_bounds(arena, origin, &adx, &ady, range, &mut lo, &mut hi);
+            // The vector copies (AVX-512 or AVX2 where the CPU has them) and the portable body:
+            // the same bits.
+            let (mut plo, mut phi) = (vec![0.0; n], vec![0.0; n]);
+            rays::tests::portable(|| {
+                rays::wall_bounds(arena, origin, &adx, &ady, range, &mut plo, &mut phi)
+            });
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
+            assert_eq!(bits(&lo), bits(&plo), "{origin:?}");
+            assert_eq!(bits(&hi), bits(&phi), "{origin:?}");
+            for i in 0..n {
+                rays_cast += 1;
+                if lo[i].is_nan() {
+                    continue;
+                }
+                told += 1;
+                assert!(
+                    lo[i] <= exact[i] && exact[i] <= hi[i],
+                    "{origin:?} ({}, {}): {} not in [{}, {}]",
+                    dx[i],
+                    dy[i],
+                    exact[i],
+                    lo[i],
+                    hi[i]
+                );
+            }
+        }
+    }
+    // Many rays are told (the random ones), not those through a piece's end or along it.
+    assert!(told * 4 > rays_cast, "{told} of {rays_cast}");
+    assert!(told < rays_cast, "{told} of {rays_cast}");
 }
