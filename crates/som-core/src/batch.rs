@@ -323,13 +323,18 @@ impl BatchAccumulator {
         som.check_data(data)?;
         let summary = Summary::of(data);
         self.check_range_of(data, &summary.max_abs)?;
-        self.accumulate_in_range(som, data, &summary.mean, &mut Scratch::default())
+        // SAFETY: `check_range_of` has just accepted this data for this accumulator's scale.
+        unsafe { self.accumulate_in_range(som, data, &summary.mean, &mut Scratch::default()) }
     }
 
     /// [`accumulate`](Self::accumulate) once its checks have passed for this map's shape, this
     /// data and this scale (the conversions below rely on `check_range`), with the
     /// data's mean, and `scratch` for the winners (kept by a training across its epochs).
-    fn accumulate_in_range<T: Float, N: Sync>(
+    ///
+    /// # Safety
+    /// Every value of `data` lies in this accumulator's range (`check_range` accepts `data`,
+    /// or the scale was made from `data`): the sums' conversions rely on it.
+    unsafe fn accumulate_in_range<T: Float, N: Sync>(
         &mut self,
         som: &Som<T, N>,
         data: &Dataset<'_, T>,
@@ -341,14 +346,16 @@ impl BatchAccumulator {
             && self.sums.iter().all(|s| *s == 0)
             && self.component_counts.is_empty();
         if empty {
-            self.add_winners_sums(&codebook, data.as_flat(), scratch);
+            // SAFETY: this function's contract; `fresh` below has the same scale.
+            unsafe { self.add_winners_sums(&codebook, data.as_flat(), scratch) };
             return Ok(());
         }
         // Into a fresh accumulator, then merged: the checks of `merge` keep a crafted or full
         // accumulator from overflowing (nothing added).
         let mut fresh = self.clone();
         fresh.clear();
-        fresh.add_winners_sums(&codebook, data.as_flat(), scratch);
+        // SAFETY: as above.
+        unsafe { fresh.add_winners_sums(&codebook, data.as_flat(), scratch) };
         self.merge(&fresh)
     }
 
@@ -361,7 +368,10 @@ impl BatchAccumulator {
     ///
     /// No overflow on an accumulator that was empty: fewer than 2^64 samples of magnitude
     /// below 2^63 on the grid sum to below 2^127.
-    fn add_winners_sums<T: Float, N: Sync>(
+    ///
+    /// # Safety
+    /// As [`add_scaled`], for every sample of `flat`.
+    unsafe fn add_winners_sums<T: Float, N: Sync>(
         &mut self,
         codebook: &Codebook<'_, T, N>,
         flat: &[T],
@@ -387,7 +397,8 @@ impl BatchAccumulator {
                 let first = r * per_range;
                 for (x, &c) in block.chunks_exact(dim).zip(winners) {
                     if let Some(k) = c.checked_sub(first).filter(|k| *k < counts.len()) {
-                        add_scaled(&mut sums[k * dim..(k + 1) * dim], x, mult);
+                        // SAFETY: this function's contract, for sample x.
+                        unsafe { add_scaled(&mut sums[k * dim..(k + 1) * dim], x, mult) };
                         counts[k] += 1;
                     }
                 }
@@ -541,11 +552,15 @@ pub(crate) fn pieces(n: usize) -> usize {
     }
 }
 
-/// sums += x scaled to the fixed-point grid (`mult`: 2^shift per dimension), for a sample that
-/// the accumulator's `check_range` has accepted (every |x_d mult_d| < 2^63, x finite).
+/// sums += x scaled to the fixed-point grid (`mult`: 2^shift per dimension).
+///
+/// # Safety
+/// The accumulator's `check_range` has accepted the sample (every |x_d mult_d| < 2^63, x
+/// finite), or the scale was made from data that holds it: the truncation to 64 bits is
+/// undefined otherwise.
 #[inline(always)]
-pub(crate) fn add_scaled<T: Float>(sums: &mut [i128], x: &[T], mult: &[f64]) {
-    // SAFETY: the caller's range check, as this function's contract says.
+pub(crate) unsafe fn add_scaled<T: Float>(sums: &mut [i128], x: &[T], mult: &[f64]) {
+    // SAFETY: the caller's contract, which is the kernel's.
     unsafe { crate::kernels::add_scaled(sums, x, mult) }
 }
 
@@ -659,9 +674,10 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
     /// The neighbourhood sums cost units x (rows + cols) x dim multiply-adds for a Gaussian on
     /// a rectangular lattice (they factorize along the axes) and units x (units that won
     /// something) x dim otherwise, spread over the threads with the `parallel` feature. Memory:
-    /// two buffers of units x (dim + 1) `f64`s, and in the second case the table of h for every
-    /// unit and every unit that won something, 8 bytes each (800 MB on a 100 x 100 hexagonal
-    /// map whose every unit won; 1.3 MB on a 20 x 20 one).
+    /// two buffers of units x (dim + 1) `f64`s (units x 2 dim once the accumulator keeps
+    /// per-component counts, as a masked one does), and in the second case the table of h for
+    /// every unit and every unit that won something, 8 bytes each (800 MB on a 100 x 100
+    /// hexagonal map whose every unit won; 1.3 MB on a 20 x 20 one).
     ///
     /// [`Gaussian`]: crate::Gaussian
     ///
@@ -793,7 +809,8 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         // holds it (every value below 2^62 on its grid), so no range check is needed.
         let summary = Summary::of(data);
         let mut acc = BatchAccumulator::new(self, FixedPointScale::from_summary(&summary))?;
-        acc.accumulate_in_range(self, data, &summary.mean, &mut Scratch::default())?;
+        // SAFETY: the scale was made from this data's summary, so it holds every value.
+        unsafe { acc.accumulate_in_range(self, data, &summary.mean, &mut Scratch::default())? };
         self.apply_batch(&acc, step)
     }
 
@@ -852,7 +869,8 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         let mut scratch = Scratch::default();
         for e in start..end {
             acc.clear();
-            acc.accumulate_in_range(self, data, &summary.mean, &mut scratch)?;
+            // SAFETY: the scale was made from this data's summary, so it holds every value.
+            unsafe { acc.accumulate_in_range(self, data, &summary.mean, &mut scratch)? };
             self.apply_batch(&acc, e)?;
         }
         Ok(end)

@@ -709,7 +709,8 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
                 .samples()
                 .map(|x| self.winner_by(x, distance))
                 .collect();
-            acc.add_with_winners(data, &winners)?;
+            // SAFETY: `check_range` accepted `data` for this accumulator above.
+            unsafe { acc.add_with_winners(data, &winners)? };
             self.apply_batch(&acc, e)?;
         }
         Ok(())
@@ -719,7 +720,10 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
 impl BatchAccumulator {
     /// Adds every sample of `data` (already range-checked) to the sum and count of the unit
     /// `winners` gives it.
-    fn add_with_winners<T: Float>(
+    ///
+    /// # Safety
+    /// `check_range` accepts `data` for this accumulator (the sums' conversions rely on it).
+    unsafe fn add_with_winners<T: Float>(
         &mut self,
         data: &Dataset<'_, T>,
         winners: &[usize],
@@ -728,7 +732,10 @@ impl BatchAccumulator {
         let mut sums = vec![0i128; self.sums.len()];
         let mut counts = vec![0u64; self.counts.len()];
         for (x, &c) in data.samples().zip(winners) {
-            crate::batch::add_scaled(&mut sums[c * dim..(c + 1) * dim], x, &self.multipliers);
+            // SAFETY: this function's contract.
+            unsafe {
+                crate::batch::add_scaled(&mut sums[c * dim..(c + 1) * dim], x, &self.multipliers)
+            };
             counts[c] += 1;
         }
         crate::batch::add_exactly(&mut self.sums, &mut self.counts, &sums, &counts)

@@ -55,7 +55,8 @@ impl BatchAccumulator {
         self.check_som(som)?;
         som.check_data(data.filled())?;
         self.check_range(data.filled())?;
-        self.accumulate_masked_in_range(som, data)
+        // SAFETY: `check_range` has just accepted the filled values.
+        unsafe { self.accumulate_masked_in_range(som, data) }
     }
 
     /// This accumulator with the counts per unit and component of masked samples, units x dim
@@ -100,7 +101,11 @@ impl BatchAccumulator {
     }
 
     /// [`accumulate_masked`](Self::accumulate_masked) once its checks have passed.
-    fn accumulate_masked_in_range<T: Float, N: Sync>(
+    ///
+    /// # Safety
+    /// `check_range` accepts `data.filled()` for this accumulator (the sums' conversions rely
+    /// on it).
+    unsafe fn accumulate_masked_in_range<T: Float, N: Sync>(
         &mut self,
         som: &Som<T, N>,
         data: &MaskedDataset<T>,
@@ -121,7 +126,8 @@ impl BatchAccumulator {
                 let x = data.sample(i);
                 let c = som.masked_winner_in(&x, &mut xm, &mut m);
                 // The filled values: a missing one is 0 and adds nothing to the sum.
-                add_scaled(&mut part.sums[c * dim..(c + 1) * dim], x.values(), mult);
+                // SAFETY: this function's contract: x's filled values are range-checked.
+                unsafe { add_scaled(&mut part.sums[c * dim..(c + 1) * dim], x.values(), mult) };
                 part.counts[c] += 1;
                 let cc = &mut part.component_counts[c * dim..(c + 1) * dim];
                 for (c, p) in cc.iter_mut().zip(x.present()) {
@@ -212,7 +218,8 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         acc.check_range(data.filled())?;
         for e in start..end {
             acc.clear();
-            acc.accumulate_masked_in_range(self, data)?;
+            // SAFETY: `check_range` accepted the filled values above.
+            unsafe { acc.accumulate_masked_in_range(self, data)? };
             self.apply_batch(&acc, e)?;
         }
         Ok(end)
