@@ -15,6 +15,22 @@ fn gaussian() -> Gaussian {
 
 /// The accumulator's counts and sums against those of the direct winners.
 fn assert_batch_winners_are_direct<T: Float>(som: &Som<T>, data: &Dataset<'_, T>) {
+    let (acc, direct) = assert_batch_counts_are_direct(som, data);
+    // The same winners, not only the same counts: each sample alone goes to its direct winner.
+    for (i, x) in data.samples().enumerate().take(200) {
+        let single = Dataset::new(x, som.dim()).unwrap();
+        let mut a = BatchAccumulator::new(som, acc.scale().clone()).unwrap();
+        a.accumulate(som, &single).unwrap();
+        assert_eq!(a.counts()[direct[i]], 1, "sample {i}");
+    }
+}
+
+/// The accumulator's counts against those of the direct winners, and `quantize_all` against
+/// `best_matching_unit` sample by sample; the accumulator and the winners.
+fn assert_batch_counts_are_direct<T: Float>(
+    som: &Som<T>,
+    data: &Dataset<'_, T>,
+) -> (BatchAccumulator, Vec<usize>) {
     let mut acc = BatchAccumulator::new(som, FixedPointScale::from_data(data)).unwrap();
     acc.accumulate(som, data).unwrap();
     let direct = som.quantize_all(data).unwrap();
@@ -28,13 +44,7 @@ fn assert_batch_winners_are_direct<T: Float>(som: &Som<T>, data: &Dataset<'_, T>
         &counts[..],
         "batch counts against the direct winners"
     );
-    // The same winners, not only the same counts: each sample alone goes to its direct winner.
-    for (i, x) in data.samples().enumerate().take(200) {
-        let single = Dataset::new(x, som.dim()).unwrap();
-        let mut a = BatchAccumulator::new(som, acc.scale().clone()).unwrap();
-        a.accumulate(som, &single).unwrap();
-        assert_eq!(a.counts()[direct[i]], 1, "sample {i}");
-    }
+    (acc, direct)
 }
 
 #[test]
@@ -158,6 +168,17 @@ proptest! {
 /// Samples half way between two units, nudged by a few units in the last place: the direct
 /// kernel's own rounding decides, and the batch must follow it.
 fn near_ties<T: Float>(dim: usize, units: usize, offset: f64, seed: u64) {
+    let (w, x) = near_tie_data::<T>(dim, units, offset, seed);
+    check::<T>(1, units, dim, &w, &x);
+}
+
+/// The codebook (`units` random units at `offset`) and 300 samples of [`near_ties`].
+fn near_tie_data<T: Float>(
+    dim: usize,
+    units: usize,
+    offset: f64,
+    seed: u64,
+) -> (Vec<f64>, Vec<f64>) {
     let mut s = seed;
     let mut next = || {
         s = s
@@ -175,7 +196,30 @@ fn near_ties<T: Float>(dim: usize, units: usize, offset: f64, seed: u64) {
             x.push(mid + if i % 3 == 0 { 0.0 } else { nudge });
         }
     }
-    check::<T>(1, units, dim, &w, &x);
+    (w, x)
+}
+
+/// Every dimension from 1 to 40 with 1 to 6 units, where the matrix product takes its edge
+/// paths (fewer units than its kernels' rows, dimensions around its vector widths): near ties
+/// at an offset of 1e4 in a full block of 256 samples and a partial one follow the direct
+/// kernel, in `f32` and `f64`.
+#[test]
+fn every_small_shape_follows_the_direct_kernel() {
+    for dim in 1..=40usize {
+        for units in 1..=6usize {
+            let seed = (dim * 8 + units) as u64;
+            fn one<T: Float>(dim: usize, units: usize, seed: u64) {
+                let (w, x) = near_tie_data::<T>(dim, units, 1e4, seed);
+                let w: Vec<T> = w.iter().map(|v| T::of(*v)).collect();
+                let x: Vec<T> = x.iter().map(|v| T::of(*v)).collect();
+                let l = Lattice::rectangular(1, units).unwrap();
+                let som = Som::<T>::with_weights(l, dim, gaussian().into(), &w).unwrap();
+                assert_batch_counts_are_direct(&som, &Dataset::new(&x, dim).unwrap());
+            }
+            one::<f32>(dim, units, seed);
+            one::<f64>(dim, units, seed);
+        }
+    }
 }
 
 #[test]
