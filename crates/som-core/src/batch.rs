@@ -387,10 +387,7 @@ impl BatchAccumulator {
         for block in flat.chunks(WINNER_BLOCK * dim) {
             let m = block.len() / dim;
             let winners = &mut winners[..m];
-            let per_range = self
-                .units
-                .div_ceil(gemm_winners::work_pieces(m).min(self.units))
-                .max(1);
+            let per_range = self.units.div_ceil(pieces(m).min(self.units)).max(1);
             let mult = &self.multipliers;
             gemm_winners::in_pieces(winners, block, dim, blocks, |chunk, scratch, found| {
                 codebook.winners(chunk, scratch, found)

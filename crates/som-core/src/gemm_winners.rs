@@ -66,39 +66,21 @@ pub(crate) struct GemmWinners<'a, T: Float> {
     tiny: T,
 }
 
-/// Scratch for [`in_pieces`]: one [`Block`] and one list of winners a thread, and room for the
+/// Scratch for [`in_pieces`]: one [`Block`] and one list of winners a piece, and room for the
 /// winners of a batch's block of samples. A training keeps one across its epochs: buffers
 /// freed and touched again every epoch cost page faults, 12% of a 2-thread epoch of the
 /// 10,000 x 100 workload on a 20 x 20 map (a rayon worker's allocator hands freed memory back
 /// to the system, and the next epoch's first touch faults it in again).
 #[derive(Default)]
 pub(crate) struct Scratch<T: Float> {
-    /// A block and its winners for each thread.
-    pub(crate) pieces: Vec<Slot<T>>,
+    /// A block and its winners for each piece.
+    pub(crate) pieces: Vec<Piece<T>>,
     /// A batch's block of winners (`BatchAccumulator`).
     pub(crate) winners: Vec<usize>,
 }
 
 /// One piece's scratch: its block, and the winners of its last block of samples.
 pub(crate) type Piece<T> = (Block<T>, Vec<usize>);
-
-/// A thread's [`Piece`]: a thread works on one piece at a time, so its lock is never contended
-/// (and a piece that finds it taken, which nested parallelism could cause, uses a fresh one).
-pub(crate) type Slot<T> = std::sync::Mutex<Piece<T>>;
-
-/// How many pieces [`in_pieces`] cuts `n` samples into: four per rayon thread (feature
-/// `parallel`), at most one per block of [`CHUNK`] samples. More pieces than threads let a
-/// thread that finishes early take another, which matters where one core runs slower for a
-/// while (a shared host); each block's winners are exact, so the split changes no result.
-pub(crate) fn work_pieces(n: usize) -> usize {
-    #[cfg(feature = "parallel")]
-    return (4 * rayon::current_num_threads()).clamp(1, n.div_ceil(CHUNK).max(1));
-    #[cfg(not(feature = "parallel"))]
-    {
-        let _ = n;
-        1
-    }
-}
 
 /// Scratch for one block: the centred samples, the products, their norms, the candidates.
 #[derive(Default)]
@@ -331,38 +313,23 @@ pub(crate) fn all_winners<T: Float>(book: &Codebook<T>, data: &Dataset<'_, T>) -
 }
 
 /// `out[i]` = the winner of sample i of `flat` (rows of `dim` values) by `winners_of`, which
-/// takes blocks of at most [`CHUNK`] samples with a scratch block: the samples in
-/// [`work_pieces`] contiguous pieces over the threads (feature `parallel`), each thread with its
-/// own scratch from `scratch` (grown to one a thread, kept for the next call).
+/// takes blocks of at most [`CHUNK`] samples with a scratch block: the samples in one
+/// contiguous piece per thread (feature `parallel`), each piece with its own scratch from
+/// `scratch` (grown to one a piece, kept for the next call).
 pub(crate) fn in_pieces<T: Float>(
     out: &mut [usize],
     flat: &[T],
     dim: usize,
-    scratch: &mut Vec<Slot<T>>,
+    scratch: &mut Vec<Piece<T>>,
     winners_of: impl Fn(&[T], &mut Block<T>, &mut Vec<usize>) + Sync,
 ) {
     let n = out.len();
-    let per_piece = (n.div_ceil(work_pieces(n)).div_ceil(CHUNK) * CHUNK).max(CHUNK);
-    #[cfg(feature = "parallel")]
-    let threads = rayon::current_num_threads();
-    #[cfg(not(feature = "parallel"))]
-    let threads = 1;
-    // One slot a thread of the pool, and one for a caller outside it.
-    if scratch.len() < threads + 1 {
-        scratch.resize_with(threads + 1, Default::default);
+    let per_piece = (n.div_ceil(crate::batch::pieces(n)).div_ceil(CHUNK) * CHUNK).max(CHUNK);
+    let n_pieces = n.div_ceil(per_piece);
+    if scratch.len() < n_pieces {
+        scratch.resize_with(n_pieces, Default::default);
     }
-    let scratch = &*scratch;
-    let run = |(o, piece): (&mut [usize], &[T])| {
-        #[cfg(feature = "parallel")]
-        let slot = rayon::current_thread_index().map_or(threads, |i| i.min(threads));
-        #[cfg(not(feature = "parallel"))]
-        let slot = 0;
-        let mut fresh = Piece::default();
-        let mut guard = scratch[slot].try_lock().ok();
-        let (block, found) = match guard.as_deref_mut() {
-            Some(piece) => piece,
-            None => &mut fresh,
-        };
+    let run = |((o, piece), (block, found)): ((&mut [usize], &[T]), &mut Piece<T>)| {
         for (o, chunk) in o.chunks_mut(CHUNK).zip(piece.chunks(CHUNK * dim)) {
             winners_of(chunk, block, found);
             o.copy_from_slice(found);
@@ -373,10 +340,12 @@ pub(crate) fn in_pieces<T: Float>(
         use rayon::prelude::*;
         out.par_chunks_mut(per_piece)
             .zip(flat.par_chunks(per_piece * dim))
+            .zip(scratch.par_iter_mut())
             .for_each(run);
     }
     #[cfg(not(feature = "parallel"))]
     out.chunks_mut(per_piece)
         .zip(flat.chunks(per_piece * dim))
+        .zip(scratch.iter_mut())
         .for_each(run);
 }
