@@ -3,6 +3,10 @@
 //! ([`Som::apply_batch`]: the neighbourhood sums and the new weights) timed apart, epoch by
 //! epoch from the workload's initial map, the two thread counts alternating 7 times (each time
 //! one untimed epoch, then 5); medians in ms, printed as one JSON object a thread count.
+//!
+//! The accumulation is the public `accumulate`, which per call also passes over the data once
+//! for its range check and centre and starts a fresh scratch: more than a `train_batch` epoch
+//! spends on it (once per training), so the two phases add up to a little more than an epoch.
 
 use super::{Meta, load, median, rayon_pool};
 use som_core::{BatchAccumulator, Dataset, FixedPointScale};

@@ -565,8 +565,9 @@ pub(crate) unsafe fn add_scaled<T: Float>(sums: &mut [i128], x: &[T], mult: &[f6
 }
 
 /// `v as f64` (rounded to nearest, ties to even), through the hardware's 64-bit conversion:
-/// the software 128-bit conversion took 13% of a 1,000-sample epoch of a 20 x 20 map, whose
-/// sums lie beyond 2^63 (the data's scale puts each value near 2^62).
+/// the software 128-bit conversion was an eighth of a 1,000-sample epoch of a 20 x 20 map,
+/// whose sums lie beyond 2^63 (the data's scale puts each value near 2^62); the profile and its
+/// command are in docs/benchmarks.md ("What changed in som-core, session 8").
 #[inline]
 pub(crate) fn i128_to_f64(v: i128) -> f64 {
     if let Ok(small) = i64::try_from(v) {
@@ -685,7 +686,9 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
     ///
     /// [`Error::AccumulatorMismatch`] or [`Error::DimensionMismatch`] if the accumulator is
     /// for another shape, [`Error::NonFiniteUpdate`] (the map unchanged) if a new weight would
-    /// not be finite in `T` (crafted sums, or a neighbourhood's h).
+    /// not be finite in `T` (crafted sums, or a neighbourhood's h),
+    /// [`Error::NeighborhoodTableTooLarge`] (the map unchanged) if the pairwise table above
+    /// cannot be allocated.
     pub fn apply_batch(&mut self, acc: &BatchAccumulator, step: u64) -> Result<()> {
         acc.check_som(self)?;
         let (units, dim) = (self.n_units(), self.dim);
@@ -706,7 +709,8 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         let per_unit = if masked { dim } else { 1 };
         let width = dim + per_unit;
         // Where component k's count is in a row's counts (a branch, not `k % per_unit`: an
-        // integer division for every weight took a sixth of a small epoch's update).
+        // integer division for every weight was a sixth of the update's time in the profile of
+        // docs/benchmarks.md, "What changed in som-core, session 8").
         let count_of = |k: usize| if masked { k } else { 0 };
         // Each dimension's largest |S_k| (row by row: the sums are stored by unit).
         let mut top = vec![0.0f64; dim];
@@ -746,7 +750,7 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
                 v_row(k, row);
             }
         });
-        let smoothing = Smoothing::new(&self.lattice, &self.neighborhood, step, &hit);
+        let smoothing = Smoothing::new(&self.lattice, &self.neighborhood, step, &hit)?;
         // A factor common to every h (a learning rate) cancels; if it is not positive, every
         // weighted count is 0 or less and no unit moves.
         let factor = smoothing.common_factor();

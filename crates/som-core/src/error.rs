@@ -154,6 +154,18 @@ pub enum Error {
         /// The value it would have got.
         value: f64,
     },
+    /// The table a batch update keeps for a neighbourhood that does not factorize along the
+    /// lattice's axes (every neighbourhood but a Gaussian on a rectangular lattice): one value of
+    /// h, 8 bytes, for every unit and every unit that won something. Nothing is changed.
+    #[error(
+        "the batch update's neighbourhood table of {units} units x {hits} units that won          something is too large to allocate (8 bytes a value): expected fewer units, or a          Gaussian on a rectangular lattice, whose update needs no table"
+    )]
+    NeighborhoodTableTooLarge {
+        /// Units of the lattice.
+        units: usize,
+        /// Units that won a sample this epoch.
+        hits: usize,
+    },
     /// A buffer or list of the wrong length given with a map (an output buffer with one value
     /// per unit, labels with one per sample).
     #[error("{what} of length {found}: expected {expected}")]

@@ -68,9 +68,10 @@ pub(crate) struct GemmWinners<'a, T: Float> {
 
 /// Scratch for [`in_pieces`]: one [`Block`] and one list of winners a piece, and room for the
 /// winners of a batch's block of samples. A training keeps one across its epochs: buffers
-/// freed and touched again every epoch cost page faults, 12% of a 2-thread epoch of the
+/// freed and touched again every epoch cost page faults, an eighth of a 2-thread epoch of the
 /// 10,000 x 100 workload on a 20 x 20 map (a rayon worker's allocator hands freed memory back
-/// to the system, and the next epoch's first touch faults it in again).
+/// to the system, and the next epoch's first touch faults it in again; the profile and its
+/// command are in docs/benchmarks.md, "What changed in som-core, session 8").
 #[derive(Default)]
 pub(crate) struct Scratch<T: Float> {
     /// A block and its winners for each piece.
@@ -104,8 +105,8 @@ impl<'a, T: Float> GemmWinners<'a, T> {
         let units = rows.len();
         let mu: Vec<T> = mean.iter().map(|m| T::of(*m)).collect();
         // Row by row through the samples' centring kernel: contiguous rows and their norms in
-        // one pass (nalgebra's column-major matrix, filled row by row, took 8% of a 1,000-sample
-        // epoch).
+        // one pass (nalgebra's column-major matrix, filled row by row, was 8% of a 1,000-sample
+        // epoch in the profile of docs/benchmarks.md, "What changed in som-core, session 8").
         let (mut row, mut centred) = (vec![T::zero(); dim], vec![T::zero(); units * dim]);
         let mut sq = Vec::with_capacity(units);
         for (j, w) in rows.iter().enumerate() {

@@ -23,7 +23,7 @@
 //! sum, so the bits do not depend on the thread count.
 
 use crate::neighborhood::{gaussian as gaussian_of, separable_gaussian_axes};
-use crate::{Lattice, Neighborhood};
+use crate::{Error, Lattice, Neighborhood};
 
 /// The neighbourhood of one batch epoch, between every pair of units.
 pub(crate) enum Smoothing<'a> {
@@ -43,12 +43,14 @@ impl<'a> Smoothing<'a> {
     /// The neighbourhood `n` at `step` on `lattice`, evaluated the way an online step evaluates
     /// it (the separable product for a Gaussian on a rectangular lattice), so that both agree.
     /// `hit` lists the units that won something, in increasing order.
+    ///
+    /// [`Error::NeighborhoodTableTooLarge`] if the pairwise table cannot be allocated.
     pub(crate) fn new<N: Neighborhood>(
         lattice: &'a Lattice,
         n: &N,
         step: u64,
         hit: &[usize],
-    ) -> Self {
+    ) -> Result<Self, Error> {
         if let Some((alpha, sigma)) = n.separable_gaussian(step) {
             let (mut rows, mut cols) = (vec![0.0; lattice.rows()], vec![0.0; lattice.cols()]);
             let mut offsets = vec![0; lattice.rows() + lattice.cols()];
@@ -57,12 +59,12 @@ impl<'a> Smoothing<'a> {
             // wrapped or not.
             let scratch = (&mut offsets[..], &mut table[..]);
             if separable_gaussian_axes(lattice, 0, sigma, scratch, &mut rows, &mut cols) {
-                return Self::Separable {
+                return Ok(Self::Separable {
                     lattice,
                     alpha,
                     rows,
                     cols,
-                };
+                });
             }
         }
         let r2 = n.support(step).map_or(f64::INFINITY, |r| r * r);
@@ -72,17 +74,17 @@ impl<'a> Smoothing<'a> {
         let (h, factor) = match gaussian {
             Some((alpha, sigma)) => {
                 let scaled = to_one_two(alpha);
-                let h = pairs(lattice, hit, r2, |d2| scaled * gaussian_of(d2, sigma));
+                let h = pairs(lattice, hit, r2, |d2| scaled * gaussian_of(d2, sigma))?;
                 (h, alpha)
             }
             // Any other kernel's h as it is; a Gaussian's alpha that is 0, negative, NaN or
             // infinite goes to the test of `common_factor`.
             None => (
-                pairs(lattice, hit, r2, n.kernel(step)),
+                pairs(lattice, hit, r2, n.kernel(step))?,
                 n.separable_gaussian(step).map_or(1.0, |(alpha, _)| alpha),
             ),
         };
-        Self::Pairs { h, factor }
+        Ok(Self::Pairs { h, factor })
     }
 
     /// The factor left out of every h, up to a power of two (a Gaussian's alpha, else 1): a
@@ -195,15 +197,29 @@ pub(crate) fn refine_far_units<N: Neighborhood>(
 }
 
 /// h(d^2) for every unit j (row) and every unit k of `hit` (column), 0 beyond `r2`.
-fn pairs(lattice: &Lattice, hit: &[usize], r2: f64, h: impl Fn(f64) -> f64) -> Vec<f64> {
-    let mut out = Vec::with_capacity(lattice.n_units() * hit.len());
+/// [`Error::NeighborhoodTableTooLarge`] (nothing allocated) if the table's bytes overflow or
+/// cannot be reserved.
+fn pairs(
+    lattice: &Lattice,
+    hit: &[usize],
+    r2: f64,
+    h: impl Fn(f64) -> f64,
+) -> Result<Vec<f64>, Error> {
+    let (units, hits) = (lattice.n_units(), hit.len());
+    let too_large = Error::NeighborhoodTableTooLarge { units, hits };
+    let len = units
+        .checked_mul(hits)
+        .filter(|l| l.checked_mul(8).is_some_and(|b| b <= isize::MAX as usize))
+        .ok_or_else(|| too_large.clone())?;
+    let mut out = Vec::new();
+    out.try_reserve_exact(len).map_err(|_| too_large)?;
     for j in 0..lattice.n_units() {
         out.extend(hit.iter().map(|&k| {
             let d2 = lattice.squared_distance(k, j);
             if d2 > r2 { 0.0 } else { h(d2) }
         }));
     }
-    out
+    Ok(out)
 }
 
 /// `a` (finite, > 0) times the power of two that brings it to [1, 2), exactly, subnormals too.
@@ -296,7 +312,7 @@ mod tests {
                                 ((k * 7 + d * 13) % 17) as f64 - 8.0 + 0.25 * d as f64;
                         }
                     }
-                    let s = Smoothing::new(&lattice, &g, 0, &hit);
+                    let s = Smoothing::new(&lattice, &g, 0, &hit).unwrap();
                     assert!(matches!(s, Smoothing::Separable { .. }));
                     let got = s.apply(v.clone(), width, &hit);
                     let kernel = g.kernel(0);
@@ -317,7 +333,7 @@ mod tests {
                     // The same sums by the pairwise path, whose h is 1.4 g: twice alpha g.
                     let hex = Lattice::new(rows, cols, Topology::Hexagonal, boundary);
                     if let Ok(hex) = hex {
-                        let p = Smoothing::new(&hex, &g, 0, &hit);
+                        let p = Smoothing::new(&hex, &g, 0, &hit).unwrap();
                         assert!(matches!(p, Smoothing::Pairs { .. }));
                         assert_eq!(p.common_factor(), 0.7);
                         let got: Vec<f64> = p
@@ -358,7 +374,7 @@ mod tests {
         let mut v = vec![0.0; 40];
         v[0] = f64::INFINITY;
         v[39] = 1.0;
-        let s = Smoothing::new(&lattice, &g, 0, &[0, 39]);
+        let s = Smoothing::new(&lattice, &g, 0, &[0, 39]).unwrap();
         let out = s.apply(v, 1, &[0, 39]);
         assert_eq!(out[39], 1.0);
         assert!(out[0].is_infinite());

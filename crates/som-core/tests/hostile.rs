@@ -355,6 +355,31 @@ fn the_first_overflowing_unit_is_reported_for_any_thread_count() {
     }
 }
 
+/// A bubble neighbourhood on a 1024 x 1024 map whose every unit won something needs a table of
+/// 2^40 values of h (8 TiB): a typed error, not an aborted process (the table was reserved
+/// with `Vec::with_capacity`), and the map unchanged.
+#[test]
+fn a_pairwise_table_beyond_memory_is_refused() {
+    let side = 1024usize;
+    let units = side * side;
+    let som = Som::<f32, _>::new(
+        Lattice::rectangular(side, side).unwrap(),
+        1,
+        som_core::Bubble::new(Constant::new(0.5).unwrap(), Constant::new(2.0).unwrap()),
+    )
+    .unwrap();
+    let scale = FixedPointScale::from_max_abs(&[1.0]).unwrap();
+    let acc =
+        BatchAccumulator::from_raw_parts(&som, scale, vec![0; units], vec![1; units]).unwrap();
+    let mut s = som.clone();
+    let err = s.apply_batch(&acc, 0).unwrap_err();
+    assert!(
+        matches!(err, Error::NeighborhoodTableTooLarge { units: u, hits: h } if u == units && h == units),
+        "{err}"
+    );
+    assert_eq!(s.weights_flat(), som.weights_flat(), "the map is unchanged");
+}
+
 #[test]
 fn exact_pca_on_a_huge_dimension_is_refused_before_allocating() {
     let dim = 1usize << 20;

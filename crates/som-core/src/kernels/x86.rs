@@ -294,7 +294,8 @@ pub(super) fn centre_rows<T: Float>(x: &[T], mu: &[T], xc: &mut [T], norms: &mut
 /// the same per-lane sums (a masked-off lane adds +0 to a sum of squares, which leaves it
 /// unchanged), reduced as [`super::reduce`] does, so the same bits as the portable loop.
 /// (Compiled from the portable loop, the partial chunks kept it scalar: a sixth of a batch
-/// epoch's time on 100-d data.)
+/// epoch's time on 100-d data in the profile of docs/benchmarks.md, "What changed in som-core,
+/// session 8".)
 #[target_feature(enable = "avx512f")]
 pub(super) fn centre_rows_f32_avx512(x: &[f32], mu: &[f32], xc: &mut [f32], norms: &mut Vec<f32>) {
     const L: usize = 16;
