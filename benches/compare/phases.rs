@@ -1,7 +1,7 @@
 //! Where a batch epoch's time goes, with 1 and 2 threads (`compare_somrl batch-phases DIR`):
-//! the winners and sums ([`BatchAccumulator::accumulate`]) and the update
-//! ([`Som::apply_batch`]: the neighbourhood sums and the new weights) timed apart, epoch by
-//! epoch from the workload's initial map, the two thread counts alternating 7 times (each time
+//! the winners and sums ([`som_core::BatchAccumulator::accumulate`]) and the update
+//! ([`som_core::Som::apply_batch`]: the neighbourhood sums and the new weights) timed apart,
+//! epoch by epoch from the workload's initial map, the two thread counts alternating 7 times (each time
 //! one untimed epoch, then 5); medians in ms, printed as one JSON object a thread count.
 //!
 //! The accumulation is the public `accumulate`, which per call also passes over the data once
