@@ -28,6 +28,7 @@
 //! winner comes from the direct scan.
 
 use crate::codebook::Codebook;
+use crate::product::{Products, Units};
 use crate::{Dataset, Float, kernels};
 
 /// Samples per block of the product.
@@ -44,9 +45,8 @@ pub(crate) struct GemmWinners<'a, T: Float> {
     dim: usize,
     /// The centre mu (the data's mean, rounded to `T`).
     mu: Vec<T>,
-    /// fl(w_j - mu) for every unit j, stored by dimension: component k of unit j at
-    /// k units + j (the product packs its left operand fastest from this order).
-    centred: Vec<T>,
+    /// fl(w_j - mu) for every unit j, in the layout of the product's kernel.
+    centred: Units<T>,
     /// fl(||w'_j||^2) (summed in sixteen lanes, as the samples' norms are).
     sq: Vec<T>,
     /// fl(||w'_j||^2) - (b + c) fl(||w'_j||)^2: the low end of each unit's interval, less the
@@ -87,8 +87,9 @@ pub(crate) type Piece<T> = (Block<T>, Vec<usize>);
 #[derive(Default)]
 pub(crate) struct Block<T: Float> {
     xc: Vec<T>,
-    /// The products, units x samples, one sample's column after another.
-    g: Vec<T>,
+    /// The samples packed for the product, and the products: one sample's row of units after
+    /// another, [`Units::ld`] apart.
+    products: Products<T>,
     rho_x: Vec<T>,
     candidates: Vec<usize>,
 }
@@ -107,13 +108,11 @@ impl<'a, T: Float> GemmWinners<'a, T> {
         // Row by row through the samples' centring kernel: contiguous rows and their norms in
         // one pass (nalgebra's column-major matrix, filled row by row, was 8% of a 1,000-sample
         // epoch in the profile of docs/benchmarks.md, "What changed in som-core, session 8").
-        let (mut row, mut centred) = (vec![T::zero(); dim], vec![T::zero(); units * dim]);
+        let (mut row, mut centred) = (vec![T::zero(); dim], Units::new(units, dim));
         let mut sq = Vec::with_capacity(units);
         for (j, w) in rows.iter().enumerate() {
             kernels::centre_rows(w, &mu, &mut row, &mut sq);
-            for (k, v) in row.iter().enumerate() {
-                centred[k * units + j] = *v;
-            }
+            centred.set(j, &row);
         }
         let rho: Vec<T> = sq.iter().map(|s| s.sqrt()).collect();
         let (n, eps) = (dim as f64, T::EPSILON);
@@ -155,22 +154,20 @@ impl<'a, T: Float> GemmWinners<'a, T> {
     pub(crate) fn winners(&self, chunk: &[T], block: &mut Block<T>, out: &mut Vec<usize>) {
         out.clear();
         let dim = self.dim;
-        let m = chunk.len() / dim;
         // Every value is written: a resize, not a clear, and AVX-512 where the CPU has it.
         block.xc.resize(chunk.len(), T::zero());
         block.rho_x.clear();
         kernels::centre_rows(chunk, &self.mu, &mut block.xc, &mut block.rho_x);
         block.rho_x.iter_mut().for_each(|r| *r = r.sqrt());
-        let units = self.sq.len();
-        block.g.resize(units * m, T::zero());
-        product(&self.centred, &block.xc, (units, dim, m), &mut block.g);
+        let (units, ld) = (self.sq.len(), self.centred.ld());
+        let products = self.centred.product(&block.xc, &mut block.products);
         let four = T::of(4.0);
-        for ((g, x), &rho_x) in block
-            .g
-            .chunks_exact(units)
+        for ((g, x), &rho_x) in products
+            .chunks(ld)
             .zip(chunk.chunks_exact(dim))
             .zip(&block.rho_x)
         {
+            let g = &g[..units];
             let reach = rho_x + self.rho_max;
             if !self.usable || !(reach * reach * four).is_finite_value() {
                 out.push(kernels::nearest(self.padded, self.stride, x));
@@ -215,60 +212,6 @@ impl<'a, T: Float> GemmWinners<'a, T> {
             }
         }
         best.0
-    }
-}
-
-/// g = W' X'^T for W' of `units` x `dim` stored by dimension (component k of unit j at
-/// k units + j) and `m` rows of X' (`dim` values a row): units x m products, one sample's
-/// column after another, through matrixmultiply's packed kernels (AVX-512, AVX2 or portable,
-/// chosen at run time) at any size. (nalgebra's product falls back to loops of its own below 6
-/// rows or columns, and on a view of row-major rows those failed a bounds precondition in a
-/// debug build: a reason, besides the copies saved, to call the kernels directly.)
-fn product<T: Float>(w: &[T], x: &[T], (units, dim, m): (usize, usize, usize), g: &mut [T]) {
-    assert!(
-        w.len() == units * dim && x.len() == m * dim && g.len() == units * m,
-        "the product's operands have its shape"
-    );
-    // Strides in elements: W' (j, k) at k units + j, X'^T (k, s) at s dim + k, g (j, s) at
-    // s units + j.
-    let (d, u) = (dim as isize, units as isize);
-    macro_rules! call {
-        ($gemm:path, $w:ident, $x:ident, $g:ident) => {
-            // SAFETY: the slices hold units x dim, m x dim and units x m values (asserted
-            // above), and the strides address exactly those elements; with beta 0, g is only
-            // written.
-            unsafe {
-                $gemm(
-                    units,
-                    dim,
-                    m,
-                    1.0,
-                    $w.as_ptr(),
-                    1,
-                    u,
-                    $x.as_ptr(),
-                    1,
-                    d,
-                    0.0,
-                    $g.as_mut_ptr(),
-                    1,
-                    u,
-                )
-            }
-        };
-    }
-    if let (Some(w), Some(x), Some(g)) = (
-        T::as_f32_slice(w),
-        T::as_f32_slice(x),
-        T::as_f32_slice_mut(g),
-    ) {
-        call!(matrixmultiply::sgemm, w, x, g);
-    } else if let (Some(w), Some(x), Some(g)) = (
-        T::as_f64_slice(w),
-        T::as_f64_slice(x),
-        T::as_f64_slice_mut(g),
-    ) {
-        call!(matrixmultiply::dgemm, w, x, g);
     }
 }
 

@@ -19,6 +19,7 @@ mod lattice;
 mod layers;
 mod missing;
 pub mod neighborhood;
+mod product;
 mod quality;
 mod quantizer;
 #[cfg(feature = "serde")]

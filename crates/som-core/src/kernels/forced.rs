@@ -16,7 +16,7 @@ pub(super) fn active() -> bool {
 }
 
 /// `f` run with the portable kernels on this thread (they are the only ones off x86-64).
-fn portable<R>(f: impl FnOnce() -> R) -> R {
+pub(crate) fn portable<R>(f: impl FnOnce() -> R) -> R {
     struct Reset;
     impl Drop for Reset {
         fn drop(&mut self) {

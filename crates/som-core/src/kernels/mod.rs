@@ -16,6 +16,8 @@ use crate::Float;
 
 #[cfg(test)]
 mod forced;
+#[cfg(test)]
+pub(crate) use forced::portable;
 mod masked;
 
 pub(crate) use masked::{
@@ -548,9 +550,10 @@ fn has_avx2() -> bool {
     !portable_forced() && std::arch::is_x86_feature_detected!("avx2")
 }
 
+/// Whether the AVX-512F kernels run (the CPU has them and the portable ones are not forced).
 #[cfg(target_arch = "x86_64")]
 #[inline]
-fn has_avx512() -> bool {
+pub(crate) fn has_avx512() -> bool {
     !portable_forced() && std::arch::is_x86_feature_detected!("avx512f")
 }
 
