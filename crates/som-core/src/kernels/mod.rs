@@ -404,7 +404,8 @@ fn count_at_most_body<T: Float>(low: &[T], g: &[T], cross: &[T], rho: T, limit: 
 }
 
 /// See [`count_at_most_body`]; compiled for AVX2 where the CPU has it, so that the compiler
-/// vectorizes the compares.
+/// vectorizes the compares (a hand-written AVX-512 copy, sixteen lanes through masks and a
+/// population count, took 9.6% of a 2-thread small batch epoch against this one's 5.5%).
 pub(crate) fn count_at_most<T: Float>(low: &[T], g: &[T], cross: &[T], rho: T, limit: T) -> usize {
     #[cfg(target_arch = "x86_64")]
     if has_avx2() {
@@ -962,6 +963,54 @@ mod tests {
                         let got = unsafe { x86::argmin_distance_f32_avx512(&g32, &sq32) };
                         assert_eq!(got, best, "avx512 n {n} seed {seed}");
                     }
+                }
+            }
+        }
+    }
+
+    /// The candidate count on every path, on values that put units exactly at the limit.
+    #[test]
+    fn the_candidate_count_is_the_same_on_every_path() {
+        for n in [1usize, 7, 16, 17, 31, 400, 900] {
+            let low: Vec<f32> = (0..n).map(|j| ((j * 13) % 7) as f32).collect();
+            let g: Vec<f32> = (0..n).map(|j| ((j * 5) % 3) as f32 * 0.5).collect();
+            let cross: Vec<f32> = (0..n).map(|j| ((j * 11) % 4) as f32 * 0.25).collect();
+            for (rho, limit) in [(0.0, 2.0), (1.0, 3.0), (2.0, -1.0), (0.5, f32::INFINITY)] {
+                let want = low
+                    .iter()
+                    .zip(&g)
+                    .zip(&cross)
+                    .filter(|((l, g), c)| **l - (**g + **g) - **c * rho <= limit)
+                    .count();
+                assert_eq!(count_at_most_body(&low, &g, &cross, rho, limit), want);
+                assert_eq!(count_at_most(&low, &g, &cross, rho, limit), want, "n {n}");
+                let portable = forced::portable(|| count_at_most(&low, &g, &cross, rho, limit));
+                assert_eq!(portable, want, "portable, n {n}");
+            }
+        }
+    }
+
+    /// Scores that are NaN or infinite (the batch winners never pass them, but the kernel is
+    /// general): every path finds what the portable lanes find.
+    #[test]
+    fn lane_argmin_with_scores_that_are_not_finite_matches_the_portable_lanes() {
+        for n in [16usize, 17, 40, 64, 65, 100] {
+            for (bad, value) in [
+                (0, f32::NAN),
+                (5, f32::NAN),
+                (n - 1, f32::NAN),
+                (3, f32::INFINITY),
+            ] {
+                for all in [false, true] {
+                    let mut g: Vec<f32> = (0..n).map(|j| ((j * 7) % 5) as f32).collect();
+                    let sq: Vec<f32> = (0..n).map(|j| ((j * 3) % 4) as f32).collect();
+                    for (j, v) in g.iter_mut().enumerate() {
+                        if j == bad || all {
+                            *v = -value;
+                        }
+                    }
+                    let want = argmin_distance_body(&g, &sq);
+                    assert_eq!(argmin_distance(&g, &sq), want, "n {n} bad {bad} all {all}");
                 }
             }
         }

@@ -474,9 +474,13 @@ pub(super) fn argmin_distance_f32(g: &[f32], sq: &[f32]) -> usize {
     super::finish_argmin(&bv, &iv.map(|i| i as u32), g, sq, full)
 }
 
-/// [`super::argmin_distance_body`] for `f32` in sixteen AVX-512 lanes: the same per-lane
-/// minima (strict <, so each lane keeps its first), combined by value then index, so the same
-/// unit as a sequential scan.
+/// [`super::argmin_distance_body`] for `f32` in AVX-512: the same unit as a sequential scan
+/// (the first of the smallest), in two passes. The minimum first, in four independent chains of
+/// `vminps` (exact, so it is the sequential scan's minimum); then the first unit whose score
+/// equals it. One chain of compares and blends, sixteen lanes with their indices, was bound by
+/// its latency: 9.5% of a 2-thread batch epoch of the 10,000 x 100 workload on a 20 x 20 map
+/// (docs/benchmarks.md, "What changed in som-core, session 9"). Scores that are not finite
+/// (never in the batch winners, whose bound checks them) take the lanes' scan.
 #[target_feature(enable = "avx512f")]
 pub(super) fn argmin_distance_f32_avx512(g: &[f32], sq: &[f32]) -> usize {
     const L: usize = 16;
@@ -485,34 +489,46 @@ pub(super) fn argmin_distance_f32_avx512(g: &[f32], sq: &[f32]) -> usize {
     if full == 0 {
         return super::argmin_distance_body(g, sq);
     }
-    let mut best = _mm512_set1_ps(f32::INFINITY);
-    let mut idx = _mm512_setzero_si512();
-    let mut lane_idx = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-    let step = _mm512_set1_epi32(L as i32);
+    // SAFETY (the loads): base + 16 <= full <= n, within both slices.
+    let score = |base: usize| unsafe {
+        let (gv, sv) = (
+            _mm512_loadu_ps(g.as_ptr().add(base)),
+            _mm512_loadu_ps(sq.as_ptr().add(base)),
+        );
+        _mm512_sub_ps(sv, _mm512_add_ps(gv, gv))
+    };
+    let mut low = [_mm512_set1_ps(f32::INFINITY); 4];
     let mut base = 0;
+    while base + 4 * L <= full {
+        for (t, low) in low.iter_mut().enumerate() {
+            // The score first: min returns its second operand when one is a NaN.
+            *low = _mm512_min_ps(score(base + t * L), *low);
+        }
+        base += 4 * L;
+    }
     while base < full {
-        // SAFETY: base + 16 <= full <= n, within both slices.
-        let (gv, sv) = unsafe {
-            (
-                _mm512_loadu_ps(g.as_ptr().add(base)),
-                _mm512_loadu_ps(sq.as_ptr().add(base)),
-            )
-        };
-        let d = _mm512_sub_ps(sv, _mm512_add_ps(gv, gv));
-        let lt = _mm512_cmp_ps_mask::<_CMP_LT_OQ>(d, best);
-        best = _mm512_mask_mov_ps(best, lt, d);
-        idx = _mm512_mask_mov_epi32(idx, lt, lane_idx);
-        lane_idx = _mm512_add_epi32(lane_idx, step);
+        low[0] = _mm512_min_ps(score(base), low[0]);
         base += L;
     }
-    let mut bv = [0f32; L];
-    let mut iv = [0i32; L];
-    // SAFETY: both arrays hold 16 lanes.
-    unsafe {
-        _mm512_storeu_ps(bv.as_mut_ptr(), best);
-        _mm512_storeu_si512(iv.as_mut_ptr().cast(), idx);
+    let lanes = _mm512_min_ps(_mm512_min_ps(low[0], low[1]), _mm512_min_ps(low[2], low[3]));
+    let mut least = _mm512_reduce_min_ps(lanes);
+    let tail = |j: usize| sq[j] - (g[j] + g[j]);
+    for j in full..n {
+        least = if tail(j) < least { tail(j) } else { least };
     }
-    super::finish_argmin(&bv, &iv.map(|i| i as u32), g, sq, full)
+    if least.is_finite() {
+        let target = _mm512_set1_ps(least);
+        for base in (0..full).step_by(L) {
+            let equal = _mm512_cmp_ps_mask::<_CMP_EQ_OQ>(score(base), target);
+            if equal != 0 {
+                return base + equal.trailing_zeros() as usize;
+            }
+        }
+        if let Some(j) = (full..n).find(|&j| tail(j) == least) {
+            return j;
+        }
+    }
+    super::argmin_distance_body(g, sq)
 }
 
 // The update is elementwise: the compiler's own vectorization of the portable loop gives the

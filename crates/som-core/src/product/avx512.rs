@@ -22,7 +22,7 @@ pub(super) const MR: usize = 32;
 pub(super) const NR: usize = 12;
 /// Dimensions in a block at most: twelve samples' block is 12 x 192 x 4 bytes = 9 KiB (L1 holds
 /// 48), a 30 x 30 map's 912 x 192 x 4 = 700 KiB (L2 holds 2 MiB).
-const KC: usize = 192;
+pub(super) const KC: usize = 192;
 
 /// g[s ld + j] = sum_k a_jk x_sk for every unit j < `units_pad` and sample s < `m`, from the
 /// panels `a` (`units_pad` units, a multiple of 16, `dim` values each) and the rows of `x`

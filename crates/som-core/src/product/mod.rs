@@ -12,6 +12,9 @@ mod avx512;
 
 use crate::Float;
 
+/// Tiles of rows per product call (see [`Units::samples_per_product`]).
+const ROWS_TILES: usize = 1;
+
 /// A buffer whose used part starts on a 64-byte boundary (a cache line: no vector load of a
 /// panel or store of a tile splits two lines).
 #[derive(Default)]
@@ -112,6 +115,18 @@ impl<T: Float> Units<T> {
                 values[k * units + j] = *v;
             }
         }
+    }
+
+    /// How many samples [`Units::product`] takes at a time without losing speed: one tile's
+    /// rows with the tiles on data that fits one block of dimensions (the next block of rows
+    /// costs as much either way), [`crate::gemm_winners::CHUNK`] otherwise (matrixmultiply
+    /// packs its operands per call, and the tiles' blocks of dimensions pass over all rows).
+    pub(crate) fn samples_per_product(&self) -> usize {
+        #[cfg(target_arch = "x86_64")]
+        if self.tiles && self.dim <= avx512::KC {
+            return avx512::NR * ROWS_TILES;
+        }
+        crate::gemm_winners::CHUNK
     }
 
     /// The distance between one sample's products and the next in [`Units::product`]'s
