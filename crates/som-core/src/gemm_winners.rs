@@ -153,16 +153,6 @@ impl<'a, T: Float> GemmWinners<'a, T> {
     /// each) into `out`: exactly the unit the direct scan finds.
     pub(crate) fn winners(&self, chunk: &[T], block: &mut Block<T>, out: &mut Vec<usize>) {
         out.clear();
-        // A few samples at a time where the product allows it, so that their centred values
-        // and products are still in L1 when the scans below read them.
-        let step = self.centred.samples_per_product() * self.dim;
-        for rows in chunk.chunks(step.max(1)) {
-            self.winners_of(rows, block, out);
-        }
-    }
-
-    /// [`GemmWinners::winners`] of `chunk`, appended to `out`, in one product.
-    fn winners_of(&self, chunk: &[T], block: &mut Block<T>, out: &mut Vec<usize>) {
         let dim = self.dim;
         // Every value is written: a resize, not a clear, and AVX-512 where the CPU has it.
         block.xc.resize(chunk.len(), T::zero());

@@ -1,28 +1,30 @@
-//! The winners' product in AVX-512 registers: tiles of 32 units x 12 samples (24 accumulators).
+//! The winners' product in AVX-512 registers: tiles of 48 units x 8 samples (24 accumulators).
 //!
 //! Why not matrixmultiply's kernel: its AVX-512 tile is 16 x 16, one vector load and sixteen
 //! broadcasts for sixteen multiply-adds, so the load ports share its pace with the two
-//! multiply-add units; a 32 x 12 tile loads two vectors and twelve broadcasts for twenty-four
+//! multiply-add units; a 48 x 8 tile loads three vectors and eight broadcasts for twenty-four
 //! multiply-adds. Measured in paired calls (`product::timing`, its command and figures in
 //! docs/benchmarks.md, "What changed in som-core, session 9"), matrixmultiply's product of a
-//! block took 1.10x to 1.29x the tiles' time on the benchmarks' shapes.
+//! block took 1.13x to 1.30x the tiles' time on the benchmarks' shapes; tiles of 32 x 12 and
+//! 64 x 6 (the same 24 accumulators) gave 1.06x to 1.37x, slower on all but the 16-d shape.
 //!
-//! Operands: the units in panels of [`MR`] (see [`super::Units`]; the last panel may be half
-//! as wide), each panel dimension by dimension (its values for dimension k contiguous, so a
+//! Operands: the units in panels of [`MR`] (see [`super::Units`]; the last panel may be 16 or
+//! 32 wide), each panel dimension by dimension (its values for dimension k contiguous, so a
 //! tile loads them as vectors); the samples as they are, row after row, each sample's value
-//! broadcast from its row (packing them as well cost 8% of an epoch of 100-d data, more than
-//! the scattered reads). The dimensions are taken in blocks of at most [`KC`]: twelve samples'
-//! block stays in L1 while every panel's block streams past it from L2.
+//! broadcast from its row (packing them as well, a scattered copy of every block, was 5% of a
+//! 2-thread epoch of the 100-d workload in the profile, and reading the rows costs less). The dimensions are taken in blocks of at most [`KC`]: a panel's block
+//! stays in L1 while the samples' block streams past it from L2 (1% to 3% faster than the
+//! other way round, eight samples in L1 and the panels streaming, in `product::timing`).
 
 use core::arch::x86_64::*;
 
-/// Units in a panel: two registers of sixteen `f32`s.
-pub(super) const MR: usize = 32;
+/// Units in a panel: three registers of sixteen `f32`s.
+pub(super) const MR: usize = 48;
 /// Samples in a tile.
-pub(super) const NR: usize = 12;
-/// Dimensions in a block at most: twelve samples' block is 12 x 192 x 4 bytes = 9 KiB (L1 holds
-/// 48), a 30 x 30 map's 912 x 192 x 4 = 700 KiB (L2 holds 2 MiB).
-pub(super) const KC: usize = 192;
+pub(super) const NR: usize = 8;
+/// Dimensions in a block at most: a panel's block is 48 x 192 x 4 bytes = 36 KiB (L1 holds 48),
+/// 256 samples' 256 x 192 x 4 = 192 KiB (L2 holds 2 MiB). 128 was no faster.
+const KC: usize = 192;
 
 /// g[s ld + j] = sum_k a_jk x_sk for every unit j < `units_pad` and sample s < `m`, from the
 /// panels `a` (`units_pad` units, a multiple of 16, `dim` values each) and the rows of `x`
@@ -50,10 +52,10 @@ pub(super) unsafe fn product(
     while k0 < dim {
         let len = kc.min(dim - k0);
         let first = k0 == 0;
-        for s0 in (0..m).step_by(NR) {
-            let rows = NR.min(m - s0);
-            for p0 in (0..units_pad).step_by(MR) {
-                let width = MR.min(units_pad - p0);
+        for p0 in (0..units_pad).step_by(MR) {
+            let width = MR.min(units_pad - p0);
+            for s0 in (0..m).step_by(NR) {
+                let rows = NR.min(m - s0);
                 // SAFETY: panel p0 / MR starts at p0 dim and holds `width` values a dimension;
                 // samples s0.. s0 + rows lie in x and their rows of products, columns p0.. p0 +
                 // width, in g.
@@ -61,10 +63,10 @@ pub(super) unsafe fn product(
                     let a = a.add(p0 * dim + k0 * width);
                     let b = x.add(s0 * dim + k0);
                     let c = g.add(s0 * ld + p0);
-                    if width == MR {
-                        tile_rows::<2>(a, (b, dim), len, c, ld, rows, first);
-                    } else {
-                        tile_rows::<1>(a, (b, dim), len, c, ld, rows, first);
+                    match width / 16 {
+                        3 => tile_rows::<3>(a, (b, dim), len, c, ld, rows, first),
+                        2 => tile_rows::<2>(a, (b, dim), len, c, ld, rows, first),
+                        _ => tile_rows::<1>(a, (b, dim), len, c, ld, rows, first),
                     }
                 }
             }
@@ -90,11 +92,11 @@ unsafe fn tile_rows<const V: usize>(
             match rows {
                 // SAFETY: as the caller's.
                 $($n => unsafe { tile::<V, $n>(a, b, len, c, ld, first) },)*
-                _ => unreachable!("a tile holds 1 to 12 samples"),
+                _ => unreachable!("a tile holds 1 to 8 samples"),
             }
         };
     }
-    rows!(12 11 10 9 8 7 6 5 4 3 2 1)
+    rows!(8 7 6 5 4 3 2 1)
 }
 
 /// One tile: `V` registers of units (16 each) by `N` samples (rows of `b`, `stride` apart) over

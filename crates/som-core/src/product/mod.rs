@@ -3,7 +3,7 @@
 //! holds for any summation order, so the kernel chosen here never changes a winner).
 //!
 //! Two kernels, chosen once per codebook: with `f32` on a CPU with AVX-512F (and the portable
-//! kernels not forced), this project's 32 x 12 register tile ([`avx512`]); otherwise
+//! kernels not forced), this project's 48 x 8 register tile ([`avx512`]); otherwise
 //! matrixmultiply's packed kernels (AVX2, AVX-512 or portable, chosen by that crate at run
 //! time), `f64` always. The layout of the units follows the kernel.
 
@@ -11,9 +11,6 @@
 mod avx512;
 
 use crate::Float;
-
-/// Tiles of rows per product call (see [`Units::samples_per_product`]).
-const ROWS_TILES: usize = 1;
 
 /// A buffer whose used part starts on a 64-byte boundary (a cache line: no vector load of a
 /// panel or store of a tile splits two lines).
@@ -115,18 +112,6 @@ impl<T: Float> Units<T> {
                 values[k * units + j] = *v;
             }
         }
-    }
-
-    /// How many samples [`Units::product`] takes at a time without losing speed: one tile's
-    /// rows with the tiles on data that fits one block of dimensions (the next block of rows
-    /// costs as much either way), [`crate::gemm_winners::CHUNK`] otherwise (matrixmultiply
-    /// packs its operands per call, and the tiles' blocks of dimensions pass over all rows).
-    pub(crate) fn samples_per_product(&self) -> usize {
-        #[cfg(target_arch = "x86_64")]
-        if self.tiles && self.dim <= avx512::KC {
-            return avx512::NR * ROWS_TILES;
-        }
-        crate::gemm_winners::CHUNK
     }
 
     /// The distance between one sample's products and the next in [`Units::product`]'s
@@ -243,6 +228,8 @@ mod tests {
             (32, 17, 24),
             (33, 100, 25),
             (48, 385, 7),
+            (80, 9, 9),
+            (96, 200, 17),
             (400, 100, 256),
             (7, 800, 30),
             (50, 0, 3),
