@@ -24,6 +24,17 @@ use crate::smoothing::{self, Smoothing};
 use crate::summary::Summary;
 use crate::{Dataset, Float, Neighborhood, Som};
 
+/// The update's two buffers of units x (dim + counts) values, kept across a training's epochs,
+/// so that no epoch depends on the allocator keeping freed memory mapped (one that hands it back
+/// makes the next epoch fault every page in again: with glibc told to, that was a quarter of the
+/// update's time with two threads; with its defaults, paired runs of 1,000-sample epochs were
+/// 0% to 2% faster with the buffers kept).
+#[derive(Default)]
+pub(crate) struct Buffers {
+    v: Vec<f64>,
+    spare: Vec<f64>,
+}
+
 /// Samples whose winners are found before their sums are added (a buffer of this many unit
 /// indices, whatever the data's size).
 const WINNER_BLOCK: usize = 1 << 16;
@@ -690,6 +701,16 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
     /// [`Error::NeighborhoodTableTooLarge`] (the map unchanged) if the pairwise table above
     /// cannot be allocated.
     pub fn apply_batch(&mut self, acc: &BatchAccumulator, step: u64) -> Result<()> {
+        self.apply_batch_in(acc, step, &mut Buffers::default())
+    }
+
+    /// [`apply_batch`](Self::apply_batch) with the buffers of the last epoch.
+    pub(crate) fn apply_batch_in(
+        &mut self,
+        acc: &BatchAccumulator,
+        step: u64,
+        buffers: &mut Buffers,
+    ) -> Result<()> {
         acc.check_som(self)?;
         let (units, dim) = (self.n_units(), self.dim);
         let hit: Vec<usize> = (0..units).filter(|k| acc.counts[*k] > 0).collect();
@@ -712,13 +733,17 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         // integer division for every weight was a sixth of the update's time in the profile of
         // docs/benchmarks.md, "What changed in som-core, session 8").
         let count_of = |k: usize| if masked { k } else { 0 };
-        // Each dimension's largest |S_k| (row by row: the sums are stored by unit).
-        let mut top = vec![0.0f64; dim];
+        // Each dimension's largest |S_k| (row by row: the sums are stored by unit), found among
+        // the integers and converted once: the conversion rounds monotonically and symmetrically
+        // about 0, so that is the largest converted magnitude (a conversion of every sum was a
+        // serial 80 us of each epoch of a 20 x 20 map of 100-d data).
+        let mut most = vec![0u128; dim];
         for k in &hit {
-            for (t, s) in top.iter_mut().zip(&acc.sums[k * dim..(k + 1) * dim]) {
-                *t = t.max(i128_to_f64(*s).abs());
+            for (m, s) in most.iter_mut().zip(&acc.sums[k * dim..(k + 1) * dim]) {
+                *m = (*m).max(s.unsigned_abs());
             }
         }
+        let top: Vec<f64> = most.iter().map(|m| *m as f64).collect();
         let up: Vec<f64> = top
             .iter()
             .map(|&top| {
@@ -744,7 +769,7 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
                 n[0] = acc.counts[k] as f64;
             }
         };
-        let mut v = vec![0.0f64; units * width];
+        let mut v = smoothing::zeroed(&mut buffers.v, units * width);
         smoothing::for_each_line(&mut v, width, |k, row| {
             if acc.counts[k] > 0 {
                 v_row(k, row);
@@ -757,7 +782,7 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         if factor.is_nan() || factor <= 0.0 {
             return Ok(());
         }
-        let mut out = smoothing.apply(v, width, &hit);
+        let mut out = smoothing.apply(v, width, &hit, &mut buffers.spare);
         smoothing::refine_far_units(
             (&self.lattice, &self.neighborhood, step),
             &hit,
@@ -796,6 +821,7 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
                 }
             }
         });
+        buffers.v = out;
         self.refresh_weight_bound();
         Ok(())
     }
@@ -870,12 +896,12 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         // data holds it, so no range check is needed.
         let summary = Summary::of(data);
         let mut acc = BatchAccumulator::new(self, FixedPointScale::from_summary(&summary))?;
-        let mut scratch = Scratch::default();
+        let (mut scratch, mut buffers) = (Scratch::default(), Buffers::default());
         for e in start..end {
             acc.clear();
             // SAFETY: the scale was made from this data's summary, so it holds every value.
             unsafe { acc.accumulate_in_range(self, data, &summary.mean, &mut scratch)? };
-            self.apply_batch(&acc, e)?;
+            self.apply_batch_in(&acc, e, &mut buffers)?;
         }
         Ok(end)
     }
@@ -921,6 +947,9 @@ mod tests {
         }
         for v in values {
             assert_eq!(i128_to_f64(v).to_bits(), (v as f64).to_bits(), "{v}");
+            // The update's largest magnitude per dimension relies on this too.
+            let magnitude = v.unsigned_abs() as f64;
+            assert_eq!(magnitude.to_bits(), i128_to_f64(v).abs().to_bits(), "|{v}|");
         }
     }
 }

@@ -98,8 +98,16 @@ impl<'a> Smoothing<'a> {
 
     /// O = sum_k h_kj V_k, up to a positive factor common to every output (see
     /// [`common_factor`](Self::common_factor)), for `v` of units x `width` values (row k all zeros
-    /// unless k is in `hit`, the units that won something, in increasing order).
-    pub(crate) fn apply(&self, mut v: Vec<f64>, width: usize, hit: &[usize]) -> Vec<f64> {
+    /// unless k is in `hit`, the units that won something, in increasing order). `spare` lends
+    /// its memory for the intermediate buffer and gets the one no longer needed back, so that
+    /// a training's epochs reuse the same two buffers.
+    pub(crate) fn apply(
+        &self,
+        mut v: Vec<f64>,
+        width: usize,
+        hit: &[usize],
+        spare: &mut Vec<f64>,
+    ) -> Vec<f64> {
         if width == 0 {
             return v;
         }
@@ -115,7 +123,7 @@ impl<'a> Smoothing<'a> {
                 // Rows of the lattice that hold a winner: the others' T is 0.
                 let mut busy = vec![false; nr];
                 hit.iter().for_each(|k| busy[k / nc] = true);
-                let mut t = vec![0.0; v.len()];
+                let mut t = zeroed(spare, v.len());
                 // Along the columns, lattice row by lattice row.
                 for_each_line(&mut t, line, |r, t_row| {
                     if busy[r] {
@@ -137,20 +145,31 @@ impl<'a> Smoothing<'a> {
                         }
                     }
                 });
+                *spare = t;
                 v
             }
             Self::Pairs { h, .. } => {
                 let n_hit = hit.len();
-                let mut out = vec![0.0; v.len()];
+                let mut out = zeroed(spare, v.len());
                 for_each_line(&mut out, width, |j, o| {
                     for (&k, &hkj) in hit.iter().zip(&h[j * n_hit..(j + 1) * n_hit]) {
                         axpy(o, hkj, &v[k * width..(k + 1) * width]);
                     }
                 });
+                *spare = v;
                 out
             }
         }
     }
+}
+
+/// `len` zeros in `buf`'s memory (taken from it): a buffer kept from the last epoch is written,
+/// not allocated again (a 20 x 20 map's rows of 100 sums and a count are 323 KB, 79 pages).
+pub(crate) fn zeroed(buf: &mut Vec<f64>, len: usize) -> Vec<f64> {
+    let mut v = std::mem::take(buf);
+    v.clear();
+    v.resize(len, 0.0);
+    v
 }
 
 /// A weighted count (sum_k h_kj n_k, alpha left out) below this, 2^-960, is refined by
@@ -314,7 +333,7 @@ mod tests {
                     }
                     let s = Smoothing::new(&lattice, &g, 0, &hit).unwrap();
                     assert!(matches!(s, Smoothing::Separable { .. }));
-                    let got = s.apply(v.clone(), width, &hit);
+                    let got = s.apply(v.clone(), width, &hit, &mut Vec::new());
                     let kernel = g.kernel(0);
                     for j in 0..n {
                         for d in 0..width {
@@ -337,7 +356,7 @@ mod tests {
                         assert!(matches!(p, Smoothing::Pairs { .. }));
                         assert_eq!(p.common_factor(), 0.7);
                         let got: Vec<f64> = p
-                            .apply(v.clone(), width, &hit)
+                            .apply(v.clone(), width, &hit, &mut Vec::new())
                             .iter()
                             .map(|o| o / 2.0)
                             .collect();
@@ -375,7 +394,7 @@ mod tests {
         v[0] = f64::INFINITY;
         v[39] = 1.0;
         let s = Smoothing::new(&lattice, &g, 0, &[0, 39]).unwrap();
-        let out = s.apply(v, 1, &[0, 39]);
+        let out = s.apply(v, 1, &[0, 39], &mut Vec::new());
         assert_eq!(out[39], 1.0);
         assert!(out[0].is_infinite());
     }

@@ -703,6 +703,7 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         distance.check_dim(self.dim)?;
         let mut acc = BatchAccumulator::new(self, FixedPointScale::from_data(data))?;
         acc.check_range(data)?;
+        let mut buffers = crate::batch::Buffers::default();
         for e in 0..epochs {
             acc.clear();
             let winners: Vec<usize> = data
@@ -711,7 +712,7 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
                 .collect();
             // SAFETY: `check_range` accepted `data` for this accumulator above.
             unsafe { acc.add_with_winners(data, &winners)? };
-            self.apply_batch(&acc, e)?;
+            self.apply_batch_in(&acc, e, &mut buffers)?;
         }
         Ok(())
     }

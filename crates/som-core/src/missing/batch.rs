@@ -5,7 +5,7 @@
 //! [`BatchAccumulator::with_component_counts`]).
 
 use super::MaskedDataset;
-use crate::batch::{add_exactly, add_scaled, pieces};
+use crate::batch::{Buffers, add_exactly, add_scaled, pieces};
 use crate::error::Result;
 use crate::{BatchAccumulator, FixedPointScale, Float, Neighborhood, Som};
 
@@ -216,11 +216,12 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         let end = crate::som::end_step("epochs", start, epochs)?;
         let mut acc = BatchAccumulator::new(self, FixedPointScale::from_data(data.filled()))?;
         acc.check_range(data.filled())?;
+        let mut buffers = Buffers::default();
         for e in start..end {
             acc.clear();
             // SAFETY: `check_range` accepted the filled values above.
             unsafe { acc.accumulate_masked_in_range(self, data)? };
-            self.apply_batch(&acc, e)?;
+            self.apply_batch_in(&acc, e, &mut buffers)?;
         }
         Ok(end)
     }
