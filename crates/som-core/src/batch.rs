@@ -370,6 +370,25 @@ impl BatchAccumulator {
         self.merge(&fresh)
     }
 
+    /// [`accumulate_in_range`](Self::accumulate_in_range) into an accumulator just made or
+    /// cleared, so without the scan of every sum that shows it empty (a serial pass over a 20 x
+    /// 20 map's 40,000 sums of 100-d data in every epoch of a training).
+    ///
+    /// # Safety
+    /// As `accumulate_in_range`.
+    unsafe fn accumulate_cleared<T: Float, N: Sync>(
+        &mut self,
+        som: &Som<T, N>,
+        data: &Dataset<'_, T>,
+        mean: &[f64],
+        scratch: &mut Scratch<T>,
+    ) {
+        debug_assert!(self.counts.iter().all(|c| *c == 0) && self.component_counts.is_empty());
+        let codebook = Codebook::new(som, mean);
+        // SAFETY: this function's contract.
+        unsafe { self.add_winners_sums(&codebook, data.as_flat(), scratch) };
+    }
+
     /// Adds the samples of `flat` (range-checked) to the sums and counts of their winners, in
     /// blocks of [`WINNER_BLOCK`] samples: first the block's winners, in one contiguous piece
     /// per thread, then the sums, each thread taking a contiguous range of units (so that no
@@ -840,7 +859,7 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         let summary = Summary::of(data);
         let mut acc = BatchAccumulator::new(self, FixedPointScale::from_summary(&summary))?;
         // SAFETY: the scale was made from this data's summary, so it holds every value.
-        unsafe { acc.accumulate_in_range(self, data, &summary.mean, &mut Scratch::default())? };
+        unsafe { acc.accumulate_cleared(self, data, &summary.mean, &mut Scratch::default()) };
         self.apply_batch(&acc, step)
     }
 
@@ -900,7 +919,7 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         for e in start..end {
             acc.clear();
             // SAFETY: the scale was made from this data's summary, so it holds every value.
-            unsafe { acc.accumulate_in_range(self, data, &summary.mean, &mut scratch)? };
+            unsafe { acc.accumulate_cleared(self, data, &summary.mean, &mut scratch) };
             self.apply_batch_in(&acc, e, &mut buffers)?;
         }
         Ok(end)
