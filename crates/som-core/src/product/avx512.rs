@@ -5,7 +5,7 @@
 //! multiply-add units; a 48 x 8 tile loads three vectors and eight broadcasts for twenty-four
 //! multiply-adds. Measured in paired calls (`product::timing`, its command and figures in
 //! docs/benchmarks.md, "What changed in som-core, session 9"), matrixmultiply's product of a
-//! block took 1.13x to 1.30x the tiles' time on the benchmarks' shapes; tiles of 32 x 12 and
+//! block took 1.12x to 1.34x the tiles' time on the benchmarks' shapes; tiles of 32 x 12 and
 //! 64 x 6 (the same 24 accumulators) gave 1.06x to 1.37x, slower on all but the 16-d shape.
 //!
 //! Operands: the units in panels of [`MR`] (see [`super::Units`]; the last panel may be 16 or
