@@ -26,9 +26,8 @@ use crate::{Dataset, Float, Neighborhood, Som};
 
 /// The update's two buffers of units x (dim + counts) values, kept across a training's epochs,
 /// so that no epoch depends on the allocator keeping freed memory mapped (one that hands it back
-/// makes the next epoch fault every page in again: with glibc told to, that was a quarter of the
-/// update's time with two threads; with its defaults, paired runs of 1,000-sample epochs were
-/// 0% to 2% faster with the buffers kept).
+/// makes the next epoch fault every page in again; with glibc's defaults, `benches/compare/pair`
+/// of 1,000-sample epochs measured 0% to 2% less time with the buffers kept).
 #[derive(Default)]
 pub(crate) struct Buffers {
     v: Vec<f64>,
@@ -754,8 +753,8 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         let count_of = |k: usize| if masked { k } else { 0 };
         // Each dimension's largest |S_k| (row by row: the sums are stored by unit), found among
         // the integers and converted once: the conversion rounds monotonically and symmetrically
-        // about 0, so that is the largest converted magnitude (a conversion of every sum was a
-        // serial 80 us of each epoch of a 20 x 20 map of 100-d data).
+        // about 0, so that is the largest converted magnitude (a conversion of every sum, 40,000
+        // for a 20 x 20 map of 100-d data, was serial work in every epoch).
         let mut most = vec![0u128; dim];
         for k in &hit {
             for (m, s) in most.iter_mut().zip(&acc.sums[k * dim..(k + 1) * dim]) {
