@@ -374,7 +374,8 @@ impl BatchAccumulator {
     /// 20 map's 40,000 sums of 100-d data in every epoch of a training).
     ///
     /// # Safety
-    /// As `accumulate_in_range`.
+    /// As `accumulate_in_range`, and the accumulator is empty (new or just cleared): the sums'
+    /// freedom from overflow relies on it.
     unsafe fn accumulate_cleared<T: Float, N: Sync>(
         &mut self,
         som: &Som<T, N>,
@@ -383,6 +384,7 @@ impl BatchAccumulator {
         scratch: &mut Scratch<T>,
     ) {
         debug_assert!(self.counts.iter().all(|c| *c == 0) && self.component_counts.is_empty());
+        debug_assert!(self.sums.iter().all(|s| *s == 0));
         let codebook = Codebook::new(som, mean);
         // SAFETY: this function's contract.
         unsafe { self.add_winners_sums(&codebook, data.as_flat(), scratch) };
@@ -798,6 +800,7 @@ impl<T: Float, N: Neighborhood + Sync> Som<T, N> {
         // weighted count is 0 or less and no unit moves.
         let factor = smoothing.common_factor();
         if factor.is_nan() || factor <= 0.0 {
+            buffers.v = v;
             return Ok(());
         }
         let mut out = smoothing.apply(v, width, &hit, &mut buffers.spare);

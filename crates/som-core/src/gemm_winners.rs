@@ -87,8 +87,7 @@ pub(crate) type Piece<T> = (Block<T>, Vec<usize>);
 #[derive(Default)]
 pub(crate) struct Block<T: Float> {
     xc: Vec<T>,
-    /// The samples packed for the product, and the products: one sample's row of units after
-    /// another, [`Units::ld`] apart.
+    /// The products: one sample's row of units after another, [`Units::ld`] apart.
     products: Products<T>,
     rho_x: Vec<T>,
     candidates: Vec<usize>,

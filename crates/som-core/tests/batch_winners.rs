@@ -234,3 +234,15 @@ fn near_ties_in_higher_dimensions_follow_the_direct_kernel() {
         }
     }
 }
+
+/// Near ties on maps of several panels of the AVX-512 tiles (48 units a panel, the last one 16
+/// or 32 wide) and several blocks of dimensions (192 a block): the winners are still the direct
+/// kernel's.
+#[test]
+fn near_ties_across_the_products_panels_and_blocks_follow_the_direct_kernel() {
+    for (dim, units, seed) in [(200usize, 50usize, 4u64), (385, 97, 5), (400, 100, 6)] {
+        for offset in [0.0, 100.0, 1e4] {
+            near_ties::<f32>(dim, units, offset, seed);
+        }
+    }
+}

@@ -404,8 +404,8 @@ fn count_at_most_body<T: Float>(low: &[T], g: &[T], cross: &[T], rho: T, limit: 
 }
 
 /// See [`count_at_most_body`]; compiled for AVX2 where the CPU has it, so that the compiler
-/// vectorizes the compares (a hand-written AVX-512 copy, sixteen lanes through masks and a
-/// population count, took 9.6% of a 2-thread small batch epoch against this one's 5.5%).
+/// vectorizes the compares (a hand-written AVX-512 copy was slower: docs/benchmarks.md, "What
+/// changed in som-core, session 9").
 pub(crate) fn count_at_most<T: Float>(low: &[T], g: &[T], cross: &[T], rho: T, limit: T) -> usize {
     #[cfg(target_arch = "x86_64")]
     if has_avx2() {
@@ -987,6 +987,19 @@ mod tests {
                 let portable = forced::portable(|| count_at_most(&low, &g, &cross, rho, limit));
                 assert_eq!(portable, want, "portable, n {n}");
             }
+        }
+    }
+
+    /// A unique minimum in the last, partial chunk (past the vector passes): found there.
+    #[test]
+    fn lane_argmin_finds_a_minimum_in_the_tail() {
+        for n in [17usize, 33, 65, 100, 401] {
+            let g: Vec<f32> = (0..n)
+                .map(|j| if j == n - 1 { 10.0 } else { (j % 7) as f32 })
+                .collect();
+            let sq = vec![1.0f32; n];
+            assert_eq!(argmin_distance(&g, &sq), n - 1, "n {n}");
+            assert_eq!(argmin_distance_body(&g, &sq), n - 1, "n {n}");
         }
     }
 

@@ -5,16 +5,15 @@
 //! multiply-add units; a 48 x 8 tile loads three vectors and eight broadcasts for twenty-four
 //! multiply-adds. Measured in paired calls (`product::timing`, its command and figures in
 //! docs/benchmarks.md, "What changed in som-core, session 9"), matrixmultiply's product of a
-//! block took 1.12x to 1.34x the tiles' time on the benchmarks' shapes; tiles of 32 x 12 and
-//! 64 x 6 (the same 24 accumulators) gave 1.06x to 1.37x, slower on all but the 16-d shape.
+//! block took 1.12x to 1.34x the tiles' time on the benchmarks' shapes; the tile shapes, loop
+//! orders and block sizes tried and not kept are in that section.
 //!
 //! Operands: the units in panels of [`MR`] (see [`super::Units`]; the last panel may be 16 or
 //! 32 wide), each panel dimension by dimension (its values for dimension k contiguous, so a
 //! tile loads them as vectors); the samples as they are, row after row, each sample's value
-//! broadcast from its row (packing them as well, a scattered copy of every block, was 5% of a
-//! 2-thread epoch of the 100-d workload in the profile, and reading the rows costs less). The dimensions are taken in blocks of at most [`KC`]: a panel's block
-//! stays in L1 while the samples' block streams past it from L2 (1% to 3% faster than the
-//! other way round, eight samples in L1 and the panels streaming, in `product::timing`).
+//! broadcast from its row (packing them as well, a scattered copy of every block, cost more
+//! than it saved). The dimensions are taken in blocks of at most [`KC`]: a panel's block stays
+//! in L1 while the samples' block streams past it from L2.
 
 use core::arch::x86_64::*;
 
@@ -23,7 +22,7 @@ pub(super) const MR: usize = 48;
 /// Samples in a tile.
 pub(super) const NR: usize = 8;
 /// Dimensions in a block at most: a panel's block is 48 x 192 x 4 bytes = 36 KiB (L1 holds 48),
-/// 256 samples' 256 x 192 x 4 = 192 KiB (L2 holds 2 MiB). 128 was no faster.
+/// 256 samples' 256 x 192 x 4 = 192 KiB (L2 holds 2 MiB).
 const KC: usize = 192;
 
 /// g[s ld + j] = sum_k a_jk x_sk for every unit j < `units_pad` and sample s < `m`, from the

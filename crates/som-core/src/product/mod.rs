@@ -22,8 +22,8 @@ pub(crate) struct Aligned<T> {
 }
 
 impl<T: Float> Aligned<T> {
-    /// `len` values (zero where new), aligned; the contents are not kept across a call that
-    /// grows the buffer.
+    /// Room for `len` values, aligned: zeros in a buffer that grew, otherwise whatever was
+    /// there (every user writes what it reads).
     fn resize(&mut self, len: usize) {
         let extra = 64 / core::mem::size_of::<T>();
         if self.buf.len() < len + extra {
@@ -94,15 +94,15 @@ impl<T: Float> Units<T> {
     /// Unit `j`'s centred values (`dim` of them).
     pub(crate) fn set(&mut self, j: usize, row: &[T]) {
         debug_assert!(j < self.units && row.len() == self.dim);
-        let (dim, units, ld) = (self.dim, self.units, self.ld);
+        let units = self.units;
         let values = self.values.get_mut();
         if self.tiles {
             #[cfg(target_arch = "x86_64")]
             {
                 // Panel p = j / MR starts at p MR dim; it holds `width` values a dimension.
                 let p0 = j / avx512::MR * avx512::MR;
-                let width = avx512::MR.min(ld - p0);
-                let base = p0 * dim + (j - p0);
+                let width = avx512::MR.min(self.ld - p0);
+                let base = p0 * self.dim + (j - p0);
                 for (k, v) in row.iter().enumerate() {
                     values[base + k * width] = *v;
                 }
@@ -142,6 +142,8 @@ impl<T: Float> Units<T> {
                 // panels hold ld x dim values (ld a multiple of 16), x m rows of dim, and g m
                 // rows of ld.
                 unsafe { avx512::product(a, (ld, dim, m), xp, g, ld) };
+            } else {
+                unreachable!("the tiles are only chosen for f32");
             }
             return products.g.get();
         }
@@ -242,11 +244,16 @@ mod tests {
                 for j in 0..units {
                     book.set(j, &w[j * dim..(j + 1) * dim]);
                 }
+                // The tiles exactly where the CPU has AVX-512F and the portable kernels are not
+                // forced (so the second run below tests matrixmultiply's path).
+                #[cfg(target_arch = "x86_64")]
+                assert_eq!(book.tiles, crate::kernels::has_avx512());
                 let mut products = Products::default();
-                // Twice through the same scratch: a second call sees the first one's values.
-                for _ in 0..2 {
-                    let g = book.product(&x, &mut products);
-                    let m_seen = if dim == 0 { 0 } else { m };
+                // Through the same scratch: the full block, half of it (as a last block may
+                // be), the full block again after its values.
+                for rows in [m, m / 2, m] {
+                    let g = book.product(&x[..rows * dim], &mut products);
+                    let m_seen = if dim == 0 { 0 } else { rows };
                     assert_eq!(g.len(), m_seen * book.ld());
                     for s in 0..m_seen {
                         for j in 0..units {
