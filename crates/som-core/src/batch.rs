@@ -351,21 +351,20 @@ impl BatchAccumulator {
         mean: &[f64],
         scratch: &mut Scratch<T>,
     ) -> Result<()> {
-        let codebook = Codebook::new(som, mean);
         let empty = self.counts.iter().all(|c| *c == 0)
             && self.sums.iter().all(|s| *s == 0)
             && self.component_counts.is_empty();
         if empty {
-            // SAFETY: this function's contract; `fresh` below has the same scale.
-            unsafe { self.add_winners_sums(&codebook, data.as_flat(), scratch) };
+            // SAFETY: this function's contract, and the accumulator is empty.
+            unsafe { self.accumulate_cleared(som, data, mean, scratch) };
             return Ok(());
         }
         // Into a fresh accumulator, then merged: the checks of `merge` keep a crafted or full
         // accumulator from overflowing (nothing added).
         let mut fresh = self.clone();
         fresh.clear();
-        // SAFETY: as above.
-        unsafe { fresh.add_winners_sums(&codebook, data.as_flat(), scratch) };
+        // SAFETY: as above; `fresh` is empty and has the same scale.
+        unsafe { fresh.accumulate_cleared(som, data, mean, scratch) };
         self.merge(&fresh)
     }
 
